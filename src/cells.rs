@@ -1,0 +1,164 @@
+//! The character-cell framebuffer: what a terminal can show.
+//!
+//! Input: a [`Target`](crate::target::Target) of samples. Output: a [`Grid`]
+//! of cells — a glyph, a foreground and an optional background colour, plus
+//! the colour and luma each glyph was chosen from (the JSON frame reports
+//! them). The encoders in [`crate::encode`] turn a grid into bytes.
+//!
+//! [`blit`] holds the blitters (samples → cells), [`ramp`] the density ramp
+//! glyph choice.
+
+pub mod blit;
+pub mod ramp;
+
+use glam::Vec3;
+
+/// An 8-bit sRGB-style colour as sent to the terminal.
+pub type Rgb = [u8; 3];
+
+/// Convert a 0..1 colour to 8 bits (clamped; NaN becomes 0).
+#[must_use]
+pub fn to_rgb(c: Vec3) -> Rgb {
+    let q = |v: f32| {
+        if v.is_nan() {
+            0
+        } else {
+            (v.clamp(0.0, 1.0) * 255.0).round() as u8
+        }
+    };
+    [q(c.x), q(c.y), q(c.z)]
+}
+
+/// Rec. 709 luma of a 0..1 colour: `Y = 0.2126 R + 0.7152 G + 0.0722 B`.
+#[must_use]
+pub fn luma(c: Vec3) -> f32 {
+    0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
+}
+
+/// One character cell.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Cell {
+    /// The glyph.
+    pub ch: char,
+    /// Foreground colour; `None` is the terminal's default.
+    pub fg: Option<Rgb>,
+    /// Background colour; `None` is the terminal's default.
+    pub bg: Option<Rgb>,
+}
+
+impl Cell {
+    /// An empty cell: a space in the default colours.
+    pub const BLANK: Cell = Cell {
+        ch: ' ',
+        fg: None,
+        bg: None,
+    };
+}
+
+/// A W×H grid of cells, with per cell the colour and luma it came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Grid {
+    width: u32,
+    height: u32,
+    /// Row-major cells.
+    pub cells: Vec<Cell>,
+    /// Row-major colour before palette quantization (JSON `rgb`).
+    pub rgb: Vec<Rgb>,
+    /// Row-major luma the glyph was chosen from (JSON `luma`).
+    pub luma: Vec<f32>,
+}
+
+impl Grid {
+    /// A blank grid.
+    #[must_use]
+    pub fn new(width: u32, height: u32) -> Self {
+        let n = width as usize * height as usize;
+        Grid {
+            width,
+            height,
+            cells: vec![Cell::BLANK; n],
+            rgb: vec![[0; 3]; n],
+            luma: vec![0.0; n],
+        }
+    }
+
+    /// A grid from text lines (as tests draw expected frames); lines are
+    /// padded with spaces to the longest.
+    #[must_use]
+    pub fn from_lines<S: AsRef<str>>(lines: &[S]) -> Self {
+        let w = lines
+            .iter()
+            .map(|l| l.as_ref().chars().count())
+            .max()
+            .unwrap_or(0);
+        let mut g = Grid::new(w as u32, lines.len() as u32);
+        for (y, l) in lines.iter().enumerate() {
+            g.text(0, y as u32, l.as_ref(), None);
+        }
+        g
+    }
+
+    /// Width in cells.
+    #[must_use]
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height in cells.
+    #[must_use]
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// The cell at (x, y), if inside.
+    #[must_use]
+    pub fn get(&self, x: u32, y: u32) -> Option<&Cell> {
+        (x < self.width && y < self.height).then(|| &self.cells[(y * self.width + x) as usize])
+    }
+
+    /// Set the cell at (x, y); outside is ignored.
+    pub fn set(&mut self, x: i32, y: i32, cell: Cell) {
+        if x >= 0 && y >= 0 && (x as u32) < self.width && (y as u32) < self.height {
+            let i = (y as u32 * self.width + x as u32) as usize;
+            self.cells[i] = cell;
+        }
+    }
+
+    /// Write `s` from (x, y) rightwards, clipped to the grid.
+    pub fn text(&mut self, x: u32, y: u32, s: &str, fg: Option<Rgb>) {
+        for (k, ch) in s.chars().enumerate() {
+            self.set(x as i32 + k as i32, y as i32, Cell { ch, fg, bg: None });
+        }
+    }
+
+    /// Copy `other` into this grid with its top-left corner at (x, y).
+    pub fn paste(&mut self, x: u32, y: u32, other: &Grid) {
+        for oy in 0..other.height {
+            for ox in 0..other.width {
+                let (tx, ty) = (x + ox, y + oy);
+                if tx < self.width && ty < self.height {
+                    let (i, j) = ((ty * self.width + tx) as usize, (oy * other.width + ox) as usize);
+                    self.cells[i] = other.cells[j];
+                    self.rgb[i] = other.rgb[j];
+                    self.luma[i] = other.luma[j];
+                }
+            }
+        }
+    }
+
+    /// The glyphs of row `y` as a string.
+    #[must_use]
+    pub fn row_text(&self, y: u32) -> String {
+        let w = self.width as usize;
+        self.cells[y as usize * w..(y as usize + 1) * w]
+            .iter()
+            .map(|c| c.ch)
+            .collect()
+    }
+
+    /// All rows as strings.
+    #[must_use]
+    pub fn lines(&self) -> Vec<String> {
+        (0..self.height).map(|y| self.row_text(y)).collect()
+    }
+}

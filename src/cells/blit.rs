@@ -1,0 +1,192 @@
+//! Blitters: samples → cells.
+//!
+//! Input: a [`Target`] whose size is the grid size times
+//! [`Blit::samples_per_cell`] times the anti-aliasing factor `aa` on each
+//! axis. Output: the [`Grid`] cells, colours and lumas.
+//!
+//! - `ramp` — one sample position per cell, glyph from the density ramp.
+//! - `half` — two sample positions per cell (upper, lower): `▀` with the
+//!   upper colour as foreground and the lower as background; square pixels.
+//! - `braille` — 2×4 sample positions per cell, one dot each; for edges.
+//! - `overdraw` — the fragment count at the cell's sample: `1`..`9`, `+`.
+//!
+//! With `aa > 1` each sample position is an `aa × aa` block of samples,
+//! averaged (uncovered samples count as black, so silhouettes blend); a
+//! position with no covered sample is background. Cost: one pass over the
+//! samples, no allocation.
+
+use glam::Vec3;
+
+use super::ramp::Ramp;
+use super::{Cell, Grid, luma, to_rgb};
+use crate::target::Target;
+
+/// How samples become cells.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Blit {
+    /// One glyph per cell from a density ramp.
+    #[default]
+    Ramp,
+    /// Upper-half blocks: two square pixels per cell, in colour.
+    Half,
+    /// Braille dots: 2×4 per cell.
+    Braille,
+    /// Fragments generated per sample, before the depth test.
+    Overdraw,
+}
+
+impl Blit {
+    /// Sample positions per cell (columns, rows).
+    #[must_use]
+    pub fn samples_per_cell(self) -> (u32, u32) {
+        match self {
+            Blit::Ramp | Blit::Overdraw => (1, 1),
+            Blit::Half => (1, 2),
+            Blit::Braille => (2, 4),
+        }
+    }
+
+    /// The CLI name.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Blit::Ramp => "ramp",
+            Blit::Half => "half",
+            Blit::Braille => "braille",
+            Blit::Overdraw => "overdraw",
+        }
+    }
+}
+
+/// The averaged colour of one sample position, or `None` if uncovered.
+fn position(t: &Target, x0: u32, y0: u32, aa: u32) -> Option<Vec3> {
+    let mut sum = Vec3::ZERO;
+    let mut any = false;
+    for y in y0..y0 + aa {
+        for x in x0..x0 + aa {
+            let i = t.index(x, y);
+            if t.covered[i] {
+                any = true;
+                sum += t.color[i];
+            }
+        }
+    }
+    any.then(|| sum / (aa * aa) as f32)
+}
+
+/// Turn `target` into `grid` with the given blitter. The target must be
+/// `grid.width() · sx · aa` by `grid.height() · sy · aa` samples.
+pub fn blit(target: &Target, mode: Blit, aa: u32, ramp: &Ramp, grid: &mut Grid) {
+    let (sx, sy) = mode.samples_per_cell();
+    debug_assert_eq!(target.width(), grid.width() * sx * aa);
+    debug_assert_eq!(target.height(), grid.height() * sy * aa);
+    let w = grid.width();
+    for cy in 0..grid.height() {
+        for cx in 0..w {
+            let i = (cy * w + cx) as usize;
+            let (x0, y0) = (cx * sx * aa, cy * sy * aa);
+            let (cell, color) = match mode {
+                Blit::Ramp => ramp_cell(target, x0, y0, aa, ramp),
+                Blit::Half => half_cell(target, x0, y0, aa),
+                Blit::Braille => braille_cell(target, x0, y0, aa),
+                Blit::Overdraw => overdraw_cell(target, x0, y0, aa),
+            };
+            grid.cells[i] = cell;
+            grid.rgb[i] = color.map_or([0; 3], to_rgb);
+            grid.luma[i] = color.map_or(0.0, |c| luma(c).clamp(0.0, 1.0));
+        }
+    }
+}
+
+fn ramp_cell(t: &Target, x0: u32, y0: u32, aa: u32, ramp: &Ramp) -> (Cell, Option<Vec3>) {
+    match position(t, x0, y0, aa) {
+        Some(c) => {
+            let cell = Cell {
+                ch: ramp.glyph(luma(c)),
+                fg: Some(to_rgb(c)),
+                bg: None,
+            };
+            (cell, Some(c))
+        }
+        None => (Cell::BLANK, None),
+    }
+}
+
+fn half_cell(t: &Target, x0: u32, y0: u32, aa: u32) -> (Cell, Option<Vec3>) {
+    let up = position(t, x0, y0, aa);
+    let lo = position(t, x0, y0 + aa, aa);
+    let (ch, fg, bg) = match (up, lo) {
+        (None, None) => return (Cell::BLANK, None),
+        (Some(u), None) => ('▀', u, None),
+        (None, Some(l)) => ('▄', l, None),
+        (Some(u), Some(l)) => ('▀', u, Some(to_rgb(l))),
+    };
+    let avg = (up.unwrap_or(Vec3::ZERO) + lo.unwrap_or(Vec3::ZERO)) * 0.5;
+    let cell = Cell {
+        ch,
+        fg: Some(to_rgb(fg)),
+        bg,
+    };
+    (cell, Some(avg))
+}
+
+/// Braille dot bit for position (column 0..2, row 0..4) in a cell.
+const BRAILLE_BITS: [[u32; 4]; 2] = [[0x01, 0x02, 0x04, 0x40], [0x08, 0x10, 0x20, 0x80]];
+
+fn braille_cell(t: &Target, x0: u32, y0: u32, aa: u32) -> (Cell, Option<Vec3>) {
+    let mut bits = 0;
+    let mut sum = Vec3::ZERO;
+    let mut n = 0;
+    for (col, col_bits) in BRAILLE_BITS.iter().enumerate() {
+        for (row, bit) in col_bits.iter().enumerate() {
+            if let Some(c) = position(t, x0 + col as u32 * aa, y0 + row as u32 * aa, aa) {
+                bits |= bit;
+                sum += c;
+                n += 1;
+            }
+        }
+    }
+    if n == 0 {
+        return (Cell::BLANK, None);
+    }
+    let c = sum / n as f32;
+    let ch = char::from_u32(0x2800 + bits).unwrap_or('?');
+    (
+        Cell {
+            ch,
+            fg: Some(to_rgb(c)),
+            bg: None,
+        },
+        Some(c),
+    )
+}
+
+/// Overdraw glyph and colour: the count, green for 1, yellow 2, red more.
+fn overdraw_cell(t: &Target, x0: u32, y0: u32, aa: u32) -> (Cell, Option<Vec3>) {
+    let mut n = 0;
+    for y in y0..y0 + aa {
+        for x in x0..x0 + aa {
+            n = n.max(t.frags[t.index(x, y)]);
+        }
+    }
+    if n == 0 {
+        return (Cell::BLANK, None);
+    }
+    let ch = if n >= 10 {
+        '+'
+    } else {
+        char::from_digit(n, 10).unwrap_or('+')
+    };
+    let color = match n {
+        1 => Vec3::new(0.3, 0.9, 0.3),
+        2 => Vec3::new(1.0, 0.85, 0.2),
+        _ => Vec3::new(1.0, 0.25, 0.2),
+    };
+    let cell = Cell {
+        ch,
+        fg: Some(to_rgb(color)),
+        bg: None,
+    };
+    (cell, Some(color))
+}

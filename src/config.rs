@@ -1,0 +1,99 @@
+//! Raw flags + environment → a resolved configuration.
+//!
+//! The environment (variables, whether stdout is a terminal, its size) is
+//! captured once in an [`Env`] value, and every decision that depends on
+//! it is a pure function of that value, so tests can inject any
+//! environment.
+
+use std::collections::BTreeMap;
+use std::io::IsTerminal;
+
+use crate::error::Error;
+
+/// What the process knows about where it runs.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Env {
+    /// Environment variables.
+    pub vars: BTreeMap<String, String>,
+    /// Whether stdout is a terminal.
+    pub stdout_tty: bool,
+    /// The terminal's size in cells (columns, rows), when there is one.
+    pub term_size: Option<(u16, u16)>,
+}
+
+impl Env {
+    /// The real environment of this process.
+    #[must_use]
+    pub fn from_process() -> Self {
+        let stdout_tty = std::io::stdout().is_terminal();
+        Env {
+            vars: std::env::vars().collect(),
+            stdout_tty,
+            term_size: if stdout_tty {
+                crossterm::terminal::size().ok()
+            } else {
+                None
+            },
+        }
+    }
+
+    /// A variable's value, if set and non-empty.
+    #[must_use]
+    pub fn var(&self, name: &str) -> Option<&str> {
+        self.vars.get(name).map(String::as_str).filter(|v| !v.is_empty())
+    }
+}
+
+/// The default headless grid when there is no terminal to measure.
+pub const DEFAULT_SIZE: (u32, u32) = (80, 24);
+
+/// A grid size: the explicit one, else the terminal's (one row short, so
+/// printing it does not scroll), else 80×24. Returns the size and whether
+/// it was explicit.
+#[must_use]
+pub fn resolve_size(explicit: Option<(u32, u32)>, env: &Env) -> ((u32, u32), bool) {
+    if let Some(s) = explicit {
+        return (s, true);
+    }
+    match env.term_size {
+        Some((w, h)) if env.stdout_tty && w > 0 && h > 1 => ((u32::from(w), u32::from(h) - 1), false),
+        _ => (DEFAULT_SIZE, false),
+    }
+}
+
+/// Validate `--cell-aspect`.
+pub fn check_cell_aspect(a: f32) -> Result<f32, Error> {
+    if a.is_finite() && (0.1..=10.0).contains(&a) {
+        Ok(a)
+    } else {
+        Err(Error::invalid(
+            "--cell-aspect",
+            format!("expected a number from 0.1 to 10, got {a}"),
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn size_comes_from_flag_then_terminal_then_default() {
+        let mut env = Env::default();
+        assert_eq!(resolve_size(None, &env), ((80, 24), false));
+        env.stdout_tty = true;
+        env.term_size = Some((120, 40));
+        assert_eq!(resolve_size(None, &env), ((120, 39), false));
+        assert_eq!(resolve_size(Some((10, 5)), &env), ((10, 5), true));
+        env.term_size = Some((1, 1));
+        assert_eq!(resolve_size(None, &env), ((80, 24), false));
+    }
+
+    #[test]
+    fn cell_aspect_must_be_finite_and_sane() {
+        assert!(check_cell_aspect(2.0).is_ok());
+        assert!(check_cell_aspect(0.0).is_err());
+        assert!(check_cell_aspect(f32::NAN).is_err());
+        assert!(check_cell_aspect(f32::INFINITY).is_err());
+    }
+}

@@ -1,0 +1,45 @@
+//! `cellrast demo NAME`: the report's figures, reproduced.
+//!
+//! Input: a demo name and a cell-grid size. Output: one or more [`Grid`]s,
+//! encoded like any headless frame. Each figure lives with the stage it
+//! shows: [`figures2d`] for lines and triangle fills.
+
+pub mod figures2d;
+
+use crate::cells::Grid;
+use crate::error::Error;
+
+/// The report's figures (`cellrast demo NAME`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Demo {
+    /// The report's triangle drawn as three Bresenham lines.
+    BresenhamTriangle,
+    /// The same triangle filled by the scanline method.
+    ScanlineTriangle,
+    /// A triangle fan through both rasterizers, shown as overdraw.
+    FillRules,
+}
+
+/// How the figure is fitted to the grid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Layout {
+    /// Grid width in cells.
+    pub width: u32,
+    /// Grid height in cells.
+    pub height: u32,
+    /// Keep the figure's shape (cells are `cell_aspect` times taller than
+    /// wide) instead of stretching it to the whole grid.
+    pub keep_shape: bool,
+    /// Cell height / width.
+    pub cell_aspect: f32,
+}
+
+/// Render a demo into its frames.
+pub fn render(demo: Demo, layout: &Layout) -> Result<Vec<Grid>, Error> {
+    crate::target::check_size(layout.width, layout.height)?;
+    Ok(match demo {
+        Demo::BresenhamTriangle => vec![figures2d::report_triangle(layout, false)?],
+        Demo::ScanlineTriangle => vec![figures2d::report_triangle(layout, true)?],
+        Demo::FillRules => vec![figures2d::fill_rules(layout)?],
+    })
+}

@@ -1,0 +1,22 @@
+//! Encoders: cell grids → bytes.
+//!
+//! Input: one or more [`Grid`](crate::cells::Grid)s. Output: text for
+//! headless frames (this module), ANSI bytes, JSON lines and asciicast
+//! recordings as their formats are added.
+//!
+//! Headless text is deterministic: a frame is H lines of W glyphs, and
+//! consecutive frames are separated by a line holding one form feed
+//! (U+000C), so `split('\u{c}')` recovers them.
+
+pub mod text;
+
+/// Output format of headless frames (`--format`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// Glyphs only, H lines per frame.
+    #[default]
+    Text,
+}
+
+/// The line that separates consecutive headless frames.
+pub const FRAME_SEPARATOR: &str = "\u{c}\n";

@@ -1,0 +1,43 @@
+//! Plain-text frames: glyphs only, no escapes.
+//!
+//! Input: a [`Grid`]. Output: H lines of W glyphs, each ending in `\n`.
+//! Cost: one pass over the cells into a reused `String`.
+
+use crate::cells::Grid;
+
+/// Append `grid` as text lines to `out`.
+pub fn encode(grid: &Grid, out: &mut String) {
+    for y in 0..grid.height() {
+        for x in 0..grid.width() {
+            if let Some(c) = grid.get(x, y) {
+                out.push(c.ch);
+            }
+        }
+        out.push('\n');
+    }
+}
+
+/// Several frames as text, separated by form-feed lines.
+#[must_use]
+pub fn encode_frames(grids: &[crate::cells::Grid]) -> String {
+    let mut out = String::new();
+    for (k, g) in grids.iter().enumerate() {
+        if k > 0 {
+            out.push_str(super::FRAME_SEPARATOR);
+        }
+        encode(g, &mut out);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frames_are_lines_separated_by_form_feed() {
+        let a = Grid::from_lines(&["ab", "cd"]);
+        let b = Grid::from_lines(&["ef", "gh"]);
+        assert_eq!(encode_frames(&[a, b]), "ab\ncd\n\u{c}\nef\ngh\n");
+    }
+}

@@ -1,0 +1,26 @@
+//! cellrast: a 3D software rasterizer whose framebuffer is a terminal.
+//!
+//! One pipeline fills a grid of samples; a blitter turns samples into
+//! character cells; an encoder turns cells into bytes.
+//!
+//! ```text
+//!  vertices ──raster::line / raster::exact / raster::scanline──▶ Span
+//!  Span ──(interpolate, depth test, shade)──▶ target::Target (samples)
+//!  Target ──cells::blit (ramp | half | braille | overdraw)──▶ cells::Grid
+//!  Grid ──encode::text──▶ bytes
+//! ```
+//!
+//! Start with [`raster::line`] (Bresenham), then [`raster::scanline`]
+//! (the classic fill) and [`raster::exact`] (the watertight one); the
+//! `fill-rules` demo ([`demo::figures2d`]) shows the difference.
+
+pub mod cells;
+pub mod cli;
+pub mod config;
+pub mod demo;
+pub mod encode;
+pub mod error;
+pub mod raster;
+pub mod target;
+
+pub use error::Error;

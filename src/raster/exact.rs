@@ -1,0 +1,173 @@
+//! The exact triangle rasterizer: sub-pixel fixed point, top-left rule.
+//!
+//! Input: three vertices in sample coordinates (sample (i, j) is centred at
+//! (i + ½, j + ½), y down). Output: one [`Span`] per covered row.
+//!
+//! Vertices are snapped to 8 fractional bits (round to nearest), so every
+//! edge function `E(p) = (b − a) × (p − a)` is an exact integer, computed in
+//! `i64`. A sample is covered when all three edge functions are positive at
+//! its centre, or zero on a *top* or *left* edge. Two triangles that share
+//! an edge see exactly opposite edge functions, so every sample centre on or
+//! inside a closed mesh is covered exactly once: no cracks, no doubles.
+//!
+//! Per row, each edge bounds the span by one exact integer division (the
+//! first and last sample with `E ≥ 0`) rather than by testing every sample
+//! of the bounding box, and nothing is accumulated from row to row, so no
+//! error can creep in along a tall triangle. Cost: setup plus three
+//! divisions per row, then one callback per row.
+//!
+//! Range: coordinates must be finite and within ±[`MAX_COORD`] samples
+//! (the pipeline's guard band guarantees it). Then fixed-point coordinates
+//! fit in 30 bits, edge deltas in 31, and edge function terms in 62: no
+//! `i64` overflow is possible. Anything else, and zero-area triangles, draw
+//! nothing.
+
+use glam::{I64Vec2, Vec2, Vec3};
+
+use super::Span;
+
+/// Fractional bits of the fixed-point vertex coordinates.
+pub const SUBPIXEL_BITS: u32 = 8;
+const ONE: i64 = 1 << SUBPIXEL_BITS;
+const HALF: i64 = ONE / 2;
+
+/// The largest accepted vertex coordinate magnitude, in samples.
+pub const MAX_COORD: f32 = (1u32 << 21) as f32;
+
+/// Snap a coordinate to fixed point, or `None` if it is not drawable.
+#[must_use]
+pub fn snap(v: Vec2) -> Option<I64Vec2> {
+    let ok = |c: f32| c.is_finite() && c.abs() <= MAX_COORD;
+    if !(ok(v.x) && ok(v.y)) {
+        return None;
+    }
+    // f64 holds c·256 exactly, so the rounding is the only approximation.
+    let s = |c: f32| (f64::from(c) * ONE as f64).round() as i64;
+    Some(I64Vec2::new(s(v.x), s(v.y)))
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Edge {
+    /// `E(x, y) = ax·x + by·y + c` in fixed-point units.
+    ax: i64,
+    by: i64,
+    c: i64,
+    /// 0 on top and left edges (a sample exactly on them is inside), −1
+    /// elsewhere (the sample must be strictly inside).
+    bias: i64,
+}
+
+impl Edge {
+    fn new(a: I64Vec2, b: I64Vec2) -> Self {
+        let d = b - a;
+        let top_left = d.y < 0 || (d.y == 0 && d.x > 0);
+        Edge {
+            ax: -d.y,
+            by: d.x,
+            c: d.y * a.x - d.x * a.y,
+            bias: if top_left { 0 } else { -1 },
+        }
+    }
+
+    /// Sample columns `lo..=hi` of row centre `yc` where this edge admits
+    /// the sample; `None` when it admits none.
+    fn columns(&self, yc: i64) -> Option<(i64, i64)> {
+        // E(i) = ax·256·i + k, with the sample centre at 256·i + 128.
+        let k = self.ax * HALF + self.by * yc + self.c + self.bias;
+        let step = self.ax * ONE;
+        match step.signum() {
+            0 => (k >= 0).then_some((i64::MIN, i64::MAX)),
+            // i ≥ −k / step, rounded up.
+            1 => Some((ceil_div(-k, step), i64::MAX)),
+            // i ≤ k / −step, rounded down.
+            _ => Some((i64::MIN, k.div_euclid(-step))),
+        }
+    }
+
+    fn value(&self, xc: i64, yc: i64) -> i64 {
+        self.ax * xc + self.by * yc + self.c
+    }
+}
+
+fn ceil_div(a: i64, b: i64) -> i64 {
+    -((-a).div_euclid(b))
+}
+
+/// Rasterize one triangle into `width × height` samples, calling `span`
+/// for every row with covered samples. Returns whether it was drawable
+/// (finite, in range, non-zero area); either winding is accepted.
+pub fn fill(v: [Vec2; 3], width: u32, height: u32, mut span: impl FnMut(&Span)) -> bool {
+    let (Some(p0), Some(p1), Some(p2)) = (snap(v[0]), snap(v[1]), snap(v[2])) else {
+        return false;
+    };
+    let mut p = [p0, p1, p2];
+    // order[k] = the caller's index of internal vertex k.
+    let mut order = [0usize, 1, 2];
+    let mut area = cross(p[1] - p[0], p[2] - p[0]);
+    if area == 0 {
+        return false;
+    }
+    if area < 0 {
+        p.swap(1, 2);
+        order.swap(1, 2);
+        area = -area;
+    }
+    // Edge k is opposite vertex k, so E_k / area is vertex k's weight.
+    let edges = [
+        Edge::new(p[1], p[2]),
+        Edge::new(p[2], p[0]),
+        Edge::new(p[0], p[1]),
+    ];
+
+    let min = p[0].min(p[1]).min(p[2]);
+    let max = p[0].max(p[1]).max(p[2]);
+    let x_lo = ceil_div(min.x - HALF, ONE).max(0);
+    let x_hi = (max.x - HALF).div_euclid(ONE).min(i64::from(width) - 1);
+    let y_lo = ceil_div(min.y - HALF, ONE).max(0);
+    let y_hi = (max.y - HALF).div_euclid(ONE).min(i64::from(height) - 1);
+    if x_lo > x_hi || y_lo > y_hi {
+        return true;
+    }
+
+    let inv_area = 1.0 / area as f64;
+    let mut dbary = [0f32; 3];
+    for (k, e) in edges.iter().enumerate() {
+        dbary[order[k]] = (e.ax as f64 * ONE as f64 * inv_area) as f32;
+    }
+    for y in y_lo..=y_hi {
+        let yc = y * ONE + HALF;
+        let (mut lo, mut hi) = (x_lo, x_hi);
+        for e in &edges {
+            match e.columns(yc) {
+                Some((a, b)) => {
+                    lo = lo.max(a);
+                    hi = hi.min(b);
+                }
+                None => {
+                    hi = lo - 1;
+                    break;
+                }
+            }
+        }
+        if lo > hi {
+            continue;
+        }
+        let xc = lo * ONE + HALF;
+        let mut bary = [0f32; 3];
+        for (k, e) in edges.iter().enumerate() {
+            bary[order[k]] = (e.value(xc, yc) as f64 * inv_area) as f32;
+        }
+        span(&Span {
+            y: y as u32,
+            x0: lo as u32,
+            len: (hi - lo + 1) as u32,
+            bary: Vec3::from_array(bary),
+            dbary: Vec3::from_array(dbary),
+        });
+    }
+    true
+}
+
+fn cross(a: I64Vec2, b: I64Vec2) -> i64 {
+    a.x * b.y - a.y * b.x
+}

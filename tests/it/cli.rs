@@ -1,0 +1,56 @@
+//! The command line: exit codes and messages.
+
+use crate::common::run;
+
+#[test]
+fn bad_sizes_exit_2_with_a_message() {
+    for size in ["0x0", "80", "x", "40000x40000", "100000x1"] {
+        let out = run(&["demo", "fill-rules", "--size", size]);
+        assert_eq!(out.status.code(), Some(2), "--size {size}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("size") || err.contains("grid"),
+            "message for {size}: {err}"
+        );
+    }
+}
+
+#[test]
+fn unknown_demo_and_bad_aspect_exit_2() {
+    assert_eq!(run(&["demo", "no-such-figure"]).status.code(), Some(2));
+    for a in ["0", "nan", "inf", "-1"] {
+        let out = run(&["demo", "fill-rules", "--cell-aspect", a]);
+        assert_eq!(out.status.code(), Some(2), "--cell-aspect {a}");
+    }
+}
+
+#[test]
+fn a_one_cell_grid_works() {
+    for name in ["bresenham-triangle", "scanline-triangle", "fill-rules"] {
+        let out = run(&["demo", name, "--size", "1x1"]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert_eq!(out.stdout.iter().filter(|&&b| b == b'\n').count(), 1);
+    }
+}
+
+#[test]
+fn a_closed_pipe_is_success() {
+    use std::io::Read;
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cellrast"))
+        .args(["demo", "fill-rules", "--size", "2000x2000"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 16];
+    child.stdout.as_mut().unwrap().read_exact(&mut first).unwrap();
+    drop(child.stdout.take());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(0));
+}

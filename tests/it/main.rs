@@ -1,0 +1,13 @@
+//! cellrast's integration tests: one binary, one module per stage.
+//!
+//! Property tests run `CELLRAST_CASES` cases each (default: a modest
+//! number, so `cargo test` stays fast); set it higher for a long run:
+//! `CELLRAST_CASES=20000 cargo test --release`.
+
+mod common;
+
+mod bresenham;
+mod cli;
+mod demos;
+mod exact;
+mod scanline;
