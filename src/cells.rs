@@ -9,6 +9,7 @@
 //! glyph choice.
 
 pub mod blit;
+pub mod palette;
 pub mod ramp;
 
 use glam::Vec3;

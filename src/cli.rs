@@ -1,10 +1,15 @@
 //! Command-line flags as clap parses them. Nothing here reads the
 //! environment: [`crate::config`] resolves these raw flags against it.
 
+use std::path::PathBuf;
+
 use clap::{Args, Parser, Subcommand};
 
+use crate::cells::blit::Blit;
 use crate::demo::Demo;
 use crate::encode::Format;
+use crate::raster::RasterMode;
+use crate::shade::{Shading, Terms};
 
 /// A 3D software rasterizer whose framebuffer is your terminal.
 #[derive(Debug, Parser)]
@@ -23,16 +28,89 @@ pub struct Cli {
 pub enum Command {
     /// The interactive spinning cube (the default).
     Spin(SpinArgs),
+    /// Headless frames to stdout: text, ANSI or JSON lines.
+    Render(RenderArgs),
     /// Reproduce one of the report's figures.
     Demo(DemoArgs),
+}
+
+/// What to draw and how: shared by `spin`, `render` and `bench`.
+#[derive(Debug, Args, Clone, Default)]
+pub struct SceneArgs {
+    /// A scene file (TOML); without it, the classic cube.
+    #[arg(long, value_name = "FILE.toml")]
+    pub scene: Option<PathBuf>,
+    /// Replace the scene's objects by one mesh: cube, sphere[:SxT],
+    /// torus[:MxN] or PATH.obj.
+    #[arg(long)]
+    pub mesh: Option<String>,
+    /// Where lighting is evaluated.
+    #[arg(long, value_enum)]
+    pub shading: Option<Shading>,
+    /// Terms of the Phong model: a subset of ambient,diffuse,specular.
+    #[arg(long, value_parser = Terms::parse)]
+    pub terms: Option<Terms>,
+    /// Triangle rasterizer.
+    #[arg(long, value_enum)]
+    pub raster: Option<RasterMode>,
+    /// N×N samples per sample position, averaged (1, 2 or 4).
+    #[arg(long)]
+    pub aa: Option<u32>,
+    /// How samples become cells.
+    #[arg(long, value_enum)]
+    pub blit: Option<Blit>,
+    /// Glyph ramp for the ramp blitter, darkest first.
+    #[arg(long)]
+    pub ramp: Option<String>,
+    /// Colour output: auto, truecolor, 256, 16 or none.
+    #[arg(long, value_enum)]
+    pub color: Option<ColorChoice>,
+    /// Cell height / width of your terminal's font.
+    #[arg(long)]
+    pub cell_aspect: Option<f32>,
+    /// Extra rotation of the objects, degrees X,Y,Z (applied X then Y then Z).
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true, value_name = "X,Y,Z")]
+    pub rotate: Option<[f32; 3]>,
+    /// Look along this direction through the origin, orthographically.
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true, value_name = "X,Y,Z")]
+    pub view_dir: Option<[f32; 3]>,
+    /// Draw the culled triangles' edges (red, `·`) over the frame.
+    #[arg(long)]
+    pub show_culled: bool,
 }
 
 /// `cellrast spin`.
 #[derive(Debug, Args, Clone, Default)]
 pub struct SpinArgs {
-    /// Cell height / width of your terminal's font.
-    #[arg(long, default_value_t = 2.0)]
-    pub cell_aspect: f32,
+    /// The scene and how to draw it.
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Frames per second.
+    #[arg(long, default_value_t = 60.0)]
+    pub fps: f32,
+}
+
+/// `cellrast render`.
+#[derive(Debug, Args, Clone)]
+pub struct RenderArgs {
+    /// The scene and how to draw it.
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Grid size in cells, WxH.
+    #[arg(long, value_parser = parse_size, default_value = "80x24")]
+    pub size: (u32, u32),
+    /// Number of frames; frame i is drawn at time i / fps.
+    #[arg(long, default_value_t = 1)]
+    pub frames: u32,
+    /// Animation frames per second (sets the time step between frames).
+    #[arg(long, default_value_t = 30.0)]
+    pub fps: f32,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Print the effect plan (stage: on/off and why) to stderr.
+    #[arg(long)]
+    pub explain: bool,
 }
 
 /// `cellrast demo NAME`.
@@ -42,15 +120,49 @@ pub struct DemoArgs {
     #[arg(value_enum)]
     pub name: Demo,
     /// Grid size in cells, WxH (default: the terminal, or 80x24). An
-    /// explicit size stretches the figure to fill it.
+    /// explicit size stretches the 2D figures to fill it.
     #[arg(long, value_parser = parse_size)]
     pub size: Option<(u32, u32)>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
+    /// Colour output: auto, truecolor, 256, 16 or none.
+    #[arg(long, value_enum, default_value_t = ColorChoice::Auto)]
+    pub color: ColorChoice,
     /// Cell height / width of your terminal's font.
     #[arg(long, default_value_t = 2.0)]
     pub cell_aspect: f32,
+}
+
+/// `--color`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum ColorChoice {
+    /// Decide from the environment.
+    #[default]
+    Auto,
+    /// 24-bit colour.
+    Truecolor,
+    /// The xterm 256-colour palette.
+    #[value(name = "256")]
+    C256,
+    /// The 16 ANSI colours.
+    #[value(name = "16")]
+    C16,
+    /// Glyphs only.
+    None,
+}
+
+/// Parse `X,Y,Z` (finite numbers).
+pub fn parse_vec3(s: &str) -> Result<[f32; 3], String> {
+    let err = || format!("expected three finite numbers X,Y,Z, got {s:?}");
+    let v: Vec<f32> = s
+        .split(',')
+        .map(|p| p.trim().parse::<f32>().map_err(|_| err()))
+        .collect::<Result<_, _>>()?;
+    match v.as_slice() {
+        [x, y, z] if v.iter().all(|c| c.is_finite()) => Ok([*x, *y, *z]),
+        _ => Err(err()),
+    }
 }
 
 /// Parse `WxH` (each at least 1).
@@ -83,6 +195,19 @@ mod tests {
     fn no_subcommand_means_spin() {
         let cli = Cli::try_parse_from(["cellrast", "--cell-aspect", "2.5"]).unwrap();
         assert!(cli.command.is_none());
-        assert_eq!(cli.spin.cell_aspect, 2.5);
+        assert_eq!(cli.spin.scene.cell_aspect, Some(2.5));
+    }
+
+    #[test]
+    fn vectors_parse_and_non_finite_is_refused() {
+        assert_eq!(parse_vec3("0.5,-0.5,-1"), Ok([0.5, -0.5, -1.0]));
+        assert!(parse_vec3("1,2").is_err());
+        assert!(parse_vec3("1,2,nan").is_err());
+        assert!(parse_vec3("1,2,inf").is_err());
+        let cli = Cli::try_parse_from(["cellrast", "render", "--rotate", "-30,20,0"]).unwrap();
+        let Some(Command::Render(r)) = cli.command else {
+            panic!()
+        };
+        assert_eq!(r.scene.rotate, Some([-30.0, 20.0, 0.0]));
     }
 }

@@ -8,7 +8,14 @@
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
 
+use crate::cells::blit::Blit;
+use crate::cells::palette::{self, ColorMode};
+use crate::cells::ramp::Ramp;
+use crate::cli::{ColorChoice, SceneArgs};
 use crate::error::Error;
+use crate::mesh::Mesh;
+use crate::pipeline::{CulledView, RenderOptions};
+use crate::scene::{self, MeshSpec, Object, Projection, Scene};
 
 /// What the process knows about where it runs.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -70,6 +77,96 @@ pub fn check_cell_aspect(a: f32) -> Result<f32, Error> {
             "--cell-aspect",
             format!("expected a number from 0.1 to 10, got {a}"),
         ))
+    }
+}
+
+/// A scene with its meshes, the options to draw it and the colour depth.
+#[derive(Clone, Debug)]
+pub struct Resolved {
+    /// The scene, after `--mesh` and `--view-dir`.
+    pub scene: Scene,
+    /// One mesh per object.
+    pub meshes: Vec<Mesh>,
+    /// How to draw.
+    pub opts: RenderOptions,
+    /// The colour depth of the output.
+    pub color: ColorMode,
+}
+
+/// How far from the origin a `--view-dir` camera sits.
+const VIEW_DIR_DISTANCE: f32 = 10.0;
+
+/// Resolve the scene flags against the environment. `interactive` picks
+/// the default blitter: `half` on truecolor terminals, else `ramp`.
+pub fn resolve(args: &SceneArgs, env: &Env, interactive: bool) -> Result<Resolved, Error> {
+    let mut scene = match &args.scene {
+        Some(p) => scene::load::load(p)?,
+        None => Scene::default(),
+    };
+    if let Some(m) = &args.mesh {
+        MeshSpec::parse(m)?;
+        let first = scene.objects.first().cloned().unwrap_or_default();
+        scene.objects = vec![Object {
+            mesh: m.clone(),
+            smooth: None,
+            ..first
+        }];
+        // A --mesh path is relative to where the user is, not the scene.
+        scene.base_dir = std::path::PathBuf::new();
+    }
+    if let Some(d) = args.view_dir {
+        let d = glam::Vec3::from(d)
+            .try_normalize()
+            .ok_or_else(|| Error::invalid("--view-dir", "must not be the zero vector"))?;
+        let c = &mut scene.camera;
+        c.projection = Projection::Orthographic;
+        c.position = (-d * VIEW_DIR_DISTANCE).to_array();
+        c.target = [0.0; 3];
+    }
+    crate::camera::validate(&scene.camera)?;
+    let meshes = scene.load_meshes()?;
+    let color = palette::resolve(args.color.unwrap_or(ColorChoice::Auto), env);
+    let blit = args
+        .blit
+        .unwrap_or(if interactive && color == ColorMode::Truecolor {
+            Blit::Half
+        } else {
+            Blit::Ramp
+        });
+    let ramp = match &args.ramp {
+        Some(r) => Ramp::new(r)?,
+        None => Ramp::default(),
+    };
+    let opts = RenderOptions {
+        shading: args.shading.unwrap_or_default(),
+        terms: args.terms.unwrap_or_default(),
+        raster: args.raster.unwrap_or_default(),
+        blit,
+        aa: check_aa(args.aa.unwrap_or(1))?,
+        ramp,
+        cell_aspect: check_cell_aspect(args.cell_aspect.unwrap_or(2.0))?,
+        culled: if args.show_culled {
+            CulledView::Outline
+        } else {
+            CulledView::Hidden
+        },
+        rotate: args.rotate.unwrap_or([0.0; 3]),
+        force: Default::default(),
+    };
+    Ok(Resolved {
+        scene,
+        meshes,
+        opts,
+        color,
+    })
+}
+
+/// Validate `--aa`.
+pub fn check_aa(n: u32) -> Result<u32, Error> {
+    if matches!(n, 1 | 2 | 4) {
+        Ok(n)
+    } else {
+        Err(Error::invalid("--aa", format!("must be 1, 2 or 4, got {n}")))
     }
 }
 

@@ -2,9 +2,11 @@
 //!
 //! Input: a demo name and a cell-grid size. Output: one or more [`Grid`]s,
 //! encoded like any headless frame. Each figure lives with the stage it
-//! shows: [`figures2d`] for lines and triangle fills.
+//! shows: [`figures2d`] for lines and triangle fills, [`figures3d`] for
+//! the cube and visible-surface detection.
 
 pub mod figures2d;
+pub mod figures3d;
 
 use crate::cells::Grid;
 use crate::error::Error;
@@ -18,6 +20,12 @@ pub enum Demo {
     ScanlineTriangle,
     /// A triangle fan through both rasterizers, shown as overdraw.
     FillRules,
+    /// The cube's twelve edges in perspective, corners A–H named.
+    CubeWireframe,
+    /// The cube along [0.5, −0.5, −1]: visible and culled triangles marked.
+    CubeVisibility,
+    /// Visible faces filled, culled ones outlined, at several rotations.
+    CubeCulled,
 }
 
 /// How the figure is fitted to the grid.
@@ -41,5 +49,8 @@ pub fn render(demo: Demo, layout: &Layout) -> Result<Vec<Grid>, Error> {
         Demo::BresenhamTriangle => vec![figures2d::report_triangle(layout, false)?],
         Demo::ScanlineTriangle => vec![figures2d::report_triangle(layout, true)?],
         Demo::FillRules => vec![figures2d::fill_rules(layout)?],
+        Demo::CubeWireframe => vec![figures3d::cube_wireframe(layout)?],
+        Demo::CubeVisibility => vec![figures3d::cube_visibility(layout)?],
+        Demo::CubeCulled => vec![figures3d::cube_culled(layout)?],
     })
 }

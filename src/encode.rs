@@ -8,6 +8,8 @@
 //! consecutive frames are separated by a line holding one form feed
 //! (U+000C), so `split('\u{c}')` recovers them.
 
+pub mod ansi;
+pub mod json;
 pub mod text;
 
 /// Output format of headless frames (`--format`).
@@ -16,6 +18,10 @@ pub enum Format {
     /// Glyphs only, H lines per frame.
     #[default]
     Text,
+    /// Glyphs with SGR colour escapes (in the `--color` depth).
+    Ansi,
+    /// One JSON object per frame per line (DESIGN §6).
+    Json,
 }
 
 /// The line that separates consecutive headless frames.

@@ -14,13 +14,22 @@
 //! (the classic fill) and [`raster::exact`] (the watertight one); the
 //! `fill-rules` demo ([`demo::figures2d`]) shows the difference.
 
+pub mod camera;
 pub mod cells;
 pub mod cli;
+pub mod clip;
 pub mod config;
+pub mod cull;
 pub mod demo;
 pub mod encode;
 pub mod error;
+pub mod headless;
+pub mod mesh;
+pub mod pipeline;
+pub mod plan;
 pub mod raster;
+pub mod scene;
+pub mod shade;
 pub mod target;
 
 pub use error::Error;

@@ -7,16 +7,19 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
-use cellrast::cli::{Cli, Command, DemoArgs, SpinArgs};
+use cellrast::cells::palette;
+use cellrast::cli::{Cli, Command, DemoArgs, RenderArgs, SpinArgs};
 use cellrast::config::{self, Env};
 use cellrast::demo::{self, Demo, Layout};
-use cellrast::encode::{Format, text};
+use cellrast::encode::Format;
+use cellrast::headless;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let env = Env::from_process();
     let result = match cli.command {
         Some(Command::Demo(args)) => run_demo(&args, &env),
+        Some(Command::Render(args)) => run_render(&args, &env),
         Some(Command::Spin(args)) => run_spin(&args, &env),
         None => run_spin(&cli.spin, &env),
     };
@@ -28,8 +31,12 @@ fn main() -> ExitCode {
 
 /// Print an error and choose the exit code.
 fn report(e: &anyhow::Error) -> ExitCode {
-    if let Some(io) = e.downcast_ref::<std::io::Error>()
-        && io.kind() == std::io::ErrorKind::BrokenPipe
+    let broken_pipe = |io: &std::io::Error| io.kind() == std::io::ErrorKind::BrokenPipe;
+    if e.downcast_ref::<std::io::Error>().is_some_and(broken_pipe) {
+        return ExitCode::SUCCESS;
+    }
+    if let Some(cellrast::Error::Io(io)) = e.downcast_ref::<cellrast::Error>()
+        && broken_pipe(io)
     {
         return ExitCode::SUCCESS;
     }
@@ -47,6 +54,18 @@ fn write_out(s: &str) -> anyhow::Result<()> {
     Ok(())
 }
 
+fn run_render(args: &RenderArgs, env: &Env) -> anyhow::Result<()> {
+    let resolved = config::resolve(&args.scene, env, false)?;
+    let mut out = std::io::stdout().lock();
+    let plan = headless::render(&resolved, args.size, args.frames, args.fps, args.format, &mut out)?;
+    if args.explain
+        && let Some(plan) = plan
+    {
+        eprint!("{}", plan.explain());
+    }
+    Ok(())
+}
+
 fn run_demo(args: &DemoArgs, env: &Env) -> anyhow::Result<()> {
     let cell_aspect = config::check_cell_aspect(args.cell_aspect)?;
     let ((width, height), explicit) = config::resolve_size(args.size, env);
@@ -56,15 +75,18 @@ fn run_demo(args: &DemoArgs, env: &Env) -> anyhow::Result<()> {
         keep_shape: !explicit,
         cell_aspect,
     };
+    let color = palette::resolve(args.color, env);
     let frames = demo::render(args.name, &layout)?;
-    match args.format {
-        Format::Text => write_out(&text::encode_frames(&frames)),
+    let mut s = String::new();
+    for (i, g) in frames.iter().enumerate() {
+        headless::encode_frame(i as u64, g, None, args.format, color, &mut s);
     }
+    write_out(&s)
 }
 
 /// Until the interactive cube exists: the fill-rules demo at terminal size.
 fn run_spin(args: &SpinArgs, env: &Env) -> anyhow::Result<()> {
-    let cell_aspect = config::check_cell_aspect(args.cell_aspect)?;
+    let cell_aspect = config::check_cell_aspect(args.scene.cell_aspect.unwrap_or(2.0))?;
     let ((width, height), _) = config::resolve_size(None, env);
     let layout = Layout {
         width,
@@ -73,5 +95,14 @@ fn run_spin(args: &SpinArgs, env: &Env) -> anyhow::Result<()> {
         cell_aspect,
     };
     let frames = demo::render(Demo::FillRules, &layout)?;
-    write_out(&text::encode_frames(&frames))
+    let mut s = String::new();
+    headless::encode_frame(
+        0,
+        &frames[0],
+        None,
+        Format::Text,
+        palette::ColorMode::None,
+        &mut s,
+    );
+    write_out(&s)
 }

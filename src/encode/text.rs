@@ -3,14 +3,28 @@
 //! Input: a [`Grid`]. Output: H lines of W glyphs, each ending in `\n`.
 //! Cost: one pass over the cells into a reused `String`.
 
-use crate::cells::Grid;
+use crate::cells::palette::ColorMode;
+use crate::cells::{Cell, Grid};
+
+/// The glyph to print for a cell in `mode`: a half block that needs its
+/// background colour to mean "both halves covered" becomes a full block
+/// when there are no colours.
+#[must_use]
+#[inline]
+pub fn glyph(c: &Cell, mode: ColorMode) -> char {
+    if mode == ColorMode::None && c.ch == '▀' && c.bg.is_some() {
+        '█'
+    } else {
+        c.ch
+    }
+}
 
 /// Append `grid` as text lines to `out`.
 pub fn encode(grid: &Grid, out: &mut String) {
     for y in 0..grid.height() {
         for x in 0..grid.width() {
             if let Some(c) = grid.get(x, y) {
-                out.push(c.ch);
+                out.push(glyph(c, ColorMode::None));
             }
         }
         out.push('\n');

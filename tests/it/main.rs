@@ -10,4 +10,6 @@ mod bresenham;
 mod cli;
 mod demos;
 mod exact;
+mod interp;
+mod render;
 mod scanline;

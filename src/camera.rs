@@ -1,0 +1,183 @@
+//! Camera: view and projection matrices for a grid of non-square samples.
+//!
+//! Input: a [`scene::Camera`](crate::scene::Camera) and the sample grid
+//! (size and sample aspect). Output: a [`View`] — the view-projection
+//! matrix to clip space, the eye (or view direction) for culling and
+//! lighting.
+//!
+//! Clip space is right-handed, depth 0 at the near plane and 1 at the far
+//! plane (`0 ≤ z ≤ w`), `w = −z_view` for perspective and 1 for
+//! orthographic. The sample aspect (height / width of one sample: the cell
+//! aspect divided by the blitter's samples per cell) enters the horizontal
+//! scale, so a cube looks like a cube on 2:1 cells.
+
+use glam::{Mat4, Vec3, Vec4};
+
+use crate::error::Error;
+use crate::scene::{Camera, Projection};
+
+/// Where the viewer is, for culling and for the specular term.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Eye {
+    /// A point: perspective.
+    At(Vec3),
+    /// A direction the camera looks along (unit): orthographic, eye at
+    /// infinity.
+    Along(Vec3),
+}
+
+/// A camera resolved for one sample grid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct View {
+    /// World → clip space.
+    pub view_proj: Mat4,
+    /// The eye, for culling and `V`.
+    pub eye: Eye,
+}
+
+/// A right-handed look-at basis (right, up, back) from `eye` towards
+/// `target`, or an error when they coincide. An `up` parallel to the view
+/// direction is replaced by another axis rather than producing NaN.
+pub fn look_at(eye: Vec3, target: Vec3, up: Vec3) -> Result<Mat4, Error> {
+    let f = (target - eye)
+        .try_normalize()
+        .ok_or_else(|| Error::invalid("camera", "position and target must differ"))?;
+    let r = f
+        .cross(up)
+        .try_normalize()
+        .or_else(|| f.cross(Vec3::Y).try_normalize())
+        .or_else(|| f.cross(Vec3::Z).try_normalize())
+        .ok_or_else(|| Error::invalid("camera", "no usable up direction"))?;
+    let u = r.cross(f);
+    Ok(Mat4::from_cols(
+        Vec4::new(r.x, u.x, -f.x, 0.0),
+        Vec4::new(r.y, u.y, -f.y, 0.0),
+        Vec4::new(r.z, u.z, -f.z, 0.0),
+        Vec4::new(-r.dot(eye), -u.dot(eye), f.dot(eye), 1.0),
+    ))
+}
+
+/// Check the camera's numbers; each problem names its field.
+pub fn validate(c: &Camera) -> Result<(), Error> {
+    let finite3 = |v: [f32; 3]| v.iter().all(|x| x.is_finite());
+    if !(finite3(c.position) && finite3(c.target) && finite3(c.up)) {
+        return Err(Error::invalid("camera", "position, target and up must be finite"));
+    }
+    if !(c.fov_y.is_finite() && c.fov_y > 0.0 && c.fov_y < 180.0) {
+        return Err(Error::invalid(
+            "camera.fov_y",
+            format!("must be between 0 and 180 degrees (exclusive), got {}", c.fov_y),
+        ));
+    }
+    if !(c.near.is_finite() && c.far.is_finite() && c.near > 0.0 && c.far > c.near) {
+        return Err(Error::invalid(
+            "camera.near/far",
+            format!("need 0 < near < far, got near {} and far {}", c.near, c.far),
+        ));
+    }
+    if !(c.height.is_finite() && c.height > 0.0) {
+        return Err(Error::invalid(
+            "camera.height",
+            format!("must be positive, got {}", c.height),
+        ));
+    }
+    Ok(())
+}
+
+/// Resolve the camera for a grid of `width × height` samples, each
+/// `sample_aspect` times taller than wide.
+pub fn view(c: &Camera, width: u32, height: u32, sample_aspect: f32) -> Result<View, Error> {
+    validate(c)?;
+    let (eye, target) = (Vec3::from(c.position), Vec3::from(c.target));
+    let view = look_at(eye, target, Vec3::from(c.up))?;
+    // Width / height of the image as the viewer sees it.
+    let image_aspect = width as f32 / (height as f32 * sample_aspect);
+    let (n, f) = (c.near, c.far);
+    let proj = match c.projection {
+        Projection::Perspective => {
+            let fy = 1.0 / (c.fov_y.to_radians() * 0.5).tan();
+            let fx = fy / image_aspect;
+            Mat4::from_cols(
+                Vec4::new(fx, 0.0, 0.0, 0.0),
+                Vec4::new(0.0, fy, 0.0, 0.0),
+                Vec4::new(0.0, 0.0, f / (n - f), -1.0),
+                Vec4::new(0.0, 0.0, f * n / (n - f), 0.0),
+            )
+        }
+        Projection::Orthographic => {
+            let sy = 2.0 / c.height;
+            let sx = sy / image_aspect;
+            Mat4::from_cols(
+                Vec4::new(sx, 0.0, 0.0, 0.0),
+                Vec4::new(0.0, sy, 0.0, 0.0),
+                Vec4::new(0.0, 0.0, -1.0 / (f - n), 0.0),
+                Vec4::new(0.0, 0.0, -n / (f - n), 1.0),
+            )
+        }
+    };
+    let eye = match c.projection {
+        Projection::Perspective => Eye::At(eye),
+        // validate + look_at guarantee target ≠ position.
+        Projection::Orthographic => Eye::Along((target - eye).normalize_or_zero()),
+    };
+    Ok(View {
+        view_proj: proj * view,
+        eye,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ndc(v: &View, p: Vec3) -> Vec3 {
+        let c = v.view_proj * p.extend(1.0);
+        c.truncate() / c.w
+    }
+
+    #[test]
+    fn perspective_maps_near_to_0_far_to_1_and_target_to_centre() {
+        let c = Camera::default();
+        let v = view(&c, 80, 24, 2.0).unwrap();
+        let at = ndc(&v, Vec3::ZERO);
+        assert!(at.x.abs() < 1e-6 && at.y.abs() < 1e-6);
+        let near = ndc(&v, Vec3::new(0.0, 0.0, 6.0 - c.near));
+        let far = ndc(&v, Vec3::new(0.0, 0.0, 6.0 - c.far));
+        assert!(near.z.abs() < 1e-5 && (far.z - 1.0).abs() < 1e-4);
+    }
+
+    #[test]
+    fn cell_aspect_makes_a_square_twice_as_many_cells_wide() {
+        let v = view(&Camera::default(), 80, 24, 2.0).unwrap();
+        let p = ndc(&v, Vec3::new(1.0, 1.0, 0.0));
+        // In cells: x spans W/2·ndc, y spans H/2·ndc.
+        let (cols, rows) = (p.x * 40.0, p.y * 12.0);
+        assert!((cols / rows - 2.0).abs() < 1e-4, "{cols} cols for {rows} rows");
+    }
+
+    #[test]
+    fn degenerate_cameras_are_refused_or_repaired() {
+        let mut c = Camera {
+            target: [0.0, 0.0, 6.0],
+            ..Camera::default()
+        };
+        assert!(view(&c, 10, 10, 2.0).is_err());
+        c.target = [0.0, 0.0, 0.0];
+        c.up = [0.0, 0.0, 1.0]; // parallel to the view direction
+        let v = view(&c, 10, 10, 2.0).unwrap();
+        assert!(v.view_proj.is_finite());
+        for fov in [0.0, 180.0, f32::NAN] {
+            let c = Camera {
+                fov_y: fov,
+                ..Camera::default()
+            };
+            assert!(view(&c, 10, 10, 2.0).is_err());
+        }
+        let c = Camera {
+            near: 5.0,
+            far: 5.0,
+            ..Camera::default()
+        };
+        assert!(view(&c, 10, 10, 2.0).is_err());
+    }
+}

@@ -1,0 +1,296 @@
+//! Colour depth: truecolor, the xterm 256 palette, the 16 ANSI colours, or
+//! none; and the pure decision of which one `--color auto` means.
+//!
+//! Input: 8-bit colours from the [`Grid`](super::Grid). Output: SGR
+//! parameter strings (`38;2;r;g;b`, `38;5;n`, `31`…). Quantization picks
+//! the nearest palette entry by a luma-weighted RGB distance (green counts
+//! most, as the eye sees it), so a grey ramp stays grey. Cost: 256-colour
+//! quantization is O(1) per colour (cube and grey ramp are solved
+//! directly); 16-colour is a scan of 16 entries.
+
+use super::Rgb;
+use crate::cli::ColorChoice;
+use crate::config::Env;
+
+/// The colour depth frames are encoded in.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ColorMode {
+    /// 24-bit SGR colours.
+    Truecolor,
+    /// xterm's 6×6×6 cube plus 24 greys.
+    #[serde(rename = "256")]
+    C256,
+    /// The 16 ANSI colours.
+    #[serde(rename = "16")]
+    C16,
+    /// Glyphs only.
+    #[default]
+    None,
+}
+
+impl ColorMode {
+    /// The CLI name.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            ColorMode::Truecolor => "truecolor",
+            ColorMode::C256 => "256",
+            ColorMode::C16 => "16",
+            ColorMode::None => "none",
+        }
+    }
+}
+
+/// Resolve `--color` against the environment (DESIGN §3): `NO_COLOR`
+/// (non-empty) → none; `CLICOLOR_FORCE` / `FORCE_COLOR` (non-empty, not
+/// `0`) force colour even off a terminal; otherwise no terminal or
+/// `TERM=dumb` → none; then `COLORTERM=truecolor|24bit` → truecolor,
+/// `TERM` containing `256` → 256, else 16.
+#[must_use]
+pub fn resolve(choice: ColorChoice, env: &Env) -> ColorMode {
+    match choice {
+        ColorChoice::Truecolor => return ColorMode::Truecolor,
+        ColorChoice::C256 => return ColorMode::C256,
+        ColorChoice::C16 => return ColorMode::C16,
+        ColorChoice::None => return ColorMode::None,
+        ColorChoice::Auto => {}
+    }
+    if env.var("NO_COLOR").is_some() {
+        return ColorMode::None;
+    }
+    let forced = ["CLICOLOR_FORCE", "FORCE_COLOR"]
+        .iter()
+        .any(|k| env.var(k).is_some_and(|v| v != "0" && v != "false"));
+    let term = env.var("TERM").unwrap_or("");
+    if !forced && (!env.stdout_tty || term == "dumb") {
+        return ColorMode::None;
+    }
+    let colorterm = env.var("COLORTERM").unwrap_or("").to_ascii_lowercase();
+    if colorterm == "truecolor" || colorterm == "24bit" {
+        ColorMode::Truecolor
+    } else if term.contains("256") {
+        ColorMode::C256
+    } else {
+        ColorMode::C16
+    }
+}
+
+/// Distance as the eye weighs it (Rec. 709 luma weights on squared
+/// differences).
+fn distance(a: Rgb, b: Rgb) -> u32 {
+    let d = |i: usize, w: u32| {
+        let x = i32::from(a[i]) - i32::from(b[i]);
+        (x * x) as u32 * w
+    };
+    d(0, 2126) + d(1, 7152) + d(2, 722)
+}
+
+const CUBE_LEVELS: [u8; 6] = [0, 95, 135, 175, 215, 255];
+
+fn nearest_level(v: u8) -> usize {
+    // Levels are 0, 95, then every 40: solve directly.
+    if v < 48 {
+        0
+    } else if v < 115 {
+        1
+    } else {
+        ((usize::from(v) - 35) / 40).min(5)
+    }
+}
+
+/// The xterm palette entry nearest to `c` (16..=255).
+#[must_use]
+pub fn to_256(c: Rgb) -> u8 {
+    let idx = c.map(nearest_level);
+    let cube = [CUBE_LEVELS[idx[0]], CUBE_LEVELS[idx[1]], CUBE_LEVELS[idx[2]]];
+    let cube_i = 16 + 36 * idx[0] + 6 * idx[1] + idx[2];
+    // Grey ramp 8, 18, …, 238: the nearest level to the weighted mean
+    // (the distance is a quadratic in the level, centred there).
+    let mean = 2126 * u32::from(c[0]) + 7152 * u32::from(c[1]) + 722 * u32::from(c[2]); // ×10⁴
+    let g = if mean < 80_000 {
+        0
+    } else {
+        ((mean - 80_000 + 50_000) / 100_000).min(23)
+    };
+    let grey = (8 + 10 * g) as u8;
+    if distance(c, [grey; 3]) < distance(c, cube) {
+        232 + g as u8
+    } else {
+        cube_i as u8
+    }
+}
+
+/// The 16 ANSI colours as xterm shows them.
+pub const ANSI16: [Rgb; 16] = [
+    [0, 0, 0],
+    [205, 0, 0],
+    [0, 205, 0],
+    [205, 205, 0],
+    [0, 0, 238],
+    [205, 0, 205],
+    [0, 205, 205],
+    [229, 229, 229],
+    [127, 127, 127],
+    [255, 0, 0],
+    [0, 255, 0],
+    [255, 255, 0],
+    [92, 92, 255],
+    [255, 0, 255],
+    [0, 255, 255],
+    [255, 255, 255],
+];
+
+/// The ANSI colour (0..16) nearest to `c`.
+#[must_use]
+pub fn to_16(c: Rgb) -> u8 {
+    (0..16u8)
+        .min_by_key(|&i| distance(c, ANSI16[i as usize]))
+        .unwrap_or(7)
+}
+
+/// The RGB of xterm palette entry `i` (16..=255; below 16, the ANSI colour).
+#[must_use]
+pub fn palette_256(i: u8) -> Rgb {
+    if i < 16 {
+        ANSI16[usize::from(i)]
+    } else if i >= 232 {
+        [8 + 10 * (i - 232); 3]
+    } else {
+        let k = usize::from(i - 16);
+        [CUBE_LEVELS[k / 36], CUBE_LEVELS[k / 6 % 6], CUBE_LEVELS[k % 6]]
+    }
+}
+
+/// The colour `c` becomes in `mode` (itself in truecolor): quantizing a
+/// quantized colour changes nothing.
+#[must_use]
+pub fn quantize(mode: ColorMode, c: Rgb) -> Rgb {
+    match mode {
+        ColorMode::Truecolor | ColorMode::None => c,
+        ColorMode::C256 => palette_256(to_256(c)),
+        ColorMode::C16 => ANSI16[usize::from(to_16(c))],
+    }
+}
+
+/// Append the SGR parameters that set the foreground (`fg`) or
+/// background colour `c` in `mode` (nothing for [`ColorMode::None`]).
+pub fn sgr(mode: ColorMode, c: Rgb, fg: bool, out: &mut String) {
+    use std::fmt::Write;
+    let base = if fg { 38 } else { 48 };
+    match mode {
+        ColorMode::Truecolor => {
+            let _ = write!(out, "{base};2;{};{};{}", c[0], c[1], c[2]);
+        }
+        ColorMode::C256 => {
+            let _ = write!(out, "{base};5;{}", to_256(c));
+        }
+        ColorMode::C16 => {
+            let i = to_16(c);
+            let code = match (fg, i < 8) {
+                (true, true) => 30 + i,
+                (true, false) => 90 + i - 8,
+                (false, true) => 40 + i,
+                (false, false) => 100 + i - 8,
+            };
+            let _ = write!(out, "{code}");
+        }
+        ColorMode::None => {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn env(tty: bool, vars: &[(&str, &str)]) -> Env {
+        Env {
+            vars: vars.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect(),
+            stdout_tty: tty,
+            term_size: None,
+        }
+    }
+
+    #[test]
+    fn auto_follows_the_environment_branch_by_branch() {
+        let auto = |e: &Env| resolve(ColorChoice::Auto, e);
+        let tc = [("COLORTERM", "truecolor"), ("TERM", "xterm-256color")];
+        assert_eq!(auto(&env(true, &tc)), ColorMode::Truecolor);
+        assert_eq!(auto(&env(true, &[("COLORTERM", "24bit")])), ColorMode::Truecolor);
+        assert_eq!(auto(&env(true, &[("TERM", "xterm-256color")])), ColorMode::C256);
+        assert_eq!(auto(&env(true, &[("TERM", "xterm")])), ColorMode::C16);
+        assert_eq!(auto(&env(true, &[])), ColorMode::C16);
+        // NO_COLOR wins over everything, but only when non-empty.
+        assert_eq!(auto(&env(true, &[("NO_COLOR", "1"), tc[0]])), ColorMode::None);
+        assert_eq!(auto(&env(true, &[("NO_COLOR", ""), tc[0]])), ColorMode::Truecolor);
+        assert_eq!(
+            auto(&env(true, &[("NO_COLOR", "1"), ("CLICOLOR_FORCE", "1")])),
+            ColorMode::None
+        );
+        // Not a terminal, or a dumb one: none, unless forced.
+        assert_eq!(auto(&env(false, &tc)), ColorMode::None);
+        assert_eq!(auto(&env(true, &[("TERM", "dumb")])), ColorMode::None);
+        assert_eq!(
+            auto(&env(false, &[("CLICOLOR_FORCE", "1"), tc[0]])),
+            ColorMode::Truecolor
+        );
+        assert_eq!(
+            auto(&env(false, &[("FORCE_COLOR", "1"), ("TERM", "dumb")])),
+            ColorMode::C16
+        );
+        assert_eq!(auto(&env(false, &[("FORCE_COLOR", "0")])), ColorMode::None);
+        // An explicit choice ignores the environment.
+        assert_eq!(
+            resolve(ColorChoice::C256, &env(false, &[("NO_COLOR", "1")])),
+            ColorMode::C256
+        );
+    }
+
+    #[test]
+    fn palette_quantization_is_nearest() {
+        assert_eq!(to_256([0, 0, 0]), 16);
+        assert_eq!(to_256([255, 255, 255]), 231);
+        assert_eq!(to_256([255, 0, 0]), 196);
+        assert_eq!(to_256([128, 128, 128]), 244);
+        // Brute force over a sample of colours: nothing in the palette is nearer.
+        for r in (0..=255).step_by(17) {
+            for g in (0..=255).step_by(51) {
+                for b in (0..=255).step_by(85) {
+                    let c = [r as u8, g as u8, b as u8];
+                    let best = distance(c, palette_256(to_256(c)));
+                    for i in 16..=255u8 {
+                        assert!(
+                            distance(c, palette_256(i)) >= best,
+                            "{c:?}: {i} is nearer than {}",
+                            to_256(c)
+                        );
+                    }
+                }
+            }
+        }
+        assert_eq!(to_16([250, 10, 10]), 9);
+        assert_eq!(to_16([10, 10, 10]), 0);
+    }
+
+    #[test]
+    fn quantizing_twice_is_quantizing_once() {
+        for c in [[12, 200, 99], [255, 128, 0], [90, 90, 90], [3, 3, 250]] {
+            for m in [ColorMode::C256, ColorMode::C16, ColorMode::Truecolor] {
+                assert_eq!(quantize(m, quantize(m, c)), quantize(m, c));
+            }
+        }
+    }
+
+    #[test]
+    fn sgr_codes() {
+        let mut s = String::new();
+        sgr(ColorMode::Truecolor, [1, 2, 3], true, &mut s);
+        assert_eq!(s, "38;2;1;2;3");
+        s.clear();
+        sgr(ColorMode::C256, [255, 0, 0], false, &mut s);
+        assert_eq!(s, "48;5;196");
+        s.clear();
+        sgr(ColorMode::C16, [255, 0, 0], true, &mut s);
+        assert_eq!(s, "91");
+    }
+}

@@ -1,0 +1,78 @@
+//! `cellrast render`: frames without a terminal.
+//!
+//! Input: a [`Resolved`] scene and options, a size, a frame count and rate,
+//! a [`Format`]. Output: frames written to any `Write`, one at a time (a
+//! long run streams; a closed pipe stops it). Frame `i` is drawn at time
+//! `i / fps`, never the wall clock, so output is reproducible.
+
+use std::io::Write;
+
+use crate::cells::Grid;
+use crate::cells::palette::ColorMode;
+use crate::config::Resolved;
+use crate::encode::{FRAME_SEPARATOR, Format, ansi, json, text};
+use crate::error::Error;
+use crate::pipeline::{FrameInfo, Renderer};
+use crate::plan::Plan;
+
+/// Encode one frame (with the separator before it when `index > 0`).
+pub fn encode_frame(
+    index: u64,
+    grid: &Grid,
+    info: Option<&FrameInfo>,
+    format: Format,
+    color: ColorMode,
+    out: &mut String,
+) {
+    match format {
+        Format::Text | Format::Ansi if index > 0 => out.push_str(FRAME_SEPARATOR),
+        _ => {}
+    }
+    match format {
+        Format::Text => text::encode(grid, out),
+        Format::Ansi => ansi::encode(grid, color, out),
+        Format::Json => json::encode(index, grid, info, out),
+    }
+}
+
+/// Render `frames` frames of `width × height` cells to `out`; returns the
+/// plan of the first frame (for `--explain`).
+pub fn render(
+    r: &Resolved,
+    (width, height): (u32, u32),
+    frames: u32,
+    fps: f32,
+    format: Format,
+    out: &mut dyn Write,
+) -> Result<Option<Plan>, Error> {
+    if frames == 0 {
+        return Err(Error::invalid("--frames", "must be at least 1"));
+    }
+    if !(fps.is_finite() && fps > 0.0) {
+        return Err(Error::invalid(
+            "--fps",
+            format!("must be a positive number, got {fps}"),
+        ));
+    }
+    let mut renderer = Renderer::new(width, height, &r.opts)?;
+    let mut first = None;
+    let mut buf = String::new();
+    for i in 0..frames {
+        let info = renderer.render(&r.scene, &r.meshes, i as f32 / fps, &r.opts)?;
+        buf.clear();
+        encode_frame(
+            u64::from(i),
+            renderer.grid(),
+            Some(&info),
+            format,
+            r.color,
+            &mut buf,
+        );
+        out.write_all(buf.as_bytes())?;
+        if first.is_none() {
+            first = Some(info.plan);
+        }
+    }
+    out.flush()?;
+    Ok(first)
+}

@@ -1,0 +1,74 @@
+//! Triangle meshes: indexed positions, vertex normals, outward winding.
+//!
+//! Input: a generator ([`builtin`]) or a file ([`obj`]). Output: a
+//! [`Mesh`] the pipeline transforms once per vertex per frame. Triangles
+//! are counter-clockwise seen from outside; face normals are not stored but
+//! derived from the winding after transformation, so they are always the
+//! normals the culling test sees.
+
+pub mod builtin;
+pub mod obj;
+
+use glam::Vec3;
+
+/// The most triangles one mesh may have (bounded memory; see `builtin`).
+pub const MAX_TRIANGLES: usize = 1 << 23;
+
+/// An indexed triangle mesh.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    /// Vertex positions in object space.
+    pub positions: Vec<Vec3>,
+    /// Unit vertex normals (or zero where none can be defined), one per
+    /// position; read only when the mesh is smooth.
+    pub normals: Vec<Vec3>,
+    /// Triangles as indices into `positions`, counter-clockwise from outside.
+    pub triangles: Vec<[u32; 3]>,
+    /// Whether vertex normals describe a smooth surface (sphere, torus, OBJ
+    /// `vn`, `smooth = true`); otherwise shading uses face normals.
+    pub smooth: bool,
+    /// Whether the mesh is known to be a closed convex surface (cube,
+    /// sphere): with back faces culled, no two of its visible triangles
+    /// overlap, so it needs no depth test.
+    pub convex: bool,
+}
+
+impl Mesh {
+    /// The unnormalised normal of triangle `t` (its winding's cross product).
+    #[must_use]
+    pub fn face_normal(&self, t: [u32; 3]) -> Vec3 {
+        let [a, b, c] = t.map(|i| self.positions[i as usize]);
+        (b - a).cross(c - a)
+    }
+
+    /// Replace the vertex normals by the normalised average of the unit
+    /// normals of the faces around each vertex; a vertex whose face normals
+    /// cancel (or that has none) gets a zero normal, which shading treats as
+    /// "use the face normal". Marks the mesh smooth.
+    pub fn average_normals(&mut self) {
+        let mut sum = vec![Vec3::ZERO; self.positions.len()];
+        for &t in &self.triangles {
+            let n = self.face_normal(t).try_normalize().unwrap_or(Vec3::ZERO);
+            for i in t {
+                sum[i as usize] += n;
+            }
+        }
+        self.normals = sum
+            .into_iter()
+            .map(|n| n.try_normalize().unwrap_or(Vec3::ZERO))
+            .collect();
+        self.smooth = true;
+    }
+
+    /// The number of triangles.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.triangles.len()
+    }
+
+    /// Whether the mesh has no triangles.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.triangles.is_empty()
+    }
+}

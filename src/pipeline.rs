@@ -1,0 +1,482 @@
+//! One frame: transform → cull → clip → raster → shade → blit.
+//!
+//! Input: a [`Scene`], its [`Mesh`]es, the animation time and the
+//! [`RenderOptions`]. Output: the [`Grid`] of cells (held by the
+//! [`Renderer`]) and the frame's [`FrameInfo`] (counts, counters, plan).
+//!
+//! Each mesh vertex is transformed once per frame (world position, normal,
+//! clip position, outcode). Each triangle is then culled by its world-space
+//! face normal (`cull`), clipped only if a corner is outside a plane
+//! (`clip`), projected, rasterized (`raster`) and shaded per sample
+//! (`fragment`) along the path the [`Plan`] picks. Culled triangles are
+//! kept for the `--show-culled` overlays, drawn on the cells at the end
+//! (`overlay`). All buffers are reused: no allocation per frame once the
+//! first frame has sized them.
+
+pub mod fragment;
+pub mod overlay;
+
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+
+use crate::camera::{self, Eye, View};
+use crate::cells::Grid;
+use crate::cells::blit::{Blit, blit};
+use crate::cells::ramp::Ramp;
+use crate::clip::{self, ClipVertex};
+use crate::cull;
+use crate::error::Error;
+use crate::mesh::Mesh;
+use crate::plan::{Force, Plan};
+use crate::raster::{RasterMode, Rasterizer};
+use crate::scene::{LightKind, Object, Scene};
+use crate::shade::{Lighting, Shading, Terms, illuminate_dyn};
+use crate::target::Target;
+use fragment::{Counters, Flat, Gouraud, Phong, Projected, SampleShader, write_span};
+pub use overlay::CulledView;
+
+/// Everything about how to draw, independent of the scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderOptions {
+    /// Where lighting is evaluated.
+    pub shading: Shading,
+    /// Which terms of the model are on.
+    pub terms: Terms,
+    /// Which triangle rasterizer.
+    pub raster: RasterMode,
+    /// How samples become cells.
+    pub blit: Blit,
+    /// Samples per sample position per axis (1, 2, 4).
+    pub aa: u32,
+    /// The glyph ramp.
+    pub ramp: Ramp,
+    /// Cell height / width.
+    pub cell_aspect: f32,
+    /// How culled triangles are shown.
+    pub culled: CulledView,
+    /// Extra rotation of every object, degrees X, Y, Z.
+    pub rotate: [f32; 3],
+    /// Effects forced on that the plan would skip.
+    pub force: Force,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions {
+            shading: Shading::Phong,
+            terms: Terms::default(),
+            raster: RasterMode::Exact,
+            blit: Blit::Ramp,
+            aa: 1,
+            ramp: Ramp::default(),
+            cell_aspect: 2.0,
+            culled: CulledView::Hidden,
+            rotate: [0.0; 3],
+            force: Force::default(),
+        }
+    }
+}
+
+/// Triangle counts of one frame (DESIGN §6 `stats`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct Stats {
+    /// Triangles in the scene.
+    pub triangles: u64,
+    /// Culled as back-facing or edge-on.
+    pub culled: u64,
+    /// Visible triangles that crossed a clip plane (cut or dropped).
+    pub clipped: u64,
+    /// Visible triangles that reached the rasterizer.
+    pub drawn: u64,
+    /// Samples written.
+    pub samples_shaded: u64,
+}
+
+/// What a frame did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrameInfo {
+    /// Triangle counts.
+    pub stats: Stats,
+    /// Per-path work counters.
+    pub counters: Counters,
+    /// The plan the frame followed.
+    pub plan: Plan,
+}
+
+/// A mesh vertex after the vertex stage.
+#[derive(Clone, Copy, Debug, Default)]
+struct Vert {
+    clip: Vec4,
+    world: Vec3,
+    normal: Vec3,
+    code: u8,
+}
+
+/// A renderer for one cell-grid size and blitter: the sample target, the
+/// rasterizer and all scratch buffers.
+#[derive(Debug)]
+pub struct Renderer {
+    target: Target,
+    raster: Rasterizer,
+    grid: Grid,
+    blit: Blit,
+    aa: u32,
+    verts: Vec<Vert>,
+    vcolor: Vec<Option<Vec3>>,
+    poly: Vec<ClipVertex>,
+    scratch: Vec<ClipVertex>,
+    overlay: overlay::Overlay,
+}
+
+/// Rotation by degrees about X, then Y, then Z.
+#[must_use]
+pub fn rotation_xyz(deg: Vec3) -> Mat4 {
+    let r = deg.to_array().map(f32::to_radians);
+    Mat4::from_rotation_z(r[2]) * Mat4::from_rotation_y(r[1]) * Mat4::from_rotation_x(r[0])
+}
+
+/// The model matrix of an object at time `t`: scale, its own rotation and
+/// spin, then the extra rotation (`--rotate`, the interactive keys) about
+/// world axes through its position, then translation.
+#[must_use]
+pub fn model_matrix(o: &Object, t: f32, extra: [f32; 3]) -> Mat4 {
+    let own = rotation_xyz(Vec3::from(o.rotation) + Vec3::from(o.spin) * t);
+    Mat4::from_translation(Vec3::from(o.position))
+        * rotation_xyz(Vec3::from(extra))
+        * own
+        * Mat4::from_scale(Vec3::splat(o.scale))
+}
+
+impl Renderer {
+    /// A renderer for `width × height` cells.
+    pub fn new(width: u32, height: u32, opts: &RenderOptions) -> Result<Self, Error> {
+        if !matches!(opts.aa, 1 | 2 | 4) {
+            return Err(Error::invalid(
+                "--aa",
+                format!("must be 1, 2 or 4, got {}", opts.aa),
+            ));
+        }
+        crate::target::check_size(width, height)?;
+        let (sx, sy) = opts.blit.samples_per_cell();
+        let tw = u64::from(width) * u64::from(sx * opts.aa);
+        let th = u64::from(height) * u64::from(sy * opts.aa);
+        let (tw, th) = (
+            u32::try_from(tw).unwrap_or(u32::MAX),
+            u32::try_from(th).unwrap_or(u32::MAX),
+        );
+        let target = Target::new(tw, th)?;
+        Ok(Renderer {
+            raster: Rasterizer::new(opts.raster, tw, th),
+            target,
+            grid: Grid::new(width, height),
+            blit: opts.blit,
+            aa: opts.aa,
+            verts: Vec::new(),
+            vcolor: Vec::new(),
+            poly: Vec::new(),
+            scratch: Vec::new(),
+            overlay: overlay::Overlay::default(),
+        })
+    }
+
+    /// The cells of the last frame.
+    #[must_use]
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// The samples of the last frame.
+    #[must_use]
+    pub fn target(&self) -> &Target {
+        &self.target
+    }
+
+    /// The camera for this renderer's sample grid.
+    pub fn view(&self, scene: &Scene, opts: &RenderOptions) -> Result<View, Error> {
+        let (sx, sy) = self.blit.samples_per_cell();
+        let sample_aspect = opts.cell_aspect * sx as f32 / sy as f32;
+        camera::view(
+            &scene.camera,
+            self.target.width(),
+            self.target.height(),
+            sample_aspect,
+        )
+    }
+
+    /// Draw one frame at animation time `t` seconds.
+    pub fn render(
+        &mut self,
+        scene: &Scene,
+        meshes: &[Mesh],
+        t: f32,
+        opts: &RenderOptions,
+    ) -> Result<FrameInfo, Error> {
+        let view = self.view(scene, opts)?;
+        let mut plan = Plan::new(scene, meshes, opts.shading, opts.terms, opts.force);
+        self.target.clear();
+        self.overlay.clear();
+        let mut stats = Stats::default();
+        let mut counters = Counters::default();
+        let mut any_clip = false;
+        for (obj, mesh) in scene.objects.iter().zip(meshes) {
+            let model = model_matrix(obj, t, opts.rotate);
+            any_clip |= self.vertex_stage(mesh, model, &view, plan.interpolate_normals || mesh.smooth);
+            let lighting = Lighting::new(&scene.light, &obj.material, plan.terms);
+            let ctx = TriContext {
+                scene,
+                view: &view,
+                plan: &plan,
+                lighting: &lighting,
+                opts,
+                smooth: mesh.smooth,
+            };
+            self.vcolor.clear();
+            self.vcolor.resize(mesh.positions.len(), None);
+            for &tri in &mesh.triangles {
+                stats.triangles += 1;
+                self.triangle(&ctx, tri, &mut stats, &mut counters);
+            }
+        }
+        plan.set_near_clip(any_clip);
+        stats.samples_shaded = counters.samples_shaded;
+        blit(&self.target, self.blit, self.aa, &opts.ramp, &mut self.grid);
+        self.overlay.draw(&mut self.grid);
+        Ok(FrameInfo {
+            stats,
+            counters,
+            plan,
+        })
+    }
+
+    /// Transform every vertex once; returns whether any needs clipping.
+    fn vertex_stage(&mut self, mesh: &Mesh, model: Mat4, view: &View, normals: bool) -> bool {
+        let vp = view.view_proj * model;
+        // Normals transform by the inverse transpose; a singular model
+        // (scale 0) gives zero normals, never NaN.
+        let det = model.determinant();
+        let nmat = if det.is_finite() && det != 0.0 {
+            Mat3::from_mat4(model).inverse().transpose()
+        } else {
+            Mat3::ZERO
+        };
+        self.verts.clear();
+        let mut any = 0u8;
+        for (i, &p) in mesh.positions.iter().enumerate() {
+            let clip = vp * p.extend(1.0);
+            let code = clip::outcode(clip);
+            any |= code;
+            let normal = if normals {
+                (nmat * mesh.normals[i]).try_normalize().unwrap_or(Vec3::ZERO)
+            } else {
+                Vec3::ZERO
+            };
+            self.verts.push(Vert {
+                clip,
+                world: model.transform_point3(p),
+                normal,
+                code,
+            });
+        }
+        any != 0
+    }
+
+    fn triangle(&mut self, ctx: &TriContext, tri: [u32; 3], stats: &mut Stats, counters: &mut Counters) {
+        let v = tri.map(|i| self.verts[i as usize]);
+        let face = (v[1].world - v[0].world).cross(v[2].world - v[0].world);
+        let visible = cull::visible(ctx.view.eye, face, v[0].world);
+        let clips = v.map(|x| x.clip);
+        if !visible {
+            stats.culled += 1;
+            self.overlay.add(ctx.opts.culled, clips, false);
+            return;
+        }
+        self.overlay.add(ctx.opts.culled, clips, true);
+        // Visible implies a non-zero face normal.
+        let face = face.try_normalize().unwrap_or(Vec3::Z);
+        let shading = ctx.opts.shading;
+        let mut corners = [0, 1, 2].map(|k| ClipVertex {
+            clip: v[k].clip,
+            world: v[k].world,
+            normal: if ctx.smooth && v[k].normal != Vec3::ZERO {
+                v[k].normal
+            } else {
+                face
+            },
+            color: Vec3::ZERO,
+        });
+        let flat = match shading {
+            Shading::Flat => {
+                let c = (v[0].world + v[1].world + v[2].world) / 3.0;
+                ctx.light_at(c, face)
+            }
+            Shading::Wireframe => ctx.lighting.color,
+            _ => Vec3::ZERO,
+        };
+        if shading == Shading::Gouraud {
+            for (k, c) in corners.iter_mut().enumerate() {
+                c.color = if ctx.smooth && v[k].normal != Vec3::ZERO {
+                    let slot = &mut self.vcolor[tri[k] as usize];
+                    *slot.get_or_insert_with(|| ctx.light_at(v[k].world, v[k].normal))
+                } else {
+                    ctx.light_at(v[k].world, face)
+                };
+            }
+        }
+
+        let code = v[0].code | v[1].code | v[2].code;
+        if code != 0 {
+            stats.clipped += 1;
+            if v[0].code & v[1].code & v[2].code != 0 {
+                return; // all outside one plane
+            }
+            let mut poly = std::mem::take(&mut self.poly);
+            if clip::clip_triangle(&corners, &mut poly, &mut self.scratch) {
+                stats.drawn += 1;
+                for k in 1..poly.len() - 1 {
+                    self.draw(ctx, [poly[0], poly[k], poly[k + 1]], face, flat, counters);
+                }
+            }
+            self.poly = poly;
+        } else {
+            stats.drawn += 1;
+            self.draw(ctx, corners, face, flat, counters);
+        }
+    }
+
+    /// Project a clipped triangle and hand it to the shading path.
+    fn draw(
+        &mut self,
+        ctx: &TriContext,
+        c: [ClipVertex; 3],
+        face: Vec3,
+        flat: Vec3,
+        counters: &mut Counters,
+    ) {
+        let (w, h) = (self.target.width() as f32, self.target.height() as f32);
+        let proj = c.map(|v| {
+            let inv_w = 1.0 / v.clip.w;
+            let ndc = v.clip.truncate() * inv_w;
+            Projected {
+                screen: Vec2::new((ndc.x + 1.0) * 0.5 * w, (1.0 - ndc.y) * 0.5 * h),
+                z: ndc.z,
+                inv_w,
+            }
+        });
+        let depth = ctx.plan.depth_test;
+        match ctx.opts.shading {
+            Shading::Wireframe => {
+                let color = flat;
+                for k in 0..3 {
+                    let (a, b) = (proj[k].screen, proj[(k + 1) % 3].screen);
+                    let t = &mut self.target;
+                    if let (Some(a), Some(b)) =
+                        (crate::raster::scanline::snap(a), crate::raster::scanline::snap(b))
+                    {
+                        for p in crate::raster::bresenham_clipped(a, b, t.width(), t.height()) {
+                            t.plot(p.x, p.y, color);
+                        }
+                    }
+                }
+            }
+            Shading::Flat => self.fill(proj, &Flat(flat), depth, counters),
+            Shading::Gouraud => self.fill(proj, &Gouraud(c.map(|v| v.color)), depth, counters),
+            Shading::Phong => self.phong(ctx, &c, proj, face, depth, counters),
+        }
+    }
+
+    fn fill<S: SampleShader>(&mut self, proj: [Projected; 3], s: &S, depth: bool, counters: &mut Counters) {
+        let t = &mut self.target;
+        let screen = proj.map(|p| p.screen);
+        if depth {
+            self.raster
+                .fill(screen, |sp| write_span::<S, true>(t, sp, &proj, s, counters));
+        } else {
+            self.raster
+                .fill(screen, |sp| write_span::<S, false>(t, sp, &proj, s, counters));
+        }
+    }
+
+    fn phong(
+        &mut self,
+        ctx: &TriContext,
+        c: &[ClipVertex; 3],
+        proj: [Projected; 3],
+        face: Vec3,
+        depth: bool,
+        counters: &mut Counters,
+    ) {
+        let plan = ctx.plan;
+        let light = &ctx.scene.light;
+        let (l, f_att) = match light.kind {
+            LightKind::Directional => ((-Vec3::from(light.direction)).normalize_or_zero(), 1.0),
+            LightKind::Point => (Vec3::Z, ctx.lighting.attenuation_at(0.0)),
+        };
+        let (eye_pos, v) = match ctx.view.eye {
+            Eye::At(e) => (e, Vec3::Z),
+            Eye::Along(d) => (Vec3::ZERO, -d),
+        };
+        macro_rules! go {
+            ($d:literal, $s:literal, $m:literal) => {{
+                let shader = Phong::<$d, $s, $m> {
+                    lighting: ctx.lighting,
+                    normals: c.map(|v| v.normal),
+                    face,
+                    world: c.map(|v| v.world),
+                    light_pos: Vec3::from(light.position),
+                    eye_pos,
+                    l,
+                    v,
+                    f_att,
+                    per_sample_l: plan.per_sample_light_dir,
+                    per_sample_v: plan.per_sample_view_dir,
+                    per_sample_att: plan.attenuation,
+                };
+                self.fill(proj, &shader, depth, counters)
+            }};
+        }
+        let t = plan.terms;
+        let smooth = plan.interpolate_normals && ctx.smooth;
+        match (t.diffuse, t.specular, smooth) {
+            (true, true, true) => go!(true, true, true),
+            (true, true, false) => go!(true, true, false),
+            (true, false, true) => go!(true, false, true),
+            (true, false, false) => go!(true, false, false),
+            (false, true, true) => go!(false, true, true),
+            (false, true, false) => go!(false, true, false),
+            (false, false, _) => go!(false, false, false),
+        }
+    }
+}
+
+/// Per-object constants shared by its triangles.
+struct TriContext<'a> {
+    scene: &'a Scene,
+    view: &'a View,
+    plan: &'a Plan,
+    lighting: &'a Lighting,
+    opts: &'a RenderOptions,
+    smooth: bool,
+}
+
+impl TriContext<'_> {
+    /// The model evaluated at one point with normal `n` (flat, Gouraud).
+    fn light_at(&self, p: Vec3, n: Vec3) -> Vec3 {
+        let light = &self.scene.light;
+        let (l, f_att) = match light.kind {
+            LightKind::Directional => ((-Vec3::from(light.direction)).normalize_or_zero(), 1.0),
+            LightKind::Point => {
+                let d = Vec3::from(light.position) - p;
+                let f = if self.plan.attenuation {
+                    self.lighting.attenuation_at(d.length())
+                } else {
+                    self.lighting.attenuation_at(0.0)
+                };
+                (d.try_normalize().unwrap_or(n), f)
+            }
+        };
+        let v = match self.view.eye {
+            Eye::At(e) => (e - p).try_normalize().unwrap_or(n),
+            Eye::Along(d) => -d,
+        };
+        illuminate_dyn(self.lighting, self.plan.terms, n, l, v, f_att)
+    }
+}

@@ -1,0 +1,275 @@
+//! The effect plan: what can change a pixel, decided before drawing.
+//!
+//! Input: the scene, its meshes and the render options. Output: a [`Plan`]
+//! — which illumination terms run, whether attenuation, per-sample light
+//! and view directions, depth test, clipping and each interpolated
+//! attribute are needed — with a reason for each decision. The pipeline
+//! picks its code path from the plan, so what the plan turns off is not
+//! computed at all (the counters in `pipeline::Counters` prove it).
+//!
+//! `--explain` prints [`Plan::explain`]; the JSON frame carries
+//! [`Plan::flags`].
+
+use crate::camera::Eye;
+use crate::mesh::Mesh;
+use crate::scene::{LightKind, Projection, Scene};
+use crate::shade::{Shading, Terms};
+
+/// One decision: a stage or term, on or off, and why.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Decision {
+    /// The JSON key.
+    pub key: &'static str,
+    /// On or off.
+    pub on: bool,
+    /// Why, in a few words.
+    pub why: String,
+}
+
+/// Which effects the frame simulates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// Terms of the model that run (after `--terms` and the materials).
+    pub terms: Terms,
+    /// `f_att` varies with distance (point light with c1 or c2 ≠ 0).
+    pub attenuation: bool,
+    /// `L` is computed per sample (Phong shading with a point light).
+    pub per_sample_light_dir: bool,
+    /// `V` is computed per sample (Phong, specular, perspective).
+    pub per_sample_view_dir: bool,
+    /// Normals are interpolated per sample (Phong on a smooth mesh).
+    pub interpolate_normals: bool,
+    /// World positions are interpolated per sample (needed by L, V or d).
+    pub interpolate_world: bool,
+    /// Colours are interpolated per sample (Gouraud).
+    pub interpolate_color: bool,
+    /// A z-buffer is kept and tested.
+    pub depth_test: bool,
+    /// Some vertex is outside the near/far planes or guard band this frame
+    /// (set by the pipeline after the vertex stage).
+    pub near_clip: bool,
+    /// The decisions with reasons, in display order.
+    pub decisions: Vec<Decision>,
+}
+
+/// Flags a caller may use to force an effect on that the plan would skip
+/// (to measure what skipping saves, and to test it changes no pixel).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Force {
+    /// Keep the z-buffer even where the plan proves it unnecessary.
+    pub depth_test: bool,
+    /// Interpolate world positions and compute L and V per sample.
+    pub per_sample_geometry: bool,
+    /// Evaluate attenuation per sample even when it is constant.
+    pub attenuation: bool,
+}
+
+impl Plan {
+    /// Decide the plan for a scene drawn with `shading` and `terms`.
+    #[must_use]
+    pub fn new(scene: &Scene, meshes: &[Mesh], shading: Shading, terms: Terms, force: Force) -> Plan {
+        let mut d = Vec::new();
+        let mut say = |key, on, why: String| d.push(Decision { key, on, why });
+        let lit = shading != Shading::Wireframe;
+        let mats = || scene.objects.iter().map(|o| &o.material);
+        let all_zero = |v: [f32; 3]| v.iter().all(|&x| x == 0.0);
+
+        let term = |on_flag: bool, name: &str, zero: bool, light_zero: bool| -> (bool, String) {
+            if !lit {
+                (false, "wireframe: no lighting".into())
+            } else if !on_flag {
+                (false, format!("--terms leaves {name} out"))
+            } else if zero {
+                (false, format!("every material has {name} coefficient 0"))
+            } else if light_zero {
+                (false, format!("the light's {name} intensity is 0"))
+            } else {
+                (true, "on".into())
+            }
+        };
+        let l = &scene.light;
+        let (ambient, why) = term(
+            terms.ambient,
+            "ambient",
+            mats().all(|m| all_zero(m.ambient)),
+            all_zero(l.ambient),
+        );
+        say("ambient", ambient, why);
+        let (diffuse, why) = term(
+            terms.diffuse,
+            "diffuse",
+            mats().all(|m| all_zero(m.diffuse)),
+            all_zero(l.diffuse),
+        );
+        say("diffuse", diffuse, why);
+        let (specular, why) = term(
+            terms.specular,
+            "specular",
+            mats().all(|m| all_zero(m.specular)),
+            all_zero(l.specular),
+        );
+        say("specular", specular, why);
+        let direct = diffuse || specular;
+
+        let point = l.kind == LightKind::Point;
+        let varying = l.attenuation[1] != 0.0 || l.attenuation[2] != 0.0;
+        let attenuation = direct && point && (varying || force.attenuation);
+        say(
+            "attenuation",
+            attenuation,
+            if !direct {
+                "no diffuse or specular term to attenuate".into()
+            } else if !point {
+                "directional light: f_att = 1".into()
+            } else if !varying && !force.attenuation {
+                "c1 = c2 = 0: f_att = min(1, 1/c0) is constant".into()
+            } else {
+                "point light, f_att varies with distance".into()
+            },
+        );
+
+        let phong = shading == Shading::Phong;
+        let per_sample_light_dir = phong && direct && (point || force.per_sample_geometry);
+        say(
+            "per_sample_light_dir",
+            per_sample_light_dir,
+            if !phong {
+                format!(
+                    "{} shading evaluates light per triangle or vertex",
+                    shading.name()
+                )
+            } else if !direct {
+                "no diffuse or specular term".into()
+            } else if !point && !force.per_sample_geometry {
+                "directional light: L is constant".into()
+            } else {
+                "point light: L varies across a surface".into()
+            },
+        );
+        let perspective = scene.camera.projection == Projection::Perspective;
+        let per_sample_view_dir = phong && specular && (perspective || force.per_sample_geometry);
+        say(
+            "per_sample_view_dir",
+            per_sample_view_dir,
+            if !phong {
+                format!(
+                    "{} shading evaluates light per triangle or vertex",
+                    shading.name()
+                )
+            } else if !specular {
+                "no specular term: V is not used".into()
+            } else if !perspective && !force.per_sample_geometry {
+                "orthographic camera: V is constant".into()
+            } else {
+                "perspective camera: V varies across a surface".into()
+            },
+        );
+        let smooth = meshes.iter().any(|m| m.smooth);
+        let interpolate_normals = phong && direct && smooth;
+        say(
+            "interpolate_normals",
+            interpolate_normals,
+            if !phong {
+                "only Phong shading interpolates normals".into()
+            } else if !direct {
+                "only ambient remains: normals are not needed".into()
+            } else if !smooth {
+                "no smooth mesh: the face normal is constant per triangle".into()
+            } else {
+                "smooth mesh under Phong shading".into()
+            },
+        );
+        let interpolate_world = per_sample_light_dir || per_sample_view_dir || (phong && attenuation);
+        say(
+            "interpolate_world",
+            interpolate_world,
+            if interpolate_world {
+                "L, V or the light distance vary per sample".into()
+            } else {
+                "no per-sample L, V or distance".into()
+            },
+        );
+        let interpolate_color = shading == Shading::Gouraud;
+        say(
+            "interpolate_color",
+            interpolate_color,
+            if interpolate_color {
+                "Gouraud interpolates vertex colours".into()
+            } else {
+                format!("{} shading has no vertex colours", shading.name())
+            },
+        );
+        let single_convex = meshes.len() == 1 && meshes[0].convex;
+        let depth_test = lit && (!single_convex || force.depth_test);
+        say(
+            "depth_test",
+            depth_test,
+            if !lit {
+                "wireframe: edges are drawn without depth".into()
+            } else if single_convex && !force.depth_test {
+                "one convex mesh, back faces culled: visible faces never overlap".into()
+            } else if single_convex {
+                "forced on".into()
+            } else {
+                "several meshes or a non-convex one".into()
+            },
+        );
+        Plan {
+            terms: Terms {
+                ambient,
+                diffuse,
+                specular,
+            },
+            attenuation,
+            per_sample_light_dir,
+            per_sample_view_dir,
+            interpolate_normals,
+            interpolate_world,
+            interpolate_color,
+            depth_test,
+            near_clip: false,
+            decisions: d,
+        }
+    }
+
+    /// Record whether this frame needed clipping.
+    pub fn set_near_clip(&mut self, needed: bool) {
+        self.near_clip = needed;
+        self.decisions.retain(|d| d.key != "near_clip");
+        self.decisions.push(Decision {
+            key: "near_clip",
+            on: needed,
+            why: if needed {
+                "a vertex is behind the near plane or outside the guard band".into()
+            } else {
+                "every vertex is in front of the near plane, inside the guard band".into()
+            },
+        });
+    }
+
+    /// The eye kind's effect on V, for callers that need it.
+    #[must_use]
+    pub fn constant_view(eye: Eye) -> Option<glam::Vec3> {
+        match eye {
+            Eye::Along(d) => Some(-d),
+            Eye::At(_) => None,
+        }
+    }
+
+    /// The plan as `key: on|off — why` lines.
+    #[must_use]
+    pub fn explain(&self) -> String {
+        let mut s = String::from("effect plan:\n");
+        for d in &self.decisions {
+            let state = if d.on { "on " } else { "off" };
+            s.push_str(&format!("  {:<22} {state} — {}\n", format!("{}:", d.key), d.why));
+        }
+        s
+    }
+
+    /// The decisions as `(key, on)` pairs, for the JSON frame.
+    #[must_use]
+    pub fn flags(&self) -> Vec<(&'static str, bool)> {
+        self.decisions.iter().map(|d| (d.key, d.on)).collect()
+    }
+}

@@ -1,0 +1,202 @@
+//! The Phong illumination model and the shading modes.
+//!
+//! Input: a unit normal `N`, unit vectors to the light `L` and to the eye
+//! `V`, the attenuation factor, and a [`Lighting`] of per-object constants.
+//! Output: a colour in [0, 1]³. Per RGB channel (`⊗` component-wise):
+//!
+//! `I = c ⊗ ( Ia⊗ka + f_att · ( Id⊗kd · max(N·L, 0) + Is⊗ks · max(R·V, 0)^α ) )`
+//!
+//! with `R = 2(N·L)N − L`, the specular term 0 where `N·L ≤ 0`, and
+//! `f_att = min(1, 1 / (c0 + c1·d + c2·d²))`. [`illuminate`] is generic
+//! over which terms are on, so a plan that turns a term off compiles to a
+//! path without it (nothing computed and then thrown away).
+//!
+//! The modes ([`Shading`]) decide *where* the model is evaluated: once per
+//! triangle (flat), per vertex (Gouraud), per sample (Phong).
+
+use glam::Vec3;
+
+use crate::scene::{Light, Material};
+
+/// Where illumination is evaluated (`--shading`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Shading {
+    /// Edges only, no lighting.
+    Wireframe,
+    /// Once per triangle, at its centroid, with the face normal.
+    Flat,
+    /// At the vertices; colours interpolated.
+    Gouraud,
+    /// Normals interpolated and renormalised; evaluated per sample.
+    #[default]
+    Phong,
+}
+
+impl Shading {
+    /// The CLI name.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Shading::Wireframe => "wireframe",
+            Shading::Flat => "flat",
+            Shading::Gouraud => "gouraud",
+            Shading::Phong => "phong",
+        }
+    }
+}
+
+/// Which terms of the model are switched on (`--terms`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+pub struct Terms {
+    /// `Ia⊗ka`.
+    pub ambient: bool,
+    /// `Id⊗kd·max(N·L, 0)`.
+    pub diffuse: bool,
+    /// `Is⊗ks·max(R·V, 0)^α`.
+    pub specular: bool,
+}
+
+impl Default for Terms {
+    fn default() -> Self {
+        Terms {
+            ambient: true,
+            diffuse: true,
+            specular: true,
+        }
+    }
+}
+
+impl Terms {
+    /// Parse `ambient,diffuse,specular` (any subset, any order; `none`
+    /// for no terms).
+    pub fn parse(s: &str) -> Result<Terms, String> {
+        let mut t = Terms {
+            ambient: false,
+            diffuse: false,
+            specular: false,
+        };
+        if s.trim() == "none" {
+            return Ok(t);
+        }
+        for w in s.split(',').map(str::trim) {
+            match w {
+                "ambient" | "a" => t.ambient = true,
+                "diffuse" | "d" => t.diffuse = true,
+                "specular" | "s" => t.specular = true,
+                _ => {
+                    return Err(format!(
+                        "expected a comma-separated subset of ambient,diffuse,specular (or none), got {w:?}"
+                    ));
+                }
+            }
+        }
+        Ok(t)
+    }
+
+    /// `ambient,diffuse,specular` form.
+    #[must_use]
+    pub fn label(self) -> String {
+        let mut v = Vec::new();
+        if self.ambient {
+            v.push("ambient");
+        }
+        if self.diffuse {
+            v.push("diffuse");
+        }
+        if self.specular {
+            v.push("specular");
+        }
+        if v.is_empty() { "none".into() } else { v.join(",") }
+    }
+}
+
+/// Per-object constants of the model, with switched-off terms zeroed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lighting {
+    /// `c`.
+    pub color: Vec3,
+    /// `Ia⊗ka` (zero when ambient is off).
+    pub ambient: Vec3,
+    /// `Id⊗kd`.
+    pub diffuse: Vec3,
+    /// `Is⊗ks`.
+    pub specular: Vec3,
+    /// `α`.
+    pub shininess: f32,
+    /// `c0, c1, c2`.
+    pub attenuation: Vec3,
+}
+
+impl Lighting {
+    /// Combine a light and a material under the given terms.
+    #[must_use]
+    pub fn new(light: &Light, m: &Material, terms: Terms) -> Self {
+        let on = |b: bool, v: Vec3| if b { v } else { Vec3::ZERO };
+        Lighting {
+            color: Vec3::from(m.color),
+            ambient: on(terms.ambient, Vec3::from(light.ambient) * Vec3::from(m.ambient)),
+            diffuse: on(terms.diffuse, Vec3::from(light.diffuse) * Vec3::from(m.diffuse)),
+            specular: on(
+                terms.specular,
+                Vec3::from(light.specular) * Vec3::from(m.specular),
+            ),
+            shininess: m.shininess,
+            attenuation: Vec3::from(light.attenuation),
+        }
+    }
+
+    /// `f_att = min(1, 1 / (c0 + c1·d + c2·d²))`; 1 where the denominator
+    /// is 0 (a light on the surface with c0 = 0), never NaN.
+    #[must_use]
+    #[inline]
+    pub fn attenuation_at(&self, d: f32) -> f32 {
+        let k = self.attenuation;
+        let den = k.x + k.y * d + k.z * d * d;
+        if den > 1.0 { 1.0 / den } else { 1.0 }
+    }
+}
+
+/// Evaluate the model. `DIFFUSE` and `SPECULAR` select the terms compiled
+/// in; the ambient term is a constant add (zero when off). `n`, `l`, `v`
+/// must be unit vectors (the callers normalise safely).
+#[must_use]
+#[inline(always)]
+pub fn illuminate<const DIFFUSE: bool, const SPECULAR: bool>(
+    k: &Lighting,
+    n: Vec3,
+    l: Vec3,
+    v: Vec3,
+    f_att: f32,
+) -> Vec3 {
+    let mut sum = k.ambient;
+    if DIFFUSE || SPECULAR {
+        let ndl = n.dot(l);
+        if ndl > 0.0 {
+            let mut direct = Vec3::ZERO;
+            if DIFFUSE {
+                direct += k.diffuse * ndl;
+            }
+            if SPECULAR {
+                let r = 2.0 * ndl * n - l;
+                // Clamped before powf: a negative base would give NaN.
+                let rv = r.dot(v).clamp(0.0, 1.0);
+                direct += k.specular * rv.powf(k.shininess);
+            }
+            sum += f_att * direct;
+        }
+    }
+    (k.color * sum).clamp(Vec3::ZERO, Vec3::ONE)
+}
+
+/// [`illuminate`] with the terms chosen at run time (for per-triangle and
+/// per-vertex evaluation, where the branch is not in a hot loop).
+#[must_use]
+pub fn illuminate_dyn(k: &Lighting, terms: Terms, n: Vec3, l: Vec3, v: Vec3, f_att: f32) -> Vec3 {
+    match (terms.diffuse, terms.specular) {
+        (true, true) => illuminate::<true, true>(k, n, l, v, f_att),
+        (true, false) => illuminate::<true, false>(k, n, l, v, f_att),
+        (false, true) => illuminate::<false, true>(k, n, l, v, f_att),
+        (false, false) => illuminate::<false, false>(k, n, l, v, f_att),
+    }
+}

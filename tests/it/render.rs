@@ -1,0 +1,303 @@
+//! 3D frames as a user renders them: culling, clipping, aspect, formats.
+
+use crate::common::{golden, run, stdout_ok};
+
+fn json_frames(args: &[&str]) -> Vec<serde_json::Value> {
+    let mut a = vec!["render", "--format", "json"];
+    a.extend_from_slice(args);
+    stdout_ok(&a)
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("one JSON object per line"))
+        .collect()
+}
+
+fn stat(f: &serde_json::Value, k: &str) -> u64 {
+    f["stats"][k]
+        .as_u64()
+        .unwrap_or_else(|| panic!("stats.{k} in {}", f["stats"]))
+}
+
+fn temp(name: &str, contents: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("cellrast-it-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, contents).unwrap();
+    p
+}
+
+#[test]
+fn cube_frames_at_fixed_rotations() {
+    golden("cube-0-0-0-40x16.txt", &stdout_ok(&["render", "--size", "40x16"]));
+    golden(
+        "cube-25-35-0-40x16.txt",
+        &stdout_ok(&["render", "--size", "40x16", "--rotate", "25,35,0"]),
+    );
+    golden(
+        "cube-show-culled-40x16.txt",
+        &stdout_ok(&[
+            "render",
+            "--size",
+            "40x16",
+            "--rotate",
+            "-20,40,10",
+            "--show-culled",
+        ]),
+    );
+    golden(
+        "sphere-40x16.txt",
+        &stdout_ok(&["render", "--size", "40x16", "--mesh", "sphere:16x8"]),
+    );
+}
+
+#[test]
+fn the_3d_demos() {
+    for d in ["cube-wireframe", "cube-visibility", "cube-culled"] {
+        golden(
+            &format!("{d}-60x20.txt"),
+            &stdout_ok(&["demo", d, "--size", "60x20"]),
+        );
+    }
+}
+
+#[test]
+fn the_reports_view_sees_six_of_twelve_triangles() {
+    let f = &json_frames(&["--view-dir", "0.5,-0.5,-1"])[0];
+    assert_eq!(stat(f, "triangles"), 12);
+    assert_eq!(stat(f, "culled"), 6);
+    assert_eq!(stat(f, "drawn"), 6);
+    let out = stdout_ok(&["demo", "cube-visibility", "--size", "80x24"]);
+    // The picture is the 60 columns left of the legend.
+    let picture: String = out.lines().flat_map(|l| l.chars().take(60)).collect();
+    assert_eq!(picture.matches('o').count(), 6, "{out}");
+    assert_eq!(picture.matches('x').count(), 6, "{out}");
+    assert!(out.contains("visible   6") && out.contains("culled    6"));
+}
+
+#[test]
+fn edge_on_faces_are_culled() {
+    // Looking straight down −z orthographically: four side faces edge-on.
+    let f = &json_frames(&["--view-dir", "0,0,-1"])[0];
+    assert_eq!(stat(f, "drawn"), 2);
+    assert_eq!(stat(f, "culled"), 10);
+}
+
+#[test]
+fn culling_uses_the_eye_not_a_constant_view_vector() {
+    // A cube off to the right of a wide camera: its −x face is edge-on to
+    // the viewing direction (a constant view vector culls it) but faces
+    // the eye, which sees it.
+    let scene = temp(
+        "side.toml",
+        "[camera]\nposition = [0.0, 0.0, 0.0]\ntarget = [0.0, 0.0, -1.0]\nfov_y = 120.0\n\
+         [[object]]\nposition = [4.0, 0.0, -4.0]\nspin = [0.0, 0.0, 0.0]\n",
+    );
+    let f = &json_frames(&["--scene", scene.to_str().unwrap()])[0];
+    assert_eq!(stat(f, "drawn"), 4, "front and left faces");
+}
+
+#[test]
+fn a_cube_face_seen_head_on_is_twice_as_many_cells_wide_as_tall() {
+    let out = stdout_ok(&["render", "--size", "120x40"]);
+    let rows: Vec<&str> = out.lines().filter(|l| l.trim() != "").collect();
+    let widths: Vec<usize> = rows.iter().map(|l| l.trim().chars().count()).collect();
+    let (w, h) = (widths[widths.len() / 2] as f32, rows.len() as f32);
+    assert!((w / h - 2.0).abs() < 0.15, "{w} cells wide, {h} tall");
+}
+
+#[test]
+fn frames_are_reproducible_and_turn() {
+    let a = stdout_ok(&["render", "--size", "30x10", "--frames", "3", "--fps", "4"]);
+    let b = stdout_ok(&["render", "--size", "30x10", "--frames", "3", "--fps", "4"]);
+    assert_eq!(a, b);
+    let frames: Vec<&str> = a.split("\u{c}\n").collect();
+    assert_eq!(frames.len(), 3);
+    assert!(frames.iter().all(|f| f.lines().count() == 10));
+    assert_ne!(frames[0], frames[1]);
+    assert_ne!(frames[1], frames[2]);
+}
+
+#[test]
+fn json_frames_have_the_documented_shape() {
+    let fs = json_frames(&["--size", "12x5", "--frames", "2"]);
+    assert_eq!(fs.len(), 2);
+    for (i, f) in fs.iter().enumerate() {
+        assert_eq!(f["frame"], i as u64);
+        assert_eq!((f["width"].as_u64(), f["height"].as_u64()), (Some(12), Some(5)));
+        let rows = f["rows"].as_array().unwrap();
+        assert_eq!(rows.len(), 5);
+        assert!(rows.iter().all(|r| r.as_str().unwrap().chars().count() == 12));
+        let rgb = f["rgb"].as_array().unwrap();
+        assert!(rgb.len() == 5 && rgb.iter().all(|r| r.as_array().unwrap().len() == 12));
+        assert!(rgb[2][6].as_array().unwrap().len() == 3);
+        let luma = f["luma"].as_array().unwrap();
+        assert!(
+            luma.iter()
+                .flat_map(|r| r.as_array().unwrap())
+                .all(|l| (0.0..=1.0).contains(&l.as_f64().unwrap()))
+        );
+        for k in ["triangles", "culled", "clipped", "drawn", "samples_shaded"] {
+            stat(f, k);
+        }
+        for k in ["depth_test", "specular", "diffuse", "attenuation", "near_clip"] {
+            assert!(f["plan"][k].is_boolean(), "plan.{k}");
+        }
+    }
+}
+
+/// A fan of eight triangles facing the camera at the origin (looking −z),
+/// with one rim vertex moved to `rim0`.
+fn fan_obj(rim0: [f32; 3]) -> String {
+    let mut s = String::from("v 0.13 0.07 -4\n");
+    for k in 0..8 {
+        let a = std::f32::consts::TAU * (k as f32 + 0.3) / 8.0;
+        let p = if k == 0 {
+            rim0
+        } else {
+            [3.0 * a.cos(), 2.0 * a.sin(), -4.0]
+        };
+        s.push_str(&format!("v {} {} {}\n", p[0], p[1], p[2]));
+    }
+    for k in 0..8 {
+        s.push_str(&format!("f 1 {} {}\n", k + 2, (k + 1) % 8 + 2));
+    }
+    s
+}
+
+fn fan_overdraw(rim0: [f32; 3]) -> (String, serde_json::Value) {
+    let obj = temp(
+        &format!("fan-{}-{}-{}.obj", rim0[0], rim0[1], rim0[2]),
+        &fan_obj(rim0),
+    );
+    let scene = temp(
+        "fan.toml",
+        "[camera]\nposition = [0.0, 0.0, 0.0]\ntarget = [0.0, 0.0, -1.0]\nfov_y = 90.0\n",
+    );
+    let args = [
+        "render",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--mesh",
+        obj.to_str().unwrap(),
+        "--blit",
+        "overdraw",
+        "--size",
+        "60x24",
+    ];
+    let text = stdout_ok(&args);
+    let mut j = args.to_vec();
+    j.extend(["--format", "json"]);
+    let json: serde_json::Value = serde_json::from_str(stdout_ok(&j).lines().next().unwrap()).unwrap();
+    (text, json)
+}
+
+#[test]
+fn clipped_fans_stay_watertight() {
+    // Plain, one rim vertex behind the eye, one far off-screen.
+    for rim0 in [[3.0, 0.9, -4.0], [2.0, 0.5, 3.0], [3e5, 1e5, -4.0]] {
+        let (text, json) = fan_overdraw(rim0);
+        assert!(
+            text.chars().all(|c| matches!(c, ' ' | '1' | '\n')),
+            "rim {rim0:?}:\n{text}"
+        );
+        assert!(
+            text.matches('1').count() > 200,
+            "the fan covers the view:\n{text}"
+        );
+        if rim0[2] > 0.0 || rim0[0] > 1e3 {
+            assert!(
+                stat(&json, "clipped") >= 2,
+                "rim {rim0:?} clips: {}",
+                json["stats"]
+            );
+            assert_eq!(json["plan"]["near_clip"], true);
+        }
+    }
+}
+
+#[test]
+fn the_camera_inside_the_cube_and_geometry_behind_it_render() {
+    let inside = temp(
+        "inside.toml",
+        "[camera]\nposition = [0.2, 0.1, 0.3]\ntarget = [0.0, 0.0, -1.0]\n",
+    );
+    let f = &json_frames(&["--scene", inside.to_str().unwrap(), "--size", "20x8"])[0];
+    // From inside, every face's outside is turned away: all culled.
+    assert_eq!(stat(f, "culled"), 12);
+    let behind = temp(
+        "behind.toml",
+        "[camera]\nposition = [0.0, 0.0, -6.0]\ntarget = [0.0, 0.0, -12.0]\n",
+    );
+    let f = &json_frames(&["--scene", behind.to_str().unwrap(), "--size", "20x8"])[0];
+    assert_eq!(stat(f, "samples_shaded"), 0);
+    let straddle = temp(
+        "straddle.toml",
+        "[camera]\nposition = [0.0, 0.0, 2.0]\nnear = 0.5\n",
+    );
+    let f = &json_frames(&[
+        "--scene",
+        straddle.to_str().unwrap(),
+        "--size",
+        "20x8",
+        "--rotate",
+        "30,30,0",
+    ])[0];
+    assert!(stat(f, "clipped") > 0);
+    assert!(stat(f, "samples_shaded") > 0);
+}
+
+#[test]
+fn scene_and_obj_errors_name_the_file_and_line() {
+    let bad = temp("bad.toml", "[camera]\nfov_y = 45.0\nzoom = 2\n");
+    let out = run(&["render", "--scene", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.toml:3"), "{err}");
+    assert!(err.contains("zoom"), "{err}");
+
+    let obj = temp("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 one 0\nf 1 2 3\n");
+    let out = run(&["render", "--mesh", obj.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.obj:3"), "{err}");
+
+    let out = run(&["render", "--scene", "/no/such/scene.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/scene.toml"));
+
+    for mesh in ["sphere:2x2", "torus:axb", "sphere:99999x99999"] {
+        let out = run(&["render", "--mesh", mesh]);
+        assert_eq!(out.status.code(), Some(2), "--mesh {mesh}");
+    }
+    for (flag, v) in [
+        ("--view-dir", "0,0,0"),
+        ("--frames", "0"),
+        ("--aa", "3"),
+        ("--ramp", ""),
+    ] {
+        let out = run(&["render", flag, v]);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{flag} {v}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
+
+#[test]
+fn an_obj_relative_to_its_scene_file_is_found() {
+    let dir = std::env::temp_dir().join(format!("cellrast-rel-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("models")).unwrap();
+    std::fs::write(
+        dir.join("models/tri.obj"),
+        "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("s.toml"),
+        "[[object]]\nmesh = \"models/tri.obj\"\nspin = [0.0, 0.0, 0.0]\n",
+    )
+    .unwrap();
+    let f = &json_frames(&["--scene", dir.join("s.toml").to_str().unwrap()])[0];
+    assert_eq!(stat(f, "drawn"), 1);
+}
