@@ -7,9 +7,12 @@
 
 pub mod figures2d;
 pub mod figures3d;
+pub mod light;
 
 use crate::cells::Grid;
 use crate::error::Error;
+use crate::pipeline::{RenderOptions, Renderer, Stats};
+use crate::scene::{Camera, Scene};
 
 /// The report's figures (`cellrast demo NAME`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -26,6 +29,10 @@ pub enum Demo {
     CubeVisibility,
     /// Visible faces filled, culled ones outlined, at several rotations.
     CubeCulled,
+    /// The Phong model's terms one by one, in six labelled panels.
+    PhongTerms,
+    /// A coarse sphere with a tight highlight, Gouraud beside Phong.
+    GouraudVsPhong,
 }
 
 /// How the figure is fitted to the grid.
@@ -52,5 +59,29 @@ pub fn render(demo: Demo, layout: &Layout) -> Result<Vec<Grid>, Error> {
         Demo::CubeWireframe => vec![figures3d::cube_wireframe(layout)?],
         Demo::CubeVisibility => vec![figures3d::cube_visibility(layout)?],
         Demo::CubeCulled => vec![figures3d::cube_culled(layout)?],
+        Demo::PhongTerms => vec![light::phong_terms(layout)?],
+        Demo::GouraudVsPhong => vec![light::gouraud_vs_phong(layout)?],
     })
+}
+
+/// A default-fov camera on +z far enough that a sphere of `radius` around
+/// the origin fits a `w × h` cell panel in both directions.
+pub fn fitted_camera(radius: f32, w: u32, h: u32, aspect: f32) -> Camera {
+    let c = Camera::default();
+    let half_y = (c.fov_y * 0.5).to_radians();
+    let image_aspect = w as f32 / (h as f32 * aspect);
+    let half_x = (half_y.tan() * image_aspect).atan();
+    let dist = radius / half_y.min(half_x).sin();
+    Camera {
+        position: [0.0, 0.0, dist],
+        ..c
+    }
+}
+
+/// Render a scene at time 0 with the pipeline into a `w × h` grid.
+pub fn panel(w: u32, h: u32, scene: &Scene, opts: &RenderOptions) -> Result<(Grid, Stats), Error> {
+    let mut r = Renderer::new(w, h, opts)?;
+    let meshes = scene.load_meshes()?;
+    let info = r.render(scene, &meshes, 0.0, opts)?;
+    Ok((r.grid().clone(), info.stats))
 }

@@ -406,14 +406,22 @@ impl Renderer {
     ) {
         let plan = ctx.plan;
         let light = &ctx.scene.light;
-        let (l, f_att) = match light.kind {
-            LightKind::Directional => ((-Vec3::from(light.direction)).normalize_or_zero(), 1.0),
-            LightKind::Point => (Vec3::Z, ctx.lighting.attenuation_at(0.0)),
+        let light_dir = match light.kind {
+            LightKind::Directional => Some(-Vec3::from(light.direction)),
+            LightKind::Point => None,
         };
-        let (eye_pos, v) = match ctx.view.eye {
-            Eye::At(e) => (e, Vec3::Z),
-            Eye::Along(d) => (Vec3::ZERO, -d),
+        // Constant L and V where the plan says they are constant (the
+        // per-sample flags override them otherwise).
+        let l = light_dir.map_or(Vec3::Z, Vec3::normalize_or_zero);
+        let f_att = match light.kind {
+            LightKind::Directional => 1.0,
+            LightKind::Point => ctx.lighting.attenuation_at(0.0),
         };
+        let (eye_pos, view_dir) = match ctx.view.eye {
+            Eye::At(e) => (e, None),
+            Eye::Along(d) => (Vec3::ZERO, Some(-d)),
+        };
+        let v = view_dir.unwrap_or(Vec3::Z);
         macro_rules! go {
             ($d:literal, $s:literal, $m:literal) => {{
                 let shader = Phong::<$d, $s, $m> {
@@ -425,6 +433,8 @@ impl Renderer {
                     eye_pos,
                     l,
                     v,
+                    light_dir,
+                    view_dir,
                     f_att,
                     per_sample_l: plan.per_sample_light_dir,
                     per_sample_v: plan.per_sample_view_dir,

@@ -200,3 +200,104 @@ pub fn illuminate_dyn(k: &Lighting, terms: Terms, n: Vec3, l: Vec3, v: Vec3, f_a
         (false, false) => illuminate::<false, false>(k, n, l, v, f_att),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn k(c: f32, ka: f32, kd: f32, ks: f32, alpha: f32) -> Lighting {
+        Lighting {
+            color: Vec3::splat(c),
+            ambient: Vec3::splat(ka),
+            diffuse: Vec3::splat(kd),
+            specular: Vec3::splat(ks),
+            shininess: alpha,
+            attenuation: Vec3::new(1.0, 0.0, 0.0),
+        }
+    }
+
+    fn close(a: Vec3, b: f32) {
+        assert!((a - Vec3::splat(b)).abs().max_element() < 1e-6, "{a} ≠ {b}");
+    }
+
+    #[test]
+    fn head_on_light_is_the_sum_of_the_terms() {
+        // N = L = V: N·L = 1, R = N, R·V = 1.
+        let m = k(1.0, 0.1, 0.5, 0.4, 10.0);
+        close(illuminate::<true, true>(&m, Vec3::Z, Vec3::Z, Vec3::Z, 1.0), 1.0);
+        close(illuminate::<true, false>(&m, Vec3::Z, Vec3::Z, Vec3::Z, 1.0), 0.6);
+        close(illuminate::<false, true>(&m, Vec3::Z, Vec3::Z, Vec3::Z, 1.0), 0.5);
+        close(
+            illuminate::<false, false>(&m, Vec3::Z, Vec3::Z, Vec3::Z, 1.0),
+            0.1,
+        );
+    }
+
+    #[test]
+    fn sixty_degrees_by_hand() {
+        // L at 60° from N in the xz-plane: N·L = 0.5, R = (−sin 60, 0, 0.5),
+        // V = N: R·V = 0.5, so I = c·(0.1 + f·(0.5·0.5 + 0.4·0.5^4)).
+        let m = k(0.8, 0.1, 0.5, 0.4, 4.0);
+        let l = Vec3::new(60f32.to_radians().sin(), 0.0, 0.5);
+        let f = 0.5;
+        let expected = 0.8 * (0.1 + f * (0.5 * 0.5 + 0.4 * 0.5f32.powi(4)));
+        close(illuminate::<true, true>(&m, Vec3::Z, l, Vec3::Z, f), expected);
+    }
+
+    #[test]
+    fn light_behind_the_surface_gives_no_specular_and_no_negative_light() {
+        let m = k(1.0, 0.1, 0.5, 0.4, 1.0);
+        // N·L < 0 while R·V would be positive: only ambient remains.
+        let l = Vec3::new(0.0, 0.6, -0.8);
+        let v = Vec3::new(0.0, -0.6, -0.8);
+        close(illuminate::<true, true>(&m, Vec3::Z, l, v, 1.0), 0.1);
+        close(illuminate::<true, true>(&m, Vec3::Z, -Vec3::Z, Vec3::Z, 1.0), 0.1);
+    }
+
+    #[test]
+    fn shininess_zero_and_huge() {
+        let m = k(1.0, 0.0, 0.0, 0.5, 0.0);
+        // max(R·V, 0)^0 = 1 wherever N·L > 0, even looking away from R.
+        let l = Vec3::new(0.6, 0.0, 0.8);
+        close(illuminate::<false, true>(&m, Vec3::Z, l, -Vec3::X, 1.0), 0.5);
+        let m = k(1.0, 0.0, 0.0, 0.5, 1e30);
+        close(illuminate::<false, true>(&m, Vec3::Z, Vec3::Z, Vec3::Z, 1.0), 0.5);
+        let off = illuminate::<false, true>(&m, Vec3::Z, l, Vec3::Z, 1.0);
+        close(off, 0.0);
+    }
+
+    #[test]
+    fn attenuation_with_the_light_on_the_surface() {
+        let mut m = k(1.0, 0.0, 1.0, 0.0, 1.0);
+        m.attenuation = Vec3::new(0.0, 1.0, 0.0); // c0 = 0
+        assert_eq!(m.attenuation_at(0.0), 1.0, "1/0 is capped at 1, not inf or NaN");
+        assert_eq!(m.attenuation_at(0.5), 1.0);
+        assert_eq!(m.attenuation_at(4.0), 0.25);
+        m.attenuation = Vec3::new(0.0, 0.0, 0.0);
+        assert_eq!(m.attenuation_at(0.0), 1.0);
+        m.attenuation = Vec3::new(1.0, 0.0, 0.25);
+        assert_eq!(m.attenuation_at(2.0), 0.5);
+    }
+
+    #[test]
+    fn zero_normals_and_colours_above_one_stay_finite_and_clamped() {
+        let m = k(1.0, 0.2, 1.0, 1.0, 8.0);
+        let out = illuminate::<true, true>(&m, Vec3::ZERO, Vec3::Z, Vec3::Z, 1.0);
+        close(out, 0.2);
+        let bright = k(3.0, 1.0, 2.0, 2.0, 1.0);
+        close(
+            illuminate::<true, true>(&bright, Vec3::Z, Vec3::Z, Vec3::Z, 1.0),
+            1.0,
+        );
+    }
+
+    #[test]
+    fn terms_parse() {
+        assert_eq!(
+            Terms::parse("ambient,specular").unwrap().label(),
+            "ambient,specular"
+        );
+        assert_eq!(Terms::parse("none").unwrap().label(), "none");
+        assert!(Terms::parse("ambient,shadows").is_err());
+    }
+}

@@ -8,7 +8,7 @@
 
 use glam::{IVec2, Vec3, Vec4};
 
-use super::Layout;
+use super::{Layout, fitted_camera, panel};
 use crate::camera;
 use crate::cells::blit::Blit;
 use crate::cells::{Cell, Grid, Rgb, to_rgb};
@@ -16,7 +16,7 @@ use crate::clip::clip_segment;
 use crate::error::Error;
 use crate::mesh::builtin::{self, CUBE_CORNER_NAMES};
 use crate::pipeline::overlay::{CULLED_MARK, GREEN, RED, VISIBLE_MARK};
-use crate::pipeline::{CulledView, RenderOptions, Renderer, Stats, rotation_xyz};
+use crate::pipeline::{CulledView, RenderOptions, rotation_xyz};
 use crate::raster::bresenham_clipped;
 use crate::scene::{Camera, Object, Projection, Scene};
 use crate::shade::Shading;
@@ -60,20 +60,6 @@ fn to_cell(c: Vec4, w: u32, h: u32) -> IVec2 {
         ((x + 1.0) * 0.5 * w as f32).floor() as i32,
         ((1.0 - y) * 0.5 * h as f32).floor() as i32,
     )
-}
-
-/// A default-fov camera on +z far enough that a sphere of `radius` around
-/// the origin fits a `w × h` cell panel in both directions.
-fn fitted_camera(radius: f32, w: u32, h: u32, aspect: f32) -> Camera {
-    let c = Camera::default();
-    let half_y = (c.fov_y * 0.5).to_radians();
-    let image_aspect = w as f32 / (h as f32 * aspect);
-    let half_x = (half_y.tan() * image_aspect).atan();
-    let dist = radius / half_y.min(half_x).sin();
-    Camera {
-        position: [0.0, 0.0, dist],
-        ..c
-    }
 }
 
 /// Bounding radius of the cube (half its diagonal) with a small margin.
@@ -129,14 +115,6 @@ pub fn cube_wireframe(layout: &Layout) -> Result<Grid, Error> {
     Ok(g)
 }
 
-/// Render the cube with the pipeline into a `w × h` grid.
-fn cube_panel(w: u32, h: u32, scene: &Scene, opts: &RenderOptions) -> Result<(Grid, Stats), Error> {
-    let mut r = Renderer::new(w, h, opts)?;
-    let meshes = scene.load_meshes()?;
-    let info = r.render(scene, &meshes, 0.0, opts)?;
-    Ok((r.grid().clone(), info.stats))
-}
-
 fn cube_scene(camera: Camera) -> Scene {
     Scene {
         camera,
@@ -167,7 +145,7 @@ pub fn cube_visibility(layout: &Layout) -> Result<Grid, Error> {
         cell_aspect: layout.cell_aspect,
         ..RenderOptions::default()
     };
-    let (panel, stats) = cube_panel(pw, h, &scene, &opts)?;
+    let (panel, stats) = panel(pw, h, &scene, &opts)?;
     let mut g = Grid::new(w, h);
     g.paste(0, 0, &panel);
     if legend_w > 0 {
@@ -206,7 +184,7 @@ pub fn cube_culled(layout: &Layout) -> Result<Grid, Error> {
             blit: Blit::Ramp,
             ..RenderOptions::default()
         };
-        let (panel, stats) = cube_panel(pw, ph, &scene, &opts)?;
+        let (panel, stats) = panel(pw, ph, &scene, &opts)?;
         let x = k as u32 * pw;
         g.paste(x, 0, &panel);
         if h > 1 {

@@ -153,6 +153,11 @@ pub struct Phong<'a, const DIFFUSE: bool, const SPECULAR: bool, const SMOOTH: bo
     pub l: Vec3,
     /// Constant V (when not per sample).
     pub v: Vec3,
+    /// `Some(−direction)` for a directional light: a per-sample L (forced)
+    /// renormalises it instead of pointing at `light_pos`.
+    pub light_dir: Option<Vec3>,
+    /// `Some(−d)` for an orthographic camera: likewise for a per-sample V.
+    pub view_dir: Option<Vec3>,
     /// Constant f_att (when not per sample).
     pub f_att: f32,
     /// L per sample.
@@ -187,12 +192,15 @@ impl<const D: bool, const S: bool, const SMOOTH: bool> SampleShader for Phong<'_
         };
         let to_light = self.light_pos - p;
         let l = if self.per_sample_l {
-            to_light.try_normalize().unwrap_or(n)
+            self.light_dir.unwrap_or(to_light).try_normalize().unwrap_or(n)
         } else {
             self.l
         };
         let v = if self.per_sample_v {
-            (self.eye_pos - p).try_normalize().unwrap_or(n)
+            self.view_dir
+                .unwrap_or(self.eye_pos - p)
+                .try_normalize()
+                .unwrap_or(n)
         } else {
             self.v
         };

@@ -11,5 +11,6 @@ mod cli;
 mod demos;
 mod exact;
 mod interp;
+mod light;
 mod render;
 mod scanline;

@@ -1,0 +1,441 @@
+//! Light through the whole pipeline: the formula on screen, the effect
+//! plan and its counters, forced effects, colour modes and blitters.
+
+use cellrast::cells::blit::Blit;
+use cellrast::mesh::Mesh;
+use cellrast::pipeline::{FrameInfo, RenderOptions, Renderer};
+use cellrast::plan::Force;
+use cellrast::scene::{Camera, LightKind, Object, Projection, Scene};
+use cellrast::shade::{Shading, Terms};
+use glam::{DVec3, Vec3};
+
+use crate::common::{golden, stdout_ok};
+
+fn frame(scene: &Scene, opts: &RenderOptions, w: u32, h: u32) -> (Renderer, FrameInfo) {
+    let meshes = scene.load_meshes().unwrap();
+    let mut r = Renderer::new(w, h, opts).unwrap();
+    let info = r.render(scene, &meshes, 0.0, opts).unwrap();
+    (r, info)
+}
+
+fn still(mesh: &str) -> Scene {
+    Scene {
+        objects: vec![Object {
+            mesh: mesh.into(),
+            spin: [0.0; 3],
+            ..Object::default()
+        }],
+        ..Scene::default()
+    }
+}
+
+fn opts(shading: Shading) -> RenderOptions {
+    RenderOptions {
+        shading,
+        rotate: [25.0, 35.0, 0.0],
+        ..RenderOptions::default()
+    }
+}
+
+/// The model in f64, straight from DESIGN §1.4.
+fn phong_f64(s: &Scene, p: DVec3, n: DVec3, eye: DVec3) -> DVec3 {
+    let l = &s.light;
+    let m = &s.objects[0].material;
+    let v3 = |a: [f32; 3]| DVec3::from(a.map(f64::from));
+    let to_l = v3(l.position) - p;
+    let (ll, f_att) = match l.kind {
+        LightKind::Directional => (-v3(l.direction).normalize(), 1.0),
+        LightKind::Point => {
+            let d = to_l.length();
+            let c = v3(l.attenuation);
+            (to_l / d, (1.0 / (c.x + c.y * d + c.z * d * d)).min(1.0))
+        }
+    };
+    let v = (eye - p).normalize();
+    let ndl = n.dot(ll);
+    let mut direct = DVec3::ZERO;
+    if ndl > 0.0 {
+        let r = 2.0 * ndl * n - ll;
+        direct = v3(l.diffuse) * v3(m.diffuse) * ndl
+            + v3(l.specular) * v3(m.specular) * r.dot(v).max(0.0).powf(f64::from(m.shininess));
+    }
+    (v3(m.color) * (v3(l.ambient) * v3(m.ambient) + f_att * direct)).clamp(DVec3::ZERO, DVec3::ONE)
+}
+
+#[test]
+fn phong_samples_match_the_formula() {
+    // A single quad facing the camera, a point light with attenuation.
+    let mut s = still("cube");
+    s.light.attenuation = [0.5, 0.1, 0.02];
+    s.objects[0].material.shininess = 12.0;
+    let o = RenderOptions::default();
+    let (w, h) = (40u32, 20u32);
+    let (r, info) = frame(&s, &o, w, h);
+    assert!(info.plan.attenuation && info.plan.per_sample_light_dir && info.plan.per_sample_view_dir);
+    let t = r.target();
+    let view = r.view(&s, &o).unwrap();
+    let inv = view.view_proj.as_dmat4().inverse();
+    let eye = DVec3::new(0.0, 0.0, 6.0);
+    let mut checked = 0;
+    for y in 0..h {
+        for x in 0..w {
+            let i = t.index(x, y);
+            if !t.covered[i] {
+                continue;
+            }
+            // The front face z = 1; the sample's ray meets it here.
+            let ndc = DVec3::new(
+                (f64::from(x) + 0.5) / f64::from(w) * 2.0 - 1.0,
+                1.0 - (f64::from(y) + 0.5) / f64::from(h) * 2.0,
+                0.5,
+            );
+            let dir = (inv.project_point3(ndc) - eye).normalize();
+            let p = eye + dir * ((1.0 - eye.z) / dir.z);
+            let expected = phong_f64(&s, p, DVec3::Z, eye);
+            let got = t.color[i].as_dvec3();
+            assert!(
+                (got - expected).abs().max_element() < 2e-4,
+                "({x},{y}): {got} vs {expected}"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 50);
+}
+
+#[test]
+fn flat_and_gouraud_on_a_flat_face_in_parallel_light_are_the_formula() {
+    let mut s = still("cube");
+    s.light.kind = LightKind::Directional;
+    s.light.direction = [-0.3, -0.5, -1.0];
+    s.camera = Camera {
+        projection: Projection::Orthographic,
+        ..Camera::default()
+    };
+    let d = DVec3::new(-0.3, -0.5, -1.0).normalize();
+    // Orthographic along −z: V = +z everywhere; N = +z; L constant.
+    let expected = {
+        let l = -d;
+        let n = DVec3::Z;
+        let r = 2.0 * n.dot(l) * n - l;
+        let m = &s.objects[0].material;
+        let mc = DVec3::from(m.color.map(f64::from));
+        mc * (0.15 + 0.8 * n.dot(l) + 0.5 * r.dot(DVec3::Z).max(0.0).powf(32.0))
+    };
+    for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
+        let o = RenderOptions {
+            shading,
+            ..RenderOptions::default()
+        };
+        let (r, info) = frame(&s, &o, 30, 12);
+        assert_eq!(info.stats.drawn, 2);
+        let t = r.target();
+        let lit: Vec<Vec3> = t
+            .color
+            .iter()
+            .zip(&t.covered)
+            .filter(|c| *c.1)
+            .map(|c| *c.0)
+            .collect();
+        assert!(lit.len() > 50);
+        for c in lit {
+            assert!(
+                (c.as_dvec3() - expected).abs().max_element() < 1e-5,
+                "{shading:?}: {c} vs {expected}"
+            );
+        }
+    }
+}
+
+#[test]
+fn plans_for_representative_scenes() {
+    let cube = still("cube");
+    let (_, f) = frame(&cube, &opts(Shading::Phong), 20, 10);
+    let p = &f.plan;
+    assert!(!p.depth_test, "one convex mesh needs no depth test");
+    assert!(p.terms.specular && p.terms.diffuse && p.terms.ambient);
+    assert!(!p.attenuation, "c1 = c2 = 0");
+    assert!(p.per_sample_light_dir && p.per_sample_view_dir && p.interpolate_world);
+    assert!(!p.interpolate_normals, "the cube is hard-edged");
+    assert!(!p.near_clip);
+
+    let mut dull = still("sphere:16x8");
+    dull.objects[0].material.specular = [0.0; 3];
+    let (_, f) = frame(&dull, &opts(Shading::Phong), 20, 10);
+    assert!(!f.plan.terms.specular && !f.plan.per_sample_view_dir);
+    assert!(f.plan.interpolate_normals);
+    assert_eq!(f.counters.specular, 0);
+    assert!(f.counters.diffuse > 0 && f.counters.view_dirs == 0);
+    assert!(
+        f.plan
+            .explain()
+            .contains("specular:              off — every material has specular coefficient 0")
+    );
+
+    let (_, f) = frame(&cube, &opts(Shading::Wireframe), 20, 10);
+    assert!(!f.plan.terms.ambient && !f.plan.terms.diffuse && !f.plan.depth_test);
+    assert_eq!(f.counters.illuminations, 0);
+
+    let (_, f) = frame(&still("torus:12x8"), &opts(Shading::Phong), 20, 10);
+    assert!(f.plan.depth_test, "a torus overlaps itself");
+    assert!(f.counters.depth_tests > 0);
+
+    let mut two = still("cube");
+    two.objects.push(Object {
+        position: [3.0, 0.0, 0.0],
+        ..two.objects[0].clone()
+    });
+    let (_, f) = frame(&two, &opts(Shading::Flat), 20, 10);
+    assert!(f.plan.depth_test);
+
+    let mut par = still("cube");
+    par.light.kind = LightKind::Directional;
+    par.camera.projection = Projection::Orthographic;
+    let (_, f) = frame(&par, &opts(Shading::Phong), 20, 10);
+    assert!(!f.plan.per_sample_light_dir && !f.plan.per_sample_view_dir && !f.plan.interpolate_world);
+    assert_eq!(
+        (
+            f.counters.light_dirs,
+            f.counters.view_dirs,
+            f.counters.world_interpolated
+        ),
+        (0, 0, 0)
+    );
+    assert!(f.counters.illuminations > 0);
+
+    let mut att = still("cube");
+    att.light.attenuation = [1.0, 0.1, 0.0];
+    let (_, f) = frame(&att, &opts(Shading::Phong), 20, 10);
+    assert!(f.plan.attenuation && f.counters.attenuation > 0);
+
+    let ambient = RenderOptions {
+        terms: Terms::parse("ambient").unwrap(),
+        ..opts(Shading::Phong)
+    };
+    let (_, f) = frame(&still("sphere:16x8"), &ambient, 20, 10);
+    assert!(
+        !f.plan.interpolate_normals,
+        "only ambient: normals are not needed"
+    );
+    assert_eq!((f.counters.diffuse, f.counters.normals_interpolated), (0, 0));
+
+    let (_, f) = frame(&still("sphere:16x8"), &opts(Shading::Gouraud), 20, 10);
+    assert!(f.plan.interpolate_color && !f.plan.interpolate_normals);
+    assert_eq!(
+        f.counters.illuminations, 0,
+        "Gouraud lights vertices, not samples"
+    );
+    assert!(f.counters.colors_interpolated > 0);
+}
+
+#[test]
+fn forcing_a_skipped_effect_changes_no_pixel() {
+    let mut par = still("cube");
+    par.light.kind = LightKind::Directional;
+    par.camera.projection = Projection::Orthographic;
+    let cases: [(Scene, Force); 3] = [
+        (
+            still("cube"),
+            Force {
+                depth_test: true,
+                ..Force::default()
+            },
+        ),
+        (
+            par,
+            Force {
+                per_sample_geometry: true,
+                ..Force::default()
+            },
+        ),
+        (
+            still("cube"),
+            Force {
+                attenuation: true,
+                ..Force::default()
+            },
+        ),
+    ];
+    for (scene, force) in cases {
+        let planned = opts(Shading::Phong);
+        let forced = RenderOptions {
+            force,
+            ..planned.clone()
+        };
+        let (a, fa) = frame(&scene, &planned, 40, 16);
+        let (b, fb) = frame(&scene, &forced, 40, 16);
+        assert_ne!(fa.counters, fb.counters, "{force:?} did something");
+        for (x, y) in a.target().color.iter().zip(&b.target().color) {
+            assert!((*x - *y).abs().max_element() < 1e-6, "{force:?}: {x} vs {y}");
+        }
+        assert_eq!(a.grid(), b.grid(), "{force:?}");
+    }
+}
+
+#[test]
+fn zero_and_cancelling_normals_never_reach_a_sample_as_nan() {
+    let dir = std::env::temp_dir().join(format!("cellrast-normals-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let obj = dir.join("zero.obj");
+    std::fs::write(
+        &obj,
+        "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nvn 0 0 0\nvn 0 0 5\nf 1//1 2//2 3//1\n",
+    )
+    .unwrap();
+    for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
+        let s = still(obj.to_str().unwrap());
+        let (r, _) = frame(
+            &s,
+            &RenderOptions {
+                shading,
+                ..RenderOptions::default()
+            },
+            20,
+            10,
+        );
+        assert!(r.target().color.iter().all(|c| c.is_finite()));
+        assert!(r.grid().luma.iter().all(|l| l.is_finite()));
+    }
+    let mut m = Mesh {
+        positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::ZERO],
+        triangles: vec![[0, 1, 2], [0, 2, 1]],
+        ..Mesh::default()
+    };
+    m.average_normals();
+    assert!(
+        m.normals.iter().all(|n| n.is_finite()),
+        "opposite faces cancel to zero, not NaN"
+    );
+}
+
+#[test]
+fn colour_modes_as_ansi_bytes() {
+    for mode in ["truecolor", "256", "16", "none"] {
+        let out = stdout_ok(&[
+            "render", "--size", "24x8", "--rotate", "25,35,0", "--format", "ansi", "--color", mode,
+        ]);
+        golden(&format!("cube-ansi-{mode}-24x8.txt"), &out);
+        match mode {
+            "truecolor" => assert!(out.contains("\x1b[38;2;")),
+            "256" => assert!(out.contains("\x1b[38;5;") && !out.contains("38;2;")),
+            "16" => assert!(out.contains("\x1b[3") && !out.contains("38;5;")),
+            _ => assert!(!out.contains('\x1b')),
+        }
+    }
+    // Every line returns to the default colours.
+    let out = stdout_ok(&[
+        "render",
+        "--size",
+        "24x8",
+        "--format",
+        "ansi",
+        "--color",
+        "truecolor",
+    ]);
+    for l in out.lines().filter(|l| l.contains('\x1b')) {
+        let last = &l[l.rfind('\x1b').unwrap()..];
+        assert!(last.starts_with("\x1b[0m"), "{l:?}");
+    }
+}
+
+#[test]
+fn blitters_half_braille_and_aa() {
+    let half = stdout_ok(&[
+        "render", "--size", "30x10", "--blit", "half", "--color", "none", "--rotate", "25,35,0",
+    ]);
+    assert!(half.contains('█') && (half.contains('▀') || half.contains('▄')));
+    let braille = stdout_ok(&[
+        "render",
+        "--size",
+        "30x10",
+        "--blit",
+        "braille",
+        "--shading",
+        "wireframe",
+    ]);
+    assert!(braille.chars().any(|c| ('\u{2801}'..='\u{28ff}').contains(&c)));
+
+    // Ambient only and flat: one luma inside; with --aa 4 the silhouette
+    // cells average in background and get darker, partial values.
+    let luma = |aa: &str| -> Vec<f64> {
+        let out = stdout_ok(&[
+            "render",
+            "--format",
+            "json",
+            "--size",
+            "40x16",
+            "--rotate",
+            "25,35,0",
+            "--terms",
+            "ambient",
+            "--shading",
+            "flat",
+            "--aa",
+            aa,
+        ]);
+        let v: serde_json::Value = serde_json::from_str(out.lines().next().unwrap()).unwrap();
+        v["luma"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .flat_map(|r| r.as_array().unwrap().iter().map(|l| l.as_f64().unwrap()))
+            .collect()
+    };
+    let one = luma("1");
+    let full = one.iter().cloned().fold(0.0, f64::max);
+    assert!(one.iter().all(|&l| l == 0.0 || l == full));
+    let four = luma("4");
+    let partial = four.iter().filter(|&&l| l > 0.0 && l < full - 1e-3).count();
+    assert!(partial > 10, "{partial} silhouette cells blend");
+    assert!(four.iter().all(|&l| l <= full + 1e-6));
+}
+
+#[test]
+fn the_light_demos() {
+    golden(
+        "phong-terms-72x24.txt",
+        &stdout_ok(&["demo", "phong-terms", "--size", "72x24"]),
+    );
+    golden(
+        "gouraud-vs-phong-60x20.txt",
+        &stdout_ok(&["demo", "gouraud-vs-phong", "--size", "60x20"]),
+    );
+}
+
+#[test]
+fn gouraud_misses_the_highlight_phong_finds() {
+    let out = stdout_ok(&["demo", "gouraud-vs-phong", "--size", "80x24", "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_str(out.lines().next().unwrap()).unwrap();
+    let rows = v["luma"].as_array().unwrap();
+    let max_in = |x0: usize, x1: usize| {
+        rows.iter()
+            .flat_map(|r| r.as_array().unwrap()[x0..x1].iter().map(|l| l.as_f64().unwrap()))
+            .fold(0.0, f64::max)
+    };
+    let (gouraud, phong) = (max_in(0, 40), max_in(40, 80));
+    assert!(
+        phong > gouraud + 0.05,
+        "Phong's highlight {phong} vs Gouraud's {gouraud}"
+    );
+}
+
+#[test]
+fn blit_choice_follows_colour_for_spin_only() {
+    use cellrast::cli::SceneArgs;
+    use cellrast::config::{Env, resolve};
+    let env = Env {
+        vars: [("COLORTERM".to_string(), "truecolor".to_string())]
+            .into_iter()
+            .collect(),
+        stdout_tty: true,
+        term_size: Some((80, 24)),
+    };
+    let args = SceneArgs::default();
+    assert_eq!(resolve(&args, &env, true).unwrap().opts.blit, Blit::Half);
+    assert_eq!(resolve(&args, &env, false).unwrap().opts.blit, Blit::Ramp);
+    let no_tc = Env {
+        vars: Default::default(),
+        ..env
+    };
+    assert_eq!(resolve(&args, &no_tc, true).unwrap().opts.blit, Blit::Ramp);
+}
