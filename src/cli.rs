@@ -88,6 +88,9 @@ pub struct SpinArgs {
     /// Frames per second.
     #[arg(long, default_value_t = 60.0)]
     pub fps: f32,
+    /// Record the session as asciicast v2.
+    #[arg(long, value_name = "FILE.cast")]
+    pub record: Option<PathBuf>,
 }
 
 /// `cellrast render`.
@@ -111,6 +114,10 @@ pub struct RenderArgs {
     /// Print the effect plan (stage: on/off and why) to stderr.
     #[arg(long)]
     pub explain: bool,
+    /// Also record the frames as asciicast v2 (the bytes the interactive
+    /// encoder would send a terminal of this size).
+    #[arg(long, value_name = "FILE.cast")]
+    pub record: Option<PathBuf>,
 }
 
 /// `cellrast demo NAME`.

@@ -9,6 +9,8 @@
 //! (U+000C), so `split('\u{c}')` recovers them.
 
 pub mod ansi;
+pub mod cast;
+pub mod diff;
 pub mod json;
 pub mod text;
 

@@ -6,10 +6,13 @@
 //! `i / fps`, never the wall clock, so output is reproducible.
 
 use std::io::Write;
+use std::path::Path;
 
 use crate::cells::Grid;
 use crate::cells::palette::ColorMode;
 use crate::config::Resolved;
+use crate::encode::cast::CastWriter;
+use crate::encode::diff::DiffEncoder;
 use crate::encode::{FRAME_SEPARATOR, Format, ansi, json, text};
 use crate::error::Error;
 use crate::pipeline::{FrameInfo, Renderer};
@@ -36,7 +39,9 @@ pub fn encode_frame(
 }
 
 /// Render `frames` frames of `width × height` cells to `out`; returns the
-/// plan of the first frame (for `--explain`).
+/// plan of the first frame (for `--explain`). With `record`, the frames
+/// are also written there as asciicast v2: the bytes the interactive
+/// encoder would send a terminal, at times `i / fps`.
 pub fn render(
     r: &Resolved,
     (width, height): (u32, u32),
@@ -44,6 +49,7 @@ pub fn render(
     fps: f32,
     format: Format,
     out: &mut dyn Write,
+    record: Option<&Path>,
 ) -> Result<Option<Plan>, Error> {
     if frames == 0 {
         return Err(Error::invalid("--frames", "must be at least 1"));
@@ -55,6 +61,20 @@ pub fn render(
         ));
     }
     let mut renderer = Renderer::new(width, height, &r.opts)?;
+    let mut cast = match record {
+        Some(p) => {
+            let f = std::fs::File::create(p).map_err(|e| Error::Input {
+                path: p.to_path_buf(),
+                line: None,
+                why: format!("cannot create recording: {e}"),
+            })?;
+            Some((
+                CastWriter::new(std::io::BufWriter::new(f), width, height)?,
+                DiffEncoder::new(r.color, 0),
+            ))
+        }
+        None => None,
+    };
     let mut first = None;
     let mut buf = String::new();
     for i in 0..frames {
@@ -69,10 +89,16 @@ pub fn render(
             &mut buf,
         );
         out.write_all(buf.as_bytes())?;
+        if let Some((w, enc)) = cast.as_mut() {
+            w.frame(f64::from(i) / f64::from(fps), enc.encode(renderer.grid()))?;
+        }
         if first.is_none() {
             first = Some(info.plan);
         }
     }
     out.flush()?;
+    if let Some((w, _)) = cast {
+        w.finish()?;
+    }
     Ok(first)
 }

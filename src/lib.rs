@@ -31,5 +31,6 @@ pub mod raster;
 pub mod scene;
 pub mod shade;
 pub mod target;
+pub mod term;
 
 pub use error::Error;

@@ -10,8 +10,7 @@ use clap::Parser;
 use cellrast::cells::palette;
 use cellrast::cli::{Cli, Command, DemoArgs, RenderArgs, SpinArgs};
 use cellrast::config::{self, Env};
-use cellrast::demo::{self, Demo, Layout};
-use cellrast::encode::Format;
+use cellrast::demo::{self, Layout};
 use cellrast::headless;
 
 fn main() -> ExitCode {
@@ -57,7 +56,15 @@ fn write_out(s: &str) -> anyhow::Result<()> {
 fn run_render(args: &RenderArgs, env: &Env) -> anyhow::Result<()> {
     let resolved = config::resolve(&args.scene, env, false)?;
     let mut out = std::io::stdout().lock();
-    let plan = headless::render(&resolved, args.size, args.frames, args.fps, args.format, &mut out)?;
+    let plan = headless::render(
+        &resolved,
+        args.size,
+        args.frames,
+        args.fps,
+        args.format,
+        &mut out,
+        args.record.as_deref(),
+    )?;
     if args.explain
         && let Some(plan) = plan
     {
@@ -84,25 +91,8 @@ fn run_demo(args: &DemoArgs, env: &Env) -> anyhow::Result<()> {
     write_out(&s)
 }
 
-/// Until the interactive cube exists: the fill-rules demo at terminal size.
 fn run_spin(args: &SpinArgs, env: &Env) -> anyhow::Result<()> {
-    let cell_aspect = config::check_cell_aspect(args.scene.cell_aspect.unwrap_or(2.0))?;
-    let ((width, height), _) = config::resolve_size(None, env);
-    let layout = Layout {
-        width,
-        height,
-        keep_shape: true,
-        cell_aspect,
-    };
-    let frames = demo::render(Demo::FillRules, &layout)?;
-    let mut s = String::new();
-    headless::encode_frame(
-        0,
-        &frames[0],
-        None,
-        Format::Text,
-        palette::ColorMode::None,
-        &mut s,
-    );
-    write_out(&s)
+    let resolved = config::resolve(&args.scene, env, true)?;
+    cellrast::term::run(&resolved, args.fps, args.record.as_deref())?;
+    Ok(())
 }

@@ -1,0 +1,64 @@
+//! asciicast v2 recordings (`--record FILE.cast`).
+//!
+//! Input: the exact bytes a terminal receives per frame, with the frame
+//! clock's time. Output: a header line (`version`, `width`, `height`) and
+//! one `[time, "o", data]` event per frame, as `asciinema cat` and
+//! `asciinema play` read them. Times come from the frame clock, never the
+//! wall clock, so a recording of `render` is reproducible.
+
+use std::io::Write;
+
+/// Writes an asciicast v2 stream.
+#[derive(Debug)]
+pub struct CastWriter<W: Write> {
+    out: W,
+}
+
+impl<W: Write> CastWriter<W> {
+    /// Start a recording of a `width × height` terminal.
+    pub fn new(mut out: W, width: u32, height: u32) -> std::io::Result<Self> {
+        let header = serde_json::json!({
+            "version": 2,
+            "width": width,
+            "height": height,
+            "env": {"TERM": "xterm-256color"},
+        });
+        writeln!(out, "{header}")?;
+        Ok(CastWriter { out })
+    }
+
+    /// Record `data` as output at `time` seconds.
+    pub fn frame(&mut self, time: f64, data: &str) -> std::io::Result<()> {
+        let event = serde_json::json!([(time * 1e6).round() / 1e6, "o", data]);
+        writeln!(self.out, "{event}")
+    }
+
+    /// Flush and hand back the writer.
+    pub fn finish(mut self) -> std::io::Result<W> {
+        self.out.flush()?;
+        Ok(self.out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn header_and_events_are_json_lines() {
+        let mut w = CastWriter::new(Vec::new(), 80, 24).unwrap();
+        w.frame(0.0, "\x1b[Hhi").unwrap();
+        w.frame(1.0 / 60.0, "x\"y").unwrap();
+        let s = String::from_utf8(w.finish().unwrap()).unwrap();
+        let lines: Vec<serde_json::Value> = s.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+        assert_eq!(lines[0]["version"], 2);
+        assert_eq!(
+            (lines[0]["width"].as_u64(), lines[0]["height"].as_u64()),
+            (Some(80), Some(24))
+        );
+        assert_eq!(lines[1][1], "o");
+        assert_eq!(lines[1][2], "\x1b[Hhi");
+        assert!((lines[2][0].as_f64().unwrap() - 0.016667).abs() < 1e-9);
+        assert_eq!(lines[2][2], "x\"y");
+    }
+}

@@ -1,0 +1,227 @@
+//! `cellrast spin`: the interactive session.
+//!
+//! Input: a resolved scene and options, the frame rate, an optional
+//! recording path. Output: frames on the terminal until a quit key or a
+//! signal. Each frame: drain input (pure [`state::State::on_key`]), render
+//! at animation time `spin_frames / fps`, compose the status line, encode
+//! the difference from the last frame ([`DiffEncoder`]), write it in one
+//! `write`, then wait for the next deadline with `poll` (so keys are seen
+//! at once). The [`guard::Guard`] restores the terminal on every exit.
+
+pub mod guard;
+pub mod state;
+pub mod status;
+
+use std::io::{IsTerminal, Write};
+use std::path::Path;
+use std::sync::atomic::Ordering;
+use std::time::{Duration, Instant};
+
+use crossterm::event::{self, Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
+
+use crate::cells::Grid;
+use crate::config::Resolved;
+use crate::encode::cast::CastWriter;
+use crate::encode::diff::DiffEncoder;
+use crate::error::Error;
+use crate::pipeline::{FrameInfo, Renderer};
+use state::{Key, State};
+use status::Timings;
+
+/// Translate a crossterm key event (presses only).
+#[must_use]
+pub fn key_of(e: &KeyEvent) -> Option<Key> {
+    if e.kind != KeyEventKind::Press {
+        return None;
+    }
+    Some(match e.code {
+        KeyCode::Left => Key::Left,
+        KeyCode::Right => Key::Right,
+        KeyCode::Up => Key::Up,
+        KeyCode::Down => Key::Down,
+        KeyCode::Esc => Key::Esc,
+        KeyCode::Char('c') if e.modifiers.contains(KeyModifiers::CONTROL) => Key::CtrlC,
+        KeyCode::Char(c) => Key::Char(c),
+        _ => return None,
+    })
+}
+
+/// Environment variable that makes the session panic after that many
+/// frames: a test hook for the panic-restores-the-terminal path.
+pub const PANIC_HOOK_VAR: &str = "CELLRAST_TEST_PANIC_AFTER_FRAMES";
+
+/// Truecolor steps per channel under which a colour change is not redrawn.
+pub const TOLERANCE: u8 = 2;
+
+/// The session's render side: renderer sized to the terminal, encoder,
+/// the composed grid.
+struct Screen {
+    size: (u16, u16),
+    renderer: Option<Renderer>,
+    blit: crate::cells::blit::Blit,
+    grid: Grid,
+}
+
+impl Screen {
+    fn new(size: (u16, u16)) -> Self {
+        Screen {
+            size,
+            renderer: None,
+            blit: crate::cells::blit::Blit::Ramp,
+            grid: Grid::new(u32::from(size.0), u32::from(size.1)),
+        }
+    }
+
+    /// Render the scene part (all rows but the status line).
+    fn render(&mut self, r: &Resolved, s: &State, fps: f32) -> Result<Option<FrameInfo>, Error> {
+        let (w, h) = (u32::from(self.size.0), u32::from(self.size.1));
+        self.grid = Grid::new(w, h);
+        let scene_h = h.saturating_sub(1);
+        if w == 0 || scene_h == 0 {
+            return Ok(None);
+        }
+        let opts = s.options(&r.opts);
+        if self.renderer.is_none() || self.blit != opts.blit {
+            self.renderer = Some(Renderer::new(w, scene_h, &opts)?);
+            self.blit = opts.blit;
+        }
+        let mut scene = r.scene.clone();
+        scene.camera = s.camera(&r.scene.camera);
+        let Some(renderer) = self.renderer.as_mut() else {
+            return Ok(None);
+        };
+        let info = renderer.render(&scene, &r.meshes, s.time(fps), &opts)?;
+        self.grid.paste(0, 0, renderer.grid());
+        Ok(Some(info))
+    }
+}
+
+/// Run the interactive session until quit.
+pub fn run(r: &Resolved, fps: f32, record: Option<&Path>) -> Result<(), Error> {
+    if !std::io::stdin().is_terminal() || !std::io::stdout().is_terminal() {
+        return Err(Error::invalid(
+            "spin",
+            "needs a terminal on stdin and stdout; for frames in a pipe or file use `cellrast render`",
+        ));
+    }
+    if !(fps.is_finite() && fps > 0.0 && fps <= 1000.0) {
+        return Err(Error::invalid(
+            "--fps",
+            format!("must be between 0 and 1000, got {fps}"),
+        ));
+    }
+    let size = crossterm::terminal::size()?;
+    let mut cast = match record {
+        Some(p) => {
+            let f = std::fs::File::create(p).map_err(|e| Error::Input {
+                path: p.to_path_buf(),
+                line: None,
+                why: format!("cannot create recording: {e}"),
+            })?;
+            Some(CastWriter::new(
+                std::io::BufWriter::new(f),
+                u32::from(size.0),
+                u32::from(size.1),
+            )?)
+        }
+        None => None,
+    };
+    let guard = guard::Guard::enter()?;
+    let result = frame_loop(r, fps, size, &guard, cast.as_mut());
+    drop(guard);
+    if let Some(c) = cast {
+        c.finish()?;
+    }
+    result
+}
+
+fn frame_loop(
+    r: &Resolved,
+    fps: f32,
+    size: (u16, u16),
+    guard: &guard::Guard,
+    mut cast: Option<&mut CastWriter<std::io::BufWriter<std::fs::File>>>,
+) -> Result<(), Error> {
+    let interval = Duration::from_secs_f64(1.0 / f64::from(fps));
+    let mut state = State::new(&r.opts);
+    let mut screen = Screen::new(size);
+    let mut encoder = DiffEncoder::new(r.color, TOLERANCE);
+    let mut timings = Timings::default();
+    let mut frame: u64 = 0;
+    let mut second = (Instant::now(), 0u32);
+    let mut deadline = Instant::now();
+    let mut out = std::io::stdout();
+    // Test hook: prove the panic path restores the terminal (tests/it).
+    let panic_after: Option<u64> = std::env::var(PANIC_HOOK_VAR).ok().and_then(|v| v.parse().ok());
+    loop {
+        if panic_after.is_some_and(|n| frame >= n) {
+            panic!("{PANIC_HOOK_VAR} reached");
+        }
+        // Drain every pending event without blocking.
+        while event::poll(Duration::ZERO)? {
+            handle(event::read()?, &mut state, &mut screen, &mut encoder);
+        }
+        if state.quit || guard.signalled.load(Ordering::SeqCst) {
+            return Ok(());
+        }
+        let t0 = Instant::now();
+        let info = screen.render(r, &state, fps)?;
+        let t1 = Instant::now();
+        if state.help {
+            status::overlay(&mut screen.grid);
+        }
+        let h = screen.grid.height();
+        if h > 0 {
+            let text = status::line(&state, info.as_ref(), r.color, &timings, screen.grid.width());
+            let grey = Some([200, 200, 200]);
+            screen.grid.text(0, h - 1, &text, grey);
+        }
+        let bytes = encoder.encode(&screen.grid);
+        let t2 = Instant::now();
+        out.write_all(bytes.as_bytes())?;
+        out.flush()?;
+        if let Some(c) = cast.as_deref_mut() {
+            c.frame(frame as f64 / f64::from(fps), bytes)?;
+        }
+        timings.render_ms = (t1 - t0).as_secs_f64() * 1e3;
+        timings.encode_ms = (t2 - t1).as_secs_f64() * 1e3;
+        timings.bytes = bytes.len();
+        second.1 += 1;
+        if second.0.elapsed() >= Duration::from_secs(1) {
+            timings.fps = f64::from(second.1) / second.0.elapsed().as_secs_f64();
+            second = (Instant::now(), 0);
+        }
+        state.tick();
+        frame += 1;
+        // Wait for the next deadline, waking for input at once.
+        deadline += interval;
+        let now = Instant::now();
+        if deadline < now {
+            deadline = now; // behind: do not try to catch up in a burst
+        }
+        while let Some(left) = deadline.checked_duration_since(Instant::now()) {
+            if left.is_zero() || !event::poll(left)? {
+                break;
+            }
+            handle(event::read()?, &mut state, &mut screen, &mut encoder);
+            if state.quit {
+                return Ok(());
+            }
+        }
+    }
+}
+
+fn handle(ev: Event, state: &mut State, screen: &mut Screen, encoder: &mut DiffEncoder) {
+    match ev {
+        Event::Key(k) => {
+            if let Some(key) = key_of(&k) {
+                *state = state.on_key(key);
+            }
+        }
+        Event::Resize(w, h) => {
+            *screen = Screen::new((w, h));
+            encoder.invalidate();
+        }
+        _ => {}
+    }
+}

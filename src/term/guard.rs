@@ -1,0 +1,67 @@
+//! The terminal guard: raw mode, alternate screen and hidden cursor on
+//! entry; all of it undone on drop, on panic and on signals.
+//!
+//! [`Guard::enter`] installs a panic hook that restores the terminal before
+//! the panic message prints (then calls the previous hook), and
+//! [`restore`] is idempotent, so every exit path — return, `?`, panic —
+//! leaves the terminal as it was. Signals (SIGTERM, SIGHUP, SIGINT) set a
+//! flag the frame loop checks, so they exit through the same drop.
+
+use std::io::Write;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Whether the terminal is currently in our modes.
+static ACTIVE: AtomicBool = AtomicBool::new(false);
+
+/// What undoes entry: end any synchronized update, reset colours, show the
+/// cursor, leave the alternate screen.
+pub const RESTORE: &str = "\x1b[?2026l\x1b[0m\x1b[?25h\x1b[?1049l";
+
+/// Restore the terminal if it is in our modes (safe to call many times).
+pub fn restore() {
+    if ACTIVE.swap(false, Ordering::SeqCst) {
+        let mut out = std::io::stdout();
+        let _ = out.write_all(RESTORE.as_bytes());
+        let _ = out.flush();
+        let _ = crossterm::terminal::disable_raw_mode();
+    }
+}
+
+/// Holds the terminal in raw mode on the alternate screen until dropped.
+#[derive(Debug)]
+pub struct Guard {
+    /// Set when SIGTERM, SIGHUP or SIGINT arrives.
+    pub signalled: Arc<AtomicBool>,
+}
+
+impl Guard {
+    /// Enter raw mode and the alternate screen, hide the cursor.
+    pub fn enter() -> std::io::Result<Guard> {
+        let signalled = Arc::new(AtomicBool::new(false));
+        for sig in [
+            signal_hook::consts::SIGTERM,
+            signal_hook::consts::SIGHUP,
+            signal_hook::consts::SIGINT,
+        ] {
+            signal_hook::flag::register(sig, Arc::clone(&signalled))?;
+        }
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            restore();
+            previous(info);
+        }));
+        crossterm::terminal::enable_raw_mode()?;
+        ACTIVE.store(true, Ordering::SeqCst);
+        let mut out = std::io::stdout();
+        out.write_all(b"\x1b[?1049h\x1b[?25l\x1b[H\x1b[2J")?;
+        out.flush()?;
+        Ok(Guard { signalled })
+    }
+}
+
+impl Drop for Guard {
+    fn drop(&mut self) {
+        restore();
+    }
+}

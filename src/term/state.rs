@@ -1,0 +1,258 @@
+//! The interactive state and its keys, as pure functions: a key and a
+//! state give the next state, so every binding is tested without a
+//! terminal.
+
+use crate::cells::blit::Blit;
+use crate::pipeline::{CulledView, RenderOptions};
+use crate::scene::Camera;
+use crate::shade::{Shading, Terms};
+
+/// A key, as the session sees it (decoupled from crossterm's events).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Key {
+    /// ←.
+    Left,
+    /// →.
+    Right,
+    /// ↑.
+    Up,
+    /// ↓.
+    Down,
+    /// Escape.
+    Esc,
+    /// Ctrl-C (raw mode delivers it as a key, not a signal).
+    CtrlC,
+    /// A printable character.
+    Char(char),
+}
+
+/// Degrees per arrow or bracket press.
+pub const STEP_DEG: f32 = 10.0;
+/// Zoom factor per `+` / `-`.
+pub const ZOOM_STEP: f32 = 1.15;
+
+/// Everything the keys change.
+#[derive(Clone, Debug, PartialEq)]
+pub struct State {
+    /// Degrees about the world Y axis (← →).
+    pub yaw: f32,
+    /// Degrees about the world X axis (↑ ↓).
+    pub pitch: f32,
+    /// Degrees about the world Z axis (`[` `]`).
+    pub roll: f32,
+    /// Camera distance divisor (`+` `-`), 1 = the scene's.
+    pub zoom: f32,
+    /// Spin paused (space).
+    pub paused: bool,
+    /// Shading mode (`s`).
+    pub shading: Shading,
+    /// How culled faces are shown (`c`).
+    pub culled: CulledView,
+    /// Blitter (`b`).
+    pub blit: Blit,
+    /// Illumination terms (`1` `2` `3`).
+    pub terms: Terms,
+    /// Key overlay shown (`?` `h`).
+    pub help: bool,
+    /// Quit requested.
+    pub quit: bool,
+    /// Frames advanced while spinning: animation time = this / fps.
+    pub spin_frames: u64,
+    initial: Box<Option<State>>,
+}
+
+/// The initial tilt: a little from above, so the top face shows.
+pub const INITIAL_PITCH: f32 = 25.0;
+
+impl State {
+    /// The state at start (and after `r`), from the resolved options.
+    #[must_use]
+    pub fn new(opts: &RenderOptions) -> Self {
+        let s = State {
+            yaw: 0.0,
+            pitch: INITIAL_PITCH,
+            roll: 0.0,
+            zoom: 1.0,
+            paused: false,
+            shading: opts.shading,
+            culled: opts.culled,
+            blit: opts.blit,
+            terms: opts.terms,
+            help: false,
+            quit: false,
+            spin_frames: 0,
+            initial: Box::new(None),
+        };
+        State {
+            initial: Box::new(Some(s.clone())),
+            ..s
+        }
+    }
+
+    /// The state after `key`.
+    #[must_use]
+    pub fn on_key(&self, key: Key) -> State {
+        let mut s = self.clone();
+        match key {
+            Key::Left => s.yaw -= STEP_DEG,
+            Key::Right => s.yaw += STEP_DEG,
+            Key::Up => s.pitch -= STEP_DEG,
+            Key::Down => s.pitch += STEP_DEG,
+            Key::Esc | Key::CtrlC | Key::Char('q') => s.quit = true,
+            Key::Char('[') => s.roll -= STEP_DEG,
+            Key::Char(']') => s.roll += STEP_DEG,
+            Key::Char(' ') => s.paused = !s.paused,
+            Key::Char('+') | Key::Char('=') => s.zoom = (s.zoom * ZOOM_STEP).min(8.0),
+            Key::Char('-') | Key::Char('_') => s.zoom = (s.zoom / ZOOM_STEP).max(0.2),
+            Key::Char('s') => {
+                s.shading = match s.shading {
+                    Shading::Wireframe => Shading::Flat,
+                    Shading::Flat => Shading::Gouraud,
+                    Shading::Gouraud => Shading::Phong,
+                    Shading::Phong => Shading::Wireframe,
+                }
+            }
+            Key::Char('c') => s.culled = s.culled.next(),
+            Key::Char('b') => {
+                s.blit = match s.blit {
+                    Blit::Ramp => Blit::Half,
+                    Blit::Half => Blit::Braille,
+                    Blit::Braille => Blit::Overdraw,
+                    Blit::Overdraw => Blit::Ramp,
+                }
+            }
+            Key::Char('1') => s.terms.ambient = !s.terms.ambient,
+            Key::Char('2') => s.terms.diffuse = !s.terms.diffuse,
+            Key::Char('3') => s.terms.specular = !s.terms.specular,
+            Key::Char('?') | Key::Char('h') => s.help = !s.help,
+            Key::Char('r') => {
+                if let Some(init) = self.initial.as_ref().clone() {
+                    s = State {
+                        initial: Box::new(Some(init.clone())),
+                        ..init
+                    };
+                }
+            }
+            Key::Char(_) => {}
+        }
+        s
+    }
+
+    /// Advance one frame (the spin moves only when not paused).
+    pub fn tick(&mut self) {
+        if !self.paused {
+            self.spin_frames += 1;
+        }
+    }
+
+    /// Animation time at `fps`.
+    #[must_use]
+    pub fn time(&self, fps: f32) -> f32 {
+        self.spin_frames as f32 / fps
+    }
+
+    /// The render options this state asks for.
+    #[must_use]
+    pub fn options(&self, base: &RenderOptions) -> RenderOptions {
+        RenderOptions {
+            shading: self.shading,
+            culled: self.culled,
+            blit: self.blit,
+            terms: self.terms,
+            rotate: [
+                base.rotate[0] + self.pitch,
+                base.rotate[1] + self.yaw,
+                base.rotate[2] + self.roll,
+            ],
+            ..base.clone()
+        }
+    }
+
+    /// The camera moved towards its target by the zoom.
+    #[must_use]
+    pub fn camera(&self, base: &Camera) -> Camera {
+        let (p, t) = (glam::Vec3::from(base.position), glam::Vec3::from(base.target));
+        Camera {
+            position: (t + (p - t) / self.zoom).to_array(),
+            height: base.height / self.zoom,
+            ..base.clone()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn start() -> State {
+        State::new(&RenderOptions::default())
+    }
+
+    fn press(s: &State, keys: &[Key]) -> State {
+        keys.iter().fold(s.clone(), |s, &k| s.on_key(k))
+    }
+
+    #[test]
+    fn arrows_and_brackets_rotate() {
+        let s = press(&start(), &[Key::Left, Key::Left, Key::Up, Key::Char(']')]);
+        assert_eq!((s.yaw, s.pitch, s.roll), (-20.0, INITIAL_PITCH - 10.0, 10.0));
+        let o = s.options(&RenderOptions::default());
+        assert_eq!(o.rotate, [INITIAL_PITCH - 10.0, -20.0, 10.0]);
+    }
+
+    #[test]
+    fn cycles_and_toggles() {
+        let s = press(&start(), &[Key::Char('s')]);
+        assert_eq!(s.shading, Shading::Wireframe);
+        let s = press(&s, &[Key::Char('s'), Key::Char('s'), Key::Char('s')]);
+        assert_eq!(s.shading, Shading::Phong);
+        let s = press(&s, &[Key::Char('c')]);
+        assert_eq!(s.culled, CulledView::Outline);
+        let s = press(&s, &[Key::Char('c')]);
+        assert_eq!(s.culled, CulledView::Markers);
+        let s = press(&s, &[Key::Char('c')]);
+        assert_eq!(s.culled, CulledView::Hidden);
+        let s = press(&s, &[Key::Char('b')]);
+        assert_eq!(s.blit, Blit::Half);
+        let s = press(&s, &[Key::Char('3'), Key::Char('1')]);
+        assert!(!s.terms.specular && !s.terms.ambient && s.terms.diffuse);
+        let s = press(&s, &[Key::Char('?')]);
+        assert!(s.help);
+    }
+
+    #[test]
+    fn space_pauses_the_spin_clock() {
+        let mut s = start();
+        s.tick();
+        s.tick();
+        s = s.on_key(Key::Char(' '));
+        s.tick();
+        assert_eq!(s.spin_frames, 2);
+        s = s.on_key(Key::Char(' '));
+        s.tick();
+        assert_eq!(s.spin_frames, 3);
+        assert!((s.time(60.0) - 0.05).abs() < 1e-6);
+    }
+
+    #[test]
+    fn zoom_moves_the_camera_and_is_bounded() {
+        let s = press(&start(), &[Key::Char('+')]);
+        let c = s.camera(&Camera::default());
+        assert!((c.position[2] - 6.0 / ZOOM_STEP).abs() < 1e-5);
+        let far = press(&start(), &[Key::Char('-'); 40]);
+        assert!((far.zoom - 0.2).abs() < 1e-6);
+    }
+
+    #[test]
+    fn reset_and_quit() {
+        let s = press(
+            &start(),
+            &[Key::Left, Key::Char('s'), Key::Char('+'), Key::Char('r')],
+        );
+        assert_eq!(s, start());
+        for k in [Key::Char('q'), Key::Esc, Key::CtrlC] {
+            assert!(start().on_key(k).quit);
+        }
+        assert!(!start().on_key(Key::Char('z')).quit);
+    }
+}

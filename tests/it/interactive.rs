@@ -1,0 +1,115 @@
+//! The real binary on a pseudo-terminal (util-linux `script`): it spins,
+//! keys change the picture, and every way out restores the terminal.
+
+use std::io::{Read, Write};
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+use crate::vt::Vt;
+
+/// Run `cellrast ARGS` on an 80×24 pty, typing `keys` (each after its
+/// delay); returns everything the pty printed.
+fn session(args: &str, env: &str, keys: &[(u64, &str)]) -> Vec<u8> {
+    let bin = env!("CARGO_BIN_EXE_cellrast");
+    let cmd = format!(
+        "stty rows 24 cols 80; {env} {bin} {args}; rc=$?; echo; echo EXIT=$rc; stty -a | grep -o -- '-\\?icanon'"
+    );
+    let mut child = Command::new("script")
+        .args(["-qefc", &cmd, "/dev/null"])
+        .env("TERM", "xterm-256color")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("util-linux `script` runs the pty");
+    let mut stdin = child.stdin.take().unwrap();
+    let mut stdout = child.stdout.take().unwrap();
+    let reader = std::thread::spawn(move || {
+        let mut buf = Vec::new();
+        let _ = stdout.read_to_end(&mut buf);
+        buf
+    });
+    for (delay, k) in keys {
+        std::thread::sleep(Duration::from_millis(*delay));
+        let _ = stdin.write_all(k.as_bytes());
+        let _ = stdin.flush();
+    }
+    // Give it a moment to exit, then make sure it does.
+    for _ in 0..50 {
+        if child.try_wait().ok().flatten().is_some() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let _ = child.kill();
+    drop(stdin);
+    let _ = child.wait();
+    reader.join().unwrap()
+}
+
+fn text(out: &[u8]) -> String {
+    String::from_utf8_lossy(out).into_owned()
+}
+
+fn restored(out: &str) {
+    let tail = &out[out.rfind("\x1b[?1049h").expect("entered the alternate screen")..];
+    assert!(tail.contains("\x1b[?1049l"), "left the alternate screen");
+    assert!(tail.contains("\x1b[?25h"), "showed the cursor again");
+    let after = &tail[tail.rfind("EXIT=").unwrap()..];
+    assert!(
+        after.contains("icanon") && !after.contains("-icanon"),
+        "raw mode is off: {after:?}"
+    );
+}
+
+#[test]
+fn it_spins_c_shows_culled_faces_and_q_quits_cleanly() {
+    let out = session("--fps 30", "COLORTERM=truecolor", &[(1200, "c"), (700, "q")]);
+    let s = text(&out);
+    let mut vt = Vt::new(80, 24);
+    vt.feed(&out);
+    assert!(vt.frames.len() > 10, "{} frames", vt.frames.len());
+    // Spinning: the picture changes between early frames.
+    assert_ne!(vt.frames[2].lines()[..23], vt.frames[8].lines()[..23]);
+    let last = vt.frames.last().unwrap();
+    assert!(last.lines().concat().contains('·'), "culled outlines after `c`");
+    assert!(!vt.frames[3].lines().concat().contains('·'), "none before");
+    assert!(
+        last.row_text(23).contains("culled"),
+        "status line: {}",
+        last.row_text(23)
+    );
+    assert!(s.contains("EXIT=0"), "{}", &s[s.len().saturating_sub(200)..]);
+    restored(&s);
+}
+
+#[test]
+fn escape_and_ctrl_c_quit_too() {
+    for key in ["\x1b", "\x03"] {
+        let s = text(&session("", "", &[(800, key)]));
+        assert!(s.contains("EXIT=0"), "key {key:?}");
+        restored(&s);
+    }
+}
+
+#[test]
+fn a_panic_restores_the_terminal_before_its_message() {
+    let s = text(&session("", "CELLRAST_TEST_PANIC_AFTER_FRAMES=3", &[(800, "")]));
+    assert!(s.contains("EXIT=101"), "{}", &s[s.len().saturating_sub(300)..]);
+    let restore_at = s.rfind("\x1b[?1049l").expect("restored");
+    let message_at = s
+        .find("CELLRAST_TEST_PANIC_AFTER_FRAMES reached")
+        .expect("panic message");
+    assert!(restore_at < message_at, "restore first, then the message");
+    restored(&s);
+}
+
+#[test]
+fn not_a_terminal_is_exit_2_pointing_to_render() {
+    let out = Command::new(env!("CARGO_BIN_EXE_cellrast"))
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cellrast render"));
+}
