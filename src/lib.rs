@@ -4,15 +4,18 @@
 //! character cells; an encoder turns cells into bytes.
 //!
 //! ```text
-//!  vertices ──raster::line / raster::exact / raster::scanline──▶ Span
-//!  Span ──(interpolate, depth test, shade)──▶ target::Target (samples)
+//!  Scene + Mesh ──plan──▶ Plan
+//!  vertices ──pipeline (vertex stage)──▶ clip space ──cull──▶ visible triangles
+//!  ──clip (near, far, guard band)──▶ ──raster::{exact, scanline}──▶ Span
+//!  Span ──pipeline::fragment (interpolate, depth test, shade::illuminate)──▶ target::Target
 //!  Target ──cells::blit (ramp | half | braille | overdraw)──▶ cells::Grid
-//!  Grid ──encode::text──▶ bytes
+//!  Grid ──encode::{text, ansi, json} | encode::diff──▶ bytes (headless | term)
 //! ```
 //!
 //! Start with [`raster::line`] (Bresenham), then [`raster::scanline`]
-//! (the classic fill) and [`raster::exact`] (the watertight one); the
-//! `fill-rules` demo ([`demo::figures2d`]) shows the difference.
+//! (the classic fill) and [`raster::exact`] (the watertight one), then
+//! [`cull`], [`clip`] and [`shade`]; [`pipeline`] puts them together for
+//! one frame. The `demo` figures ([`demo`]) show each stage on its own.
 
 pub mod camera;
 pub mod cells;

@@ -75,16 +75,21 @@ impl Plan {
         let all_zero = |v: [f32; 3]| v.iter().all(|&x| x == 0.0);
 
         let term = |on_flag: bool, name: &str, zero: bool, light_zero: bool| -> (bool, String) {
+            let k = match name {
+                "ambient" => "ka",
+                "diffuse" => "kd",
+                _ => "ks",
+            };
             if !lit {
                 (false, "wireframe: no lighting".into())
             } else if !on_flag {
                 (false, format!("--terms leaves {name} out"))
             } else if zero {
-                (false, format!("every material has {name} coefficient 0"))
+                (false, format!("every material has {k} = 0"))
             } else if light_zero {
                 (false, format!("the light's {name} intensity is 0"))
             } else {
-                (true, "on".into())
+                (true, format!("a material has {k} > 0"))
             }
         };
         let l = &scene.light;

@@ -169,7 +169,7 @@ fn plans_for_representative_scenes() {
     assert!(
         f.plan
             .explain()
-            .contains("specular:              off — every material has specular coefficient 0")
+            .contains("specular:              off — every material has ks = 0")
     );
 
     let (_, f) = frame(&cube, &opts(Shading::Wireframe), 20, 10);
