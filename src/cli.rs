@@ -5,9 +5,11 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
+use crate::bench::report::BenchFormat;
 use crate::cells::blit::Blit;
 use crate::demo::Demo;
 use crate::encode::Format;
+use crate::plan::Force;
 use crate::raster::RasterMode;
 use crate::shade::{Shading, Terms};
 
@@ -32,6 +34,29 @@ pub enum Command {
     Render(RenderArgs),
     /// Reproduce one of the report's figures.
     Demo(DemoArgs),
+    /// What accuracy costs in time: the raster × shading × aa grid, or one
+    /// setup timed with --frames.
+    Bench(BenchArgs),
+}
+
+/// `cellrast bench`.
+#[derive(Debug, Args, Clone)]
+pub struct BenchArgs {
+    /// The scene (grid mode: replaces the built-in scenes) and settings.
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// A short run (within 20 seconds).
+    #[arg(long)]
+    pub quick: bool,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = BenchFormat::Table)]
+    pub format: BenchFormat,
+    /// Grid size in cells, WxH.
+    #[arg(long, value_parser = parse_size, default_value = "80x24")]
+    pub size: (u32, u32),
+    /// Time this one setup over N frames instead of running the grid.
+    #[arg(long)]
+    pub frames: Option<u32>,
 }
 
 /// What to draw and how: shared by `spin`, `render` and `bench`.
@@ -77,6 +102,29 @@ pub struct SceneArgs {
     /// Draw the culled triangles' edges (red, `·`) over the frame.
     #[arg(long)]
     pub show_culled: bool,
+    /// Compute effects the plan would skip (to measure what skipping
+    /// saves): a subset of depth,geometry,attenuation,terms.
+    #[arg(long, value_parser = parse_force, value_name = "EFFECTS")]
+    pub force: Option<Force>,
+}
+
+/// Parse `--force depth,geometry,attenuation,terms`.
+pub fn parse_force(s: &str) -> Result<Force, String> {
+    let mut f = Force::default();
+    for w in s.split(',').map(str::trim) {
+        match w {
+            "depth" => f.depth_test = true,
+            "geometry" => f.per_sample_geometry = true,
+            "attenuation" => f.attenuation = true,
+            "terms" => f.zero_terms = true,
+            _ => {
+                return Err(format!(
+                    "expected a subset of depth,geometry,attenuation,terms, got {w:?}"
+                ));
+            }
+        }
+    }
+    Ok(f)
 }
 
 /// `cellrast spin`.

@@ -151,7 +151,7 @@ pub fn resolve(args: &SceneArgs, env: &Env, interactive: bool) -> Result<Resolve
             CulledView::Hidden
         },
         rotate: args.rotate.unwrap_or([0.0; 3]),
-        force: Default::default(),
+        force: args.force.unwrap_or_default(),
     };
     Ok(Resolved {
         scene,

@@ -17,6 +17,7 @@
 //! [`cull`], [`clip`] and [`shade`]; [`pipeline`] puts them together for
 //! one frame. The `demo` figures ([`demo`]) show each stage on its own.
 
+pub mod bench;
 pub mod camera;
 pub mod cells;
 pub mod cli;
@@ -31,6 +32,7 @@ pub mod mesh;
 pub mod pipeline;
 pub mod plan;
 pub mod raster;
+pub mod reference;
 pub mod scene;
 pub mod shade;
 pub mod target;

@@ -7,8 +7,9 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
+use cellrast::bench::{self, report};
 use cellrast::cells::palette;
-use cellrast::cli::{Cli, Command, DemoArgs, RenderArgs, SpinArgs};
+use cellrast::cli::{BenchArgs, Cli, Command, DemoArgs, RenderArgs, SpinArgs};
 use cellrast::config::{self, Env};
 use cellrast::demo::{self, Layout};
 use cellrast::headless;
@@ -20,6 +21,7 @@ fn main() -> ExitCode {
         Some(Command::Demo(args)) => run_demo(&args, &env),
         Some(Command::Render(args)) => run_render(&args, &env),
         Some(Command::Spin(args)) => run_spin(&args, &env),
+        Some(Command::Bench(args)) => run_bench(&args, &env),
         None => run_spin(&cli.spin, &env),
     };
     match result {
@@ -94,5 +96,39 @@ fn run_demo(args: &DemoArgs, env: &Env) -> anyhow::Result<()> {
 fn run_spin(args: &SpinArgs, env: &Env) -> anyhow::Result<()> {
     let resolved = config::resolve(&args.scene, env, true)?;
     cellrast::term::run(&resolved, args.fps, args.record.as_deref())?;
+    Ok(())
+}
+
+fn run_bench(args: &BenchArgs, env: &Env) -> anyhow::Result<()> {
+    let resolved = config::resolve(&args.scene, env, false)?;
+    let mut out = std::io::stdout().lock();
+    if let Some(frames) = args.frames {
+        let single = bench::run_single(&resolved, args.size, frames)?;
+        bench::print(&mut out, &report::single(&single, args.format))?;
+        return Ok(());
+    }
+    let s = &args.scene;
+    let scenes = if s.scene.is_some() || s.mesh.is_some() {
+        let name = s.mesh.clone().unwrap_or_else(|| "scene".into());
+        vec![bench::BenchScene {
+            name,
+            scene: resolved.scene.clone(),
+            meshes: resolved.meshes.clone(),
+        }]
+    } else {
+        bench::builtin_scenes()?
+    };
+    let effort = if args.quick {
+        bench::Effort::QUICK
+    } else {
+        bench::Effort::FULL
+    };
+    let rep = bench::run_grid(&scenes, &resolved.opts, args.size, &effort)?;
+    let text = match args.format {
+        report::BenchFormat::Table => report::table(&rep),
+        report::BenchFormat::Csv => report::csv(&rep),
+        report::BenchFormat::Json => report::json(&rep),
+    };
+    bench::print(&mut out, &text)?;
     Ok(())
 }

@@ -62,6 +62,9 @@ pub struct Force {
     pub per_sample_geometry: bool,
     /// Evaluate attenuation per sample even when it is constant.
     pub attenuation: bool,
+    /// Evaluate every requested term even where all coefficients (or the
+    /// light's intensity) are zero.
+    pub zero_terms: bool,
 }
 
 impl Plan {
@@ -84,9 +87,9 @@ impl Plan {
                 (false, "wireframe: no lighting".into())
             } else if !on_flag {
                 (false, format!("--terms leaves {name} out"))
-            } else if zero {
+            } else if zero && !force.zero_terms {
                 (false, format!("every material has {k} = 0"))
-            } else if light_zero {
+            } else if light_zero && !force.zero_terms {
                 (false, format!("the light's {name} intensity is 0"))
             } else {
                 (true, format!("a material has {k} > 0"))

@@ -6,6 +6,7 @@
 
 mod common;
 
+mod bench;
 mod bresenham;
 mod cli;
 mod demos;

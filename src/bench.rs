@@ -1,0 +1,497 @@
+//! `cellrast bench`: what accuracy costs in time.
+//!
+//! Input: benchmark scenes (built in, or the user's `--scene`/`--mesh`)
+//! and a grid size. Output: for every raster × shading × `--aa` setting the
+//! median render time per frame (single thread, after a warm-up) and its
+//! error against the [`reference`](crate::reference) renderer on the cell
+//! grid; plus what each effect the plan skips would cost if forced on.
+//! [`report`] formats the result as a table with a scatter plot, CSV or
+//! JSON. With `--frames N` it times one setup instead (render and encode
+//! separately), for comparisons with other renderers.
+
+pub mod report;
+
+use std::io::{IsTerminal, Write};
+use std::time::Instant;
+
+use crate::cells::blit::Blit;
+use crate::config::Resolved;
+use crate::encode::diff::DiffEncoder;
+use crate::error::Error;
+use crate::mesh::Mesh;
+use crate::pipeline::{RenderOptions, Renderer};
+use crate::plan::Force;
+use crate::raster::RasterMode;
+use crate::reference::{self, CellError};
+use crate::scene::{Camera, Material, Object, Scene};
+use crate::shade::Shading;
+
+/// One scene of the grid.
+#[derive(Clone, Debug)]
+pub struct BenchScene {
+    /// Short name for the table.
+    pub name: String,
+    /// The scene.
+    pub scene: Scene,
+    /// Its meshes.
+    pub meshes: Vec<Mesh>,
+}
+
+/// The built-in scenes: a cube with a sharp highlight on flat faces, a
+/// coarse smooth sphere (where Gouraud misses highlights), a thin torus
+/// (slivers and small triangles).
+pub fn builtin_scenes() -> Result<Vec<BenchScene>, Error> {
+    let make = |name: &str, mesh: &str, rotation: [f32; 3], shininess: f32, distance: f32| {
+        let scene = Scene {
+            camera: Camera {
+                position: [0.0, 0.0, distance],
+                ..Camera::default()
+            },
+            objects: vec![Object {
+                mesh: mesh.into(),
+                rotation,
+                material: Material {
+                    shininess,
+                    ..Material::default()
+                },
+                ..Object::default()
+            }],
+            ..Scene::default()
+        };
+        let meshes = scene.load_meshes()?;
+        Ok::<_, Error>(BenchScene {
+            name: name.into(),
+            scene,
+            meshes,
+        })
+    };
+    Ok(vec![
+        make("cube", "cube", [25.0, 35.0, 0.0], 64.0, 4.5)?,
+        make("sphere", "sphere:12x6", [0.0, 10.0, 0.0], 48.0, 3.2)?,
+        make("torus", "torus:48x12", [60.0, 0.0, 0.0], 32.0, 2.6)?,
+    ])
+}
+
+/// A scene the plan can simplify a lot: a matte (ks = 0) smooth sphere
+/// in parallel light under an orthographic camera. Only for the savings.
+pub fn plan_scene() -> Result<BenchScene, Error> {
+    use crate::scene::{Light, LightKind, Projection};
+    let scene = Scene {
+        camera: Camera {
+            projection: Projection::Orthographic,
+            height: 2.4,
+            ..Camera::default()
+        },
+        light: Light {
+            kind: LightKind::Directional,
+            ..Light::default()
+        },
+        objects: vec![Object {
+            mesh: "sphere:48x24".into(),
+            material: Material {
+                specular: [0.0; 3],
+                ..Material::default()
+            },
+            ..Object::default()
+        }],
+        ..Scene::default()
+    };
+    let meshes = scene.load_meshes()?;
+    Ok(BenchScene {
+        name: "matte".into(),
+        scene,
+        meshes,
+    })
+}
+
+/// One measured setting.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Row {
+    /// Scene name.
+    pub scene: String,
+    /// Rasterizer.
+    pub raster: RasterMode,
+    /// Shading mode.
+    pub shading: Shading,
+    /// Samples per sample position per axis.
+    pub aa: u32,
+    /// Median render time per frame.
+    pub ms_per_frame: f64,
+    /// Mean absolute luma difference from the reference.
+    pub luma_mae: f64,
+    /// Largest luma difference.
+    pub luma_max: f64,
+    /// Fraction of cells with another glyph than the reference's.
+    pub glyph_mismatch: f64,
+    /// No other setting of this scene is both faster and closer (by glyph
+    /// mismatch, then luma error).
+    pub pareto: bool,
+}
+
+/// What a skipped effect would cost if computed anyway.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Saving {
+    /// Scene name.
+    pub scene: String,
+    /// The effect forced on.
+    pub effect: String,
+    /// Median ms per frame as planned.
+    pub planned_ms: f64,
+    /// Median ms per frame with the effect forced on.
+    pub forced_ms: f64,
+}
+
+/// The whole grid.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Report {
+    /// Grid size in cells.
+    pub size: (u32, u32),
+    /// The blitter.
+    pub blit: Blit,
+    /// Every setting.
+    pub rows: Vec<Row>,
+    /// Plan savings.
+    pub savings: Vec<Saving>,
+}
+
+/// How much work a run does.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Effort {
+    /// Untimed frames first.
+    pub warmup: u32,
+    /// Timed frames (the median is reported).
+    pub frames: u32,
+    /// Animation times at which the error is measured.
+    pub error_times: &'static [f32],
+}
+
+impl Effort {
+    /// `--quick`: within 20 s on a 2-core machine.
+    pub const QUICK: Effort = Effort {
+        warmup: 5,
+        frames: 40,
+        error_times: &[0.0],
+    };
+    /// The full run: well under a minute here.
+    pub const FULL: Effort = Effort {
+        warmup: 30,
+        frames: 600,
+        error_times: &[0.0, 0.4, 0.9],
+    };
+}
+
+/// The animation clock of the timed frames.
+const FPS: f32 = 60.0;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    if v.is_empty() { 0.0 } else { v[v.len() / 2] }
+}
+
+/// Median ms per frame of rendering `frames` frames after `warmup`.
+pub fn time_render(
+    s: &BenchScene,
+    opts: &RenderOptions,
+    size: (u32, u32),
+    effort: &Effort,
+) -> Result<f64, Error> {
+    let mut r = Renderer::new(size.0, size.1, opts)?;
+    for i in 0..effort.warmup {
+        r.render(&s.scene, &s.meshes, i as f32 / FPS, opts)?;
+    }
+    let mut times = Vec::with_capacity(effort.frames as usize);
+    for i in 0..effort.frames {
+        let t0 = Instant::now();
+        r.render(&s.scene, &s.meshes, i as f32 / FPS, opts)?;
+        times.push(t0.elapsed().as_secs_f64() * 1e3);
+    }
+    Ok(median(times))
+}
+
+/// Mean error over the effort's times against precomputed references.
+fn error(
+    s: &BenchScene,
+    opts: &RenderOptions,
+    size: (u32, u32),
+    at: &[f32],
+    refs: &[crate::cells::Grid],
+) -> Result<CellError, Error> {
+    let mut r = Renderer::new(size.0, size.1, opts)?;
+    let mut sum = CellError::default();
+    let times = refs.len().max(1) as f64;
+    for (&t, reference) in at.iter().zip(refs) {
+        r.render(&s.scene, &s.meshes, t, opts)?;
+        let e = reference::compare(r.grid(), reference);
+        sum.luma_mae += e.luma_mae / times;
+        sum.luma_max = sum.luma_max.max(e.luma_max);
+        sum.glyph_mismatch += e.glyph_mismatch / times;
+    }
+    Ok(sum)
+}
+
+/// Run the accuracy/time grid.
+pub fn run_grid(
+    scenes: &[BenchScene],
+    base: &RenderOptions,
+    size: (u32, u32),
+    effort: &Effort,
+) -> Result<Report, Error> {
+    let progress = std::io::stderr().is_terminal();
+    let settings: Vec<(RasterMode, Shading, u32)> = [RasterMode::Scanline, RasterMode::Exact]
+        .into_iter()
+        .flat_map(|r| {
+            [Shading::Flat, Shading::Gouraud, Shading::Phong]
+                .into_iter()
+                .flat_map(move |s| [1, 2, 4].map(|aa| (r, s, aa)))
+        })
+        .collect();
+    let total = scenes.len() * settings.len();
+    let mut rows = Vec::new();
+    let mut savings = Vec::new();
+    for (si, s) in scenes.iter().enumerate() {
+        let ref_opts = RenderOptions {
+            shading: Shading::Phong,
+            ..base.clone()
+        };
+        let refs = effort.error_times[..]
+            .iter()
+            .map(|&t| {
+                reference::render(
+                    &s.scene,
+                    &s.meshes,
+                    t,
+                    &ref_opts,
+                    size.0,
+                    size.1,
+                    reference::SAMPLES,
+                )
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        for (k, &(raster, shading, aa)) in settings.iter().enumerate() {
+            if progress {
+                eprint!(
+                    "\r\x1b[K[{}/{total}] {} {} {} aa {aa}",
+                    si * settings.len() + k + 1,
+                    s.name,
+                    raster.name(),
+                    shading.name()
+                );
+            }
+            let opts = RenderOptions {
+                raster,
+                shading,
+                aa,
+                ..base.clone()
+            };
+            let ms = time_render(s, &opts, size, effort)?;
+            let e = error(s, &opts, size, effort.error_times, &refs)?;
+            rows.push(Row {
+                scene: s.name.clone(),
+                raster,
+                shading,
+                aa,
+                ms_per_frame: ms,
+                luma_mae: e.luma_mae,
+                luma_max: e.luma_max,
+                glyph_mismatch: e.glyph_mismatch,
+                pareto: false,
+            });
+        }
+        savings.extend(plan_savings(s, &saving_opts(base), SAVINGS_SIZE, effort)?);
+    }
+    if scenes.len() > 1 {
+        savings.extend(plan_savings(
+            &plan_scene()?,
+            &saving_opts(base),
+            SAVINGS_SIZE,
+            effort,
+        )?);
+    }
+    if progress {
+        eprint!("\r\x1b[K");
+    }
+    mark_pareto(&mut rows);
+    Ok(Report {
+        size,
+        blit: base.blit,
+        rows,
+        savings,
+    })
+}
+
+/// The grid the plan savings are measured on: the interactive mode's
+/// 200×60 half blocks, where per-sample work dominates.
+pub const SAVINGS_SIZE: (u32, u32) = (200, 60);
+
+fn saving_opts(base: &RenderOptions) -> RenderOptions {
+    RenderOptions {
+        blit: Blit::Half,
+        ..base.clone()
+    }
+}
+
+/// Median ms per frame of two settings, rendered at the same animation
+/// times in alternating order, so drift in the machine's speed and the
+/// scene's own variation hit both alike.
+fn time_pair(
+    s: &BenchScene,
+    a: &RenderOptions,
+    b: &RenderOptions,
+    size: (u32, u32),
+    effort: &Effort,
+) -> Result<(f64, f64), Error> {
+    let mut ra = Renderer::new(size.0, size.1, a)?;
+    let mut rb = Renderer::new(size.0, size.1, b)?;
+    for i in 0..effort.warmup {
+        ra.render(&s.scene, &s.meshes, i as f32 / FPS, a)?;
+        rb.render(&s.scene, &s.meshes, i as f32 / FPS, b)?;
+    }
+    let (mut ta, mut tb) = (Vec::new(), Vec::new());
+    // Both at the same animation times, in alternating order.
+    for i in 0..effort.frames {
+        let t = i as f32 / FPS;
+        for first in [i % 2 == 0, i % 2 != 0] {
+            let (r, o, v) = if first {
+                (&mut ra, a, &mut ta)
+            } else {
+                (&mut rb, b, &mut tb)
+            };
+            let t0 = Instant::now();
+            r.render(&s.scene, &s.meshes, t, o)?;
+            v.push(t0.elapsed().as_secs_f64() * 1e3);
+        }
+    }
+    Ok((median(ta), median(tb)))
+}
+
+/// Time the scene's own setting as planned and with each skippable effect
+/// forced on.
+fn plan_savings(
+    s: &BenchScene,
+    base: &RenderOptions,
+    size: (u32, u32),
+    effort: &Effort,
+) -> Result<Vec<Saving>, Error> {
+    let forces = [
+        (
+            "depth test",
+            Force {
+                depth_test: true,
+                ..Force::default()
+            },
+        ),
+        (
+            "per-sample L and V",
+            Force {
+                per_sample_geometry: true,
+                ..Force::default()
+            },
+        ),
+        (
+            "attenuation",
+            Force {
+                attenuation: true,
+                ..Force::default()
+            },
+        ),
+        (
+            "zero-coefficient terms",
+            Force {
+                zero_terms: true,
+                ..Force::default()
+            },
+        ),
+    ];
+    let meshes = &s.meshes;
+    let mut out = Vec::new();
+    for (name, force) in forces {
+        let opts = RenderOptions {
+            force,
+            ..base.clone()
+        };
+        // Only effects the plan actually skips for this scene.
+        let skipped = crate::plan::Plan::new(&s.scene, meshes, base.shading, base.terms, Force::default());
+        let forced_plan = crate::plan::Plan::new(&s.scene, meshes, base.shading, base.terms, force);
+        if skipped == forced_plan {
+            continue;
+        }
+        let (planned_ms, forced_ms) = time_pair(s, base, &opts, size, effort)?;
+        out.push(Saving {
+            scene: s.name.clone(),
+            effect: name.into(),
+            planned_ms,
+            forced_ms,
+        });
+    }
+    Ok(out)
+}
+
+/// Mark, per scene, the settings no other setting beats on both time and
+/// error (glyph mismatch, ties broken by luma MAE).
+pub fn mark_pareto(rows: &mut [Row]) {
+    let err = |r: &Row| (r.glyph_mismatch, r.luma_mae);
+    let snapshot = rows.to_vec();
+    for r in rows.iter_mut() {
+        r.pareto = !snapshot.iter().any(|o| {
+            o.scene == r.scene
+                && o.ms_per_frame <= r.ms_per_frame
+                && err(o) <= err(r)
+                && (o.ms_per_frame < r.ms_per_frame || err(o) < err(r))
+        });
+    }
+}
+
+/// One setup timed: render and encode per frame, bytes per frame.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Single {
+    /// Grid size in cells.
+    pub size: (u32, u32),
+    /// Frames timed.
+    pub frames: u32,
+    /// Median render ms per frame (transform … blit).
+    pub ms_per_frame: f64,
+    /// Median encode ms per frame (the interactive diff encoder).
+    pub encode_ms_per_frame: f64,
+    /// Mean bytes per frame the interactive encoder would write.
+    pub bytes_per_frame: f64,
+    /// Triangles per frame.
+    pub triangles: u64,
+}
+
+/// Time one setup over `frames` frames (after a warm-up of 10).
+pub fn run_single(r: &Resolved, size: (u32, u32), frames: u32) -> Result<Single, Error> {
+    if frames == 0 {
+        return Err(Error::invalid("--frames", "must be at least 1"));
+    }
+    let mut renderer = Renderer::new(size.0, size.1, &r.opts)?;
+    let mut enc = DiffEncoder::new(r.color, crate::term::TOLERANCE);
+    for i in 0..10 {
+        renderer.render(&r.scene, &r.meshes, i as f32 / FPS, &r.opts)?;
+    }
+    let (mut render, mut encode, mut bytes, mut tris) = (Vec::new(), Vec::new(), 0usize, 0);
+    for i in 0..frames {
+        let t0 = Instant::now();
+        let info = renderer.render(&r.scene, &r.meshes, i as f32 / FPS, &r.opts)?;
+        let t1 = Instant::now();
+        bytes += enc.encode(renderer.grid()).len();
+        let t2 = Instant::now();
+        render.push((t1 - t0).as_secs_f64() * 1e3);
+        encode.push((t2 - t1).as_secs_f64() * 1e3);
+        tris = info.stats.triangles;
+    }
+    Ok(Single {
+        size,
+        frames,
+        ms_per_frame: median(render),
+        encode_ms_per_frame: median(encode),
+        bytes_per_frame: bytes as f64 / f64::from(frames),
+        triangles: tris,
+    })
+}
+
+/// Write `s` to stdout (a closed pipe is the caller's success).
+pub fn print(out: &mut dyn Write, s: &str) -> Result<(), Error> {
+    out.write_all(s.as_bytes())?;
+    out.flush()?;
+    Ok(())
+}

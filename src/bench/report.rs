@@ -1,0 +1,207 @@
+//! The bench report: a table sorted by time, a scatter plot of error
+//! against time with the Pareto front, the plan's savings; or CSV / JSON.
+//!
+//! Input: a [`Report`] or a [`Single`]. Output: text.
+
+use std::fmt::Write;
+
+use super::{Report, Row, Single};
+
+/// Output format of `cellrast bench`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum BenchFormat {
+    /// Tables and plots for people.
+    #[default]
+    Table,
+    /// One row per setting.
+    Csv,
+    /// One array of rows (or one object for a single setup).
+    Json,
+}
+
+/// Width and height of the scatter plot.
+const PLOT: (usize, usize) = (60, 14);
+
+fn label(r: &Row) -> String {
+    format!("{} {} aa{}", r.raster.name(), r.shading.name(), r.aa)
+}
+
+/// The plot glyph of a row: shading initial, upper case for exact.
+fn mark(r: &Row) -> char {
+    let c = r.shading.name().chars().next().unwrap_or('?');
+    if r.raster == crate::raster::RasterMode::Exact {
+        c.to_ascii_uppercase()
+    } else {
+        c
+    }
+}
+
+/// The table and plot for people.
+#[must_use]
+pub fn table(rep: &Report) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "cellrast bench — {}x{} cells, {} blitter, single thread; error against a 16×16-sample f64 ray-cast reference",
+        rep.size.0,
+        rep.size.1,
+        rep.blit.name()
+    );
+    let mut scenes: Vec<&str> = rep.rows.iter().map(|r| r.scene.as_str()).collect();
+    scenes.dedup();
+    for scene in scenes {
+        let mut rows: Vec<&Row> = rep.rows.iter().filter(|r| r.scene == scene).collect();
+        rows.sort_by(|a, b| a.ms_per_frame.total_cmp(&b.ms_per_frame));
+        let cheapest = rows.first().map_or(1.0, |r| r.ms_per_frame).max(1e-9);
+        let _ = writeln!(s, "\nscene: {scene}");
+        let _ = writeln!(
+            s,
+            "  {:<24} {:>9} {:>7} {:>9} {:>9} {:>9}  pareto",
+            "setting", "ms/frame", "time", "luma MAE", "luma max", "glyphs ≠"
+        );
+        for r in &rows {
+            let _ = writeln!(
+                s,
+                "  {:<24} {:>9.3} {:>6.1}× {:>9.4} {:>9.3} {:>8.1}%  {}",
+                label(r),
+                r.ms_per_frame,
+                r.ms_per_frame / cheapest,
+                r.luma_mae,
+                r.luma_max,
+                r.glyph_mismatch * 100.0,
+                if r.pareto { "◆" } else { "" }
+            );
+        }
+        s.push_str(&plot(&rows));
+        let front: Vec<String> = rows.iter().filter(|r| r.pareto).map(|r| label(r)).collect();
+        let _ = writeln!(s, "  Pareto front: {}", front.join(", "));
+    }
+    if !rep.savings.is_empty() {
+        let _ = writeln!(
+            s,
+            "\nwhat the effect plan saves ({}x{} cells, half blocks; effect forced on vs planned off):",
+            super::SAVINGS_SIZE.0,
+            super::SAVINGS_SIZE.1
+        );
+        for v in &rep.savings {
+            let _ = writeln!(
+                s,
+                "  {:<8} {:<24} planned {:>7.3} ms   forced {:>7.3} ms   ({:+.0}%)",
+                v.scene,
+                v.effect,
+                v.planned_ms,
+                v.forced_ms,
+                (v.forced_ms / v.planned_ms.max(1e-9) - 1.0) * 100.0
+            );
+        }
+    }
+    s
+}
+
+/// Glyph mismatch (y) against time per frame (x, log scale).
+fn plot(rows: &[&Row]) -> String {
+    let (w, h) = PLOT;
+    let (tmin, tmax) = rows.iter().fold((f64::MAX, f64::MIN), |a, r| {
+        (a.0.min(r.ms_per_frame), a.1.max(r.ms_per_frame))
+    });
+    let emax = rows
+        .iter()
+        .map(|r| r.glyph_mismatch)
+        .fold(0.0, f64::max)
+        .max(1e-6);
+    let (lt0, lt1) = (tmin.max(1e-6).ln(), tmax.max(1e-6).ln());
+    let mut canvas = vec![vec![' '; w]; h];
+    let mut place = |r: &Row| {
+        let fx = if lt1 > lt0 {
+            (r.ms_per_frame.max(1e-6).ln() - lt0) / (lt1 - lt0)
+        } else {
+            0.5
+        };
+        let fy = r.glyph_mismatch / emax;
+        let x = ((fx * (w - 1) as f64).round() as usize).min(w - 1);
+        let y = h - 1 - ((fy * (h - 1) as f64).round() as usize).min(h - 1);
+        canvas[y][x] = if r.pareto { '◆' } else { mark(r) };
+    };
+    rows.iter().filter(|r| !r.pareto).for_each(|r| place(r));
+    rows.iter().filter(|r| r.pareto).for_each(|r| place(r));
+    let mut s = String::new();
+    let _ = writeln!(s, "\n  glyphs ≠ {:>5.1}% ┐", emax * 100.0);
+    for row in canvas {
+        let line: String = row.into_iter().collect();
+        let _ = writeln!(s, "                   │{line}");
+    }
+    let _ = writeln!(s, "               0% └{}", "─".repeat(w));
+    let _ = writeln!(
+        s,
+        "                    {:<w2$}{:>8.3} ms/frame (log)",
+        format!("{tmin:.3}"),
+        tmax,
+        w2 = w - 8
+    );
+    let _ = writeln!(
+        s,
+        "                    f g p = flat gouraud phong (scanline), F G P (exact), ◆ Pareto front"
+    );
+    s
+}
+
+/// One line per row with a header.
+#[must_use]
+pub fn csv(rep: &Report) -> String {
+    let mut s =
+        String::from("scene,raster,shading,aa,ms_per_frame,luma_mae,luma_max,glyph_mismatch,pareto\n");
+    for r in &rep.rows {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{:.4},{:.5},{:.4},{:.4},{}",
+            r.scene,
+            r.raster.name(),
+            r.shading.name(),
+            r.aa,
+            r.ms_per_frame,
+            r.luma_mae,
+            r.luma_max,
+            r.glyph_mismatch,
+            r.pareto
+        );
+    }
+    s
+}
+
+/// The rows as one JSON array.
+#[must_use]
+pub fn json(rep: &Report) -> String {
+    let mut s = serde_json::to_string(&rep.rows).unwrap_or_else(|_| "[]".into());
+    s.push('\n');
+    s
+}
+
+/// One setup, for people or machines.
+#[must_use]
+pub fn single(r: &Single, format: BenchFormat) -> String {
+    match format {
+        BenchFormat::Json => serde_json::to_string(r).unwrap_or_default() + "\n",
+        BenchFormat::Csv => format!(
+            "width,height,frames,triangles,ms_per_frame,encode_ms_per_frame,bytes_per_frame\n\
+             {},{},{},{},{:.4},{:.4},{:.0}\n",
+            r.size.0,
+            r.size.1,
+            r.frames,
+            r.triangles,
+            r.ms_per_frame,
+            r.encode_ms_per_frame,
+            r.bytes_per_frame
+        ),
+        BenchFormat::Table => format!(
+            "{}x{} cells, {} triangles, {} frames (median, single thread)\n  render {:.3} ms/frame\n  \
+             encode {:.3} ms/frame\n  {:.0} bytes/frame\n",
+            r.size.0,
+            r.size.1,
+            r.triangles,
+            r.frames,
+            r.ms_per_frame,
+            r.encode_ms_per_frame,
+            r.bytes_per_frame
+        ),
+    }
+}

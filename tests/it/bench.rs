@@ -1,0 +1,147 @@
+//! `cellrast bench` and the reference renderer.
+
+use cellrast::bench::{self, Effort};
+use cellrast::pipeline::{RenderOptions, Renderer};
+use cellrast::raster::RasterMode;
+use cellrast::reference;
+use cellrast::shade::Shading;
+
+use crate::common::{run, stdout_ok};
+
+#[test]
+fn quick_bench_json_has_every_setting_with_its_figures() {
+    let out = stdout_ok(&["bench", "--quick", "--format", "json", "--size", "40x12"]);
+    let rows: Vec<serde_json::Value> = serde_json::from_str(out.trim()).expect("one JSON array");
+    assert_eq!(rows.len(), 3 * 2 * 3 * 3, "3 scenes × raster × shading × aa");
+    for r in &rows {
+        for k in [
+            "scene",
+            "raster",
+            "shading",
+            "aa",
+            "ms_per_frame",
+            "luma_mae",
+            "luma_max",
+            "glyph_mismatch",
+        ] {
+            assert!(!r[k].is_null(), "{k} in {r}");
+        }
+        let g = r["glyph_mismatch"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&g));
+        assert!(r["ms_per_frame"].as_f64().unwrap() > 0.0);
+    }
+    // Every scene has a Pareto front, and its cheapest setting is on it.
+    for scene in ["cube", "sphere", "torus"] {
+        let of: Vec<&serde_json::Value> = rows.iter().filter(|r| r["scene"] == scene).collect();
+        let cheapest = of
+            .iter()
+            .min_by(|a, b| {
+                a["ms_per_frame"]
+                    .as_f64()
+                    .partial_cmp(&b["ms_per_frame"].as_f64())
+                    .unwrap()
+            })
+            .unwrap();
+        assert_eq!(cheapest["pareto"], true, "{scene}");
+    }
+}
+
+#[test]
+fn quick_bench_table_and_csv() {
+    let t = stdout_ok(&["bench", "--quick", "--size", "30x10", "--mesh", "sphere:8x4"]);
+    assert!(t.contains("Pareto front:") && t.contains("ms/frame (log)"), "{t}");
+    let c = stdout_ok(&[
+        "bench", "--quick", "--size", "30x10", "--mesh", "cube", "--format", "csv",
+    ]);
+    let lines: Vec<&str> = c.lines().collect();
+    assert!(lines[0].starts_with("scene,raster,shading,aa,ms_per_frame,luma_mae,luma_max,glyph_mismatch"));
+    assert_eq!(lines.len(), 1 + 18);
+}
+
+#[test]
+fn one_setup_reports_render_and_encode_separately() {
+    let out = stdout_ok(&[
+        "bench",
+        "--mesh",
+        "torus:16x8",
+        "--size",
+        "40x12",
+        "--blit",
+        "half",
+        "--frames",
+        "5",
+        "--format",
+        "json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert!(v["ms_per_frame"].as_f64().unwrap() > 0.0);
+    assert!(v["encode_ms_per_frame"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["triangles"], 256);
+    assert_eq!(run(&["bench", "--frames", "0"]).status.code(), Some(2));
+}
+
+#[test]
+fn the_reference_agrees_with_high_quality_and_ranks_the_settings() {
+    let scenes = bench::builtin_scenes().unwrap();
+    let sphere = &scenes[1];
+    let (w, h) = (40, 14);
+    let base = RenderOptions::default();
+    let reference = reference::render(
+        &sphere.scene,
+        &sphere.meshes,
+        0.0,
+        &base,
+        w,
+        h,
+        reference::SAMPLES,
+    )
+    .unwrap();
+    let err = |shading, aa| {
+        let o = RenderOptions {
+            shading,
+            aa,
+            raster: RasterMode::Exact,
+            ..base.clone()
+        };
+        let mut r = Renderer::new(w, h, &o).unwrap();
+        r.render(&sphere.scene, &sphere.meshes, 0.0, &o).unwrap();
+        reference::compare(r.grid(), &reference)
+    };
+    let best = err(Shading::Phong, 4);
+    assert!(best.glyph_mismatch < 0.03 && best.luma_mae < 0.002, "{best:?}");
+    // On a coarse sphere, per-sample Phong is closer than Gouraud, and
+    // Gouraud than flat; more samples are closer than fewer.
+    let (p, g, f) = (
+        err(Shading::Phong, 1),
+        err(Shading::Gouraud, 1),
+        err(Shading::Flat, 1),
+    );
+    assert!(
+        p.luma_mae < g.luma_mae && g.luma_mae < f.luma_mae,
+        "{p:?} {g:?} {f:?}"
+    );
+    assert!(best.luma_mae < p.luma_mae);
+    // The reference is not the pipeline: it differs from every setting.
+    assert!(best.luma_mae > 0.0);
+}
+
+#[test]
+fn pareto_marking() {
+    use cellrast::bench::{Row, mark_pareto};
+    let row = |ms, g| Row {
+        scene: "s".into(),
+        raster: RasterMode::Exact,
+        shading: Shading::Phong,
+        aa: 1,
+        ms_per_frame: ms,
+        luma_mae: g,
+        luma_max: 0.0,
+        glyph_mismatch: g,
+        pareto: false,
+    };
+    let mut rows = vec![row(1.0, 0.5), row(2.0, 0.2), row(3.0, 0.3), row(4.0, 0.1)];
+    mark_pareto(&mut rows);
+    let front: Vec<bool> = rows.iter().map(|r| r.pareto).collect();
+    assert_eq!(front, [true, true, false, true]);
+    let _ = Effort::QUICK;
+}
