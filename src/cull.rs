@@ -8,10 +8,21 @@
 //! along `d`: visible iff `n · d < 0`. Exactly 0 (edge-on) and NaN are
 //! culled. Cost: one dot product per triangle, before any clipping or
 //! rasterization.
+//!
+//! [`visible_on_screen`] evaluates the same rule on the rasterizer's own
+//! snapped coordinates: for a triangle in front of the eye, `n · (eye − p)`
+//! has the sign of its projected area (the determinant of the projection),
+//! and the exact fixed-point area is that sign without rounding. The
+//! pipeline uses it for every triangle that needs no clipping, so a
+//! triangle is culled or drawn by one decision made on the coordinates it
+//! is drawn with: a closed mesh cannot crack along its silhouette because
+//! two float computations disagreed. Triangles that cross a clip plane
+//! (where the projected area means nothing) use [`visible`].
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 use crate::camera::Eye;
+use crate::raster::exact;
 
 /// Whether a face with normal `n` through point `p` faces the eye.
 #[must_use]
@@ -23,9 +34,49 @@ pub fn visible(eye: Eye, n: Vec3, p: Vec3) -> bool {
     }
 }
 
+/// Whether a projected triangle faces the eye, decided on the exact
+/// rasterizer's snapped fixed-point coordinates (sample space, y down):
+/// front faces are counter-clockwise in NDC, so clockwise on the screen.
+/// Zero area (edge-on) and unsnappable vertices are culled.
+#[must_use]
+#[inline]
+pub fn visible_on_screen(a: Vec2, b: Vec2, c: Vec2) -> bool {
+    match (exact::snap(a), exact::snap(b), exact::snap(c)) {
+        (Some(a), Some(b), Some(c)) => {
+            let (u, v) = (b - a, c - a);
+            u.x * v.y - u.y * v.x < 0
+        }
+        _ => false,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn screen_rule_matches_the_world_rule() {
+        use crate::camera;
+        use crate::scene::Camera;
+        let view = camera::view(&Camera::default(), 80, 24, 2.0).unwrap();
+        let project = |p: Vec3| {
+            let c = view.view_proj * p.extend(1.0);
+            Vec2::new((c.x / c.w + 1.0) * 40.0, (1.0 - c.y / c.w) * 12.0)
+        };
+        let cube = crate::mesh::builtin::cube();
+        for &t in &cube.triangles {
+            for rot in [0.3f32, 1.1, 2.5] {
+                let m = glam::Mat3::from_rotation_y(rot) * glam::Mat3::from_rotation_x(rot * 0.7);
+                let p = t.map(|i| m * cube.positions[i as usize]);
+                let n = (p[1] - p[0]).cross(p[2] - p[0]);
+                let world = visible(Eye::At(Vec3::new(0.0, 0.0, 6.0)), n, p[0]);
+                assert_eq!(
+                    world,
+                    visible_on_screen(project(p[0]), project(p[1]), project(p[2]))
+                );
+            }
+        }
+    }
 
     #[test]
     fn facing_edge_on_and_away() {

@@ -103,12 +103,15 @@ pub struct FrameInfo {
 }
 
 /// A mesh vertex after the vertex stage.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug)]
 struct Vert {
     clip: Vec4,
     world: Vec3,
     normal: Vec3,
+    /// Outside which clip planes (0: inside all, `proj` is valid).
     code: u8,
+    /// Screen position, depth and 1/w (only meaningful when `code == 0`).
+    proj: Projected,
 }
 
 /// A renderer for one cell-grid size and blitter: the sample target, the
@@ -247,9 +250,11 @@ impl Renderer {
         })
     }
 
-    /// Transform every vertex once; returns whether any needs clipping.
+    /// Transform (and, inside the clip volume, project) every vertex once;
+    /// returns whether any needs clipping.
     fn vertex_stage(&mut self, mesh: &Mesh, model: Mat4, view: &View, normals: bool) -> bool {
         let vp = view.view_proj * model;
+        let (w, h) = (self.target.width() as f32, self.target.height() as f32);
         // Normals transform by the inverse transpose; a singular model
         // (scale 0) gives zero normals, never NaN.
         let det = model.determinant();
@@ -274,6 +279,7 @@ impl Renderer {
                 world: model.transform_point3(p),
                 normal,
                 code,
+                proj: project(clip, w, h),
             });
         }
         any != 0
@@ -282,7 +288,14 @@ impl Renderer {
     fn triangle(&mut self, ctx: &TriContext, tri: [u32; 3], stats: &mut Stats, counters: &mut Counters) {
         let v = tri.map(|i| self.verts[i as usize]);
         let face = (v[1].world - v[0].world).cross(v[2].world - v[0].world);
-        let visible = cull::visible(ctx.view.eye, face, v[0].world);
+        let code = v[0].code | v[1].code | v[2].code;
+        // One decision, on the coordinates the triangle is drawn with
+        // (see `cull`); the world-space rule where clipping is needed.
+        let visible = if code == 0 {
+            cull::visible_on_screen(v[0].proj.screen, v[1].proj.screen, v[2].proj.screen)
+        } else {
+            cull::visible(ctx.view.eye, face, v[0].world)
+        };
         let clips = v.map(|x| x.clip);
         if !visible {
             stats.culled += 1;
@@ -322,7 +335,6 @@ impl Renderer {
             }
         }
 
-        let code = v[0].code | v[1].code | v[2].code;
         if code != 0 {
             stats.clipped += 1;
             if v[0].code & v[1].code & v[2].code != 0 {
@@ -331,36 +343,30 @@ impl Renderer {
             let mut poly = std::mem::take(&mut self.poly);
             if clip::clip_triangle(&corners, &mut poly, &mut self.scratch) {
                 stats.drawn += 1;
+                let (w, h) = (self.target.width() as f32, self.target.height() as f32);
                 for k in 1..poly.len() - 1 {
-                    self.draw(ctx, [poly[0], poly[k], poly[k + 1]], face, flat, counters);
+                    let c = [poly[0], poly[k], poly[k + 1]];
+                    let proj = c.map(|x| project(x.clip, w, h));
+                    self.draw(ctx, c, proj, face, flat, counters);
                 }
             }
             self.poly = poly;
         } else {
             stats.drawn += 1;
-            self.draw(ctx, corners, face, flat, counters);
+            self.draw(ctx, corners, v.map(|x| x.proj), face, flat, counters);
         }
     }
 
-    /// Project a clipped triangle and hand it to the shading path.
+    /// Hand a projected triangle to the shading path.
     fn draw(
         &mut self,
         ctx: &TriContext,
         c: [ClipVertex; 3],
+        proj: [Projected; 3],
         face: Vec3,
         flat: Vec3,
         counters: &mut Counters,
     ) {
-        let (w, h) = (self.target.width() as f32, self.target.height() as f32);
-        let proj = c.map(|v| {
-            let inv_w = 1.0 / v.clip.w;
-            let ndc = v.clip.truncate() * inv_w;
-            Projected {
-                screen: Vec2::new((ndc.x + 1.0) * 0.5 * w, (1.0 - ndc.y) * 0.5 * h),
-                z: ndc.z,
-                inv_w,
-            }
-        });
         let depth = ctx.plan.depth_test;
         match ctx.opts.shading {
             Shading::Wireframe => {
@@ -454,6 +460,19 @@ impl Renderer {
             (false, true, false) => go!(false, true, false),
             (false, false, _) => go!(false, false, false),
         }
+    }
+}
+
+/// Divide by w and map NDC to sample coordinates (y down). Only called
+/// for points inside the clip volume, where w ≥ near > 0.
+#[inline]
+fn project(clip: Vec4, w: f32, h: f32) -> Projected {
+    let inv_w = 1.0 / clip.w;
+    let ndc = clip.truncate() * inv_w;
+    Projected {
+        screen: Vec2::new((ndc.x + 1.0) * 0.5 * w, (1.0 - ndc.y) * 0.5 * h),
+        z: ndc.z,
+        inv_w,
     }
 }
 
