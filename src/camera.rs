@@ -63,6 +63,15 @@ pub fn validate(c: &Camera) -> Result<(), Error> {
     if !(finite3(c.position) && finite3(c.target) && finite3(c.up)) {
         return Err(Error::invalid("camera", "position, target and up must be finite"));
     }
+    if (Vec3::from(c.target) - Vec3::from(c.position))
+        .try_normalize()
+        .is_none()
+    {
+        return Err(Error::invalid(
+            "camera.target",
+            "must differ from camera.position",
+        ));
+    }
     if !(c.fov_y.is_finite() && c.fov_y > 0.0 && c.fov_y < 180.0) {
         return Err(Error::invalid(
             "camera.fov_y",

@@ -19,7 +19,7 @@
 //! two float computations disagreed. Triangles that cross a clip plane
 //! (where the projected area means nothing) use [`visible`].
 
-use glam::{Vec2, Vec3};
+use glam::{I64Vec2, Vec2, Vec3};
 
 use crate::camera::Eye;
 use crate::raster::exact;
@@ -42,12 +42,17 @@ pub fn visible(eye: Eye, n: Vec3, p: Vec3) -> bool {
 #[inline]
 pub fn visible_on_screen(a: Vec2, b: Vec2, c: Vec2) -> bool {
     match (exact::snap(a), exact::snap(b), exact::snap(c)) {
-        (Some(a), Some(b), Some(c)) => {
-            let (u, v) = (b - a, c - a);
-            u.x * v.y - u.y * v.x < 0
-        }
+        (Some(a), Some(b), Some(c)) => visible_fixed(a, b, c),
         _ => false,
     }
+}
+
+/// [`visible_on_screen`] for vertices already snapped by [`exact::snap`].
+#[must_use]
+#[inline]
+pub fn visible_fixed(a: I64Vec2, b: I64Vec2, c: I64Vec2) -> bool {
+    let (u, v) = (b - a, c - a);
+    u.x * v.y - u.y * v.x < 0
 }
 
 #[cfg(test)]

@@ -27,6 +27,7 @@ pub mod cull;
 pub mod demo;
 pub mod encode;
 pub mod error;
+pub mod fuzz;
 pub mod headless;
 pub mod mesh;
 pub mod pipeline;

@@ -16,7 +16,7 @@
 pub mod fragment;
 pub mod overlay;
 
-use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+use glam::{I64Vec2, Mat3, Mat4, Vec2, Vec3, Vec4};
 
 use crate::camera::{self, Eye, View};
 use crate::cells::Grid;
@@ -27,7 +27,7 @@ use crate::cull;
 use crate::error::Error;
 use crate::mesh::Mesh;
 use crate::plan::{Force, Plan};
-use crate::raster::{RasterMode, Rasterizer};
+use crate::raster::{RasterMode, Rasterizer, exact};
 use crate::scene::{LightKind, Object, Scene};
 use crate::shade::{Lighting, Shading, Terms, illuminate_dyn};
 use crate::target::Target;
@@ -112,6 +112,8 @@ struct Vert {
     code: u8,
     /// Screen position, depth and 1/w (only meaningful when `code == 0`).
     proj: Projected,
+    /// `proj.screen` snapped to the exact rasterizer's fixed point.
+    fixed: I64Vec2,
 }
 
 /// A renderer for one cell-grid size and blitter: the sample target, the
@@ -274,12 +276,20 @@ impl Renderer {
             } else {
                 Vec3::ZERO
             };
+            let proj = project(clip, w, h);
+            // Inside the guard band the snap always succeeds.
+            let fixed = if code == 0 {
+                exact::snap(proj.screen).unwrap_or(I64Vec2::ZERO)
+            } else {
+                I64Vec2::ZERO
+            };
             self.verts.push(Vert {
                 clip,
                 world: model.transform_point3(p),
                 normal,
                 code,
-                proj: project(clip, w, h),
+                proj,
+                fixed,
             });
         }
         any != 0
@@ -292,7 +302,7 @@ impl Renderer {
         // One decision, on the coordinates the triangle is drawn with
         // (see `cull`); the world-space rule where clipping is needed.
         let visible = if code == 0 {
-            cull::visible_on_screen(v[0].proj.screen, v[1].proj.screen, v[2].proj.screen)
+            cull::visible_fixed(v[0].fixed, v[1].fixed, v[2].fixed)
         } else {
             cull::visible(ctx.view.eye, face, v[0].world)
         };
@@ -347,13 +357,14 @@ impl Renderer {
                 for k in 1..poly.len() - 1 {
                     let c = [poly[0], poly[k], poly[k + 1]];
                     let proj = c.map(|x| project(x.clip, w, h));
-                    self.draw(ctx, c, proj, face, flat, counters);
+                    self.draw(ctx, c, proj, None, face, flat, counters);
                 }
             }
             self.poly = poly;
         } else {
             stats.drawn += 1;
-            self.draw(ctx, corners, v.map(|x| x.proj), face, flat, counters);
+            let fixed = v.map(|x| x.fixed);
+            self.draw(ctx, corners, v.map(|x| x.proj), Some(fixed), face, flat, counters);
         }
     }
 
@@ -363,6 +374,7 @@ impl Renderer {
         ctx: &TriContext,
         c: [ClipVertex; 3],
         proj: [Projected; 3],
+        fixed: Option<[I64Vec2; 3]>,
         face: Vec3,
         flat: Vec3,
         counters: &mut Counters,
@@ -383,22 +395,33 @@ impl Renderer {
                     }
                 }
             }
-            Shading::Flat => self.fill(proj, &Flat(flat), depth, counters),
-            Shading::Gouraud => self.fill(proj, &Gouraud(c.map(|v| v.color)), depth, counters),
-            Shading::Phong => self.phong(ctx, &c, proj, face, depth, counters),
+            Shading::Flat => self.fill(proj, fixed, &Flat(flat), depth, counters),
+            Shading::Gouraud => self.fill(proj, fixed, &Gouraud(c.map(|v| v.color)), depth, counters),
+            Shading::Phong => self.phong(ctx, &c, proj, fixed, face, depth, counters),
         }
     }
 
-    fn fill<S: SampleShader>(&mut self, proj: [Projected; 3], s: &S, depth: bool, counters: &mut Counters) {
+    fn fill<S: SampleShader>(
+        &mut self,
+        proj: [Projected; 3],
+        fixed: Option<[I64Vec2; 3]>,
+        s: &S,
+        depth: bool,
+        counters: &mut Counters,
+    ) {
         let t = &mut self.target;
         let screen = proj.map(|p| p.screen);
-        if depth {
-            self.raster
-                .fill(screen, |sp| write_span::<S, true>(t, sp, &proj, s, counters));
-        } else {
-            self.raster
-                .fill(screen, |sp| write_span::<S, false>(t, sp, &proj, s, counters));
-        }
+        let r = &mut self.raster;
+        match (fixed, depth) {
+            (Some(f), true) => {
+                r.fill_snapped(f, screen, |sp| write_span::<S, true>(t, sp, &proj, s, counters))
+            }
+            (Some(f), false) => {
+                r.fill_snapped(f, screen, |sp| write_span::<S, false>(t, sp, &proj, s, counters))
+            }
+            (None, true) => r.fill(screen, |sp| write_span::<S, true>(t, sp, &proj, s, counters)),
+            (None, false) => r.fill(screen, |sp| write_span::<S, false>(t, sp, &proj, s, counters)),
+        };
     }
 
     fn phong(
@@ -406,6 +429,7 @@ impl Renderer {
         ctx: &TriContext,
         c: &[ClipVertex; 3],
         proj: [Projected; 3],
+        fixed: Option<[I64Vec2; 3]>,
         face: Vec3,
         depth: bool,
         counters: &mut Counters,
@@ -446,7 +470,7 @@ impl Renderer {
                     per_sample_v: plan.per_sample_view_dir,
                     per_sample_att: plan.attenuation,
                 };
-                self.fill(proj, &shader, depth, counters)
+                self.fill(proj, fixed, &shader, depth, counters)
             }};
         }
         let t = plan.terms;

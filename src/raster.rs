@@ -19,7 +19,7 @@ pub mod exact;
 pub mod line;
 pub mod scanline;
 
-use glam::{IVec2, Vec2, Vec3};
+use glam::{I64Vec2, IVec2, Vec2, Vec3};
 
 pub use line::{bresenham, bresenham_clipped};
 
@@ -103,6 +103,16 @@ impl Rasterizer {
     pub fn fill(&mut self, v: [Vec2; 3], span: impl FnMut(&Span)) -> bool {
         match self.mode {
             RasterMode::Exact => exact::fill(v, self.width, self.height, span),
+            RasterMode::Scanline => self.scanline.fill(v, self.width, self.height, span),
+        }
+    }
+
+    /// [`Rasterizer::fill`] with the exact rasterizer's snapped vertices
+    /// already computed (`fixed`, from [`exact::snap`]); the scanline
+    /// rasterizer snaps `v` its own way.
+    pub fn fill_snapped(&mut self, fixed: [I64Vec2; 3], v: [Vec2; 3], span: impl FnMut(&Span)) -> bool {
+        match self.mode {
+            RasterMode::Exact => exact::fill_fixed(fixed, self.width, self.height, span),
             RasterMode::Scanline => self.scanline.fill(v, self.width, self.height, span),
         }
     }

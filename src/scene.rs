@@ -9,7 +9,15 @@ pub mod load;
 
 use std::path::{Path, PathBuf};
 
-use serde::Deserialize;
+use serde::{Deserialize, Deserializer};
+
+/// Deserialize exactly three numbers: serde's fixed-size arrays accept a
+/// longer TOML array silently, which would hide a typo.
+fn vec3<'de, D: Deserializer<'de>>(d: D) -> Result<[f32; 3], D::Error> {
+    let v = Vec::<f32>::deserialize(d)?;
+    <[f32; 3]>::try_from(v.as_slice())
+        .map_err(|_| serde::de::Error::custom(format!("expected an array of 3 numbers, got {}", v.len())))
+}
 
 use crate::error::Error;
 use crate::mesh::{Mesh, builtin, obj};
@@ -59,10 +67,13 @@ pub struct Camera {
     /// `perspective` or `orthographic`.
     pub projection: Projection,
     /// Eye position.
+    #[serde(deserialize_with = "vec3")]
     pub position: [f32; 3],
     /// Point looked at.
+    #[serde(deserialize_with = "vec3")]
     pub target: [f32; 3],
     /// Up direction (need not be exactly perpendicular).
+    #[serde(deserialize_with = "vec3")]
     pub up: [f32; 3],
     /// Vertical field of view, degrees (perspective).
     pub fov_y: f32,
@@ -107,16 +118,22 @@ pub struct Light {
     /// `point` or `directional`.
     pub kind: LightKind,
     /// Position of a point light.
+    #[serde(deserialize_with = "vec3")]
     pub position: [f32; 3],
     /// The way a directional light travels (`L = −direction`).
+    #[serde(deserialize_with = "vec3")]
     pub direction: [f32; 3],
     /// `Ia`.
+    #[serde(deserialize_with = "vec3")]
     pub ambient: [f32; 3],
     /// `Id`.
+    #[serde(deserialize_with = "vec3")]
     pub diffuse: [f32; 3],
     /// `Is`.
+    #[serde(deserialize_with = "vec3")]
     pub specular: [f32; 3],
     /// `c0, c1, c2` of `f_att = min(1, 1 / (c0 + c1·d + c2·d²))`.
+    #[serde(deserialize_with = "vec3")]
     pub attenuation: [f32; 3],
 }
 
@@ -141,8 +158,10 @@ pub struct Object {
     /// `cube`, `sphere[:SxT]`, `torus[:MxN]` or a path to an `.obj`.
     pub mesh: String,
     /// World position.
+    #[serde(deserialize_with = "vec3")]
     pub position: [f32; 3],
     /// Degrees about X, then Y, then Z.
+    #[serde(deserialize_with = "vec3")]
     pub rotation: [f32; 3],
     /// Uniform scale.
     pub scale: f32,
@@ -150,6 +169,7 @@ pub struct Object {
     /// (sphere, torus and OBJ files with `vn` are smooth, the cube is not).
     pub smooth: Option<bool>,
     /// Degrees per second about X, Y, Z, for animation.
+    #[serde(deserialize_with = "vec3")]
     pub spin: [f32; 3],
     /// The surface.
     pub material: Material,
@@ -174,12 +194,16 @@ impl Default for Object {
 #[serde(deny_unknown_fields, default)]
 pub struct Material {
     /// Surface colour `c`.
+    #[serde(deserialize_with = "vec3")]
     pub color: [f32; 3],
     /// `ka`.
+    #[serde(deserialize_with = "vec3")]
     pub ambient: [f32; 3],
     /// `kd`.
+    #[serde(deserialize_with = "vec3")]
     pub diffuse: [f32; 3],
     /// `ks`.
+    #[serde(deserialize_with = "vec3")]
     pub specular: [f32; 3],
     /// `α`.
     pub shininess: f32,

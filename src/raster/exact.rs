@@ -96,11 +96,33 @@ fn ceil_div(a: i64, b: i64) -> i64 {
 /// Rasterize one triangle into `width × height` samples, calling `span`
 /// for every row with covered samples. Returns whether it was drawable
 /// (finite, in range, non-zero area); either winding is accepted.
-pub fn fill(v: [Vec2; 3], width: u32, height: u32, mut span: impl FnMut(&Span)) -> bool {
+pub fn fill(v: [Vec2; 3], width: u32, height: u32, span: impl FnMut(&Span)) -> bool {
     let (Some(p0), Some(p1), Some(p2)) = (snap(v[0]), snap(v[1]), snap(v[2])) else {
         return false;
     };
-    let mut p = [p0, p1, p2];
+    fill_fixed([p0, p1, p2], width, height, span)
+}
+
+/// Bounding boxes narrower than this many columns test each sample of a
+/// row directly (additions only) instead of dividing per edge: the same
+/// exact inequality, cheaper for the small triangles of dense meshes.
+const NARROW: i64 = 8;
+
+/// [`fill`] for vertices already snapped by [`snap`] (the pipeline snaps
+/// each vertex once, in its vertex stage).
+pub fn fill_fixed(p: [I64Vec2; 3], width: u32, height: u32, span: impl FnMut(&Span)) -> bool {
+    fill_with(p, width, height, NARROW, span)
+}
+
+/// The fill with the narrow-box threshold as a parameter (tests compare
+/// both row strategies on the same triangles).
+fn fill_with(
+    mut p: [I64Vec2; 3],
+    width: u32,
+    height: u32,
+    narrow_below: i64,
+    mut span: impl FnMut(&Span),
+) -> bool {
     // order[k] = the caller's index of internal vertex k.
     let mut order = [0usize, 1, 2];
     let mut area = cross(p[1] - p[0], p[2] - p[0]);
@@ -134,18 +156,37 @@ pub fn fill(v: [Vec2; 3], width: u32, height: u32, mut span: impl FnMut(&Span)) 
     for (k, e) in edges.iter().enumerate() {
         dbary[order[k]] = (e.ax as f64 * ONE as f64 * inv_area) as f32;
     }
+    let narrow = x_hi - x_lo < narrow_below;
     for y in y_lo..=y_hi {
         let yc = y * ONE + HALF;
         let (mut lo, mut hi) = (x_lo, x_hi);
-        for e in &edges {
-            match e.columns(yc) {
-                Some((a, b)) => {
-                    lo = lo.max(a);
-                    hi = hi.min(b);
+        if narrow {
+            // The covered samples of a row are contiguous (the triangle
+            // is convex): find the first and last by direct tests.
+            let x0c = x_lo * ONE + HALF;
+            let e0 = edges.map(|e| e.value(x0c, yc) + e.bias);
+            let step = edges.map(|e| e.ax * ONE);
+            let inside = |k: i64| (0..3).all(|i| e0[i] + step[i] * k >= 0);
+            let n = x_hi - x_lo;
+            match (0..=n).find(|&k| inside(k)) {
+                Some(first) => {
+                    let last = (first..=n).rev().find(|&k| inside(k)).unwrap_or(first);
+                    lo = x_lo + first;
+                    hi = x_lo + last;
                 }
-                None => {
-                    hi = lo - 1;
-                    break;
+                None => continue,
+            }
+        } else {
+            for e in &edges {
+                match e.columns(yc) {
+                    Some((a, b)) => {
+                        lo = lo.max(a);
+                        hi = hi.min(b);
+                    }
+                    None => {
+                        hi = lo - 1;
+                        break;
+                    }
                 }
             }
         }
@@ -170,4 +211,33 @@ pub fn fill(v: [Vec2; 3], width: u32, height: u32, mut span: impl FnMut(&Span)) 
 
 fn cross(a: I64Vec2, b: I64Vec2) -> i64 {
     a.x * b.y - a.y * b.x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spans(p: [I64Vec2; 3], narrow_below: i64) -> Vec<(u32, u32, u32)> {
+        let mut v = Vec::new();
+        fill_with(p, 40, 30, narrow_below, |s| v.push((s.y, s.x0, s.len)));
+        v
+    }
+
+    #[test]
+    fn direct_tests_and_divisions_find_the_same_spans() {
+        // A small LCG: many triangles of every size, on and off the grid.
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = |m: i64| {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            ((seed >> 33) as i64).rem_euclid(m)
+        };
+        for _ in 0..20_000 {
+            let size = [4, 16, 64, 2400][next(4) as usize];
+            let base = I64Vec2::new(next(48 * 256) - 1024, next(38 * 256) - 1024);
+            let p = [0, 1, 2].map(|_| base + I64Vec2::new(next(size * 64), next(size * 64)));
+            assert_eq!(spans(p, 0), spans(p, i64::MAX), "{p:?}");
+        }
+    }
 }

@@ -183,7 +183,7 @@ shininess = 32.0
         assert_eq!(err("[camera]\nfov_y = 45.0\nbogus = 1\n").0, Some(3));
         let (line, why) = err("[camera]\nposition = [1.0, 2.0]\n");
         assert_eq!(line, Some(2));
-        assert!(why.contains("length"), "{why}");
+        assert!(why.contains("3 numbers"), "{why}");
         assert_eq!(err("[camera]\nfov_y = \"wide\"\n").0, Some(2));
         assert_eq!(err("[camera\n").0, Some(1));
         let (line, why) = err("[camera]\nnear = 1.0\nfar = 0.5\n");

@@ -12,6 +12,7 @@ mod cli;
 mod demos;
 mod encoder;
 mod exact;
+mod hard;
 mod interactive;
 mod interp;
 mod light;

@@ -1,0 +1,4 @@
+//! Fuzz target: raw bytes into `cellrast::fuzz::scene` (see src/fuzz.rs).
+#![no_main]
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| cellrast::fuzz::scene(data));

@@ -1,0 +1,534 @@
+//! The hard cases, each by name (ARCHITECTURE.md lists how each is
+//! handled), plus property tests with adversarial floats and the fuzz
+//! entry points on random bytes.
+
+use cellrast::cells::blit::Blit;
+use cellrast::mesh::{Mesh, builtin};
+use cellrast::pipeline::{FrameInfo, RenderOptions, Renderer};
+use cellrast::raster::{RasterMode, Rasterizer};
+use cellrast::scene::{Object, Scene};
+use cellrast::shade::Shading;
+use glam::{Vec2, Vec3};
+use proptest::prelude::*;
+
+use crate::common::{cases, run};
+
+fn scene_of(n: usize) -> Scene {
+    Scene {
+        objects: vec![
+            Object {
+                spin: [0.0; 3],
+                ..Object::default()
+            };
+            n
+        ],
+        ..Scene::default()
+    }
+}
+
+/// Render `mesh` in the default scene through every shading mode; check
+/// that no sample is NaN and no luma leaves [0, 1].
+fn sane(mesh: Mesh, rotate: [f32; 3]) -> Vec<FrameInfo> {
+    let scene = scene_of(1);
+    let mut infos = Vec::new();
+    for shading in [
+        Shading::Wireframe,
+        Shading::Flat,
+        Shading::Gouraud,
+        Shading::Phong,
+    ] {
+        for raster in [RasterMode::Exact, RasterMode::Scanline] {
+            let opts = RenderOptions {
+                shading,
+                raster,
+                rotate,
+                ..RenderOptions::default()
+            };
+            let mut r = Renderer::new(24, 10, &opts).unwrap();
+            let info = r.render(&scene, std::slice::from_ref(&mesh), 0.0, &opts).unwrap();
+            assert!(r.target().color.iter().all(|c| c.is_finite()), "{shading:?}");
+            assert!(r.target().depth.iter().all(|d| !d.is_nan()));
+            assert!(r.grid().luma.iter().all(|l| (0.0..=1.0).contains(l)));
+            infos.push(info);
+        }
+    }
+    infos
+}
+
+fn soup(points: &[[f32; 3]]) -> Mesh {
+    let positions: Vec<Vec3> = points.iter().map(|&p| Vec3::from(p)).collect();
+    let triangles = (0..positions.len() as u32 / 3)
+        .map(|k| [3 * k, 3 * k + 1, 3 * k + 2])
+        .collect();
+    Mesh {
+        normals: vec![Vec3::Z; positions.len()],
+        positions,
+        triangles,
+        ..Mesh::default()
+    }
+}
+
+fn coverage(tris: &[[Vec2; 3]], w: u32, h: u32) -> Vec<u32> {
+    let mut c = vec![0u32; (w * h) as usize];
+    let mut r = Rasterizer::new(RasterMode::Exact, w, h);
+    for &t in tris {
+        r.fill(t, |s| {
+            (s.x0..s.x0 + s.len).for_each(|x| c[(s.y * w + x) as usize] += 1)
+        });
+    }
+    c
+}
+
+#[test]
+fn hard_zero_area_triangles_draw_nothing() {
+    let collinear = soup(&[[-1.0, -1.0, 0.0], [0.0, 0.0, 0.0], [1.0, 1.0, 0.0]]);
+    let repeated = soup(&[[0.5, 0.5, 0.0], [0.5, 0.5, 0.0], [-0.5, 0.2, 0.0]]);
+    for m in [collinear, repeated] {
+        for info in sane(m, [0.0; 3]) {
+            assert_eq!(info.stats.drawn, 0);
+            assert_eq!(info.stats.samples_shaded, 0);
+        }
+    }
+}
+
+#[test]
+fn hard_slivers_of_1000_to_1_tile_without_cracks() {
+    // A 40×20 rectangle cut into 500 strips of 40×0.04, each split along
+    // its diagonal: 1000 triangles of aspect 1000:1.
+    let mut tris = Vec::new();
+    for k in 0..500 {
+        let (y0, y1) = (k as f32 * 0.04, (k + 1) as f32 * 0.04);
+        let (a, b, c, d) = (
+            Vec2::new(0.0, y0),
+            Vec2::new(40.0, y0),
+            Vec2::new(40.0, y1),
+            Vec2::new(0.0, y1),
+        );
+        tris.push([a, b, c]);
+        tris.push([a, c, d]);
+    }
+    let c = coverage(&tris, 48, 24);
+    for y in 0..24 {
+        for x in 0..48 {
+            let want = u32::from(x < 40 && y < 20);
+            assert_eq!(c[(y * 48 + x) as usize], want, "sample ({x},{y})");
+        }
+    }
+}
+
+#[test]
+fn hard_sub_pixel_triangles_tile_without_cracks() {
+    // A 10×10 square of 0.1-sample quads: 20 000 triangles, most covering
+    // no sample centre, and every centre exactly once.
+    let mut tris = Vec::new();
+    for i in 0..100 {
+        for j in 0..100 {
+            let p = |a: i32, b: i32| Vec2::new(3.0 + (i + a) as f32 * 0.1, 2.0 + (j + b) as f32 * 0.1);
+            tris.push([p(0, 0), p(1, 0), p(1, 1)]);
+            tris.push([p(0, 0), p(1, 1), p(0, 1)]);
+        }
+    }
+    let c = coverage(&tris, 16, 14);
+    for y in 0..14u32 {
+        for x in 0..16u32 {
+            let inside = (3..13).contains(&x) && (2..12).contains(&y);
+            assert_eq!(c[(y * 16 + x) as usize], u32::from(inside), "sample ({x},{y})");
+        }
+    }
+}
+
+#[test]
+fn hard_vertices_on_cell_corners_and_sample_centres() {
+    for offset in [0.0f32, 0.5] {
+        let c = Vec2::new(10.0, 8.0) + Vec2::splat(offset);
+        let rim: Vec<Vec2> = (0..6)
+            .map(|k| {
+                (c + Vec2::from_angle(k as f32 * std::f32::consts::TAU / 6.0) * 6.0).round()
+                    + Vec2::splat(offset)
+            })
+            .collect();
+        let tris: Vec<[Vec2; 3]> = (0..6).map(|k| [c, rim[k], rim[(k + 1) % 6]]).collect();
+        let cov = coverage(&tris, 24, 18);
+        assert!(cov.iter().all(|&n| n <= 1), "offset {offset}");
+        assert_eq!(cov[(8 * 24 + 10) as usize], 1, "the shared centre once");
+    }
+}
+
+#[test]
+fn hard_a_1000_gon_from_obj() {
+    let mut s = String::new();
+    for k in 0..1000 {
+        let a = k as f32 * std::f32::consts::TAU / 1000.0;
+        s.push_str(&format!("v {} {} 0\n", a.cos(), a.sin()));
+    }
+    s.push('f');
+    for k in 1..=1000 {
+        s.push_str(&format!(" {k}"));
+    }
+    s.push('\n');
+    let m = cellrast::mesh::obj::parse(&s, std::path::Path::new("gon.obj")).unwrap();
+    assert_eq!(m.triangles.len(), 998);
+    for info in sane(m, [0.0; 3]) {
+        assert!(info.stats.drawn > 0 || info.stats.samples_shaded == 0);
+    }
+}
+
+#[test]
+fn hard_huge_overflowing_nan_and_infinite_coordinates() {
+    let big = 1e30f32;
+    let cases: Vec<Mesh> = vec![
+        soup(&[[-1.0, -1.0, 0.0], [big, -1.0, 0.0], [0.0, 1.0, 0.0]]),
+        soup(&[[-1.0, -1.0, 0.0], [3.4e38, 3.4e38, 0.0], [0.0, 1.0, 0.0]]),
+        soup(&[[-1.0, -1.0, 0.0], [f32::INFINITY, 0.0, 0.0], [0.0, 1.0, 0.0]]),
+        soup(&[[-1.0, -1.0, 0.0], [1.0, f32::NEG_INFINITY, 0.0], [0.0, 1.0, 0.0]]),
+        soup(&[[f32::NAN, -1.0, 0.0], [1.0, -1.0, 0.0], [0.0, 1.0, 0.0]]),
+        soup(&[[-1.0, -1.0, 0.0], [1.0, -1.0, f32::NAN], [0.0, 1.0, 0.0]]),
+        soup(&[[1e-40, 1e-41, 0.0], [1.0, -1e-42, 0.0], [0.0, 1.0, 1e-39]]), // subnormals
+    ];
+    for m in cases {
+        sane(m, [0.0; 3]);
+    }
+    let mut nan_normals = soup(&[[-1.0, -1.0, 0.0], [1.0, -1.0, 0.0], [0.0, 1.0, 0.0]]);
+    nan_normals.normals = vec![Vec3::NAN, Vec3::INFINITY, Vec3::ZERO];
+    nan_normals.smooth = true;
+    sane(nan_normals, [0.0; 3]);
+    // 1e39 overflows f32 in an OBJ: refused with the line, not rendered.
+    let dir = std::env::temp_dir().join(format!("cellrast-hard-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let obj = dir.join("overflow.obj");
+    std::fs::write(&obj, "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    let out = run(&["render", "--mesh", obj.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("overflow.obj:2"));
+}
+
+#[test]
+fn hard_scale_zero_and_non_finite_rotation_draw_nothing_without_nan() {
+    let scene = Scene {
+        objects: vec![Object {
+            scale: 0.0,
+            spin: [0.0; 3],
+            ..Object::default()
+        }],
+        ..Scene::default()
+    };
+    let meshes = scene.load_meshes().unwrap();
+    let opts = RenderOptions::default();
+    let mut r = Renderer::new(20, 8, &opts).unwrap();
+    let info = r.render(&scene, &meshes, 0.0, &opts).unwrap();
+    assert_eq!(info.stats.samples_shaded, 0);
+    assert!(r.target().color.iter().all(|c| c.is_finite()));
+    let nan_rot = RenderOptions {
+        rotate: [f32::NAN, 0.0, 0.0],
+        ..opts
+    };
+    let info = r.render(&scene_of(1), &meshes, 0.0, &nan_rot).unwrap();
+    assert_eq!(info.stats.samples_shaded, 0);
+}
+
+fn scene_file(name: &str, text: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("cellrast-hard-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+#[test]
+fn hard_cameras_are_handled_or_refused_never_nan() {
+    for (name, text, ok) in [
+        (
+            "eq.toml",
+            "[camera]\nposition = [0.0, 0.0, 0.0]\ntarget = [0.0, 0.0, 0.0]\n",
+            false,
+        ),
+        ("up.toml", "[camera]\nup = [0.0, 0.0, -1.0]\n", true),
+        ("fov0.toml", "[camera]\nfov_y = 0.0\n", false),
+        ("fov180.toml", "[camera]\nfov_y = 180.0\n", false),
+        ("nearfar.toml", "[camera]\nnear = 10.0\nfar = 1.0\n", false),
+        ("nearzero.toml", "[camera]\nnear = 0.0\n", false),
+        (
+            "ortho0.toml",
+            "[camera]\nprojection = \"orthographic\"\nheight = 0.0\n",
+            false,
+        ),
+    ] {
+        let f = scene_file(name, text);
+        let out = run(&["render", "--scene", &f, "--format", "json", "--size", "20x8"]);
+        if ok {
+            assert_eq!(out.status.code(), Some(0), "{name}");
+            assert!(
+                !String::from_utf8_lossy(&out.stdout).contains("null"),
+                "{name}: no NaN in JSON"
+            );
+        } else {
+            assert_eq!(out.status.code(), Some(2), "{name}");
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert!(err.contains(name) && err.lines().count() == 1, "{name}: {err}");
+        }
+    }
+    assert_eq!(run(&["render", "--view-dir", "0,0,0"]).status.code(), Some(2));
+}
+
+#[test]
+fn hard_lights_on_and_behind_the_surface() {
+    for (name, text) in [
+        (
+            "on.toml",
+            "[light]\nposition = [0.0, 0.0, 1.0]\nattenuation = [0.0, 1.0, 0.0]\n",
+        ),
+        (
+            "on-c0.toml",
+            "[light]\nposition = [0.0, 0.0, 1.0]\nattenuation = [0.0, 0.0, 1.0]\n",
+        ),
+        (
+            "behind.toml",
+            "[light]\nkind = \"directional\"\ndirection = [0.0, 0.0, 1.0]\n",
+        ),
+        (
+            "shiny0.toml",
+            "[[object]]\nspin = [0.0, 0.0, 0.0]\n[object.material]\nshininess = 0.0\n",
+        ),
+        (
+            "shiny-huge.toml",
+            "[[object]]\nspin = [0.0, 0.0, 0.0]\n[object.material]\nshininess = 1e30\n",
+        ),
+        (
+            "bright.toml",
+            "[light]\ndiffuse = [5.0, 5.0, 5.0]\n[[object]]\n[object.material]\ncolor = [3.0, 2.0, 9.0]\ndiffuse = [4.0, 4.0, 4.0]\n",
+        ),
+    ] {
+        let f = scene_file(name, text);
+        let out = run(&["render", "--scene", &f, "--format", "json", "--size", "20x8"]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let luma: Vec<f64> = v["luma"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .flat_map(|r| r.as_array().unwrap().iter().map(|l| l.as_f64().unwrap()))
+            .collect();
+        assert!(luma.iter().all(|l| (0.0..=1.0).contains(l)), "{name}");
+        if name == "behind.toml" {
+            // Lit from behind: the front face has only its ambient term.
+            let lit: Vec<f64> = luma.iter().copied().filter(|&l| l > 0.0).collect();
+            let ambient = 0.15 * (0.2126 * 0.25 + 0.7152 * 0.5 + 0.0722 * 1.0);
+            assert!(
+                lit.iter().all(|&l| (l - ambient).abs() < 2e-3),
+                "{lit:?} vs {ambient}"
+            );
+        }
+    }
+    let f = scene_file(
+        "zero-dir.toml",
+        "[light]\nkind = \"directional\"\ndirection = [0.0, 0.0, 0.0]\n",
+    );
+    assert_eq!(run(&["render", "--scene", &f]).status.code(), Some(2));
+}
+
+#[test]
+fn hard_tiny_and_huge_grids() {
+    for size in ["1x1", "2x1", "1x2", "3x1"] {
+        for blit in ["ramp", "half", "braille", "overdraw"] {
+            for shading in ["wireframe", "phong"] {
+                let out = run(&[
+                    "render",
+                    "--size",
+                    size,
+                    "--blit",
+                    blit,
+                    "--shading",
+                    shading,
+                    "--aa",
+                    "4",
+                ]);
+                assert_eq!(out.status.code(), Some(0), "{size} {blit} {shading}");
+            }
+        }
+    }
+    for (size, aa) in [("40000x40000", "1"), ("8000x8000", "4"), ("32768x1", "4")] {
+        let t = std::time::Instant::now();
+        let out = run(&["render", "--size", size, "--aa", aa, "--blit", "half"]);
+        assert_eq!(out.status.code(), Some(2), "{size} aa {aa}");
+        assert!(
+            t.elapsed().as_secs() < 5,
+            "refused up front, not after allocating"
+        );
+    }
+    for aa in ["0", "3", "8", "-1", "x"] {
+        assert_eq!(run(&["render", "--aa", aa]).status.code(), Some(2), "--aa {aa}");
+    }
+}
+
+#[test]
+fn hard_malformed_scene_files() {
+    for (name, text, line) in [
+        ("syntax.toml", "[camera\nfov_y = 1\n", Some(1)),
+        ("unknown.toml", "[camera]\nfov = 45.0\n", Some(2)),
+        ("type.toml", "[light]\nkind = 3\n", Some(2)),
+        ("short.toml", "[[object]]\nposition = [1.0]\n", Some(2)),
+        (
+            "long.toml",
+            "[[object]]\nrotation = [1.0, 2.0, 3.0, 4.0]\n",
+            Some(2),
+        ),
+        ("nan.toml", "[[object]]\nposition = [nan, 0.0, 0.0]\n", Some(2)),
+        ("kind.toml", "[light]\nkind = \"spot\"\n", Some(2)),
+        ("mesh.toml", "[[object]]\nmesh = \"torus:2x2\"\n", Some(2)),
+        ("binary.toml", "\u{0}\u{1}\u{2}garbage", None),
+    ] {
+        let f = scene_file(name, text);
+        let out = run(&["render", "--scene", &f]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert_eq!(err.lines().count(), 1, "{name}: one line: {err}");
+        match line {
+            Some(l) => assert!(err.contains(&format!("{name}:{l}")), "{name}: {err}"),
+            None => assert!(err.contains(name), "{name}: {err}"),
+        }
+    }
+    let out = run(&["render", "--scene", "/no/such.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn hard_malformed_obj_files() {
+    let long = format!("v 0 0 0\nv 1 0 0\nv 0 1 0\n# {}\nf 1 2 9\n", "x".repeat(1 << 20));
+    for (name, text, line) in [
+        ("range.obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\n".to_string(), Some(3)),
+        (
+            "zero.obj",
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n".to_string(),
+            Some(4),
+        ),
+        ("two.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n".to_string(), Some(3)),
+        ("word.obj", "v 0 zero 0\n".to_string(), Some(1)),
+        ("empty.obj", String::new(), None),
+        ("long.obj", long, Some(5)),
+        ("neg.obj", "v 0 0 0\nf -1 -2 -3\n".to_string(), Some(2)),
+    ] {
+        let f = scene_file(name, &text);
+        let out = run(&["render", "--mesh", &f]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert_eq!(err.lines().count(), 1, "{name}: {err}");
+        match line {
+            Some(l) => assert!(err.contains(&format!("{name}:{l}")), "{name}: {err}"),
+            None => assert!(err.contains(name), "{name}: {err}"),
+        }
+    }
+    let dir = std::env::temp_dir().join(format!("cellrast-hard-{}", std::process::id()));
+    let bin = dir.join("garbage.obj");
+    std::fs::write(&bin, [0xffu8, 0xfe, 0x00, 0x9c, b'\n', b'f', 0x80]).unwrap();
+    let out = run(&["render", "--mesh", bin.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("garbage.obj:1"));
+}
+
+#[test]
+fn hard_out_of_range_flags() {
+    for args in [
+        &["render", "--size", "0x0"][..],
+        &["render", "--aa", "0"],
+        &["render", "--cell-aspect", "0"],
+        &["render", "--cell-aspect", "nan"],
+        &["render", "--ramp", ""],
+        &["render", "--frames", "0"],
+        &["render", "--rotate", "nan,0,0"],
+        &["render", "--rotate", "1e39,0,0"],
+        &["render", "--fps", "0"],
+        &["render", "--fps", "-3"],
+        &["render", "--terms", "ambient,glow"],
+        &["render", "--mesh", ""],
+        &["bench", "--frames", "0"],
+        &["demo", "fill-rules", "--size", "0x3"],
+    ] {
+        let out = run(args);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
+
+/// Floats a fuzzer would pick: ordinary, NaN, ±inf, subnormal, ±f32::MAX,
+/// a hair off a sample centre.
+fn adversarial() -> impl Strategy<Value = f32> {
+    prop_oneof![
+        4 => -3.0f32..3.0,
+        1 => Just(f32::NAN),
+        1 => Just(f32::INFINITY),
+        1 => Just(f32::NEG_INFINITY),
+        1 => Just(1e-40f32),
+        1 => Just(f32::MAX),
+        1 => Just(f32::MIN),
+        1 => (-20i32..20).prop_map(|k| k as f32 * 0.05 + f32::EPSILON),
+    ]
+}
+
+/// A closed convex mesh with its winding reversed: its back faces.
+fn flipped(m: &Mesh) -> Mesh {
+    Mesh {
+        triangles: m.triangles.iter().map(|&[a, b, c]| [a, c, b]).collect(),
+        ..m.clone()
+    }
+}
+
+proptest! {
+    #![proptest_config(cases(48))]
+
+    #[test]
+    fn adversarial_triangle_soups_never_panic_or_go_nan(
+        pts in proptest::collection::vec([adversarial(), adversarial(), adversarial()], 3..24),
+    ) {
+        let n = pts.len() / 3 * 3;
+        sane(soup(&pts[..n]), [10.0, 20.0, 0.0]);
+    }
+
+    #[test]
+    fn closed_convex_meshes_cover_each_sample_once_front_or_back(
+        rx in -180.0f32..180.0, ry in -180.0f32..180.0, rz in -180.0f32..180.0,
+        which in 0usize..3, blit in prop::sample::select(vec![Blit::Ramp, Blit::Half]),
+        x in -1.5f32..1.5, y in -1.0f32..1.0, z in -3.0f32..2.0,
+    ) {
+        let mesh = [builtin::cube(), builtin::sphere(12, 6).unwrap(), builtin::sphere(7, 3).unwrap()][which].clone();
+        let mut scene = scene_of(1);
+        scene.objects[0].position = [x, y, z];
+        let opts = RenderOptions { blit, rotate: [rx, ry, rz], ..RenderOptions::default() };
+        let frags = |m: Mesh| {
+            let mut r = Renderer::new(30, 12, &opts).unwrap();
+            r.render(&scene, &[m], 0.0, &opts).unwrap();
+            r.target().frags.clone()
+        };
+        let (front, back) = (frags(mesh.clone()), frags(flipped(&mesh)));
+        prop_assert!(front.iter().all(|&n| n <= 1), "a front sample covered twice");
+        prop_assert!(back.iter().all(|&n| n <= 1), "a back sample covered twice");
+        prop_assert_eq!(front, back, "front and back faces cover the same silhouette");
+    }
+
+    #[test]
+    fn fuzz_entry_points_survive_random_bytes(data in proptest::collection::vec(any::<u8>(), 0..600)) {
+        cellrast::fuzz::obj(&data);
+        cellrast::fuzz::scene(&data);
+        cellrast::fuzz::pipeline(&data);
+    }
+
+    #[test]
+    fn fuzz_obj_survives_obj_like_text(lines in proptest::collection::vec(
+        prop_oneof![
+            Just("v 0 0 0".to_string()), Just("v 1 0 0".to_string()), Just("v 0 1 1".to_string()),
+            Just("vn 0 0 1".to_string()), Just("vn 0 0 0".to_string()), Just("f 1 2 3".to_string()),
+            Just("f -1 -2 -3".to_string()), Just("f 1//1 2//2 3//1 1//2".to_string()), Just("f 1/1/1".to_string()),
+            (0i64..20, -20i64..20, 0i64..99999).prop_map(|(a, b, c)| format!("f {a} {b} {c}")),
+            "[ -~]{0,20}".prop_map(|s| s),
+        ], 0..30)) {
+        cellrast::fuzz::obj(lines.join("\n").as_bytes());
+    }
+}
