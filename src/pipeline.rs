@@ -357,28 +357,36 @@ impl Renderer {
                 for k in 1..poly.len() - 1 {
                     let c = [poly[0], poly[k], poly[k + 1]];
                     let proj = c.map(|x| project(x.clip, w, h));
-                    self.draw(ctx, c, proj, None, face, flat, counters);
+                    let tri = Drawn {
+                        c,
+                        proj,
+                        fixed: None,
+                        face,
+                        flat,
+                    };
+                    self.draw(ctx, &tri, counters);
                 }
             }
             self.poly = poly;
         } else {
             stats.drawn += 1;
             let fixed = v.map(|x| x.fixed);
-            self.draw(ctx, corners, v.map(|x| x.proj), Some(fixed), face, flat, counters);
+            let tri = Drawn {
+                c: corners,
+                proj: v.map(|x| x.proj),
+                fixed: Some(fixed),
+                face,
+                flat,
+            };
+            self.draw(ctx, &tri, counters);
         }
     }
 
     /// Hand a projected triangle to the shading path.
-    fn draw(
-        &mut self,
-        ctx: &TriContext,
-        c: [ClipVertex; 3],
-        proj: [Projected; 3],
-        fixed: Option<[I64Vec2; 3]>,
-        face: Vec3,
-        flat: Vec3,
-        counters: &mut Counters,
-    ) {
+    fn draw(&mut self, ctx: &TriContext, tri: &Drawn, counters: &mut Counters) {
+        let Drawn {
+            c, proj, fixed, flat, ..
+        } = *tri;
         let depth = ctx.plan.depth_test;
         match ctx.opts.shading {
             Shading::Wireframe => {
@@ -397,7 +405,7 @@ impl Renderer {
             }
             Shading::Flat => self.fill(proj, fixed, &Flat(flat), depth, counters),
             Shading::Gouraud => self.fill(proj, fixed, &Gouraud(c.map(|v| v.color)), depth, counters),
-            Shading::Phong => self.phong(ctx, &c, proj, fixed, face, depth, counters),
+            Shading::Phong => self.phong(ctx, tri, depth, counters),
         }
     }
 
@@ -424,16 +432,10 @@ impl Renderer {
         };
     }
 
-    fn phong(
-        &mut self,
-        ctx: &TriContext,
-        c: &[ClipVertex; 3],
-        proj: [Projected; 3],
-        fixed: Option<[I64Vec2; 3]>,
-        face: Vec3,
-        depth: bool,
-        counters: &mut Counters,
-    ) {
+    fn phong(&mut self, ctx: &TriContext, tri: &Drawn, depth: bool, counters: &mut Counters) {
+        let Drawn {
+            c, proj, fixed, face, ..
+        } = *tri;
         let plan = ctx.plan;
         let light = &ctx.scene.light;
         let light_dir = match light.kind {
@@ -498,6 +500,17 @@ fn project(clip: Vec4, w: f32, h: f32) -> Projected {
         z: ndc.z,
         inv_w,
     }
+}
+
+/// A triangle ready to shade: corners, their projections (and snapped
+/// positions when no clipping happened), face normal, flat colour.
+#[derive(Clone, Copy)]
+struct Drawn {
+    c: [ClipVertex; 3],
+    proj: [Projected; 3],
+    fixed: Option<[I64Vec2; 3]>,
+    face: Vec3,
+    flat: Vec3,
 }
 
 /// Per-object constants shared by its triangles.
