@@ -20,11 +20,13 @@ pub type Rgb = [u8; 3];
 /// Convert a 0..1 colour to 8 bits (clamped; NaN becomes 0).
 #[must_use]
 pub fn to_rgb(c: Vec3) -> Rgb {
+    // NaN fails `> 0` and maps to 0; + ½ then truncation rounds (without
+    // a libm call on targets lacking SSE4.1).
     let q = |v: f32| {
-        if v.is_nan() {
-            0
+        if v > 0.0 {
+            (v.min(1.0) * 255.0 + 0.5) as u8
         } else {
-            (v.clamp(0.0, 1.0) * 255.0).round() as u8
+            0
         }
     };
     [q(c.x), q(c.y), q(c.z)]

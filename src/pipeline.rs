@@ -126,6 +126,9 @@ pub struct Renderer {
     blit: Blit,
     aa: u32,
     verts: Vec<Vert>,
+    /// Per vertex, apart from `verts` so culling touches little memory.
+    codes: Vec<u8>,
+    fixed: Vec<I64Vec2>,
     vcolor: Vec<Option<Vec3>>,
     poly: Vec<ClipVertex>,
     scratch: Vec<ClipVertex>,
@@ -176,6 +179,8 @@ impl Renderer {
             blit: opts.blit,
             aa: opts.aa,
             verts: Vec::new(),
+            codes: Vec::new(),
+            fixed: Vec::new(),
             vcolor: Vec::new(),
             poly: Vec::new(),
             scratch: Vec::new(),
@@ -266,6 +271,8 @@ impl Renderer {
             Mat3::ZERO
         };
         self.verts.clear();
+        self.codes.clear();
+        self.fixed.clear();
         let mut any = 0u8;
         for (i, &p) in mesh.positions.iter().enumerate() {
             let clip = vp * p.extend(1.0);
@@ -291,21 +298,43 @@ impl Renderer {
                 proj,
                 fixed,
             });
+            self.codes.push(code);
+            self.fixed.push(fixed);
         }
         any != 0
     }
 
     fn triangle(&mut self, ctx: &TriContext, tri: [u32; 3], stats: &mut Stats, counters: &mut Counters) {
+        let [i0, i1, i2] = tri.map(|i| i as usize);
+        let code = self.codes[i0] | self.codes[i1] | self.codes[i2];
+        let overlay = ctx.opts.culled != CulledView::Hidden;
+        // Fast path: inside the clip volume, cull on the snapped area and
+        // skip what covers no sample centre, touching only two small
+        // arrays (most triangles of a dense mesh end here).
+        if code == 0 {
+            let (a, b, c) = (self.fixed[i0], self.fixed[i1], self.fixed[i2]);
+            if !cull::visible_fixed(a, b, c) {
+                stats.culled += 1;
+                if overlay {
+                    let clips = tri.map(|i| self.verts[i as usize].clip);
+                    self.overlay.add(ctx.opts.culled, clips, false);
+                }
+                return;
+            }
+            let filled = ctx.opts.shading != Shading::Wireframe && ctx.opts.raster == RasterMode::Exact;
+            if filled
+                && !overlay
+                && !exact::covers_a_sample([a, b, c], self.target.width(), self.target.height())
+            {
+                stats.drawn += 1;
+                return;
+            }
+        }
         let v = tri.map(|i| self.verts[i as usize]);
         let face = (v[1].world - v[0].world).cross(v[2].world - v[0].world);
-        let code = v[0].code | v[1].code | v[2].code;
         // One decision, on the coordinates the triangle is drawn with
         // (see `cull`); the world-space rule where clipping is needed.
-        let visible = if code == 0 {
-            cull::visible_fixed(v[0].fixed, v[1].fixed, v[2].fixed)
-        } else {
-            cull::visible(ctx.view.eye, face, v[0].world)
-        };
+        let visible = code == 0 || cull::visible(ctx.view.eye, face, v[0].world);
         let clips = v.map(|x| x.clip);
         if !visible {
             stats.culled += 1;

@@ -126,6 +126,10 @@ pub struct Lighting {
     pub shininess: f32,
     /// `c0, c1, c2`.
     pub attenuation: Vec3,
+    /// Below this `R·V`, `(R·V)^α < 1e-6`: the specular term is skipped
+    /// (an error under a millionth, far below one 8-bit step, for not
+    /// calling `powf` on most of a surface).
+    pub specular_cut: f32,
 }
 
 impl Lighting {
@@ -143,6 +147,7 @@ impl Lighting {
             ),
             shininess: m.shininess,
             attenuation: Vec3::from(light.attenuation),
+            specular_cut: specular_cut(m.shininess),
         }
     }
 
@@ -154,6 +159,17 @@ impl Lighting {
         let k = self.attenuation;
         let den = k.x + k.y * d + k.z * d * d;
         if den > 1.0 { 1.0 / den } else { 1.0 }
+    }
+}
+
+/// The `R·V` under which `(R·V)^α < 1e-6` (0 for `α = 0`, where the
+/// power is 1 everywhere, and for NaN).
+#[must_use]
+pub fn specular_cut(alpha: f32) -> f32 {
+    if alpha > 0.0 {
+        1e-6f32.powf(1.0 / alpha)
+    } else {
+        0.0
     }
 }
 
@@ -181,7 +197,9 @@ pub fn illuminate<const DIFFUSE: bool, const SPECULAR: bool>(
                 let r = 2.0 * ndl * n - l;
                 // Clamped before powf: a negative base would give NaN.
                 let rv = r.dot(v).clamp(0.0, 1.0);
-                direct += k.specular * rv.powf(k.shininess);
+                if rv >= k.specular_cut {
+                    direct += k.specular * rv.powf(k.shininess);
+                }
             }
             sum += f_att * direct;
         }
@@ -213,6 +231,7 @@ mod tests {
             specular: Vec3::splat(ks),
             shininess: alpha,
             attenuation: Vec3::new(1.0, 0.0, 0.0),
+            specular_cut: specular_cut(alpha),
         }
     }
 

@@ -62,9 +62,10 @@ impl Target {
         self.height
     }
 
-    /// Reset every sample to empty, keeping the allocation.
+    /// Reset every sample to empty, keeping the allocation. Colour is not
+    /// cleared: it is only read where `covered` is set, and every write
+    /// that sets `covered` writes the colour too.
     pub fn clear(&mut self) {
-        self.color.fill(Vec3::ZERO);
         self.depth.fill(f32::INFINITY);
         self.covered.fill(false);
         self.frags.fill(0);

@@ -60,7 +60,12 @@ impl Blit {
 }
 
 /// The averaged colour of one sample position, or `None` if uncovered.
+#[inline]
 fn position(t: &Target, x0: u32, y0: u32, aa: u32) -> Option<Vec3> {
+    if aa == 1 {
+        let i = t.index(x0, y0);
+        return t.covered[i].then(|| t.color[i]);
+    }
     let mut sum = Vec3::ZERO;
     let mut any = false;
     for y in y0..y0 + aa {

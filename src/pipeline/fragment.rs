@@ -75,14 +75,22 @@ pub fn write_span<S: SampleShader, const DEPTH: bool>(
 ) {
     let z = Vec3::new(corners[0].z, corners[1].z, corners[2].z);
     let inv_w = Vec3::new(corners[0].inv_w, corners[1].inv_w, corners[2].inv_w);
-    let row = t.index(0, s.y);
+    let start = t.index(s.x0, s.y);
+    let end = start + s.len as usize;
+    // Slices of the span's length: no bounds checks inside the loop.
+    let (frags, depths) = (&mut t.frags[start..end], &mut t.depth[start..end]);
+    let (colors, covered) = (&mut t.color[start..end], &mut t.covered[start..end]);
     let mut shaded = 0u64;
-    for k in 0..s.len {
-        let i = row + (s.x0 + k) as usize;
-        let b = s.bary_at(k);
-        t.frags[i] += 1;
+    for (k, ((f, d), (c, cov))) in frags
+        .iter_mut()
+        .zip(depths.iter_mut())
+        .zip(colors.iter_mut().zip(covered.iter_mut()))
+        .enumerate()
+    {
+        let b = s.bary_at(k as u32);
+        *f += 1;
         let depth = b.dot(z);
-        if DEPTH && depth >= t.depth[i] {
+        if DEPTH && depth >= *d {
             continue;
         }
         let pw = b * inv_w;
@@ -90,14 +98,14 @@ pub fn write_span<S: SampleShader, const DEPTH: bool>(
         // Spans only cover samples inside the triangle, where Σ b/w > 0;
         // the guard keeps an overhanging scanline sample finite.
         let w = if sum > 0.0 {
-            pw / sum
+            pw * (1.0 / sum)
         } else {
             Vec3::splat(1.0 / 3.0)
         };
-        t.color[i] = shader.shade(w);
-        t.covered[i] = true;
+        *c = shader.shade(w);
+        *cov = true;
         if DEPTH {
-            t.depth[i] = depth;
+            *d = depth;
         }
         shaded += 1;
     }

@@ -41,8 +41,13 @@ pub fn snap(v: Vec2) -> Option<I64Vec2> {
     if !(ok(v.x) && ok(v.y)) {
         return None;
     }
-    // f64 holds c·256 exactly, so the rounding is the only approximation.
-    let s = |c: f32| (f64::from(c) * ONE as f64).round() as i64;
+    // f64 holds c·256 exactly, and c·256 ± ½ too (c has 24 significant
+    // bits, |c·256| < 2^30): rounding half away from zero, like `round`,
+    // without its libm call on targets lacking SSE4.1.
+    let s = |c: f32| {
+        let t = f64::from(c) * ONE as f64;
+        (t + 0.5f64.copysign(t)) as i64
+    };
     Some(I64Vec2::new(s(v.x), s(v.y)))
 }
 
@@ -101,6 +106,20 @@ pub fn fill(v: [Vec2; 3], width: u32, height: u32, span: impl FnMut(&Span)) -> b
         return false;
     };
     fill_fixed([p0, p1, p2], width, height, span)
+}
+
+/// Whether the triangle's bounding box holds any sample centre of the grid
+/// (a cheap test that skips most triangles of a dense mesh before setup).
+#[must_use]
+#[inline]
+pub fn covers_a_sample(p: [I64Vec2; 3], width: u32, height: u32) -> bool {
+    let min = p[0].min(p[1]).min(p[2]);
+    let max = p[0].max(p[1]).max(p[2]);
+    let x_lo = ceil_div(min.x - HALF, ONE).max(0);
+    let x_hi = (max.x - HALF).div_euclid(ONE).min(i64::from(width) - 1);
+    let y_lo = ceil_div(min.y - HALF, ONE).max(0);
+    let y_hi = (max.y - HALF).div_euclid(ONE).min(i64::from(height) - 1);
+    x_lo <= x_hi && y_lo <= y_hi
 }
 
 /// Bounding boxes narrower than this many columns test each sample of a
