@@ -58,13 +58,10 @@ fn distances(c: Vec4) -> [f32; 6] {
 #[must_use]
 #[inline]
 pub fn outcode(c: Vec4) -> u8 {
-    if !c.is_finite() {
-        return 0x3f;
-    }
-    distances(c)
-        .iter()
-        .enumerate()
-        .fold(0, |code, (k, &d)| if d < 0.0 { code | 1 << k } else { code })
+    let g = GUARD * c.w;
+    // `!(d >= 0)`: NaN (from NaN or inf − inf) counts as outside.
+    let out = |d: f32, bit: u8| if d >= 0.0 { 0 } else { bit };
+    out(c.z, 1) | out(c.w - c.z, 2) | out(g + c.x, 4) | out(g - c.x, 8) | out(g + c.y, 16) | out(g - c.y, 32)
 }
 
 /// Whether the near plane (bit 0) is among the planes in `code`.

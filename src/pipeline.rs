@@ -106,8 +106,6 @@ pub struct FrameInfo {
 #[derive(Clone, Copy, Debug)]
 struct Vert {
     clip: Vec4,
-    world: Vec3,
-    normal: Vec3,
     /// Outside which clip planes (0: inside all, `proj` is valid).
     code: u8,
     /// Screen position, depth and 1/w (only meaningful when `code == 0`).
@@ -229,8 +227,16 @@ impl Renderer {
         let mut any_clip = false;
         for (obj, mesh) in scene.objects.iter().zip(meshes) {
             let model = model_matrix(obj, t, opts.rotate);
-            any_clip |= self.vertex_stage(mesh, model, &view, plan.interpolate_normals || mesh.smooth);
+            any_clip |= self.vertex_stage(mesh, model, &view);
             let lighting = Lighting::new(&scene.light, &obj.material, plan.terms);
+            // Normals transform by the inverse transpose; a singular model
+            // (scale 0) gives zero normals, never NaN.
+            let det = model.determinant();
+            let nmat = if det.is_finite() && det != 0.0 {
+                Mat3::from_mat4(model).inverse().transpose()
+            } else {
+                Mat3::ZERO
+            };
             let ctx = TriContext {
                 scene,
                 view: &view,
@@ -238,6 +244,9 @@ impl Renderer {
                 lighting: &lighting,
                 opts,
                 smooth: mesh.smooth,
+                mesh,
+                model,
+                nmat,
             };
             self.vcolor.clear();
             self.vcolor.resize(mesh.positions.len(), None);
@@ -257,32 +266,21 @@ impl Renderer {
         })
     }
 
-    /// Transform (and, inside the clip volume, project) every vertex once;
-    /// returns whether any needs clipping.
-    fn vertex_stage(&mut self, mesh: &Mesh, model: Mat4, view: &View, normals: bool) -> bool {
+    /// Transform (and, inside the clip volume, project and snap) every
+    /// vertex once; returns whether any needs clipping. World positions and
+    /// normals are computed later, only for the corners of triangles that
+    /// reach shading (on a dense mesh, a small fraction).
+    fn vertex_stage(&mut self, mesh: &Mesh, model: Mat4, view: &View) -> bool {
         let vp = view.view_proj * model;
         let (w, h) = (self.target.width() as f32, self.target.height() as f32);
-        // Normals transform by the inverse transpose; a singular model
-        // (scale 0) gives zero normals, never NaN.
-        let det = model.determinant();
-        let nmat = if det.is_finite() && det != 0.0 {
-            Mat3::from_mat4(model).inverse().transpose()
-        } else {
-            Mat3::ZERO
-        };
         self.verts.clear();
         self.codes.clear();
         self.fixed.clear();
         let mut any = 0u8;
-        for (i, &p) in mesh.positions.iter().enumerate() {
+        for &p in &mesh.positions {
             let clip = vp * p.extend(1.0);
             let code = clip::outcode(clip);
             any |= code;
-            let normal = if normals {
-                (nmat * mesh.normals[i]).try_normalize().unwrap_or(Vec3::ZERO)
-            } else {
-                Vec3::ZERO
-            };
             let proj = project(clip, w, h);
             // Inside the guard band the snap always succeeds.
             let fixed = if code == 0 {
@@ -292,8 +290,6 @@ impl Renderer {
             };
             self.verts.push(Vert {
                 clip,
-                world: model.transform_point3(p),
-                normal,
                 code,
                 proj,
                 fixed,
@@ -331,10 +327,11 @@ impl Renderer {
             }
         }
         let v = tri.map(|i| self.verts[i as usize]);
-        let face = (v[1].world - v[0].world).cross(v[2].world - v[0].world);
+        let world = tri.map(|i| ctx.model.transform_point3(ctx.mesh.positions[i as usize]));
+        let face = (world[1] - world[0]).cross(world[2] - world[0]);
         // One decision, on the coordinates the triangle is drawn with
         // (see `cull`); the world-space rule where clipping is needed.
-        let visible = code == 0 || cull::visible(ctx.view.eye, face, v[0].world);
+        let visible = code == 0 || cull::visible(ctx.view.eye, face, world[0]);
         let clips = v.map(|x| x.clip);
         if !visible {
             stats.culled += 1;
@@ -345,11 +342,12 @@ impl Renderer {
         // Visible implies a non-zero face normal.
         let face = face.try_normalize().unwrap_or(Vec3::Z);
         let shading = ctx.opts.shading;
+        let normal = tri.map(|i| ctx.normal(i));
         let mut corners = [0, 1, 2].map(|k| ClipVertex {
             clip: v[k].clip,
-            world: v[k].world,
-            normal: if ctx.smooth && v[k].normal != Vec3::ZERO {
-                v[k].normal
+            world: world[k],
+            normal: if ctx.smooth && normal[k] != Vec3::ZERO {
+                normal[k]
             } else {
                 face
             },
@@ -357,7 +355,7 @@ impl Renderer {
         });
         let flat = match shading {
             Shading::Flat => {
-                let c = (v[0].world + v[1].world + v[2].world) / 3.0;
+                let c = (world[0] + world[1] + world[2]) / 3.0;
                 ctx.light_at(c, face)
             }
             Shading::Wireframe => ctx.lighting.color,
@@ -365,11 +363,11 @@ impl Renderer {
         };
         if shading == Shading::Gouraud {
             for (k, c) in corners.iter_mut().enumerate() {
-                c.color = if ctx.smooth && v[k].normal != Vec3::ZERO {
+                c.color = if ctx.smooth && normal[k] != Vec3::ZERO {
                     let slot = &mut self.vcolor[tri[k] as usize];
-                    *slot.get_or_insert_with(|| ctx.light_at(v[k].world, v[k].normal))
+                    *slot.get_or_insert_with(|| ctx.light_at(world[k], normal[k]))
                 } else {
-                    ctx.light_at(v[k].world, face)
+                    ctx.light_at(world[k], face)
                 };
             }
         }
@@ -550,9 +548,23 @@ struct TriContext<'a> {
     lighting: &'a Lighting,
     opts: &'a RenderOptions,
     smooth: bool,
+    mesh: &'a Mesh,
+    model: Mat4,
+    nmat: Mat3,
 }
 
 impl TriContext<'_> {
+    /// The world-space unit normal of mesh vertex `i` (zero where the mesh
+    /// has none, or the model is singular), computed when a corner needs it.
+    #[inline]
+    fn normal(&self, i: u32) -> Vec3 {
+        if !self.smooth {
+            return Vec3::ZERO;
+        }
+        let n = self.mesh.normals.get(i as usize).copied().unwrap_or(Vec3::ZERO);
+        (self.nmat * n).try_normalize().unwrap_or(Vec3::ZERO)
+    }
+
     /// The model evaluated at one point with normal `n` (flat, Gouraud).
     fn light_at(&self, p: Vec3, n: Vec3) -> Vec3 {
         let light = &self.scene.light;
