@@ -217,3 +217,47 @@ fn bytes_per_frame_report() {
         }
     }
 }
+
+#[test]
+fn render_records_an_asciicast_that_replays_to_the_frames() {
+    let dir = std::env::temp_dir().join(format!("cellrast-cast-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cast = dir.join("cube.cast");
+    let text = crate::common::stdout_ok(&[
+        "render",
+        "--size",
+        "30x10",
+        "--frames",
+        "4",
+        "--fps",
+        "8",
+        "--color",
+        "256",
+        "--record",
+        cast.to_str().unwrap(),
+    ]);
+    let lines: Vec<serde_json::Value> = std::fs::read_to_string(&cast)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines[0]["version"], 2);
+    assert_eq!(
+        (lines[0]["width"].as_u64(), lines[0]["height"].as_u64()),
+        (Some(30), Some(10))
+    );
+    assert_eq!(lines.len(), 5, "a header and one event per frame");
+    let mut vt = Vt::new(30, 10);
+    vt.in_alt = true;
+    for (k, e) in lines[1..].iter().enumerate() {
+        assert!(
+            (e[0].as_f64().unwrap() - k as f64 / 8.0).abs() < 1e-9,
+            "frame clock times"
+        );
+        assert_eq!(e[1], "o");
+        vt.feed(e[2].as_str().unwrap().as_bytes());
+    }
+    // The last replayed screen shows the last text frame's glyphs.
+    let last = text.split("\u{c}\n").last().unwrap();
+    assert_eq!(vt.alt.lines().join("\n") + "\n", last);
+}
