@@ -119,7 +119,26 @@ pub fn covers_a_sample(p: [I64Vec2; 3], width: u32, height: u32) -> bool {
     let x_hi = (max.x - HALF).div_euclid(ONE).min(i64::from(width) - 1);
     let y_lo = ceil_div(min.y - HALF, ONE).max(0);
     let y_hi = (max.y - HALF).div_euclid(ONE).min(i64::from(height) - 1);
-    x_lo <= x_hi && y_lo <= y_hi
+    if x_lo > x_hi || y_lo > y_hi {
+        return false;
+    }
+    if x_lo < x_hi || y_lo < y_hi {
+        return true; // more than one candidate: let the fill decide
+    }
+    // One candidate sample (the common case on a dense mesh): test it
+    // with the fill's own edge functions and top-left rule.
+    let mut p = p;
+    if cross(p[1] - p[0], p[2] - p[0]) < 0 {
+        p.swap(1, 2);
+    }
+    let (xc, yc) = (x_lo * ONE + HALF, y_lo * ONE + HALF);
+    [
+        Edge::new(p[1], p[2]),
+        Edge::new(p[2], p[0]),
+        Edge::new(p[0], p[1]),
+    ]
+    .iter()
+    .all(|e| e.value(xc, yc) + e.bias >= 0)
 }
 
 /// Bounding boxes narrower than this many columns test each sample of a
@@ -240,6 +259,32 @@ mod tests {
         let mut v = Vec::new();
         fill_with(p, 40, 30, narrow_below, |s| v.push((s.y, s.x0, s.len)));
         v
+    }
+
+    #[test]
+    fn the_one_sample_pretest_agrees_with_the_fill() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = |m: i64| {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            ((seed >> 33) as i64).rem_euclid(m)
+        };
+        for _ in 0..50_000 {
+            let base = I64Vec2::new(next(20 * 256), next(20 * 256));
+            let p = [0, 1, 2].map(|_| base + I64Vec2::new(next(300), next(300)));
+            let covered = !spans(p, NARROW).is_empty();
+            let area = cross(p[1] - p[0], p[2] - p[0]);
+            if area != 0 {
+                assert!(covers_a_sample(p, 40, 30) || !covered, "{p:?}");
+                if covered != covers_a_sample(p, 40, 30) {
+                    // Only a many-candidate box may say yes without cover.
+                    let min = p[0].min(p[1]).min(p[2]);
+                    let max = p[0].max(p[1]).max(p[2]);
+                    assert!((max - min).max_element() >= ONE, "{p:?}");
+                }
+            }
+        }
     }
 
     #[test]
