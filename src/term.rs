@@ -9,6 +9,7 @@
 //! at once). The [`guard::Guard`] restores the terminal on every exit.
 
 pub mod guard;
+pub mod input;
 pub mod state;
 pub mod status;
 
@@ -17,7 +18,7 @@ use std::path::Path;
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
-use crossterm::event::{self, Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
+use crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 
 use crate::cells::Grid;
 use crate::config::Resolved;
@@ -25,10 +26,12 @@ use crate::encode::cast::CastWriter;
 use crate::encode::diff::DiffEncoder;
 use crate::error::Error;
 use crate::pipeline::{FrameInfo, Renderer};
+use input::{Input, Reader};
 use state::{Key, State};
 use status::Timings;
 
-/// Translate a crossterm key event (presses only).
+/// Translate a crossterm key event (presses only), for embedders that use
+/// crossterm's event reader; the session itself reads with [`Reader`].
 #[must_use]
 pub fn key_of(e: &KeyEvent) -> Option<Key> {
     if e.kind != KeyEventKind::Press {
@@ -151,18 +154,24 @@ fn frame_loop(
     let mut second = (Instant::now(), 0u32);
     let mut deadline = Instant::now();
     let mut out = std::io::stdout();
+    let mut reader = Reader::default();
     // Test hook: prove the panic path restores the terminal (tests/it).
     let panic_after: Option<u64> = std::env::var(PANIC_HOOK_VAR).ok().and_then(|v| v.parse().ok());
     loop {
         if panic_after.is_some_and(|n| frame >= n) {
             panic!("{PANIC_HOOK_VAR} reached");
         }
-        // Drain every pending event without blocking.
-        while event::poll(Duration::ZERO)? {
-            handle(event::read()?, &mut state, &mut screen, &mut encoder);
+        // Drain pending input without blocking.
+        if !apply(reader.wait(Duration::ZERO)?, &mut state) {
+            return Ok(()); // the terminal is gone
         }
         if state.quit || guard.signalled.load(Ordering::SeqCst) {
             return Ok(());
+        }
+        if guard.resized.swap(false, Ordering::SeqCst) {
+            let size = crossterm::terminal::size()?;
+            screen = Screen::new(size);
+            encoder.invalidate();
         }
         let t0 = Instant::now();
         let info = screen.render(r, &state, fps)?;
@@ -200,28 +209,28 @@ fn frame_loop(
             deadline = now; // behind: do not try to catch up in a burst
         }
         while let Some(left) = deadline.checked_duration_since(Instant::now()) {
-            if left.is_zero() || !event::poll(left)? {
+            if left.is_zero() {
                 break;
             }
-            handle(event::read()?, &mut state, &mut screen, &mut encoder);
-            if state.quit {
+            if !apply(reader.wait(left)?, &mut state) {
                 return Ok(());
+            }
+            if state.quit || guard.signalled.load(Ordering::SeqCst) || guard.resized.load(Ordering::SeqCst) {
+                break;
             }
         }
     }
 }
 
-fn handle(ev: Event, state: &mut State, screen: &mut Screen, encoder: &mut DiffEncoder) {
-    match ev {
-        Event::Key(k) => {
-            if let Some(key) = key_of(&k) {
-                *state = state.on_key(key);
+/// Apply keys to the state; false when the terminal has gone away.
+fn apply(input: Input, state: &mut State) -> bool {
+    match input {
+        Input::Closed => false,
+        Input::Keys(keys) => {
+            for k in keys {
+                *state = state.on_key(k);
             }
+            true
         }
-        Event::Resize(w, h) => {
-            *screen = Screen::new((w, h));
-            encoder.invalidate();
-        }
-        _ => {}
     }
 }

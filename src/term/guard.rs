@@ -33,6 +33,8 @@ pub fn restore() {
 pub struct Guard {
     /// Set when SIGTERM, SIGHUP or SIGINT arrives.
     pub signalled: Arc<AtomicBool>,
+    /// Set when SIGWINCH arrives (the terminal was resized).
+    pub resized: Arc<AtomicBool>,
 }
 
 impl Guard {
@@ -46,6 +48,8 @@ impl Guard {
         ] {
             signal_hook::flag::register(sig, Arc::clone(&signalled))?;
         }
+        let resized = Arc::new(AtomicBool::new(false));
+        signal_hook::flag::register(signal_hook::consts::SIGWINCH, Arc::clone(&resized))?;
         let previous = std::panic::take_hook();
         std::panic::set_hook(Box::new(move |info| {
             restore();
@@ -56,7 +60,7 @@ impl Guard {
         let mut out = std::io::stdout();
         out.write_all(b"\x1b[?1049h\x1b[?25l\x1b[H\x1b[2J")?;
         out.flush()?;
-        Ok(Guard { signalled })
+        Ok(Guard { signalled, resized })
     }
 }
 

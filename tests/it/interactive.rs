@@ -113,3 +113,50 @@ fn not_a_terminal_is_exit_2_pointing_to_render() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("cellrast render"));
 }
+
+#[test]
+fn a_terminal_that_goes_away_ends_the_session() {
+    // `exec` makes the shell's PID cellrast's; killing `script` closes the
+    // pty, which must end the session instead of leaving it spinning.
+    let bin = env!("CARGO_BIN_EXE_cellrast");
+    let cmd = format!("stty rows 24 cols 80; echo PID=$$; exec {bin}");
+    let mut child = Command::new("script")
+        .args(["-qefc", &cmd, "/dev/null"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut out = child.stdout.take().unwrap();
+    let mut buf = vec![0u8; 4096];
+    let mut seen = Vec::new();
+    let pid = loop {
+        let n = out.read(&mut buf).unwrap();
+        assert!(n > 0, "no PID line");
+        seen.extend_from_slice(&buf[..n]);
+        let s = String::from_utf8_lossy(&seen);
+        if let Some(at) = s.find("PID=") {
+            let digits: String = s[at + 4..].chars().take_while(char::is_ascii_digit).collect();
+            if s[at + 4 + digits.len()..].starts_with(['\r', '\n']) {
+                break digits.parse::<u32>().unwrap();
+            }
+        }
+    };
+    std::thread::sleep(Duration::from_millis(800));
+    child.kill().unwrap();
+    let _ = child.wait();
+    drop(out);
+    let alive = || {
+        std::path::Path::new(&format!("/proc/{pid}")).exists()
+            && !std::fs::read_to_string(format!("/proc/{pid}/stat"))
+                .unwrap_or_default()
+                .contains(") Z")
+    };
+    for _ in 0..50 {
+        if !alive() {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    panic!("cellrast (pid {pid}) still runs after its terminal closed");
+}
