@@ -549,20 +549,20 @@ fn table(cases: &mut [Case]) {
          target cellrast/euc ≤ {TARGET_RATIO}"
     );
     println!(
-        "  {:<7} {:>8} {:>10} {:>10} {:>10} {:>14}  target",
-        "scene", "samples", "triangles", "euc", "cellrast", "cellrast/euc"
+        "  {:<7} {:>8} {:>10} {:>10} {:>11} {:>13} {:>13}  target",
+        "scene", "samples", "triangles", "euc ms", "cellrast ms", "cellrast/euc", "euc/cellrast"
     );
     for (scene, (w, h), tris, e, k) in rows {
         let ratio = k / e;
         println!(
-            "  {:<7} {:>8} {:>10} {:>10.3} {:>10.3} {:>6.3} (1/{:<4.1})  {}",
+            "  {:<7} {:>8} {:>10} {:>10.3} {:>11.3} {:>13.3} {:>12.2}×  {}",
             scene,
             format!("{w}x{h}"),
             tris,
             e,
             k,
             ratio,
-            1.0 / ratio,
+            e / k,
             if ratio <= TARGET_RATIO { "met" } else { "missed" }
         );
     }
