@@ -11,7 +11,7 @@ use std::path::Path;
 use crate::cells::Grid;
 use crate::cells::palette::ColorMode;
 use crate::config::Resolved;
-use crate::encode::cast::CastWriter;
+use crate::encode::cast;
 use crate::encode::diff::DiffEncoder;
 use crate::encode::{FRAME_SEPARATOR, Format, ansi, json, text};
 use crate::error::Error;
@@ -62,17 +62,7 @@ pub fn render(
     }
     let mut renderer = Renderer::new(width, height, &r.opts)?;
     let mut cast = match record {
-        Some(p) => {
-            let f = std::fs::File::create(p).map_err(|e| Error::Input {
-                path: p.to_path_buf(),
-                line: None,
-                why: format!("cannot create recording: {e}"),
-            })?;
-            Some((
-                CastWriter::new(std::io::BufWriter::new(f), width, height)?,
-                DiffEncoder::new(r.color, 0),
-            ))
-        }
+        Some(p) => Some((cast::create(p, width, height)?, DiffEncoder::new(r.color, 0))),
         None => None,
     };
     let mut first = None;

@@ -22,7 +22,6 @@ use crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 
 use crate::cells::Grid;
 use crate::config::Resolved;
-use crate::encode::cast::CastWriter;
 use crate::encode::diff::DiffEncoder;
 use crate::error::Error;
 use crate::pipeline::{FrameInfo, Renderer};
@@ -115,18 +114,11 @@ pub fn run(r: &Resolved, fps: f32, record: Option<&Path>) -> Result<(), Error> {
     }
     let size = crossterm::terminal::size()?;
     let mut cast = match record {
-        Some(p) => {
-            let f = std::fs::File::create(p).map_err(|e| Error::Input {
-                path: p.to_path_buf(),
-                line: None,
-                why: format!("cannot create recording: {e}"),
-            })?;
-            Some(CastWriter::new(
-                std::io::BufWriter::new(f),
-                u32::from(size.0),
-                u32::from(size.1),
-            )?)
-        }
+        Some(p) => Some(crate::encode::cast::create(
+            p,
+            u32::from(size.0),
+            u32::from(size.1),
+        )?),
         None => None,
     };
     let guard = guard::Guard::enter()?;
@@ -143,7 +135,7 @@ fn frame_loop(
     fps: f32,
     size: (u16, u16),
     guard: &guard::Guard,
-    mut cast: Option<&mut CastWriter<std::io::BufWriter<std::fs::File>>>,
+    mut cast: Option<&mut crate::encode::cast::CastFile>,
 ) -> Result<(), Error> {
     let interval = Duration::from_secs_f64(1.0 / f64::from(fps));
     let mut state = State::new(&r.opts);

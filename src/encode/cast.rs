@@ -40,6 +40,20 @@ impl<W: Write> CastWriter<W> {
     }
 }
 
+/// A recording file: `FILE.cast`, buffered.
+pub type CastFile = CastWriter<std::io::BufWriter<std::fs::File>>;
+
+/// Create `path` and start a recording of a `width × height` terminal; a
+/// file that cannot be created is an input error naming it.
+pub fn create(path: &std::path::Path, width: u32, height: u32) -> Result<CastFile, crate::Error> {
+    let f = std::fs::File::create(path).map_err(|e| crate::Error::Input {
+        path: path.to_path_buf(),
+        line: None,
+        why: format!("cannot create recording: {e}"),
+    })?;
+    Ok(CastWriter::new(std::io::BufWriter::new(f), width, height)?)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
