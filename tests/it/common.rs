@@ -15,6 +15,9 @@ pub fn cases(default: u32) -> Config {
         .unwrap_or(default);
     Config {
         cases: n,
+        // Some strategies reject (e.g. non-convex quads); keep the budget
+        // proportional when CELLRAST_CASES raises the count.
+        max_global_rejects: n.saturating_mul(4).max(1024),
         failure_persistence: None,
         ..Config::default()
     }
