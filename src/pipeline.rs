@@ -106,12 +106,9 @@ pub struct FrameInfo {
 #[derive(Clone, Copy, Debug)]
 struct Vert {
     clip: Vec4,
-    /// Outside which clip planes (0: inside all, `proj` is valid).
-    code: u8,
-    /// Screen position, depth and 1/w (only meaningful when `code == 0`).
+    /// Screen position, depth and 1/w (only meaningful when the vertex's
+    /// outcode is 0).
     proj: Projected,
-    /// `proj.screen` snapped to the exact rasterizer's fixed point.
-    fixed: I64Vec2,
 }
 
 /// A renderer for one cell-grid size and blitter: the sample target, the
@@ -277,6 +274,10 @@ impl Renderer {
         self.codes.clear();
         self.fixed.clear();
         let mut any = 0u8;
+        let n = mesh.positions.len();
+        self.verts.reserve(n);
+        self.codes.reserve(n);
+        self.fixed.reserve(n);
         for &p in &mesh.positions {
             let clip = vp * p.extend(1.0);
             let code = clip::outcode(clip);
@@ -288,12 +289,7 @@ impl Renderer {
             } else {
                 I64Vec2::ZERO
             };
-            self.verts.push(Vert {
-                clip,
-                code,
-                proj,
-                fixed,
-            });
+            self.verts.push(Vert { clip, proj });
             self.codes.push(code);
             self.fixed.push(fixed);
         }
@@ -374,7 +370,7 @@ impl Renderer {
 
         if code != 0 {
             stats.clipped += 1;
-            if v[0].code & v[1].code & v[2].code != 0 {
+            if self.codes[tri[0] as usize] & self.codes[tri[1] as usize] & self.codes[tri[2] as usize] != 0 {
                 return; // all outside one plane
             }
             let mut poly = std::mem::take(&mut self.poly);
@@ -397,7 +393,7 @@ impl Renderer {
             self.poly = poly;
         } else {
             stats.drawn += 1;
-            let fixed = v.map(|x| x.fixed);
+            let fixed = tri.map(|i| self.fixed[i as usize]);
             let tri = Drawn {
                 c: corners,
                 proj: v.map(|x| x.proj),

@@ -115,10 +115,11 @@ pub fn fill(v: [Vec2; 3], width: u32, height: u32, span: impl FnMut(&Span)) -> b
 pub fn covers_a_sample(p: [I64Vec2; 3], width: u32, height: u32) -> bool {
     let min = p[0].min(p[1]).min(p[2]);
     let max = p[0].max(p[1]).max(p[2]);
-    let x_lo = ceil_div(min.x - HALF, ONE).max(0);
-    let x_hi = (max.x - HALF).div_euclid(ONE).min(i64::from(width) - 1);
-    let y_lo = ceil_div(min.y - HALF, ONE).max(0);
-    let y_hi = (max.y - HALF).div_euclid(ONE).min(i64::from(height) - 1);
+    // Floor and ceiling division by 256 as arithmetic shifts.
+    let x_lo = (-((HALF - min.x) >> SUBPIXEL_BITS)).max(0);
+    let x_hi = ((max.x - HALF) >> SUBPIXEL_BITS).min(i64::from(width) - 1);
+    let y_lo = (-((HALF - min.y) >> SUBPIXEL_BITS)).max(0);
+    let y_hi = ((max.y - HALF) >> SUBPIXEL_BITS).min(i64::from(height) - 1);
     if x_lo > x_hi || y_lo > y_hi {
         return false;
     }
