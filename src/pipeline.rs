@@ -302,6 +302,8 @@ impl Renderer {
         let [i0, i1, i2] = tri.map(|i| i as usize);
         let code = self.codes[i0] | self.codes[i1] | self.codes[i2];
         let overlay = ctx.opts.culled != CulledView::Hidden;
+        // The one covered sample, when the pretest found it.
+        let mut single = None;
         // Fast path: inside the clip volume, cull on the snapped area and
         // skip what covers no sample centre, touching only two small
         // arrays (most triangles of a dense mesh end here).
@@ -316,12 +318,15 @@ impl Renderer {
                 return;
             }
             let filled = ctx.opts.shading != Shading::Wireframe && ctx.opts.raster == RasterMode::Exact;
-            if filled
-                && !overlay
-                && !exact::covers_a_sample([a, b, c], self.target.width(), self.target.height())
-            {
-                stats.drawn += 1;
-                return;
+            if filled && !overlay {
+                match exact::candidates([a, b, c], self.target.width(), self.target.height()) {
+                    exact::Candidates::None => {
+                        stats.drawn += 1;
+                        return;
+                    }
+                    exact::Candidates::One(span) => single = Some(span),
+                    exact::Candidates::Many => {}
+                }
             }
         }
         let v = tri.map(|i| self.verts[i as usize]);
@@ -386,6 +391,7 @@ impl Renderer {
                         c,
                         proj,
                         fixed: None,
+                        single: None,
                         face,
                         flat,
                     };
@@ -400,6 +406,7 @@ impl Renderer {
                 c: corners,
                 proj: v.map(|x| x.proj),
                 fixed: Some(fixed),
+                single,
                 face,
                 flat,
             };

@@ -16,6 +16,7 @@ use crate::camera::{Eye, View};
 use crate::clip::ClipVertex;
 use crate::mesh::Mesh;
 use crate::plan::Plan;
+use crate::raster::Span;
 use crate::scene::{LightKind, Scene};
 use crate::shade::{Lighting, Shading, illuminate_dyn};
 
@@ -41,8 +42,15 @@ impl Renderer {
                     }
                 }
             }
-            Shading::Flat => self.fill(proj, fixed, &Flat(flat), depth, counters),
-            Shading::Gouraud => self.fill(proj, fixed, &Gouraud(c.map(|v| v.color)), depth, counters),
+            Shading::Flat => self.fill(proj, fixed, tri.single, &Flat(flat), depth, counters),
+            Shading::Gouraud => self.fill(
+                proj,
+                fixed,
+                tri.single,
+                &Gouraud(c.map(|v| v.color)),
+                depth,
+                counters,
+            ),
             Shading::Phong => self.phong(ctx, tri, depth, counters),
         }
     }
@@ -51,11 +59,20 @@ impl Renderer {
         &mut self,
         proj: [Projected; 3],
         fixed: Option<[I64Vec2; 3]>,
+        single: Option<Span>,
         s: &S,
         depth: bool,
         counters: &mut Counters,
     ) {
         let t = &mut self.target;
+        if let Some(sp) = single {
+            // The pretest already found the one covered sample.
+            match depth {
+                true => write_span::<S, true>(t, &sp, &proj, s, counters),
+                false => write_span::<S, false>(t, &sp, &proj, s, counters),
+            }
+            return;
+        }
         let screen = proj.map(|p| p.screen);
         let r = &mut self.raster;
         match (fixed, depth) {
@@ -110,7 +127,7 @@ impl Renderer {
                     per_sample_v: plan.per_sample_view_dir,
                     per_sample_att: plan.attenuation,
                 };
-                self.fill(proj, fixed, &shader, depth, counters)
+                self.fill(proj, fixed, tri.single, &shader, depth, counters)
             }};
         }
         let t = plan.terms;
@@ -134,6 +151,8 @@ pub(super) struct Drawn {
     pub(super) c: [ClipVertex; 3],
     pub(super) proj: [Projected; 3],
     pub(super) fixed: Option<[I64Vec2; 3]>,
+    /// The triangle's only covered sample, found by the pretest.
+    pub(super) single: Option<Span>,
     pub(super) face: Vec3,
     pub(super) flat: Vec3,
 }

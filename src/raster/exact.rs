@@ -108,11 +108,24 @@ pub fn fill(v: [Vec2; 3], width: u32, height: u32, span: impl FnMut(&Span)) -> b
     fill_fixed([p0, p1, p2], width, height, span)
 }
 
-/// Whether the triangle's bounding box holds any sample centre of the grid
-/// (a cheap test that skips most triangles of a dense mesh before setup).
+/// What a triangle's bounding box holds, found before any raster setup.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Candidates {
+    /// No sample centre is covered.
+    None,
+    /// Exactly one candidate sample, and it is covered: its span (what
+    /// [`fill_fixed`] would produce, bit for bit).
+    One(Span),
+    /// Several candidates: let the fill decide.
+    Many,
+}
+
+/// Classify a snapped, non-degenerate triangle by the sample centres its
+/// bounding box holds (a cheap test that settles most triangles of a dense
+/// mesh — one candidate or none — without the fill's setup).
 #[must_use]
 #[inline]
-pub fn covers_a_sample(p: [I64Vec2; 3], width: u32, height: u32) -> bool {
+pub fn candidates(p: [I64Vec2; 3], width: u32, height: u32) -> Candidates {
     let min = p[0].min(p[1]).min(p[2]);
     let max = p[0].max(p[1]).max(p[2]);
     // Floor and ceiling division by 256 as arithmetic shifts.
@@ -121,25 +134,54 @@ pub fn covers_a_sample(p: [I64Vec2; 3], width: u32, height: u32) -> bool {
     let y_lo = (-((HALF - min.y) >> SUBPIXEL_BITS)).max(0);
     let y_hi = ((max.y - HALF) >> SUBPIXEL_BITS).min(i64::from(height) - 1);
     if x_lo > x_hi || y_lo > y_hi {
-        return false;
+        return Candidates::None;
     }
     if x_lo < x_hi || y_lo < y_hi {
-        return true; // more than one candidate: let the fill decide
+        return Candidates::Many;
     }
-    // One candidate sample (the common case on a dense mesh): test it
-    // with the fill's own edge functions and top-left rule.
+    // One candidate sample: test it with the fill's own edge functions and
+    // top-left rule, and weigh it exactly as the fill would.
     let mut p = p;
-    if cross(p[1] - p[0], p[2] - p[0]) < 0 {
+    let mut order = [0usize, 1, 2];
+    let mut area = cross(p[1] - p[0], p[2] - p[0]);
+    if area == 0 {
+        return Candidates::None;
+    }
+    if area < 0 {
         p.swap(1, 2);
+        order.swap(1, 2);
+        area = -area;
     }
     let (xc, yc) = (x_lo * ONE + HALF, y_lo * ONE + HALF);
-    [
+    let edges = [
         Edge::new(p[1], p[2]),
         Edge::new(p[2], p[0]),
         Edge::new(p[0], p[1]),
-    ]
-    .iter()
-    .all(|e| e.value(xc, yc) + e.bias >= 0)
+    ];
+    if !edges.iter().all(|e| e.value(xc, yc) + e.bias >= 0) {
+        return Candidates::None;
+    }
+    let inv_area = 1.0 / area as f64;
+    let (mut bary, mut dbary) = ([0f32; 3], [0f32; 3]);
+    for (k, e) in edges.iter().enumerate() {
+        bary[order[k]] = (e.value(xc, yc) as f64 * inv_area) as f32;
+        dbary[order[k]] = (e.ax as f64 * ONE as f64 * inv_area) as f32;
+    }
+    Candidates::One(Span {
+        y: y_lo as u32,
+        x0: x_lo as u32,
+        len: 1,
+        bary: Vec3::from_array(bary),
+        dbary: Vec3::from_array(dbary),
+    })
+}
+
+/// Whether any sample centre of the grid is covered or may be (see
+/// [`candidates`]).
+#[must_use]
+#[inline]
+pub fn covers_a_sample(p: [I64Vec2; 3], width: u32, height: u32) -> bool {
+    candidates(p, width, height) != Candidates::None
 }
 
 /// Bounding boxes narrower than this many columns test each sample of a
@@ -286,6 +328,29 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_single_candidate_span_is_the_fills_span() {
+        let mut seed = 0x0123_4567_89ab_cdefu64;
+        let mut next = |m: i64| {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            ((seed >> 33) as i64).rem_euclid(m)
+        };
+        let mut ones = 0;
+        for _ in 0..50_000 {
+            let base = I64Vec2::new(next(20 * 256), next(20 * 256));
+            let p = [0, 1, 2].map(|_| base + I64Vec2::new(next(400), next(400)));
+            if let Candidates::One(span) = candidates(p, 40, 30) {
+                let mut got = Vec::new();
+                fill_fixed(p, 40, 30, |s| got.push(*s));
+                assert_eq!(got, [span], "{p:?}");
+                ones += 1;
+            }
+        }
+        assert!(ones > 1000);
     }
 
     #[test]
