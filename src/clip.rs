@@ -64,12 +64,6 @@ pub fn outcode(c: Vec4) -> u8 {
     out(c.z, 1) | out(c.w - c.z, 2) | out(g + c.x, 4) | out(g - c.x, 8) | out(g + c.y, 16) | out(g - c.y, 32)
 }
 
-/// Whether the near plane (bit 0) is among the planes in `code`.
-#[must_use]
-pub fn crosses_near(code: u8) -> bool {
-    code & 1 != 0
-}
-
 /// Clip a triangle to all six planes into `out` (cleared first). Returns
 /// false when nothing remains.
 pub fn clip_triangle(

@@ -10,7 +10,6 @@
 //! `--explain` prints [`Plan::explain`]; the JSON frame carries
 //! [`Plan::flags`].
 
-use crate::camera::Eye;
 use crate::mesh::Mesh;
 use crate::scene::{LightKind, Projection, Scene};
 use crate::shade::{Shading, Terms};
@@ -253,15 +252,6 @@ impl Plan {
                 "every vertex is in front of the near plane, inside the guard band".into()
             },
         });
-    }
-
-    /// The eye kind's effect on V, for callers that need it.
-    #[must_use]
-    pub fn constant_view(eye: Eye) -> Option<glam::Vec3> {
-        match eye {
-            Eye::Along(d) => Some(-d),
-            Eye::At(_) => None,
-        }
     }
 
     /// The plan as `key: on|off — why` lines.

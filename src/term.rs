@@ -18,35 +18,14 @@ use std::path::Path;
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
-use crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
-
 use crate::cells::Grid;
 use crate::config::Resolved;
 use crate::encode::diff::DiffEncoder;
 use crate::error::Error;
 use crate::pipeline::{FrameInfo, Renderer};
 use input::{Input, Reader};
-use state::{Key, State};
+use state::State;
 use status::Timings;
-
-/// Translate a crossterm key event (presses only), for embedders that use
-/// crossterm's event reader; the session itself reads with [`Reader`].
-#[must_use]
-pub fn key_of(e: &KeyEvent) -> Option<Key> {
-    if e.kind != KeyEventKind::Press {
-        return None;
-    }
-    Some(match e.code {
-        KeyCode::Left => Key::Left,
-        KeyCode::Right => Key::Right,
-        KeyCode::Up => Key::Up,
-        KeyCode::Down => Key::Down,
-        KeyCode::Esc => Key::Esc,
-        KeyCode::Char('c') if e.modifiers.contains(KeyModifiers::CONTROL) => Key::CtrlC,
-        KeyCode::Char(c) => Key::Char(c),
-        _ => return None,
-    })
-}
 
 /// Environment variable that makes the session panic after that many
 /// frames: a test hook for the panic-restores-the-terminal path.

@@ -169,12 +169,6 @@ impl DiffEncoder {
         }
         let _ = write!(self.buf, "\x1b[{};{}H", y + 1, x + 1);
     }
-
-    /// Bytes of the last frame.
-    #[must_use]
-    pub fn last_len(&self) -> usize {
-        self.buf.len()
-    }
 }
 
 /// The naive redraw the diff is measured against: home, then every cell

@@ -29,18 +29,9 @@ impl Renderer {
         let depth = ctx.plan.depth_test;
         match ctx.opts.shading {
             Shading::Wireframe => {
-                let color = flat;
-                for k in 0..3 {
-                    let (a, b) = (proj[k].screen, proj[(k + 1) % 3].screen);
-                    let t = &mut self.target;
-                    if let (Some(a), Some(b)) =
-                        (crate::raster::scanline::snap(a), crate::raster::scanline::snap(b))
-                    {
-                        for p in crate::raster::bresenham_clipped(a, b, t.width(), t.height()) {
-                            t.plot(p.x, p.y, color);
-                        }
-                    }
-                }
+                let t = &mut self.target;
+                let (w, h) = (t.width(), t.height());
+                crate::raster::outline(proj.map(|p| p.screen), w, h, |p| t.plot(p.x, p.y, flat));
             }
             Shading::Flat => self.fill(proj, fixed, tri.single, &Flat(flat), depth, counters),
             Shading::Gouraud => self.fill(
