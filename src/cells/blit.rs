@@ -18,7 +18,7 @@
 use glam::Vec3;
 
 use super::ramp::Ramp;
-use super::{Cell, Grid, luma, to_rgb};
+use super::{Cell, Grid, Rgb, luma, to_rgb};
 use crate::target::Target;
 
 /// How samples become cells.
@@ -91,49 +91,70 @@ pub fn blit(target: &Target, mode: Blit, aa: u32, ramp: &Ramp, grid: &mut Grid) 
         for cx in 0..w {
             let i = (cy * w + cx) as usize;
             let (x0, y0) = (cx * sx * aa, cy * sy * aa);
-            let (cell, color) = match mode {
+            let (cell, rgb, y) = match mode {
                 Blit::Ramp => ramp_cell(target, x0, y0, aa, ramp),
                 Blit::Half => half_cell(target, x0, y0, aa),
-                Blit::Braille => braille_cell(target, x0, y0, aa),
-                Blit::Overdraw => overdraw_cell(target, x0, y0, aa),
+                Blit::Braille => with_rgb(braille_cell(target, x0, y0, aa)),
+                Blit::Overdraw => with_rgb(overdraw_cell(target, x0, y0, aa)),
             };
             grid.cells[i] = cell;
-            grid.rgb[i] = color.map_or([0; 3], to_rgb);
-            grid.luma[i] = color.map_or(0.0, |c| luma(c).clamp(0.0, 1.0));
+            grid.rgb[i] = rgb;
+            grid.luma[i] = y;
         }
     }
 }
 
-fn ramp_cell(t: &Target, x0: u32, y0: u32, aa: u32, ramp: &Ramp) -> (Cell, Option<Vec3>) {
+/// A cell with the colour it came from: 8-bit colour and clamped luma.
+type Blitted = (Cell, Rgb, f32);
+
+fn with_rgb((cell, c): (Cell, Option<Vec3>)) -> Blitted {
+    (
+        cell,
+        c.map_or([0; 3], to_rgb),
+        c.map_or(0.0, |c| luma(c).clamp(0.0, 1.0)),
+    )
+}
+
+fn ramp_cell(t: &Target, x0: u32, y0: u32, aa: u32, ramp: &Ramp) -> Blitted {
     match position(t, x0, y0, aa) {
         Some(c) => {
+            let y = luma(c);
+            let rgb = to_rgb(c);
             let cell = Cell {
-                ch: ramp.glyph(luma(c)),
-                fg: Some(to_rgb(c)),
+                ch: ramp.glyph(y),
+                fg: Some(rgb),
                 bg: None,
             };
-            (cell, Some(c))
+            (cell, rgb, y.clamp(0.0, 1.0))
         }
-        None => (Cell::BLANK, None),
+        None => (Cell::BLANK, [0; 3], 0.0),
     }
 }
 
-fn half_cell(t: &Target, x0: u32, y0: u32, aa: u32) -> (Cell, Option<Vec3>) {
+fn half_cell(t: &Target, x0: u32, y0: u32, aa: u32) -> Blitted {
     let up = position(t, x0, y0, aa);
     let lo = position(t, x0, y0 + aa, aa);
-    let (ch, fg, bg) = match (up, lo) {
-        (None, None) => return (Cell::BLANK, None),
-        (Some(u), None) => ('▀', u, None),
-        (None, Some(l)) => ('▄', l, None),
-        (Some(u), Some(l)) => ('▀', u, Some(to_rgb(l))),
+    let (ch, fg, bg, u8_up, u8_lo) = match (up, lo) {
+        (None, None) => return (Cell::BLANK, [0; 3], 0.0),
+        (Some(u), None) => {
+            let fg = to_rgb(u);
+            ('▀', fg, None, fg, [0; 3])
+        }
+        (None, Some(l)) => {
+            let fg = to_rgb(l);
+            ('▄', fg, None, [0; 3], fg)
+        }
+        (Some(u), Some(l)) => {
+            let (fg, bg) = (to_rgb(u), to_rgb(l));
+            ('▀', fg, Some(bg), fg, bg)
+        }
     };
+    // The cell's colour is the mean of its halves (uncovered is black),
+    // averaged in 8 bits: within one step of averaging first.
+    let rgb = [0, 1, 2].map(|k| ((u16::from(u8_up[k]) + u16::from(u8_lo[k]) + 1) / 2) as u8);
     let avg = (up.unwrap_or(Vec3::ZERO) + lo.unwrap_or(Vec3::ZERO)) * 0.5;
-    let cell = Cell {
-        ch,
-        fg: Some(to_rgb(fg)),
-        bg,
-    };
-    (cell, Some(avg))
+    let cell = Cell { ch, fg: Some(fg), bg };
+    (cell, rgb, luma(avg).clamp(0.0, 1.0))
 }
 
 /// Braille dot bit for position (column 0..2, row 0..4) in a cell.
