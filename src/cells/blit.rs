@@ -151,7 +151,7 @@ fn half_cell(t: &Target, x0: u32, y0: u32, aa: u32) -> Blitted {
     };
     // The cell's colour is the mean of its halves (uncovered is black),
     // averaged in 8 bits: within one step of averaging first.
-    let rgb = [0, 1, 2].map(|k| ((u16::from(u8_up[k]) + u16::from(u8_lo[k]) + 1) / 2) as u8);
+    let rgb = [0, 1, 2].map(|k| (u16::from(u8_up[k]) + u16::from(u8_lo[k])).div_ceil(2) as u8);
     let avg = (up.unwrap_or(Vec3::ZERO) + lo.unwrap_or(Vec3::ZERO)) * 0.5;
     let cell = Cell { ch, fg: Some(fg), bg };
     (cell, rgb, luma(avg).clamp(0.0, 1.0))
