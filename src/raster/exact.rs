@@ -126,54 +126,98 @@ pub enum Candidates {
 #[must_use]
 #[inline]
 pub fn candidates(p: [I64Vec2; 3], width: u32, height: u32) -> Candidates {
-    let min = p[0].min(p[1]).min(p[2]);
-    let max = p[0].max(p[1]).max(p[2]);
-    // Floor and ceiling division by 256 as arithmetic shifts.
-    let x_lo = (-((HALF - min.x) >> SUBPIXEL_BITS)).max(0);
-    let x_hi = ((max.x - HALF) >> SUBPIXEL_BITS).min(i64::from(width) - 1);
-    let y_lo = (-((HALF - min.y) >> SUBPIXEL_BITS)).max(0);
-    let y_hi = ((max.y - HALF) >> SUBPIXEL_BITS).min(i64::from(height) - 1);
-    if x_lo > x_hi || y_lo > y_hi {
+    let Some((x_lo, x_hi, y_lo, y_hi)) = sample_box(p, width, height) else {
         return Candidates::None;
-    }
+    };
     if x_lo < x_hi || y_lo < y_hi {
         return Candidates::Many;
     }
     // One candidate sample: test it with the fill's own edge functions and
     // top-left rule, and weigh it exactly as the fill would.
-    let mut p = p;
-    let mut order = [0usize, 1, 2];
-    let mut area = cross(p[1] - p[0], p[2] - p[0]);
-    if area == 0 {
+    let Some(t) = Setup::new(p) else {
         return Candidates::None;
-    }
-    if area < 0 {
-        p.swap(1, 2);
-        order.swap(1, 2);
-        area = -area;
-    }
+    };
     let (xc, yc) = (x_lo * ONE + HALF, y_lo * ONE + HALF);
-    let edges = [
-        Edge::new(p[1], p[2]),
-        Edge::new(p[2], p[0]),
-        Edge::new(p[0], p[1]),
-    ];
-    if !edges.iter().all(|e| e.value(xc, yc) + e.bias >= 0) {
+    if !t.edges.iter().all(|e| e.value(xc, yc) + e.bias >= 0) {
         return Candidates::None;
-    }
-    let inv_area = 1.0 / area as f64;
-    let (mut bary, mut dbary) = ([0f32; 3], [0f32; 3]);
-    for (k, e) in edges.iter().enumerate() {
-        bary[order[k]] = (e.value(xc, yc) as f64 * inv_area) as f32;
-        dbary[order[k]] = (e.ax as f64 * ONE as f64 * inv_area) as f32;
     }
     Candidates::One(Span {
         y: y_lo as u32,
         x0: x_lo as u32,
         len: 1,
-        bary: Vec3::from_array(bary),
-        dbary: Vec3::from_array(dbary),
+        bary: t.weights(xc, yc),
+        dbary: t.dweights(),
     })
+}
+
+/// The sample columns and rows `(x_lo, x_hi, y_lo, y_hi)` whose centres
+/// lie in the triangle's bounding box, clipped to the grid; `None` when
+/// there are none. Floor and ceiling division by 256 are shifts.
+#[inline]
+fn sample_box(p: [I64Vec2; 3], width: u32, height: u32) -> Option<(i64, i64, i64, i64)> {
+    let min = p[0].min(p[1]).min(p[2]);
+    let max = p[0].max(p[1]).max(p[2]);
+    let x_lo = (-((HALF - min.x) >> SUBPIXEL_BITS)).max(0);
+    let x_hi = ((max.x - HALF) >> SUBPIXEL_BITS).min(i64::from(width) - 1);
+    let y_lo = (-((HALF - min.y) >> SUBPIXEL_BITS)).max(0);
+    let y_hi = ((max.y - HALF) >> SUBPIXEL_BITS).min(i64::from(height) - 1);
+    (x_lo <= x_hi && y_lo <= y_hi).then_some((x_lo, x_hi, y_lo, y_hi))
+}
+
+/// A triangle set up for edge tests: counter-clockwise (in y-down sample
+/// space) edge functions, and the map back to the caller's vertex order.
+struct Setup {
+    /// Edge k is opposite vertex k, so `E_k / area` is vertex k's weight.
+    edges: [Edge; 3],
+    /// `order[k]` = the caller's index of internal vertex k.
+    order: [usize; 3],
+    inv_area: f64,
+}
+
+impl Setup {
+    /// `None` for a zero-area triangle; either winding is accepted.
+    #[inline]
+    fn new(mut p: [I64Vec2; 3]) -> Option<Setup> {
+        let mut order = [0usize, 1, 2];
+        let mut area = cross(p[1] - p[0], p[2] - p[0]);
+        if area == 0 {
+            return None;
+        }
+        if area < 0 {
+            p.swap(1, 2);
+            order.swap(1, 2);
+            area = -area;
+        }
+        Some(Setup {
+            edges: [
+                Edge::new(p[1], p[2]),
+                Edge::new(p[2], p[0]),
+                Edge::new(p[0], p[1]),
+            ],
+            order,
+            inv_area: 1.0 / area as f64,
+        })
+    }
+
+    /// The caller's vertex weights at sample centre (xc, yc).
+    #[inline]
+    fn weights(&self, xc: i64, yc: i64) -> Vec3 {
+        let mut w = [0f32; 3];
+        for (k, e) in self.edges.iter().enumerate() {
+            w[self.order[k]] = (e.value(xc, yc) as f64 * self.inv_area) as f32;
+        }
+        Vec3::from_array(w)
+    }
+
+    /// Their change per column.
+    #[inline]
+    fn dweights(&self) -> Vec3 {
+        let mut d = [0f32; 3];
+        for (k, e) in self.edges.iter().enumerate() {
+            d[self.order[k]] = (e.ax as f64 * ONE as f64 * self.inv_area) as f32;
+        }
+        Vec3::from_array(d)
+    }
 }
 
 /// Whether any sample centre of the grid is covered or may be (see
@@ -198,45 +242,20 @@ pub fn fill_fixed(p: [I64Vec2; 3], width: u32, height: u32, span: impl FnMut(&Sp
 /// The fill with the narrow-box threshold as a parameter (tests compare
 /// both row strategies on the same triangles).
 fn fill_with(
-    mut p: [I64Vec2; 3],
+    p: [I64Vec2; 3],
     width: u32,
     height: u32,
     narrow_below: i64,
     mut span: impl FnMut(&Span),
 ) -> bool {
-    // order[k] = the caller's index of internal vertex k.
-    let mut order = [0usize, 1, 2];
-    let mut area = cross(p[1] - p[0], p[2] - p[0]);
-    if area == 0 {
+    let Some(t) = Setup::new(p) else {
         return false;
-    }
-    if area < 0 {
-        p.swap(1, 2);
-        order.swap(1, 2);
-        area = -area;
-    }
-    // Edge k is opposite vertex k, so E_k / area is vertex k's weight.
-    let edges = [
-        Edge::new(p[1], p[2]),
-        Edge::new(p[2], p[0]),
-        Edge::new(p[0], p[1]),
-    ];
-
-    let min = p[0].min(p[1]).min(p[2]);
-    let max = p[0].max(p[1]).max(p[2]);
-    let x_lo = ceil_div(min.x - HALF, ONE).max(0);
-    let x_hi = (max.x - HALF).div_euclid(ONE).min(i64::from(width) - 1);
-    let y_lo = ceil_div(min.y - HALF, ONE).max(0);
-    let y_hi = (max.y - HALF).div_euclid(ONE).min(i64::from(height) - 1);
-    if x_lo > x_hi || y_lo > y_hi {
+    };
+    let Some((x_lo, x_hi, y_lo, y_hi)) = sample_box(p, width, height) else {
         return true;
-    }
-
-    let inv_area = 1.0 / area as f64;
-    let mut dbary = [0f32; 3];
-    for (k, e) in edges.iter().enumerate() {
-        dbary[order[k]] = (e.ax as f64 * ONE as f64 * inv_area) as f32;
-    }
+    };
+    let edges = &t.edges;
+    let dbary = t.dweights();
     let narrow = x_hi - x_lo < narrow_below;
     for y in y_lo..=y_hi {
         let yc = y * ONE + HALF;
@@ -258,7 +277,7 @@ fn fill_with(
                 None => continue,
             }
         } else {
-            for e in &edges {
+            for e in edges {
                 match e.columns(yc) {
                     Some((a, b)) => {
                         lo = lo.max(a);
@@ -274,17 +293,12 @@ fn fill_with(
         if lo > hi {
             continue;
         }
-        let xc = lo * ONE + HALF;
-        let mut bary = [0f32; 3];
-        for (k, e) in edges.iter().enumerate() {
-            bary[order[k]] = (e.value(xc, yc) as f64 * inv_area) as f32;
-        }
         span(&Span {
             y: y as u32,
             x0: lo as u32,
             len: (hi - lo + 1) as u32,
-            bary: Vec3::from_array(bary),
-            dbary: Vec3::from_array(dbary),
+            bary: t.weights(lo * ONE + HALF, yc),
+            dbary,
         });
     }
     true
@@ -298,6 +312,16 @@ fn cross(a: I64Vec2, b: I64Vec2) -> i64 {
 mod tests {
     use super::*;
 
+    /// A small deterministic generator: `next(m)` is in `0..m`.
+    fn lcg(mut seed: u64) -> impl FnMut(i64) -> i64 {
+        move |m| {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            ((seed >> 33) as i64).rem_euclid(m)
+        }
+    }
+
     fn spans(p: [I64Vec2; 3], narrow_below: i64) -> Vec<(u32, u32, u32)> {
         let mut v = Vec::new();
         fill_with(p, 40, 30, narrow_below, |s| v.push((s.y, s.x0, s.len)));
@@ -306,13 +330,7 @@ mod tests {
 
     #[test]
     fn the_one_sample_pretest_agrees_with_the_fill() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = |m: i64| {
-            seed = seed
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            ((seed >> 33) as i64).rem_euclid(m)
-        };
+        let mut next = lcg(0x9e37_79b9_7f4a_7c15u64);
         for _ in 0..50_000 {
             let base = I64Vec2::new(next(20 * 256), next(20 * 256));
             let p = [0, 1, 2].map(|_| base + I64Vec2::new(next(300), next(300)));
@@ -332,13 +350,7 @@ mod tests {
 
     #[test]
     fn a_single_candidate_span_is_the_fills_span() {
-        let mut seed = 0x0123_4567_89ab_cdefu64;
-        let mut next = |m: i64| {
-            seed = seed
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            ((seed >> 33) as i64).rem_euclid(m)
-        };
+        let mut next = lcg(0x0123_4567_89ab_cdefu64);
         let mut ones = 0;
         for _ in 0..50_000 {
             let base = I64Vec2::new(next(20 * 256), next(20 * 256));
@@ -356,13 +368,7 @@ mod tests {
     #[test]
     fn direct_tests_and_divisions_find_the_same_spans() {
         // A small LCG: many triangles of every size, on and off the grid.
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut next = |m: i64| {
-            seed = seed
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            ((seed >> 33) as i64).rem_euclid(m)
-        };
+        let mut next = lcg(0x2545_f491_4f6c_dd1du64);
         for _ in 0..20_000 {
             let size = [4, 16, 64, 2400][next(4) as usize];
             let base = I64Vec2::new(next(48 * 256) - 1024, next(38 * 256) - 1024);
