@@ -23,8 +23,9 @@ use crate::pipeline::{RenderOptions, Renderer};
 use crate::scene::{Camera, LightKind, Object, Projection, Scene};
 use crate::shade::Shading;
 
-/// Check a rendered frame's invariants.
-fn check(r: &Renderer) {
+/// Check a rendered frame's invariants (panics on a violation): finite
+/// colours, no NaN depth, lumas in [0, 1].
+pub fn check_frame(r: &Renderer) {
     let t = r.target();
     for (i, c) in t.color.iter().enumerate() {
         assert!(c.is_finite(), "colour {c} at sample {i}");
@@ -70,7 +71,7 @@ pub fn scene(data: &[u8]) {
     if let Ok(mut r) = Renderer::new(12, 6, &opts)
         && r.render(&scene, &meshes, 0.5, &opts).is_ok()
     {
-        check(&r);
+        check_frame(&r);
     }
 }
 
@@ -154,7 +155,7 @@ pub fn pipeline(data: &[u8]) {
             };
             // Invalid cameras are refused with an error; that is fine.
             if r.render(&scene, &meshes, 0.0, &opts).is_ok() {
-                check(&r);
+                check_frame(&r);
             }
         }
     }

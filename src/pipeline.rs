@@ -10,8 +10,9 @@
 //! (`clip`), projected, rasterized (`raster`) and shaded per sample
 //! (`fragment`) along the path the [`Plan`] picks. Culled triangles are
 //! kept for the `--show-culled` overlays, drawn on the cells at the end
-//! (`overlay`). All buffers are reused: no allocation per frame once the
-//! first frame has sized them.
+//! (`overlay`). Sample, vertex and clipping buffers are reused once the
+//! first frame has sized them; per frame only the plan (a dozen short
+//! reason strings) is rebuilt.
 
 pub mod fragment;
 pub mod overlay;

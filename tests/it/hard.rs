@@ -46,9 +46,7 @@ fn sane(mesh: Mesh, rotate: [f32; 3]) -> Vec<FrameInfo> {
             };
             let mut r = Renderer::new(24, 10, &opts).unwrap();
             let info = r.render(&scene, std::slice::from_ref(&mesh), 0.0, &opts).unwrap();
-            assert!(r.target().color.iter().all(|c| c.is_finite()), "{shading:?}");
-            assert!(r.target().depth.iter().all(|d| !d.is_nan()));
-            assert!(r.grid().luma.iter().all(|l| (0.0..=1.0).contains(l)));
+            cellrast::fuzz::check_frame(&r);
             infos.push(info);
         }
     }
