@@ -116,12 +116,6 @@ impl Rasterizer {
             RasterMode::Scanline => self.scanline.fill(v, self.width, self.height, span),
         }
     }
-
-    /// The three edges of a triangle as Bresenham lines between the snapped
-    /// vertices, clipped to the grid.
-    pub fn outline(&self, v: [Vec2; 3], plot: impl FnMut(IVec2)) {
-        outline(v, self.width, self.height, plot);
-    }
 }
 
 /// The three edges of a triangle as clipped Bresenham lines between the
