@@ -37,8 +37,14 @@ pub fn line(s: &State, info: Option<&FrameInfo>, color: ColorMode, t: &Timings, 
         crate::pipeline::CulledView::Hidden => String::new(),
         c => format!(" ({})", c.name()),
     };
+    // Keys 1 2 3 toggle terms: say which remain when not all are on.
+    let terms = if s.terms == crate::shade::Terms::default() {
+        String::new()
+    } else {
+        format!(" [{}]", s.terms.label())
+    };
     let text = format!(
-        " {} {} {} │ drawn {drawn} culled {culled}{culled_view} clipped {clipped} │ render {:.2} ms encode {:.2} ms │ {bytes} │ {:.0} fps │ {pause}? keys",
+        " {}{terms} {} {} │ drawn {drawn} culled {culled}{culled_view} clipped {clipped} │ render {:.2} ms encode {:.2} ms │ {bytes} │ {:.0} fps │ {pause}? keys",
         s.shading.name(),
         s.blit.name(),
         color.name(),
@@ -94,5 +100,22 @@ pub fn overlay(g: &mut Grid) {
     put(g, x0 + 2, y0 + 1, "keys");
     for (i, (k, v)) in KEYS.iter().enumerate() {
         put(g, x0 + 2, y0 + 3 + i as u32, &format!("{k:<7} {v}"));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pipeline::RenderOptions;
+    use crate::term::state::Key;
+
+    #[test]
+    fn the_status_line_names_the_terms_left_on() {
+        let s = State::new(&RenderOptions::default());
+        let t = Timings::default();
+        assert!(line(&s, None, ColorMode::None, &t, 200).starts_with(" phong ramp none │"));
+        let s = s.on_key(Key::Char('3'));
+        assert!(line(&s, None, ColorMode::None, &t, 200).starts_with(" phong [ambient,diffuse] ramp"));
+        assert_eq!(line(&s, None, ColorMode::None, &t, 5).chars().count(), 5);
     }
 }
