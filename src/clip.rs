@@ -12,7 +12,7 @@
 //! outside one, so the two triangles that share an edge produce
 //! bit-identical new vertices: clipping keeps a mesh watertight.
 //!
-//! Cost: an outcode (six compares) per vertex; the polygon clip only for
+//! Cost: an outcode (two 4-wide compares) per vertex; the polygon clip only for
 //! the rare triangles that cross a plane.
 
 use glam::{Vec3, Vec4};
@@ -59,9 +59,12 @@ fn distances(c: Vec4) -> [f32; 6] {
 #[inline]
 pub fn outcode(c: Vec4) -> u8 {
     let g = GUARD * c.w;
-    // `!(d >= 0)`: NaN (from NaN or inf − inf) counts as outside.
-    let out = |d: f32, bit: u8| if d >= 0.0 { 0 } else { bit };
-    out(c.z, 1) | out(c.w - c.z, 2) | out(g + c.x, 4) | out(g - c.x, 8) | out(g + c.y, 16) | out(g - c.y, 32)
+    // The six distances as two SIMD compares. `!(d >= 0)`: NaN (from NaN
+    // or inf − inf) counts as outside.
+    let a = Vec4::new(c.z, c.w - c.z, g + c.x, g - c.x);
+    let b = Vec4::new(g + c.y, g - c.y, 0.0, 0.0);
+    let inside = a.cmpge(Vec4::ZERO).bitmask() | (b.cmpge(Vec4::ZERO).bitmask() << 4);
+    (!inside & 0x3f) as u8
 }
 
 /// Clip a triangle to all six planes into `out` (cleared first). Returns
@@ -173,5 +176,40 @@ mod tests {
         let cut = |o: &[ClipVertex]| o.iter().find(|p| p.clip.z == 0.0).map(|p| p.clip.to_array());
         assert_eq!(cut(&o1), cut(&o2));
         assert!(cut(&o1).is_some());
+    }
+
+    #[test]
+    fn the_outcode_has_one_bit_per_negative_distance() {
+        let vals = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.5,
+            31.9,
+            32.0,
+            40.0,
+            -40.0,
+            1e30,
+            f32::NAN,
+            f32::INFINITY,
+        ];
+        let mut n = 0;
+        for &x in &vals {
+            for &y in &vals {
+                for &z in &vals {
+                    for &w in &vals {
+                        let c = Vec4::new(x, y, z, w);
+                        let want = distances(c)
+                            .iter()
+                            .enumerate()
+                            .fold(0u8, |m, (k, d)| if *d >= 0.0 { m } else { m | 1 << k });
+                        assert_eq!(outcode(c), want, "{c:?}");
+                        n += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(n, vals.len().pow(4));
     }
 }

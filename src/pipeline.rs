@@ -29,13 +29,13 @@ use crate::cull;
 use crate::error::Error;
 use crate::mesh::Mesh;
 use crate::plan::{Force, Plan};
-use crate::raster::{RasterMode, Rasterizer, exact};
+use crate::raster::{RasterMode, Rasterizer, Span, exact};
 use crate::scene::{Object, Scene};
 use crate::shade::{Lighting, Shading, Terms};
 use crate::target::Target;
 use fragment::{Counters, Projected};
 pub use overlay::CulledView;
-use shading::{Drawn, TriContext};
+use shading::{Drawn, PhongSpace, TriContext};
 
 /// Everything about how to draw, independent of the scene.
 #[derive(Clone, Debug, PartialEq)]
@@ -106,7 +106,7 @@ pub struct FrameInfo {
 }
 
 /// A mesh vertex after the vertex stage.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 struct Vert {
     clip: Vec4,
     /// Screen position, depth and 1/w (only meaningful when the vertex's
@@ -247,12 +247,22 @@ impl Renderer {
                 mesh,
                 model,
                 nmat,
+                world: PhongSpace::world(scene, &view, &lighting),
+                object: None,
             };
-            self.vcolor.clear();
-            self.vcolor.resize(mesh.positions.len(), None);
+            let ctx = TriContext {
+                object: PhongSpace::object(&ctx.world, model),
+                ..ctx
+            };
+            if opts.shading == Shading::Gouraud {
+                self.vcolor.clear();
+                self.vcolor.resize(mesh.positions.len(), None);
+            }
+            stats.triangles += mesh.triangles.len() as u64;
             for &tri in &mesh.triangles {
-                stats.triangles += 1;
-                self.triangle(&ctx, tri, &mut stats, &mut counters);
+                if let Some(single) = self.pretest(&ctx, tri, &mut stats) {
+                    self.triangle(&ctx, tri, single, &mut stats, &mut counters);
+                }
             }
         }
         plan.set_near_clip(any_clip);
@@ -273,62 +283,91 @@ impl Renderer {
     fn vertex_stage(&mut self, mesh: &Mesh, model: Mat4, view: &View) -> bool {
         let vp = view.view_proj * model;
         let (w, h) = (self.target.width() as f32, self.target.height() as f32);
-        self.verts.clear();
-        self.codes.clear();
-        self.fixed.clear();
-        let mut any = 0u8;
         let n = mesh.positions.len();
-        self.verts.reserve(n);
-        self.codes.reserve(n);
-        self.fixed.reserve(n);
-        for &p in &mesh.positions {
+        // Sized once per mesh size, then overwritten in place: no pushes.
+        if self.verts.len() != n {
+            self.verts.resize(n, Vert::default());
+            self.codes.resize(n, 0);
+            self.fixed.resize(n, I64Vec2::ZERO);
+        }
+        let mut any = 0u8;
+        let out = self
+            .verts
+            .iter_mut()
+            .zip(self.codes.iter_mut().zip(self.fixed.iter_mut()));
+        for (&p, (v, (code, fixed))) in mesh.positions.iter().zip(out) {
             let clip = vp * p.extend(1.0);
-            let code = clip::outcode(clip);
-            any |= code;
-            let proj = project(clip, w, h);
-            // Inside the guard band the snap always succeeds.
-            let fixed = if code == 0 {
-                exact::snap(proj.screen).unwrap_or(I64Vec2::ZERO)
-            } else {
-                I64Vec2::ZERO
-            };
-            self.verts.push(Vert { clip, proj });
-            self.codes.push(code);
-            self.fixed.push(fixed);
+            let c = clip::outcode(clip);
+            any |= c;
+            *code = c;
+            v.clip = clip;
+            // Inside the guard band (w ≥ near > 0) the snap always
+            // succeeds; outside, the triangle goes through `clip`.
+            if c == 0 {
+                v.proj = project(clip, w, h);
+                *fixed = exact::snap(v.proj.screen).unwrap_or(I64Vec2::ZERO);
+            }
         }
         any != 0
     }
 
-    fn triangle(&mut self, ctx: &TriContext, tri: [u32; 3], stats: &mut Stats, counters: &mut Counters) {
+    /// The per-triangle fast path, which settles most triangles of a
+    /// dense mesh touching only two small per-vertex arrays: inside the
+    /// clip volume, cull on the snapped area and skip what covers no
+    /// sample centre. `None` when the triangle is done; otherwise the one
+    /// covered sample, if the pretest found it.
+    #[inline(always)]
+    fn pretest(&mut self, ctx: &TriContext, tri: [u32; 3], stats: &mut Stats) -> Option<Option<Span>> {
         let [i0, i1, i2] = tri.map(|i| i as usize);
-        let code = self.codes[i0] | self.codes[i1] | self.codes[i2];
+        if self.codes[i0] | self.codes[i1] | self.codes[i2] != 0 {
+            return Some(None);
+        }
+        let p = [self.fixed[i0], self.fixed[i1], self.fixed[i2]];
         let overlay = ctx.opts.culled != CulledView::Hidden;
-        // The one covered sample, when the pretest found it.
-        let mut single = None;
-        // Fast path: inside the clip volume, cull on the snapped area and
-        // skip what covers no sample centre, touching only two small
-        // arrays (most triangles of a dense mesh end here).
-        if code == 0 {
-            let (a, b, c) = (self.fixed[i0], self.fixed[i1], self.fixed[i2]);
-            if !cull::visible_fixed(a, b, c) {
-                stats.culled += 1;
-                if overlay {
-                    let clips = tri.map(|i| self.verts[i as usize].clip);
-                    self.overlay.add(ctx.opts.culled, clips, false);
-                }
-                return;
+        if !cull::visible_fixed(p[0], p[1], p[2]) {
+            stats.culled += 1;
+            if overlay {
+                let clips = tri.map(|i| self.verts[i as usize].clip);
+                self.overlay.add(ctx.opts.culled, clips, false);
             }
-            let filled = ctx.opts.shading != Shading::Wireframe && ctx.opts.raster == RasterMode::Exact;
-            if filled && !overlay {
-                match exact::candidates([a, b, c], self.target.width(), self.target.height()) {
-                    exact::Candidates::None => {
-                        stats.drawn += 1;
-                        return;
-                    }
-                    exact::Candidates::One(span) => single = Some(span),
-                    exact::Candidates::Many => {}
-                }
+            return None;
+        }
+        let filled = ctx.opts.shading != Shading::Wireframe && ctx.opts.raster == RasterMode::Exact;
+        if !filled || overlay {
+            return Some(None);
+        }
+        match exact::candidates(p, self.target.width(), self.target.height()) {
+            exact::Candidates::None => {
+                stats.drawn += 1;
+                None
             }
+            exact::Candidates::One(span) => Some(Some(span)),
+            exact::Candidates::Many => Some(None),
+        }
+    }
+
+    /// A triangle that may cover samples (or must be clipped, or shown as
+    /// an overlay): world-space corners, culling, lighting setup, drawing.
+    #[inline(never)]
+    fn triangle(
+        &mut self,
+        ctx: &TriContext,
+        tri: [u32; 3],
+        single: Option<Span>,
+        stats: &mut Stats,
+        counters: &mut Counters,
+    ) {
+        let code = self.codes[tri[0] as usize] | self.codes[tri[1] as usize] | self.codes[tri[2] as usize];
+        if let (0, Shading::Phong, CulledView::Hidden, Some(object)) =
+            (code, ctx.opts.shading, ctx.opts.culled, &ctx.object)
+        {
+            // Visible (the pretest culled on the snapped area) and inside
+            // the clip volume: shade in the object's frame.
+            stats.drawn += 1;
+            let proj = tri.map(|i| self.verts[i as usize].proj);
+            let fixed = tri.map(|i| self.fixed[i as usize]);
+            self.phong_object(ctx, object, tri, proj, fixed, single, counters);
+            return;
         }
         let v = tri.map(|i| self.verts[i as usize]);
         let world = tri.map(|i| ctx.model.transform_point3(ctx.mesh.positions[i as usize]));

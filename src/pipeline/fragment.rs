@@ -47,7 +47,7 @@ pub struct Counters {
 }
 
 /// One corner after projection: where it lands and what 1/w it has.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Projected {
     /// Sample coordinates.
     pub screen: Vec2,

@@ -79,46 +79,83 @@ impl Renderer {
     }
 
     fn phong(&mut self, ctx: &TriContext, tri: &Drawn, depth: bool, counters: &mut Counters) {
-        let Drawn {
-            c, proj, fixed, face, ..
-        } = *tri;
+        let corners = Corners {
+            normals: tri.c.map(|v| v.normal),
+            face: tri.face,
+            world: tri.c.map(|v| v.world),
+        };
+        self.phong_in(
+            ctx, &ctx.world, &corners, tri.proj, tri.fixed, tri.single, depth, counters,
+        );
+    }
+
+    /// Draw an unclipped triangle with Phong shading in its object's rigid
+    /// frame: corners straight from the mesh, no matrix per corner.
+    pub(super) fn phong_object(
+        &mut self,
+        ctx: &TriContext,
+        object: &PhongSpace,
+        tri: [u32; 3],
+        proj: [Projected; 3],
+        fixed: [I64Vec2; 3],
+        single: Option<Span>,
+        counters: &mut Counters,
+    ) {
+        let mesh = ctx.mesh;
+        let s = object.scale;
+        let world = tri.map(|i| mesh.positions[i as usize] * s);
+        let face = (world[1] - world[0])
+            .cross(world[2] - world[0])
+            .try_normalize()
+            .unwrap_or(Vec3::Z);
+        let normals = tri.map(|i| {
+            let n = match ctx.smooth {
+                true => mesh.normals.get(i as usize).copied().unwrap_or(Vec3::ZERO),
+                false => Vec3::ZERO,
+            };
+            if n == Vec3::ZERO {
+                face
+            } else {
+                n * object.normal_sign
+            }
+        });
+        let corners = Corners { normals, face, world };
+        let depth = ctx.plan.depth_test;
+        self.phong_in(ctx, object, &corners, proj, Some(fixed), single, depth, counters);
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn phong_in(
+        &mut self,
+        ctx: &TriContext,
+        space: &PhongSpace,
+        corners: &Corners,
+        proj: [Projected; 3],
+        fixed: Option<[I64Vec2; 3]>,
+        single: Option<Span>,
+        depth: bool,
+        counters: &mut Counters,
+    ) {
         let plan = ctx.plan;
-        let light = &ctx.scene.light;
-        let light_dir = match light.kind {
-            LightKind::Directional => Some(-Vec3::from(light.direction)),
-            LightKind::Point => None,
-        };
-        // Constant L and V where the plan says they are constant (the
-        // per-sample flags override them otherwise).
-        let l = light_dir.map_or(Vec3::Z, Vec3::normalize_or_zero);
-        let f_att = match light.kind {
-            LightKind::Directional => 1.0,
-            LightKind::Point => ctx.lighting.attenuation_at(0.0),
-        };
-        let (eye_pos, view_dir) = match ctx.view.eye {
-            Eye::At(e) => (e, None),
-            Eye::Along(d) => (Vec3::ZERO, Some(-d)),
-        };
-        let v = view_dir.unwrap_or(Vec3::Z);
         macro_rules! go {
             ($d:literal, $s:literal, $m:literal) => {{
                 let shader = Phong::<$d, $s, $m> {
                     lighting: ctx.lighting,
-                    normals: c.map(|v| v.normal),
-                    face,
-                    world: c.map(|v| v.world),
-                    light_pos: Vec3::from(light.position),
-                    eye_pos,
-                    l,
-                    v,
-                    light_dir,
-                    view_dir,
-                    f_att,
+                    normals: corners.normals,
+                    face: corners.face,
+                    world: corners.world,
+                    light_pos: space.light_pos,
+                    eye_pos: space.eye_pos,
+                    l: space.l,
+                    v: space.v,
+                    light_dir: space.light_dir,
+                    view_dir: space.view_dir,
+                    f_att: space.f_att,
                     per_sample_l: plan.per_sample_light_dir,
                     per_sample_v: plan.per_sample_view_dir,
                     per_sample_att: plan.attenuation,
                 };
-                self.fill(proj, fixed, tri.single, &shader, depth, counters)
+                self.fill(proj, fixed, single, &shader, depth, counters)
             }};
         }
         let t = plan.terms;
@@ -132,6 +169,103 @@ impl Renderer {
             (false, true, false) => go!(false, true, false),
             (false, false, _) => go!(false, false, false),
         }
+    }
+}
+
+/// What Phong interpolates over one triangle, in the coordinates of its
+/// [`PhongSpace`].
+struct Corners {
+    normals: [Vec3; 3],
+    face: Vec3,
+    world: [Vec3; 3],
+}
+
+/// The per-object constants of Phong shading in one coordinate frame:
+/// world space (clipped triangles), or the object's rigid frame `q =
+/// Rᵀ(p − t)`, which undoes the object's rotation R and translation t but
+/// keeps its uniform scale s. Dot products and distances are the same in
+/// both (a rigid motion preserves them), so both give the same colours up
+/// to rounding; in the rigid frame a corner is `s·p` and its normal
+/// `sign(s)·n` straight from the mesh — no matrix per corner, which on a
+/// dense mesh is most of the cost of a triangle that reaches shading.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct PhongSpace {
+    /// The uniform scale s (1 in world space).
+    pub(super) scale: f32,
+    /// sign(s): normals transform by the inverse transpose, R/s.
+    pub(super) normal_sign: f32,
+    light_pos: Vec3,
+    eye_pos: Vec3,
+    /// Constant L and V (the per-sample flags override them).
+    l: Vec3,
+    v: Vec3,
+    light_dir: Option<Vec3>,
+    view_dir: Option<Vec3>,
+    f_att: f32,
+}
+
+impl PhongSpace {
+    /// The constants in world space.
+    pub(super) fn world(scene: &Scene, view: &View, lighting: &Lighting) -> Self {
+        let light = &scene.light;
+        let light_dir = match light.kind {
+            LightKind::Directional => Some(-Vec3::from(light.direction)),
+            LightKind::Point => None,
+        };
+        let f_att = match light.kind {
+            LightKind::Directional => 1.0,
+            LightKind::Point => lighting.attenuation_at(0.0),
+        };
+        let (eye_pos, view_dir) = match view.eye {
+            Eye::At(e) => (e, None),
+            Eye::Along(d) => (Vec3::ZERO, Some(-d)),
+        };
+        PhongSpace {
+            scale: 1.0,
+            normal_sign: 1.0,
+            light_pos: Vec3::from(light.position),
+            eye_pos,
+            l: light_dir.map_or(Vec3::Z, Vec3::normalize_or_zero),
+            v: view_dir.unwrap_or(Vec3::Z),
+            light_dir,
+            view_dir,
+            f_att,
+        }
+    }
+
+    /// The constants in the rigid frame of an object with this model
+    /// matrix, or `None` unless the model is a similarity (rotation,
+    /// uniform scale, translation — all a scene can express), where
+    /// lighting in that frame would not equal lighting in world space.
+    pub(super) fn object(world: &PhongSpace, model: Mat4) -> Option<Self> {
+        let lin = Mat3::from_mat4(model);
+        let det = lin.determinant();
+        if !(det.is_finite() && det != 0.0) {
+            return None;
+        }
+        let s = det.cbrt();
+        let r = lin * (1.0 / s);
+        let off = (r.transpose() * r - Mat3::IDENTITY).to_cols_array();
+        if !off.iter().all(|e| e.abs() < 1e-4) {
+            return None;
+        }
+        let (rt, t) = (r.transpose(), model.w_axis.truncate());
+        let point = |p: Vec3| rt * (p - t);
+        let (light_dir, view_dir) = (world.light_dir.map(|d| rt * d), world.view_dir.map(|d| rt * d));
+        // Constant L and V normalised after rotating, exactly as a forced
+        // per-sample L or V is, so forcing changes no pixel.
+        let unit = |d: Option<Vec3>, or: Vec3| d.map_or(or, Vec3::normalize_or_zero);
+        Some(PhongSpace {
+            scale: s,
+            normal_sign: s.signum(),
+            light_pos: point(world.light_pos),
+            eye_pos: point(world.eye_pos),
+            l: unit(light_dir, rt * world.l),
+            v: unit(view_dir, rt * world.v),
+            light_dir,
+            view_dir,
+            f_att: world.f_att,
+        })
     }
 }
 
@@ -159,6 +293,10 @@ pub(super) struct TriContext<'a> {
     pub(super) mesh: &'a Mesh,
     pub(super) model: Mat4,
     pub(super) nmat: Mat3,
+    /// Phong constants in world space.
+    pub(super) world: PhongSpace,
+    /// Phong constants in the object's rigid frame, when it has one.
+    pub(super) object: Option<PhongSpace>,
 }
 
 impl TriContext<'_> {

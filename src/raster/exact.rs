@@ -37,8 +37,9 @@ pub const MAX_COORD: f32 = (1u32 << 21) as f32;
 /// Snap a coordinate to fixed point, or `None` if it is not drawable.
 #[must_use]
 pub fn snap(v: Vec2) -> Option<I64Vec2> {
-    let ok = |c: f32| c.is_finite() && c.abs() <= MAX_COORD;
-    if !(ok(v.x) && ok(v.y)) {
+    // One compare per coordinate: NaN and ±inf fail it too.
+    let a = v.abs();
+    if !(a.x <= MAX_COORD && a.y <= MAX_COORD) {
         return None;
     }
     // f64 holds c·256 exactly, and c·256 ± ½ too (c has 24 significant
@@ -141,12 +142,13 @@ pub fn candidates(p: [I64Vec2; 3], width: u32, height: u32) -> Candidates {
     if !t.edges.iter().all(|e| e.value(xc, yc) + e.bias >= 0) {
         return Candidates::None;
     }
+    let inv_area = t.inv_area();
     Candidates::One(Span {
         y: y_lo as u32,
         x0: x_lo as u32,
         len: 1,
-        bary: t.weights(xc, yc),
-        dbary: t.dweights(),
+        bary: t.weights(xc, yc, inv_area),
+        dbary: t.dweights(inv_area),
     })
 }
 
@@ -171,7 +173,8 @@ struct Setup {
     edges: [Edge; 3],
     /// `order[k]` = the caller's index of internal vertex k.
     order: [usize; 3],
-    inv_area: f64,
+    /// Twice the area, in fixed-point units squared (> 0).
+    area: i64,
 }
 
 impl Setup {
@@ -195,26 +198,33 @@ impl Setup {
                 Edge::new(p[0], p[1]),
             ],
             order,
-            inv_area: 1.0 / area as f64,
+            area,
         })
+    }
+
+    /// `1 / area`, computed only once a sample is known to be covered
+    /// (a division most rejected triangles never pay for).
+    #[inline]
+    fn inv_area(&self) -> f64 {
+        1.0 / self.area as f64
     }
 
     /// The caller's vertex weights at sample centre (xc, yc).
     #[inline]
-    fn weights(&self, xc: i64, yc: i64) -> Vec3 {
+    fn weights(&self, xc: i64, yc: i64, inv_area: f64) -> Vec3 {
         let mut w = [0f32; 3];
         for (k, e) in self.edges.iter().enumerate() {
-            w[self.order[k]] = (e.value(xc, yc) as f64 * self.inv_area) as f32;
+            w[self.order[k]] = (e.value(xc, yc) as f64 * inv_area) as f32;
         }
         Vec3::from_array(w)
     }
 
     /// Their change per column.
     #[inline]
-    fn dweights(&self) -> Vec3 {
+    fn dweights(&self, inv_area: f64) -> Vec3 {
         let mut d = [0f32; 3];
         for (k, e) in self.edges.iter().enumerate() {
-            d[self.order[k]] = (e.ax as f64 * ONE as f64 * self.inv_area) as f32;
+            d[self.order[k]] = (e.ax as f64 * ONE as f64 * inv_area) as f32;
         }
         Vec3::from_array(d)
     }
@@ -255,7 +265,8 @@ fn fill_with(
         return true;
     };
     let edges = &t.edges;
-    let dbary = t.dweights();
+    let inv_area = t.inv_area();
+    let dbary = t.dweights(inv_area);
     let narrow = x_hi - x_lo < narrow_below;
     for y in y_lo..=y_hi {
         let yc = y * ONE + HALF;
@@ -297,7 +308,7 @@ fn fill_with(
             y: y as u32,
             x0: lo as u32,
             len: (hi - lo + 1) as u32,
-            bary: t.weights(lo * ONE + HALF, yc),
+            bary: t.weights(lo * ONE + HALF, yc, inv_area),
             dbary,
         });
     }

@@ -3,7 +3,7 @@
 
 use cellrast::cells::blit::Blit;
 use cellrast::mesh::Mesh;
-use cellrast::pipeline::{FrameInfo, RenderOptions, Renderer};
+use cellrast::pipeline::{CulledView, FrameInfo, RenderOptions, Renderer};
 use cellrast::plan::Force;
 use cellrast::scene::{Camera, LightKind, Object, Projection, Scene};
 use cellrast::shade::{Shading, Terms};
@@ -438,4 +438,37 @@ fn blit_choice_follows_colour_for_spin_only() {
         ..env
     };
     assert_eq!(resolve(&args, &no_tc, true).unwrap().opts.blit, Blit::Ramp);
+}
+
+#[test]
+fn phong_in_the_object_frame_is_phong_in_world_space() {
+    // Unclipped triangles are lit in their object's rigid frame, clipped
+    // ones (and all of them when an overlay is drawn) in world space: on
+    // rotated, scaled, mirrored and moved objects under a point light
+    // with attenuation, both must give the same samples.
+    for (mesh, scale) in [("sphere:40x20", 1.3), ("torus:32x16", -0.8), ("cube", 0.6)] {
+        let mut s = still(mesh);
+        s.light.attenuation = [0.5, 0.2, 0.05];
+        s.light.position = [2.0, 1.5, 3.0];
+        s.objects[0].scale = scale;
+        s.objects[0].position = [0.3, -0.2, 0.5];
+        s.objects[0].rotation = [10.0, -70.0, 20.0];
+        s.objects[0].material.shininess = 20.0;
+        let object = opts(Shading::Phong);
+        let world = RenderOptions {
+            culled: CulledView::Outline,
+            ..object.clone()
+        };
+        let (a, fa) = frame(&s, &object, 60, 30);
+        let (b, fb) = frame(&s, &world, 60, 30);
+        assert!(fa.plan.per_sample_light_dir && fa.plan.attenuation);
+        assert_eq!(a.target().covered, b.target().covered, "{mesh}");
+        let mut lit = 0;
+        for (x, y) in a.target().color.iter().zip(&b.target().color) {
+            assert!((*x - *y).abs().max_element() < 2e-5, "{mesh}: {x} vs {y}");
+            lit += usize::from(x.max_element() > 0.1);
+        }
+        assert!(lit > 50, "{mesh}: {lit} lit samples");
+        assert_eq!(fa.stats.samples_shaded, fb.stats.samples_shaded);
+    }
 }
