@@ -364,9 +364,7 @@ impl Renderer {
             // Visible (the pretest culled on the snapped area) and inside
             // the clip volume: shade in the object's frame.
             stats.drawn += 1;
-            let proj = tri.map(|i| self.verts[i as usize].proj);
-            let fixed = tri.map(|i| self.fixed[i as usize]);
-            self.phong_object(ctx, object, tri, proj, fixed, single, counters);
+            self.phong_object(ctx, object, tri, single, counters);
             return;
         }
         let v = tri.map(|i| self.verts[i as usize]);

@@ -96,11 +96,11 @@ impl Renderer {
         ctx: &TriContext,
         object: &PhongSpace,
         tri: [u32; 3],
-        proj: [Projected; 3],
-        fixed: [I64Vec2; 3],
         single: Option<Span>,
         counters: &mut Counters,
     ) {
+        let proj = tri.map(|i| self.verts[i as usize].proj);
+        let fixed = tri.map(|i| self.fixed[i as usize]);
         let mesh = ctx.mesh;
         let s = object.scale;
         let world = tri.map(|i| mesh.positions[i as usize] * s);
