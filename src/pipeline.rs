@@ -22,7 +22,7 @@ use glam::{I64Vec2, Mat3, Mat4, Vec2, Vec3, Vec4};
 
 use crate::camera::{self, View};
 use crate::cells::Grid;
-use crate::cells::blit::{Blit, blit};
+use crate::cells::blit::{Blit, blit_rect};
 use crate::cells::ramp::Ramp;
 use crate::clip::{self, ClipVertex};
 use crate::cull;
@@ -32,7 +32,7 @@ use crate::plan::{Force, Plan};
 use crate::raster::{RasterMode, Rasterizer, Span, exact};
 use crate::scene::{Object, Scene};
 use crate::shade::{Lighting, Shading, Terms};
-use crate::target::Target;
+use crate::target::{Rect, Target};
 use fragment::{Counters, Projected};
 pub use overlay::CulledView;
 use shading::{Drawn, PhongSpace, TriContext};
@@ -131,6 +131,8 @@ pub struct Renderer {
     poly: Vec<ClipVertex>,
     scratch: Vec<ClipVertex>,
     overlay: overlay::Overlay,
+    /// Whether the last frame drew an overlay on the cells.
+    overlay_drawn: bool,
 }
 
 /// Rotation by degrees about X, then Y, then Z.
@@ -183,6 +185,7 @@ impl Renderer {
             poly: Vec::new(),
             scratch: Vec::new(),
             overlay: overlay::Overlay::default(),
+            overlay_drawn: false,
         })
     }
 
@@ -220,7 +223,10 @@ impl Renderer {
     ) -> Result<FrameInfo, Error> {
         let view = self.view(scene, opts)?;
         let mut plan = Plan::new(scene, meshes, opts.shading, opts.terms, opts.force);
-        self.target.clear();
+        // Only what the last frame wrote needs clearing, and only those
+        // samples and the ones this frame writes need blitting: every
+        // other cell is still blank.
+        let stale = self.target.clear_dirty();
         self.overlay.clear();
         let mut stats = Stats::default();
         let mut counters = Counters::default();
@@ -267,8 +273,28 @@ impl Renderer {
         }
         plan.set_near_clip(any_clip);
         stats.samples_shaded = counters.samples_shaded;
-        blit(&self.target, self.blit, self.aa, &opts.ramp, &mut self.grid);
-        self.overlay.draw(&mut self.grid);
+        let (sx, sy) = self.blit.samples_per_cell();
+        let mut cells = stale
+            .union(self.target.dirty())
+            .to_cells(sx * self.aa, sy * self.aa);
+        if self.overlay_drawn {
+            // The last frame's overlay marked cells outside any sample.
+            cells = Rect {
+                x0: 0,
+                y0: 0,
+                x1: self.grid.width(),
+                y1: self.grid.height(),
+            };
+        }
+        blit_rect(
+            &self.target,
+            self.blit,
+            self.aa,
+            &opts.ramp,
+            &mut self.grid,
+            cells,
+        );
+        self.overlay_drawn = self.overlay.draw(&mut self.grid);
         Ok(FrameInfo {
             stats,
             counters,

@@ -5,7 +5,10 @@
 //! blitters in [`crate::cells`].
 //!
 //! Storage is structure-of-arrays (one `Vec` per quantity, row-major), so a
-//! clear is four `fill`s and the depth test touches one dense array. Memory
+//! clear is a few `fill`s and the depth test touches one dense array. The
+//! target also keeps the rectangle its writes touched ([`Target::dirty`]),
+//! so the pipeline clears and blits only that: an object covering a
+//! quarter of the screen costs a quarter of a full clear and blit. Memory
 //! is 24 bytes per sample; [`Target::new`] refuses grids that would not fit
 //! the limits in [`MAX_SIDE`] and [`MAX_SAMPLES`] instead of aborting.
 
@@ -33,6 +36,62 @@ pub struct Target {
     pub covered: Vec<bool>,
     /// Fragments generated here before any depth test (overdraw).
     pub frags: Vec<u32>,
+    /// The samples written through [`Target::mark`] since the last clear.
+    dirty: Rect,
+}
+
+/// A rectangle of samples or cells: columns `x0..x1`, rows `y0..y1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Rect {
+    /// First column.
+    pub x0: u32,
+    /// First row.
+    pub y0: u32,
+    /// One past the last column.
+    pub x1: u32,
+    /// One past the last row.
+    pub y1: u32,
+}
+
+impl Rect {
+    /// The empty rectangle (the identity of [`Rect::union`]).
+    pub const EMPTY: Rect = Rect {
+        x0: u32::MAX,
+        y0: u32::MAX,
+        x1: 0,
+        y1: 0,
+    };
+
+    /// Whether it holds nothing.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.x0 >= self.x1 || self.y0 >= self.y1
+    }
+
+    /// The smallest rectangle holding both.
+    #[must_use]
+    pub fn union(self, o: Rect) -> Rect {
+        Rect {
+            x0: self.x0.min(o.x0),
+            y0: self.y0.min(o.y0),
+            x1: self.x1.max(o.x1),
+            y1: self.y1.max(o.y1),
+        }
+    }
+
+    /// The cells `cw × ch` samples each that this rectangle touches.
+    #[must_use]
+    pub fn to_cells(self, cw: u32, ch: u32) -> Rect {
+        if self.is_empty() {
+            return Rect::EMPTY;
+        }
+        Rect {
+            x0: self.x0 / cw,
+            y0: self.y0 / ch,
+            x1: self.x1.div_ceil(cw),
+            y1: self.y1.div_ceil(ch),
+        }
+    }
 }
 
 impl Target {
@@ -47,6 +106,7 @@ impl Target {
             depth: vec![f32::INFINITY; n],
             covered: vec![false; n],
             frags: vec![0; n],
+            dirty: Rect::EMPTY,
         })
     }
 
@@ -69,6 +129,41 @@ impl Target {
         self.depth.fill(f32::INFINITY);
         self.covered.fill(false);
         self.frags.fill(0);
+        self.dirty = Rect::EMPTY;
+    }
+
+    /// Reset only the samples marked since the last clear, and return
+    /// their rectangle. Exact as long as every write went through
+    /// [`Target::mark`] (the pipeline's do; [`Target::plot`] does).
+    pub fn clear_dirty(&mut self) -> Rect {
+        let r = std::mem::replace(&mut self.dirty, Rect::EMPTY);
+        if r.is_empty() {
+            return r;
+        }
+        let w = self.width as usize;
+        for y in r.y0 as usize..r.y1 as usize {
+            let row = y * w + r.x0 as usize..y * w + r.x1 as usize;
+            self.depth[row.clone()].fill(f32::INFINITY);
+            self.covered[row.clone()].fill(false);
+            self.frags[row].fill(0);
+        }
+        r
+    }
+
+    /// The rectangle of samples marked since the last clear.
+    #[must_use]
+    pub fn dirty(&self) -> Rect {
+        self.dirty
+    }
+
+    /// Record a write to `len` samples of row `y` from column `x0`.
+    #[inline]
+    pub fn mark(&mut self, x0: u32, len: u32, y: u32) {
+        let d = &mut self.dirty;
+        d.x0 = d.x0.min(x0);
+        d.x1 = d.x1.max(x0 + len);
+        d.y0 = d.y0.min(y);
+        d.y1 = d.y1.max(y + 1);
     }
 
     /// Row-major index of sample (x, y); callers guarantee it is inside.
@@ -83,6 +178,14 @@ impl Target {
     pub fn flip_rows(&mut self) {
         let w = self.width as usize;
         let h = self.height as usize;
+        if !self.dirty.is_empty() {
+            self.dirty = Rect {
+                x0: 0,
+                y0: 0,
+                x1: self.width,
+                y1: self.height,
+            };
+        }
         for y in 0..h / 2 {
             let (a, b) = (y * w, (h - 1 - y) * w);
             for x in 0..w {
@@ -100,6 +203,7 @@ impl Target {
             return;
         }
         let i = self.index(x as u32, y as u32);
+        self.mark(x as u32, 1, y as u32);
         self.color[i] = color;
         self.covered[i] = true;
         self.frags[i] += 1;

@@ -13,13 +13,16 @@
 //! With `aa > 1` each sample position is an `aa × aa` block of samples,
 //! averaged (uncovered samples count as black, so silhouettes blend); a
 //! position with no covered sample is background. Cost: one pass over the
-//! samples, no allocation.
+//! samples, no allocation; [`blit_rect`] blits only a rectangle of cells
+//! (the pipeline's dirty region).
 
 use glam::Vec3;
 
 use super::ramp::Ramp;
 use super::{Cell, Grid, Rgb, luma, to_rgb};
-use crate::target::Target;
+use std::ops::Range;
+
+use crate::target::{Rect, Target};
 
 /// How samples become cells.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, clap::ValueEnum, serde::Serialize)]
@@ -83,12 +86,28 @@ fn position(t: &Target, x0: u32, y0: u32, aa: u32) -> Option<Vec3> {
 /// Turn `target` into `grid` with the given blitter. The target must be
 /// `grid.width() · sx · aa` by `grid.height() · sy · aa` samples.
 pub fn blit(target: &Target, mode: Blit, aa: u32, ramp: &Ramp, grid: &mut Grid) {
+    let all = Rect {
+        x0: 0,
+        y0: 0,
+        x1: grid.width(),
+        y1: grid.height(),
+    };
+    blit_rect(target, mode, aa, ramp, grid, all);
+}
+
+/// [`blit`] for the cells of `cells` only (clipped to the grid); the
+/// others keep what they hold. Cost: proportional to the rectangle.
+pub fn blit_rect(target: &Target, mode: Blit, aa: u32, ramp: &Ramp, grid: &mut Grid, cells: Rect) {
     let (sx, sy) = mode.samples_per_cell();
     debug_assert_eq!(target.width(), grid.width() * sx * aa);
     debug_assert_eq!(target.height(), grid.height() * sy * aa);
     let w = grid.width();
-    for cy in 0..grid.height() {
-        for cx in 0..w {
+    let (x1, y1) = (cells.x1.min(w), cells.y1.min(grid.height()));
+    if mode == Blit::Half && aa == 1 {
+        return half_rows(target, grid, cells.x0..x1, cells.y0..y1);
+    }
+    for cy in cells.y0..y1 {
+        for cx in cells.x0..x1 {
             let i = (cy * w + cx) as usize;
             let (x0, y0) = (cx * sx * aa, cy * sy * aa);
             let (cell, rgb, y) = match mode {
@@ -100,6 +119,34 @@ pub fn blit(target: &Target, mode: Blit, aa: u32, ramp: &Ramp, grid: &mut Grid) 
             grid.cells[i] = cell;
             grid.rgb[i] = rgb;
             grid.luma[i] = y;
+        }
+    }
+}
+
+/// The half blitter without anti-aliasing, row by row over slices (the
+/// interactive default, and the benchmarks'): no per-cell index maths or
+/// bounds checks; the same cells as [`half_cell`].
+fn half_rows(t: &Target, grid: &mut Grid, xs: Range<u32>, ys: Range<u32>) {
+    if xs.is_empty() {
+        return;
+    }
+    let w = grid.width() as usize;
+    let (x0, x1) = (xs.start as usize, xs.end as usize);
+    for cy in ys.map(|y| y as usize) {
+        let (up, lo) = (2 * cy * w, (2 * cy + 1) * w);
+        let cells = &mut grid.cells[cy * w + x0..cy * w + x1];
+        let rgb = &mut grid.rgb[cy * w + x0..cy * w + x1];
+        let luma = &mut grid.luma[cy * w + x0..cy * w + x1];
+        let (cu, cl) = (&t.covered[up + x0..up + x1], &t.covered[lo + x0..lo + x1]);
+        let (pu, pl) = (&t.color[up + x0..up + x1], &t.color[lo + x0..lo + x1]);
+        for k in 0..cells.len() {
+            let (cell, c, y) = match (cu[k], cl[k]) {
+                (false, false) => (Cell::BLANK, [0; 3], 0.0),
+                (u, l) => half_of(u.then(|| pu[k]), l.then(|| pl[k])),
+            };
+            cells[k] = cell;
+            rgb[k] = c;
+            luma[k] = y;
         }
     }
 }
@@ -132,8 +179,12 @@ fn ramp_cell(t: &Target, x0: u32, y0: u32, aa: u32, ramp: &Ramp) -> Blitted {
 }
 
 fn half_cell(t: &Target, x0: u32, y0: u32, aa: u32) -> Blitted {
-    let up = position(t, x0, y0, aa);
-    let lo = position(t, x0, y0 + aa, aa);
+    half_of(position(t, x0, y0, aa), position(t, x0, y0 + aa, aa))
+}
+
+/// A half-block cell from its upper and lower colours.
+#[inline]
+fn half_of(up: Option<Vec3>, lo: Option<Vec3>) -> Blitted {
     let (ch, fg, bg, u8_up, u8_lo) = match (up, lo) {
         (None, None) => return (Cell::BLANK, [0; 3], 0.0),
         (Some(u), None) => {

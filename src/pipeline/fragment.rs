@@ -77,6 +77,7 @@ pub fn write_span<S: SampleShader, const DEPTH: bool>(
     let inv_w = Vec3::new(corners[0].inv_w, corners[1].inv_w, corners[2].inv_w);
     let start = t.index(s.x0, s.y);
     let end = start + s.len as usize;
+    t.mark(s.x0, s.len, s.y);
     // Slices of the span's length: no bounds checks inside the loop.
     let (frags, depths) = (&mut t.frags[start..end], &mut t.depth[start..end]);
     let (colors, covered) = (&mut t.color[start..end], &mut t.covered[start..end]);

@@ -98,7 +98,11 @@ impl Overlay {
 
     /// Draw onto `grid`: culled edges, then culled markers, then visible
     /// markers on top.
-    pub fn draw(&self, grid: &mut Grid) {
+    /// Returns whether there was anything to draw.
+    pub fn draw(&self, grid: &mut Grid) -> bool {
+        if self.edges.is_empty() && self.markers.is_empty() {
+            return false;
+        }
         let (w, h) = (grid.width(), grid.height());
         let to_cell = |c: Vec4| {
             let (x, y) = (c.x / c.w, c.y / c.w);
@@ -142,5 +146,6 @@ impl Overlay {
                 }
             }
         }
+        true
     }
 }

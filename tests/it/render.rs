@@ -301,3 +301,58 @@ fn an_obj_relative_to_its_scene_file_is_found() {
     let f = &json_frames(&["--scene", dir.join("s.toml").to_str().unwrap()])[0];
     assert_eq!(stat(f, "drawn"), 1);
 }
+
+#[test]
+fn a_reused_renderer_draws_each_frame_as_a_fresh_one_would() {
+    // The renderer clears and blits only the rectangle the last frame and
+    // this one touched; any cell or sample it forgets would show here as
+    // a difference from a renderer that draws only this frame.
+    use cellrast::cells::blit::Blit;
+    use cellrast::pipeline::{CulledView, RenderOptions, Renderer};
+    use cellrast::scene::{Object, Scene};
+    use cellrast::shade::Shading;
+    let scene = |t: f32| Scene {
+        objects: vec![Object {
+            mesh: "torus:24x12".into(),
+            // Moving and shrinking: the dirty rectangle shrinks and moves.
+            position: [1.5 * (t * 2.0).sin(), 0.8 * t.cos(), -2.0 * t],
+            scale: 1.2 - 0.3 * t,
+            spin: [40.0, 70.0, 0.0],
+            ..Object::default()
+        }],
+        ..Scene::default()
+    };
+    for (blit, aa) in [(Blit::Half, 1), (Blit::Ramp, 2), (Blit::Braille, 1)] {
+        let mut reused = None;
+        let mut drawn = 0;
+        for i in 0..12 {
+            let t = i as f32 * 0.25;
+            let s = scene(t);
+            let meshes = s.load_meshes().unwrap();
+            let opts = RenderOptions {
+                blit,
+                aa,
+                shading: if i % 5 == 3 {
+                    Shading::Wireframe
+                } else {
+                    Shading::Phong
+                },
+                culled: if i % 4 == 1 {
+                    CulledView::Both
+                } else {
+                    CulledView::Hidden
+                },
+                ..RenderOptions::default()
+            };
+            let r = reused.get_or_insert_with(|| Renderer::new(50, 16, &opts).unwrap());
+            r.render(&s, &meshes, t, &opts).unwrap();
+            let mut fresh = Renderer::new(50, 16, &opts).unwrap();
+            fresh.render(&s, &meshes, t, &opts).unwrap();
+            assert_eq!(r.grid(), fresh.grid(), "{blit:?} aa {aa}, frame {i}");
+            assert_eq!(r.target().covered, fresh.target().covered, "frame {i}");
+            assert_eq!(r.target().frags, fresh.target().frags, "frame {i}");
+            drawn += usize::from(r.grid().cells.iter().any(|c| c.ch != ' '));
+        }
+        assert_eq!(drawn, 12, "every frame shows the torus");
+    }
+}
