@@ -14,7 +14,7 @@
 //! The modes ([`Shading`]) decide *where* the model is evaluated: once per
 //! triangle (flat), per vertex (Gouraud), per sample (Phong).
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 use crate::scene::{Light, Material};
 
@@ -130,6 +130,10 @@ pub struct Lighting {
     /// (an error under a millionth, far below one 8-bit step, for not
     /// calling `powf` on most of a surface).
     pub specular_cut: f32,
+    /// `α` when it is a whole number from 1 to 256: the power is then
+    /// taken by squaring (at most 15 multiplications, within 2e-5
+    /// relative) instead of `powf`; 0 otherwise.
+    pub shininess_int: u32,
 }
 
 impl Lighting {
@@ -148,7 +152,26 @@ impl Lighting {
             shininess: m.shininess,
             attenuation: Vec3::from(light.attenuation),
             specular_cut: specular_cut(m.shininess),
+            shininess_int: whole_power(m.shininess),
         }
+    }
+
+    /// `rv^α` for `rv` in [0, 1].
+    #[must_use]
+    #[inline(always)]
+    pub fn specular_power(&self, rv: f32) -> f32 {
+        if self.shininess_int == 0 {
+            return rv.powf(self.shininess);
+        }
+        let (mut e, mut base, mut acc) = (self.shininess_int, rv, 1.0f32);
+        while e > 0 {
+            if e & 1 == 1 {
+                acc *= base;
+            }
+            base *= base;
+            e >>= 1;
+        }
+        acc
     }
 
     /// `f_att = min(1, 1 / (c0 + c1·d + c2·d²))`; 1 where the denominator
@@ -159,6 +182,17 @@ impl Lighting {
         let k = self.attenuation;
         let den = k.x + k.y * d + k.z * d * d;
         if den > 1.0 { 1.0 / den } else { 1.0 }
+    }
+}
+
+/// `α` as a whole power from 1 to 256, or 0 (see
+/// [`Lighting::shininess_int`]).
+#[must_use]
+pub fn whole_power(alpha: f32) -> u32 {
+    if (1.0..=256.0).contains(&alpha) && alpha.fract() == 0.0 {
+        alpha as u32
+    } else {
+        0
     }
 }
 
@@ -185,26 +219,39 @@ pub fn illuminate<const DIFFUSE: bool, const SPECULAR: bool>(
     v: Vec3,
     f_att: f32,
 ) -> Vec3 {
-    let mut sum = k.ambient;
+    illuminate_simd::<DIFFUSE, SPECULAR>(k, n.into(), l.into(), v.into(), f_att).into()
+}
+
+/// [`illuminate`] on SIMD vectors (the per-sample path).
+#[must_use]
+#[inline(always)]
+pub fn illuminate_simd<const DIFFUSE: bool, const SPECULAR: bool>(
+    k: &Lighting,
+    n: Vec3A,
+    l: Vec3A,
+    v: Vec3A,
+    f_att: f32,
+) -> Vec3A {
+    let mut sum = Vec3A::from(k.ambient);
     if DIFFUSE || SPECULAR {
         let ndl = n.dot(l);
         if ndl > 0.0 {
-            let mut direct = Vec3::ZERO;
+            let mut direct = Vec3A::ZERO;
             if DIFFUSE {
-                direct += k.diffuse * ndl;
+                direct += Vec3A::from(k.diffuse) * ndl;
             }
             if SPECULAR {
                 let r = 2.0 * ndl * n - l;
                 // Clamped before powf: a negative base would give NaN.
                 let rv = r.dot(v).clamp(0.0, 1.0);
                 if rv >= k.specular_cut {
-                    direct += k.specular * rv.powf(k.shininess);
+                    direct += Vec3A::from(k.specular) * k.specular_power(rv);
                 }
             }
             sum += f_att * direct;
         }
     }
-    (k.color * sum).clamp(Vec3::ZERO, Vec3::ONE)
+    (Vec3A::from(k.color) * sum).clamp(Vec3A::ZERO, Vec3A::ONE)
 }
 
 /// [`illuminate`] with the terms chosen at run time (for per-triangle and
@@ -232,6 +279,7 @@ mod tests {
             shininess: alpha,
             attenuation: Vec3::new(1.0, 0.0, 0.0),
             specular_cut: specular_cut(alpha),
+            shininess_int: whole_power(alpha),
         }
     }
 
@@ -318,5 +366,27 @@ mod tests {
         );
         assert_eq!(Terms::parse("none").unwrap().label(), "none");
         assert!(Terms::parse("ambient,shadows").is_err());
+    }
+
+    #[test]
+    fn whole_powers_by_squaring_are_powf_to_2e5() {
+        assert_eq!(whole_power(32.0), 32);
+        assert_eq!(whole_power(32.5), 0);
+        assert_eq!(whole_power(0.0), 0);
+        assert_eq!(whole_power(257.0), 0);
+        assert_eq!(whole_power(f32::NAN), 0);
+        for alpha in 1..=256u32 {
+            let m = k(1.0, 0.0, 0.0, 1.0, alpha as f32);
+            assert_eq!(m.shininess_int, alpha);
+            for i in 0..=200 {
+                let rv = i as f32 / 200.0;
+                let want = f64::from(rv).powf(f64::from(alpha));
+                let got = f64::from(m.specular_power(rv));
+                assert!((got - want).abs() <= 2e-5 * want + 1e-30, "{rv}^{alpha}: {got} vs {want}");
+            }
+        }
+        // Fractional powers still go through powf.
+        let m = k(1.0, 0.0, 0.0, 1.0, 2.5);
+        assert_eq!(m.specular_power(0.25), 0.25f32.powf(2.5));
     }
 }

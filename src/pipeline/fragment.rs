@@ -10,10 +10,10 @@
 //! so each plan is its own straight-line loop. Cost per sample: one
 //! fragment count, a depth compare (when planned), the shader.
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec3A};
 
 use crate::raster::Span;
-use crate::shade::{Lighting, illuminate};
+use crate::shade::{Lighting, illuminate_simd};
 use crate::target::Target;
 
 /// What each plan path did, counted per sample shaded: the proof that a
@@ -57,12 +57,30 @@ pub struct Projected {
     pub inv_w: f32,
 }
 
-/// Computes a sample's colour from perspective-correct corner weights.
+/// Computes a sample's colour along a span.
+///
+/// Perspective-correct weights are `q / Σq` with `q = b / w`, and `q` is
+/// linear along a span: `q = q0 + k·dq` at its k-th sample. A shader sets
+/// up whatever it interpolates as the same linear form once per span
+/// ([`SampleShader::span`]), so a sample costs it one multiply-add per
+/// attribute and, where the attribute is not renormalised anyway, one
+/// multiply by `1/Σq`.
 pub trait SampleShader {
-    /// The colour at weights `w` (they sum to 1).
-    fn shade(&self, w: Vec3) -> Vec3;
+    /// What the shader precomputes for one span.
+    type Span;
+    /// Set up a span from `q` at its first sample and its change per step.
+    fn span(&self, q0: Vec3A, dq: Vec3A) -> Self::Span;
+    /// The colour at step `k` of the span, where `1/Σq` is `inv_sum` (so
+    /// the corner weights are `(q0 + k·dq)·inv_sum`; they sum to 1).
+    fn shade(&self, span: &Self::Span, k: f32, inv_sum: f32) -> Vec3A;
     /// Record in `c` what shading `n` samples cost.
     fn count(&self, c: &mut Counters, n: u64);
+}
+
+/// Interpolate three corner values with weights `q`: `Σ qᵢ·mᵢ`.
+#[inline(always)]
+fn lin(m: &[Vec3A; 3], q: Vec3A) -> Vec3A {
+    m[0] * q.x + m[1] * q.y + m[2] * q.z
 }
 
 /// Rasterized spans → samples, with or without a depth test.
@@ -73,8 +91,15 @@ pub fn write_span<S: SampleShader, const DEPTH: bool>(
     shader: &S,
     counters: &mut Counters,
 ) {
-    let z = Vec3::new(corners[0].z, corners[1].z, corners[2].z);
-    let inv_w = Vec3::new(corners[0].inv_w, corners[1].inv_w, corners[2].inv_w);
+    let z = Vec3A::new(corners[0].z, corners[1].z, corners[2].z);
+    let inv_w = Vec3A::new(corners[0].inv_w, corners[1].inv_w, corners[2].inv_w);
+    let (b0, db) = (Vec3A::from(s.bary), Vec3A::from(s.dbary));
+    // Depth z/w and q = b/w are linear along the span: first value and
+    // step, then one multiply-add per sample each.
+    let (z0, dz) = (b0.dot(z), db.dot(z));
+    let (q0, dq) = (b0 * inv_w, db * inv_w);
+    let (sum0, dsum) = (q0.element_sum(), dq.element_sum());
+    let span = shader.span(q0, dq);
     let start = t.index(s.x0, s.y);
     let end = start + s.len as usize;
     t.mark(s.x0, s.len, s.y);
@@ -82,28 +107,23 @@ pub fn write_span<S: SampleShader, const DEPTH: bool>(
     let (frags, depths) = (&mut t.frags[start..end], &mut t.depth[start..end]);
     let (colors, covered) = (&mut t.color[start..end], &mut t.covered[start..end]);
     let mut shaded = 0u64;
-    for (k, ((f, d), (c, cov))) in frags
+    let mut k = 0f32;
+    for ((f, d), (c, cov)) in frags
         .iter_mut()
         .zip(depths.iter_mut())
         .zip(colors.iter_mut().zip(covered.iter_mut()))
-        .enumerate()
     {
-        let b = s.bary_at(k as u32);
+        let (kf, depth) = (k, z0 + dz * k);
+        k += 1.0;
         *f += 1;
-        let depth = b.dot(z);
         if DEPTH && depth >= *d {
             continue;
         }
-        let pw = b * inv_w;
-        let sum = pw.x + pw.y + pw.z;
+        let sum = sum0 + dsum * kf;
         // Spans only cover samples inside the triangle, where Σ b/w > 0;
         // the guard keeps an overhanging scanline sample finite.
-        let w = if sum > 0.0 {
-            pw * (1.0 / sum)
-        } else {
-            Vec3::splat(1.0 / 3.0)
-        };
-        *c = shader.shade(w);
+        let inv_sum = if sum > 0.0 { 1.0 / sum } else { 0.0 };
+        *c = shader.shade(&span, kf, inv_sum).into();
         *cov = true;
         if DEPTH {
             *d = depth;
@@ -122,9 +142,11 @@ pub fn write_span<S: SampleShader, const DEPTH: bool>(
 pub struct Flat(pub Vec3);
 
 impl SampleShader for Flat {
+    type Span = ();
+    fn span(&self, _: Vec3A, _: Vec3A) {}
     #[inline]
-    fn shade(&self, _: Vec3) -> Vec3 {
-        self.0
+    fn shade(&self, _: &(), _: f32, _: f32) -> Vec3A {
+        self.0.into()
     }
     fn count(&self, _: &mut Counters, _: u64) {}
 }
@@ -133,9 +155,15 @@ impl SampleShader for Flat {
 pub struct Gouraud(pub [Vec3; 3]);
 
 impl SampleShader for Gouraud {
+    /// `Σ qᵢ·cᵢ` at the first sample and per step.
+    type Span = (Vec3A, Vec3A);
+    fn span(&self, q0: Vec3A, dq: Vec3A) -> Self::Span {
+        let c = self.0.map(Vec3A::from);
+        (lin(&c, q0), lin(&c, dq))
+    }
     #[inline]
-    fn shade(&self, w: Vec3) -> Vec3 {
-        self.0[0] * w.x + self.0[1] * w.y + self.0[2] * w.z
+    fn shade(&self, s: &Self::Span, k: f32, inv_sum: f32) -> Vec3A {
+        (s.0 + s.1 * k) * inv_sum
     }
     fn count(&self, c: &mut Counters, n: u64) {
         c.colors_interpolated += n;
@@ -183,42 +211,73 @@ impl<const D: bool, const S: bool, const SMOOTH: bool> Phong<'_, D, S, SMOOTH> {
     }
 }
 
+/// A [`Phong`] span: the normal's and the world position's numerators
+/// `Σ qᵢ·xᵢ` at the first sample and per step (zero where not needed).
+pub struct PhongSpan {
+    n0: Vec3A,
+    dn: Vec3A,
+    p0: Vec3A,
+    dp: Vec3A,
+}
+
 impl<const D: bool, const S: bool, const SMOOTH: bool> SampleShader for Phong<'_, D, S, SMOOTH> {
+    type Span = PhongSpan;
+
+    fn span(&self, q0: Vec3A, dq: Vec3A) -> PhongSpan {
+        let mut s = PhongSpan {
+            n0: Vec3A::ZERO,
+            dn: Vec3A::ZERO,
+            p0: Vec3A::ZERO,
+            dp: Vec3A::ZERO,
+        };
+        if SMOOTH {
+            let m = self.normals.map(Vec3A::from);
+            (s.n0, s.dn) = (lin(&m, q0), lin(&m, dq));
+        }
+        if self.needs_world() {
+            let m = self.world.map(Vec3A::from);
+            (s.p0, s.dp) = (lin(&m, q0), lin(&m, dq));
+        }
+        s
+    }
+
     #[inline]
-    fn shade(&self, w: Vec3) -> Vec3 {
+    fn shade(&self, s: &PhongSpan, k: f32, inv_sum: f32) -> Vec3A {
+        let face = Vec3A::from(self.face);
+        // The normal is renormalised, so its numerator needs no 1/Σq.
         let n = if SMOOTH {
-            let m = self.normals;
-            (m[0] * w.x + m[1] * w.y + m[2] * w.z)
-                .try_normalize()
-                .unwrap_or(self.face)
+            (s.n0 + s.dn * k).try_normalize().unwrap_or(face)
         } else {
-            self.face
+            face
         };
         let p = if self.needs_world() {
-            self.world[0] * w.x + self.world[1] * w.y + self.world[2] * w.z
+            (s.p0 + s.dp * k) * inv_sum
         } else {
-            Vec3::ZERO
+            Vec3A::ZERO
         };
-        let to_light = self.light_pos - p;
+        let to_light = Vec3A::from(self.light_pos) - p;
         let l = if self.per_sample_l {
-            self.light_dir.unwrap_or(to_light).try_normalize().unwrap_or(n)
-        } else {
-            self.l
-        };
-        let v = if self.per_sample_v {
-            self.view_dir
-                .unwrap_or(self.eye_pos - p)
+            self.light_dir
+                .map_or(to_light, Vec3A::from)
                 .try_normalize()
                 .unwrap_or(n)
         } else {
-            self.v
+            self.l.into()
+        };
+        let v = if self.per_sample_v {
+            self.view_dir
+                .map_or(Vec3A::from(self.eye_pos) - p, Vec3A::from)
+                .try_normalize()
+                .unwrap_or(n)
+        } else {
+            self.v.into()
         };
         let f_att = if self.per_sample_att {
             self.lighting.attenuation_at(to_light.length())
         } else {
             self.f_att
         };
-        illuminate::<D, S>(self.lighting, n, l, v, f_att)
+        illuminate_simd::<D, S>(self.lighting, n, l, v, f_att)
     }
 
     fn count(&self, c: &mut Counters, n: u64) {

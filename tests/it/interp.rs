@@ -6,7 +6,7 @@ use cellrast::pipeline::fragment::{Counters, Projected, SampleShader, write_span
 use cellrast::raster::exact;
 use cellrast::scene::Camera;
 use cellrast::target::Target;
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec3A};
 use std::cell::RefCell;
 
 /// Records the world point its weights interpolate at every sample.
@@ -16,10 +16,17 @@ struct Probe {
 }
 
 impl SampleShader for Probe {
-    fn shade(&self, w: Vec3) -> Vec3 {
+    type Span = (Vec3A, Vec3A);
+    fn span(&self, q0: Vec3A, dq: Vec3A) -> Self::Span {
+        (q0, dq)
+    }
+    fn shade(&self, &(q0, dq): &Self::Span, k: f32, inv_sum: f32) -> Vec3A {
+        // The corner weights write_span hands a shader, used directly.
+        let w = (q0 + dq * k) * inv_sum;
+        assert!((w.element_sum() - 1.0).abs() < 1e-5, "weights sum to 1: {w}");
         let p = self.world[0] * w.x + self.world[1] * w.y + self.world[2] * w.z;
         self.seen.borrow_mut().push(p);
-        Vec3::ONE
+        Vec3A::ONE
     }
     fn count(&self, _: &mut Counters, _: u64) {}
 }
