@@ -12,24 +12,21 @@ pub mod blit;
 pub mod palette;
 pub mod ramp;
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 /// An 8-bit sRGB-style colour as sent to the terminal.
 pub type Rgb = [u8; 3];
 
 /// Convert a 0..1 colour to 8 bits (clamped; NaN becomes 0).
 #[must_use]
+#[inline]
 pub fn to_rgb(c: Vec3) -> Rgb {
-    // NaN fails `> 0` and maps to 0; + ½ then truncation rounds (without
-    // a libm call on targets lacking SSE4.1).
-    let q = |v: f32| {
-        if v > 0.0 {
-            (v.min(1.0) * 255.0 + 0.5) as u8
-        } else {
-            0
-        }
-    };
-    [q(c.x), q(c.y), q(c.z)]
+    // `max` keeps its second operand where the first is NaN (SSE
+    // `maxps`), so NaN maps to 0; + ½ then truncation rounds (without a
+    // libm call on targets lacking SSE4.1).
+    let v = Vec3A::from(c).max(Vec3A::ZERO).min(Vec3A::ONE) * 255.0 + Vec3A::splat(0.5);
+    let i = v.as_ivec3();
+    [i.x as u8, i.y as u8, i.z as u8]
 }
 
 /// Rec. 709 luma of a 0..1 colour: `Y = 0.2126 R + 0.7152 G + 0.0722 B`.
@@ -163,5 +160,39 @@ impl Grid {
     #[must_use]
     pub fn lines(&self) -> Vec<String> {
         (0..self.height).map(|y| self.row_text(y)).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn to_rgb_clamps_rounds_and_maps_nan_to_zero() {
+        // The scalar definition, value by value.
+        let q = |v: f32| {
+            if v > 0.0 {
+                (v.min(1.0) * 255.0 + 0.5) as u8
+            } else {
+                0
+            }
+        };
+        let mut vals = vec![
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            -0.0,
+            1e-30,
+            1.0,
+            1.5,
+            -2.0,
+        ];
+        vals.extend((0..=4096).map(|i| i as f32 / 4096.0));
+        vals.extend((0..=255).map(|i| (i as f32 + 0.5) / 255.0));
+        for &v in &vals {
+            let c = Vec3::new(v, 1.0 - v, v * 0.5);
+            assert_eq!(to_rgb(c), [q(c.x), q(c.y), q(c.z)], "{c}");
+        }
+        assert_eq!(to_rgb(Vec3::NAN), [0; 3]);
     }
 }

@@ -382,7 +382,10 @@ mod tests {
                 let rv = i as f32 / 200.0;
                 let want = f64::from(rv).powf(f64::from(alpha));
                 let got = f64::from(m.specular_power(rv));
-                assert!((got - want).abs() <= 2e-5 * want + 1e-30, "{rv}^{alpha}: {got} vs {want}");
+                assert!(
+                    (got - want).abs() <= 2e-5 * want + 1e-30,
+                    "{rv}^{alpha}: {got} vs {want}"
+                );
             }
         }
         // Fractional powers still go through powf.

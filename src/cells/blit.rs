@@ -185,27 +185,22 @@ fn half_cell(t: &Target, x0: u32, y0: u32, aa: u32) -> Blitted {
 /// A half-block cell from its upper and lower colours.
 #[inline]
 fn half_of(up: Option<Vec3>, lo: Option<Vec3>) -> Blitted {
-    let (ch, fg, bg, u8_up, u8_lo) = match (up, lo) {
-        (None, None) => return (Cell::BLANK, [0; 3], 0.0),
-        (Some(u), None) => {
-            let fg = to_rgb(u);
-            ('▀', fg, None, fg, [0; 3])
-        }
-        (None, Some(l)) => {
-            let fg = to_rgb(l);
-            ('▄', fg, None, [0; 3], fg)
-        }
-        (Some(u), Some(l)) => {
-            let (fg, bg) = (to_rgb(u), to_rgb(l));
-            ('▀', fg, Some(bg), fg, bg)
-        }
+    // An uncovered half is black in the cell's colour (and converts to
+    // [0; 3]), so both halves are converted without branching.
+    let (u, l) = (up.unwrap_or(Vec3::ZERO), lo.unwrap_or(Vec3::ZERO));
+    let (ru, rl) = (to_rgb(u), to_rgb(l));
+    let (ch, fg, bg) = match (up.is_some(), lo.is_some()) {
+        (false, false) => return (Cell::BLANK, [0; 3], 0.0),
+        (true, false) => ('▀', ru, None),
+        (false, true) => ('▄', rl, None),
+        (true, true) => ('▀', ru, Some(rl)),
     };
-    // The cell's colour is the mean of its halves (uncovered is black),
-    // averaged in 8 bits: within one step of averaging first.
-    let rgb = [0, 1, 2].map(|k| (u16::from(u8_up[k]) + u16::from(u8_lo[k])).div_ceil(2) as u8);
-    let avg = (up.unwrap_or(Vec3::ZERO) + lo.unwrap_or(Vec3::ZERO)) * 0.5;
+    // The cell's colour is the mean of its halves, averaged in 8 bits
+    // (rounding up): within one step of averaging first.
+    let mean = |a: u8, b: u8| ((u16::from(a) + u16::from(b) + 1) >> 1) as u8;
+    let rgb = [mean(ru[0], rl[0]), mean(ru[1], rl[1]), mean(ru[2], rl[2])];
     let cell = Cell { ch, fg: Some(fg), bg };
-    (cell, rgb, luma(avg).clamp(0.0, 1.0))
+    (cell, rgb, luma((u + l) * 0.5).clamp(0.0, 1.0))
 }
 
 /// Braille dot bit for position (column 0..2, row 0..4) in a cell.

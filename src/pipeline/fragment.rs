@@ -144,7 +144,7 @@ pub struct Flat(pub Vec3);
 impl SampleShader for Flat {
     type Span = ();
     fn span(&self, _: Vec3A, _: Vec3A) {}
-    #[inline]
+    #[inline(always)]
     fn shade(&self, _: &(), _: f32, _: f32) -> Vec3A {
         self.0.into()
     }
@@ -161,7 +161,7 @@ impl SampleShader for Gouraud {
         let c = self.0.map(Vec3A::from);
         (lin(&c, q0), lin(&c, dq))
     }
-    #[inline]
+    #[inline(always)]
     fn shade(&self, s: &Self::Span, k: f32, inv_sum: f32) -> Vec3A {
         (s.0 + s.1 * k) * inv_sum
     }
@@ -179,22 +179,22 @@ pub struct Phong<'a, const DIFFUSE: bool, const SPECULAR: bool, const SMOOTH: bo
     /// Corner normals (unit or zero).
     pub normals: [Vec3; 3],
     /// The face normal (unit), used where interpolation gives zero.
-    pub face: Vec3,
+    pub face: Vec3A,
     /// Corner world positions.
     pub world: [Vec3; 3],
     /// The light's position (point light).
-    pub light_pos: Vec3,
+    pub light_pos: Vec3A,
     /// The eye's position (perspective).
-    pub eye_pos: Vec3,
+    pub eye_pos: Vec3A,
     /// Constant L (when not per sample).
-    pub l: Vec3,
+    pub l: Vec3A,
     /// Constant V (when not per sample).
-    pub v: Vec3,
+    pub v: Vec3A,
     /// `Some(−direction)` for a directional light: a per-sample L (forced)
     /// renormalises it instead of pointing at `light_pos`.
-    pub light_dir: Option<Vec3>,
+    pub light_dir: Option<Vec3A>,
     /// `Some(−d)` for an orthographic camera: likewise for a per-sample V.
-    pub view_dir: Option<Vec3>,
+    pub view_dir: Option<Vec3A>,
     /// Constant f_att (when not per sample).
     pub f_att: f32,
     /// L per sample.
@@ -241,9 +241,9 @@ impl<const D: bool, const S: bool, const SMOOTH: bool> SampleShader for Phong<'_
         s
     }
 
-    #[inline]
+    #[inline(always)]
     fn shade(&self, s: &PhongSpan, k: f32, inv_sum: f32) -> Vec3A {
-        let face = Vec3A::from(self.face);
+        let face = self.face;
         // The normal is renormalised, so its numerator needs no 1/Σq.
         let n = if SMOOTH {
             (s.n0 + s.dn * k).try_normalize().unwrap_or(face)
@@ -255,22 +255,19 @@ impl<const D: bool, const S: bool, const SMOOTH: bool> SampleShader for Phong<'_
         } else {
             Vec3A::ZERO
         };
-        let to_light = Vec3A::from(self.light_pos) - p;
+        let to_light = self.light_pos - p;
         let l = if self.per_sample_l {
-            self.light_dir
-                .map_or(to_light, Vec3A::from)
-                .try_normalize()
-                .unwrap_or(n)
+            self.light_dir.unwrap_or(to_light).try_normalize().unwrap_or(n)
         } else {
-            self.l.into()
+            self.l
         };
         let v = if self.per_sample_v {
             self.view_dir
-                .map_or(Vec3A::from(self.eye_pos) - p, Vec3A::from)
+                .unwrap_or(self.eye_pos - p)
                 .try_normalize()
                 .unwrap_or(n)
         } else {
-            self.v.into()
+            self.v
         };
         let f_att = if self.per_sample_att {
             self.lighting.attenuation_at(to_light.length())

@@ -8,7 +8,7 @@
 //! its edges. Cost: a per-triangle setup; the per-sample work is the
 //! shader's.
 
-use glam::{I64Vec2, Mat3, Mat4, Vec3};
+use glam::{I64Vec2, Mat3, Mat4, Vec3, Vec3A};
 
 use super::fragment::{Counters, Flat, Gouraud, Phong, Projected, SampleShader, write_span};
 use super::{RenderOptions, Renderer};
@@ -142,14 +142,14 @@ impl Renderer {
                 let shader = Phong::<$d, $s, $m> {
                     lighting: ctx.lighting,
                     normals: corners.normals,
-                    face: corners.face,
+                    face: corners.face.into(),
                     world: corners.world,
-                    light_pos: space.light_pos,
-                    eye_pos: space.eye_pos,
-                    l: space.l,
-                    v: space.v,
-                    light_dir: space.light_dir,
-                    view_dir: space.view_dir,
+                    light_pos: space.light_pos.into(),
+                    eye_pos: space.eye_pos.into(),
+                    l: space.l.into(),
+                    v: space.v.into(),
+                    light_dir: space.light_dir.map(Vec3A::from),
+                    view_dir: space.view_dir.map(Vec3A::from),
                     f_att: space.f_att,
                     per_sample_l: plan.per_sample_light_dir,
                     per_sample_v: plan.per_sample_view_dir,
