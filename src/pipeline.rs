@@ -306,6 +306,7 @@ impl Renderer {
     /// vertex once; returns whether any needs clipping. World positions and
     /// normals are computed later, only for the corners of triangles that
     /// reach shading (on a dense mesh, a small fraction).
+    #[inline(never)]
     fn vertex_stage(&mut self, mesh: &Mesh, model: Mat4, view: &View) -> bool {
         let vp = view.view_proj * model;
         let (w, h) = (self.target.width() as f32, self.target.height() as f32);

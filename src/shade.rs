@@ -158,20 +158,8 @@ impl Lighting {
 
     /// `rv^α` for `rv` in [0, 1].
     #[must_use]
-    #[inline(always)]
     pub fn specular_power(&self, rv: f32) -> f32 {
-        if self.shininess_int == 0 {
-            return rv.powf(self.shininess);
-        }
-        let (mut e, mut base, mut acc) = (self.shininess_int, rv, 1.0f32);
-        while e > 0 {
-            if e & 1 == 1 {
-                acc *= base;
-            }
-            base *= base;
-            e >>= 1;
-        }
-        acc
+        power(rv, self.shininess, self.shininess_int)
     }
 
     /// `f_att = min(1, 1 / (c0 + c1·d + c2·d²))`; 1 where the denominator
@@ -232,26 +220,105 @@ pub fn illuminate_simd<const DIFFUSE: bool, const SPECULAR: bool>(
     v: Vec3A,
     f_att: f32,
 ) -> Vec3A {
-    let mut sum = Vec3A::from(k.ambient);
-    if DIFFUSE || SPECULAR {
+    illuminate_facing::<DIFFUSE, SPECULAR>(&LightingSimd::from(k), Facing::new(n, l), v, f_att)
+}
+
+/// The part of the model that depends only on `N` and `L`: `N·L` and the
+/// reflection `R`. Constant over a flat-shaded triangle in a parallel
+/// light, so computed once per triangle there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Facing {
+    /// `N·L`.
+    pub ndl: f32,
+    /// `R = 2(N·L)N − L`.
+    pub r: Vec3A,
+}
+
+impl Facing {
+    /// From unit `n` and `l`.
+    #[must_use]
+    #[inline(always)]
+    pub fn new(n: Vec3A, l: Vec3A) -> Self {
         let ndl = n.dot(l);
-        if ndl > 0.0 {
-            let mut direct = Vec3A::ZERO;
-            if DIFFUSE {
-                direct += Vec3A::from(k.diffuse) * ndl;
-            }
-            if SPECULAR {
-                let r = 2.0 * ndl * n - l;
-                // Clamped before powf: a negative base would give NaN.
-                let rv = r.dot(v).clamp(0.0, 1.0);
-                if rv >= k.specular_cut {
-                    direct += Vec3A::from(k.specular) * k.specular_power(rv);
-                }
-            }
-            sum += f_att * direct;
+        Facing {
+            ndl,
+            r: 2.0 * ndl * n - l,
         }
     }
-    (Vec3A::from(k.color) * sum).clamp(Vec3A::ZERO, Vec3A::ONE)
+}
+
+/// [`Lighting`] as SIMD vectors, copied into a shader so its loop keeps
+/// them in registers.
+#[derive(Clone, Copy, Debug)]
+pub struct LightingSimd {
+    ambient: Vec3A,
+    diffuse: Vec3A,
+    specular: Vec3A,
+    color: Vec3A,
+    shininess: f32,
+    specular_cut: f32,
+    shininess_int: u32,
+}
+
+impl From<&Lighting> for LightingSimd {
+    #[inline(always)]
+    fn from(k: &Lighting) -> Self {
+        LightingSimd {
+            ambient: k.ambient.into(),
+            diffuse: k.diffuse.into(),
+            specular: k.specular.into(),
+            color: k.color.into(),
+            shininess: k.shininess,
+            specular_cut: k.specular_cut,
+            shininess_int: k.shininess_int,
+        }
+    }
+}
+
+/// The model from a precomputed [`Facing`]: the same operations, in the
+/// same order, as [`illuminate`].
+#[must_use]
+#[inline(always)]
+pub fn illuminate_facing<const DIFFUSE: bool, const SPECULAR: bool>(
+    k: &LightingSimd,
+    f: Facing,
+    v: Vec3A,
+    f_att: f32,
+) -> Vec3A {
+    let mut sum = k.ambient;
+    if (DIFFUSE || SPECULAR) && f.ndl > 0.0 {
+        let mut direct = Vec3A::ZERO;
+        if DIFFUSE {
+            direct += k.diffuse * f.ndl;
+        }
+        if SPECULAR {
+            // Clamped before the power: a negative base would give NaN.
+            let rv = f.r.dot(v).clamp(0.0, 1.0);
+            if rv >= k.specular_cut {
+                direct += k.specular * power(rv, k.shininess, k.shininess_int);
+            }
+        }
+        sum += f_att * direct;
+    }
+    (k.color * sum).clamp(Vec3A::ZERO, Vec3A::ONE)
+}
+
+/// `rv^α` for `rv` in [0, 1]: by squaring when `α` is whole (`int`, see
+/// [`Lighting::shininess_int`]), else `powf`.
+#[inline(always)]
+fn power(rv: f32, alpha: f32, int: u32) -> f32 {
+    if int == 0 {
+        return rv.powf(alpha);
+    }
+    let (mut e, mut base, mut acc) = (int, rv, 1.0f32);
+    while e > 0 {
+        if e & 1 == 1 {
+            acc *= base;
+        }
+        base *= base;
+        e >>= 1;
+    }
+    acc
 }
 
 /// [`illuminate`] with the terms chosen at run time (for per-triangle and

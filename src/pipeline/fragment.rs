@@ -13,7 +13,7 @@
 use glam::{Vec2, Vec3, Vec3A};
 
 use crate::raster::Span;
-use crate::shade::{Lighting, illuminate_simd};
+use crate::shade::{Facing, Lighting, LightingSimd, illuminate_facing};
 use crate::target::Target;
 
 /// What each plan path did, counted per sample shaded: the proof that a
@@ -176,6 +176,11 @@ impl SampleShader for Gouraud {
 pub struct Phong<'a, const DIFFUSE: bool, const SPECULAR: bool, const SMOOTH: bool> {
     /// Material and light constants.
     pub lighting: &'a Lighting,
+    /// The same, as SIMD vectors held by value.
+    pub k: LightingSimd,
+    /// `N·L` and `R` of the face normal and the constant L: what a flat
+    /// normal under a constant L needs, computed once per triangle.
+    pub flat: Facing,
     /// Corner normals (unit or zero).
     pub normals: [Vec3; 3],
     /// The face normal (unit), used where interpolation gives zero.
@@ -274,7 +279,12 @@ impl<const D: bool, const S: bool, const SMOOTH: bool> SampleShader for Phong<'_
         } else {
             self.f_att
         };
-        illuminate_simd::<D, S>(self.lighting, n, l, v, f_att)
+        let facing = if !SMOOTH && !self.per_sample_l {
+            self.flat
+        } else {
+            Facing::new(n, l)
+        };
+        illuminate_facing::<D, S>(&self.k, facing, v, f_att)
     }
 
     fn count(&self, c: &mut Counters, n: u64) {

@@ -18,7 +18,7 @@ use crate::mesh::Mesh;
 use crate::plan::Plan;
 use crate::raster::Span;
 use crate::scene::{LightKind, Scene};
-use crate::shade::{Lighting, Shading, illuminate_dyn};
+use crate::shade::{Facing, Lighting, LightingSimd, Shading, illuminate_dyn};
 
 impl Renderer {
     /// Hand a projected triangle to the shading path.
@@ -141,6 +141,8 @@ impl Renderer {
             ($d:literal, $s:literal, $m:literal) => {{
                 let shader = Phong::<$d, $s, $m> {
                     lighting: ctx.lighting,
+                    k: LightingSimd::from(ctx.lighting),
+                    flat: Facing::new(corners.face.into(), space.l.into()),
                     normals: corners.normals,
                     face: corners.face.into(),
                     world: corners.world,
