@@ -19,7 +19,7 @@ pub mod exact;
 pub mod line;
 pub mod scanline;
 
-use glam::{I64Vec2, IVec2, Vec2, Vec3};
+use glam::{I64Vec2, IVec2, Vec2, Vec3A};
 
 pub use line::{bresenham, bresenham_clipped};
 
@@ -33,17 +33,18 @@ pub struct Span {
     /// Number of samples (≥ 1).
     pub len: u32,
     /// Screen-space barycentric weights of the three vertices at `x0`, in
-    /// the caller's vertex order.
-    pub bary: Vec3,
+    /// the caller's vertex order. (A SIMD vector, written and read whole:
+    /// three float stores read back as one vector load would stall.)
+    pub bary: Vec3A,
     /// Change of `bary` per column.
-    pub dbary: Vec3,
+    pub dbary: Vec3A,
 }
 
 impl Span {
     /// Barycentric weights at column `x0 + k`, computed (not accumulated).
     #[must_use]
     #[inline]
-    pub fn bary_at(&self, k: u32) -> Vec3 {
+    pub fn bary_at(&self, k: u32) -> Vec3A {
         self.bary + self.dbary * k as f32
     }
 }

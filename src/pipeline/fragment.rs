@@ -60,19 +60,25 @@ pub struct Projected {
 /// Computes a sample's colour along a span.
 ///
 /// Perspective-correct weights are `q / Σq` with `q = b / w`, and `q` is
-/// linear along a span: `q = q0 + k·dq` at its k-th sample. A shader sets
-/// up whatever it interpolates as the same linear form once per span
-/// ([`SampleShader::span`]), so a sample costs it one multiply-add per
+/// linear on the screen: `q = q0 + k·dq` at the k-th sample of a span,
+/// with `dq` the same for every span of a triangle. A shader sets up what
+/// it interpolates in the same linear form: the steps once per triangle
+/// ([`SampleShader::triangle`]), the start once per span
+/// ([`SampleShader::span`]); a sample then costs it one multiply-add per
 /// attribute and, where the attribute is not renormalised anyway, one
 /// multiply by `1/Σq`.
 pub trait SampleShader {
+    /// What the shader precomputes for one triangle.
+    type Tri;
     /// What the shader precomputes for one span.
     type Span;
-    /// Set up a span from `q` at its first sample and its change per step.
-    fn span(&self, q0: Vec3A, dq: Vec3A) -> Self::Span;
+    /// Set up a triangle from the change of `q` per step along a row.
+    fn triangle(&self, dq: Vec3A) -> Self::Tri;
+    /// Set up a span from `q` at its first sample.
+    fn span(&self, tri: &Self::Tri, q0: Vec3A) -> Self::Span;
     /// The colour at step `k` of the span, where `1/Σq` is `inv_sum` (so
     /// the corner weights are `(q0 + k·dq)·inv_sum`; they sum to 1).
-    fn shade(&self, span: &Self::Span, k: f32, inv_sum: f32) -> Vec3A;
+    fn shade(&self, tri: &Self::Tri, span: &Self::Span, k: f32, inv_sum: f32) -> Vec3A;
     /// Record in `c` what shading `n` samples cost.
     fn count(&self, c: &mut Counters, n: u64);
 }
@@ -83,7 +89,61 @@ fn lin(m: &[Vec3A; 3], q: Vec3A) -> Vec3A {
     m[0] * q.x + m[1] * q.y + m[2] * q.z
 }
 
-/// Rasterized spans → samples, with or without a depth test.
+/// What is constant over a triangle's spans: its corners' depth and `1/w`,
+/// the steps of depth, `q` and `Σq` along a row, and the shader's own
+/// per-triangle state. Built from the first span (every span of a
+/// triangle has the same `dbary`).
+pub struct TriSetup<T> {
+    z: Vec3A,
+    inv_w: Vec3A,
+    dz: f32,
+    dsum: f32,
+    shader: T,
+}
+
+impl<T> TriSetup<T> {
+    /// The setup for the triangle with these corners whose spans step
+    /// their barycentrics by `dbary`.
+    #[inline]
+    pub fn new<S: SampleShader<Tri = T>>(corners: &[Projected; 3], dbary: Vec3A, shader: &S) -> Self {
+        let z = Vec3A::new(corners[0].z, corners[1].z, corners[2].z);
+        let inv_w = Vec3A::new(corners[0].inv_w, corners[1].inv_w, corners[2].inv_w);
+        let db = dbary;
+        let dq = db * inv_w;
+        TriSetup {
+            z,
+            inv_w,
+            dz: db.dot(z),
+            dsum: dq.element_sum(),
+            shader: shader.triangle(dq),
+        }
+    }
+}
+
+/// Samples written and fragments generated, to add to [`Counters`] once
+/// per triangle.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SpanCounts {
+    /// Fragments generated.
+    pub fragments: u64,
+    /// Samples written.
+    pub shaded: u64,
+}
+
+impl SpanCounts {
+    /// Add to the counters what the triangle's spans did.
+    pub fn record<S: SampleShader>(self, shader: &S, depth: bool, c: &mut Counters) {
+        c.fragments += self.fragments;
+        if depth {
+            c.depth_tests += self.fragments;
+        }
+        c.samples_shaded += self.shaded;
+        shader.count(c, self.shaded);
+    }
+}
+
+/// One span → samples, with or without a depth test (a one-off: the
+/// triangle setup and the counting of [`write_span_in`] around it).
 pub fn write_span<S: SampleShader, const DEPTH: bool>(
     t: &mut Target,
     s: &Span,
@@ -91,18 +151,32 @@ pub fn write_span<S: SampleShader, const DEPTH: bool>(
     shader: &S,
     counters: &mut Counters,
 ) {
-    let z = Vec3A::new(corners[0].z, corners[1].z, corners[2].z);
-    let inv_w = Vec3A::new(corners[0].inv_w, corners[1].inv_w, corners[2].inv_w);
-    let (b0, db) = (Vec3A::from(s.bary), Vec3A::from(s.dbary));
+    let setup = TriSetup::new(corners, s.dbary, shader);
+    let mut n = SpanCounts::default();
+    t.mark(s.x0, s.len, s.y);
+    write_span_in::<S, DEPTH>(t, s, &setup, shader, &mut n);
+    n.record(shader, DEPTH, counters);
+}
+
+/// One span of a set-up triangle → samples. The caller marks the target's
+/// dirty rectangle (once per triangle) and records the counts.
+#[inline]
+pub fn write_span_in<S: SampleShader, const DEPTH: bool>(
+    t: &mut Target,
+    s: &Span,
+    tri: &TriSetup<S::Tri>,
+    shader: &S,
+    n: &mut SpanCounts,
+) {
+    let b0 = s.bary;
     // Depth z/w and q = b/w are linear along the span: first value and
     // step, then one multiply-add per sample each.
-    let (z0, dz) = (b0.dot(z), db.dot(z));
-    let (q0, dq) = (b0 * inv_w, db * inv_w);
-    let (sum0, dsum) = (q0.element_sum(), dq.element_sum());
-    let span = shader.span(q0, dq);
+    let (z0, dz) = (b0.dot(tri.z), tri.dz);
+    let q0 = b0 * tri.inv_w;
+    let (sum0, dsum) = (q0.element_sum(), tri.dsum);
+    let span = shader.span(&tri.shader, q0);
     let start = t.index(s.x0, s.y);
     let end = start + s.len as usize;
-    t.mark(s.x0, s.len, s.y);
     // Slices of the span's length: no bounds checks inside the loop.
     let (frags, depths) = (&mut t.frags[start..end], &mut t.depth[start..end]);
     let (colors, covered) = (&mut t.color[start..end], &mut t.covered[start..end]);
@@ -123,29 +197,27 @@ pub fn write_span<S: SampleShader, const DEPTH: bool>(
         // Spans only cover samples inside the triangle, where Σ b/w > 0;
         // the guard keeps an overhanging scanline sample finite.
         let inv_sum = if sum > 0.0 { 1.0 / sum } else { 0.0 };
-        *c = shader.shade(&span, kf, inv_sum).into();
+        *c = shader.shade(&tri.shader, &span, kf, inv_sum).into();
         *cov = true;
         if DEPTH {
             *d = depth;
         }
         shaded += 1;
     }
-    counters.fragments += u64::from(s.len);
-    if DEPTH {
-        counters.depth_tests += u64::from(s.len);
-    }
-    counters.samples_shaded += shaded;
-    shader.count(counters, shaded);
+    n.fragments += u64::from(s.len);
+    n.shaded += shaded;
 }
 
 /// One colour for the whole triangle (flat shading, or unlit).
 pub struct Flat(pub Vec3);
 
 impl SampleShader for Flat {
+    type Tri = ();
     type Span = ();
-    fn span(&self, _: Vec3A, _: Vec3A) {}
+    fn triangle(&self, _: Vec3A) {}
+    fn span(&self, _: &(), _: Vec3A) {}
     #[inline(always)]
-    fn shade(&self, _: &(), _: f32, _: f32) -> Vec3A {
+    fn shade(&self, _: &(), _: &(), _: f32, _: f32) -> Vec3A {
         self.0.into()
     }
     fn count(&self, _: &mut Counters, _: u64) {}
@@ -155,15 +227,19 @@ impl SampleShader for Flat {
 pub struct Gouraud(pub [Vec3; 3]);
 
 impl SampleShader for Gouraud {
-    /// `Σ qᵢ·cᵢ` at the first sample and per step.
-    type Span = (Vec3A, Vec3A);
-    fn span(&self, q0: Vec3A, dq: Vec3A) -> Self::Span {
-        let c = self.0.map(Vec3A::from);
-        (lin(&c, q0), lin(&c, dq))
+    /// `Σ dqᵢ·cᵢ`.
+    type Tri = Vec3A;
+    /// `Σ q0ᵢ·cᵢ`.
+    type Span = Vec3A;
+    fn triangle(&self, dq: Vec3A) -> Vec3A {
+        lin(&self.0.map(Vec3A::from), dq)
+    }
+    fn span(&self, _: &Vec3A, q0: Vec3A) -> Vec3A {
+        lin(&self.0.map(Vec3A::from), q0)
     }
     #[inline(always)]
-    fn shade(&self, s: &Self::Span, k: f32, inv_sum: f32) -> Vec3A {
-        (s.0 + s.1 * k) * inv_sum
+    fn shade(&self, dc: &Vec3A, c0: &Vec3A, k: f32, inv_sum: f32) -> Vec3A {
+        (*c0 + *dc * k) * inv_sum
     }
     fn count(&self, c: &mut Counters, n: u64) {
         c.colors_interpolated += n;
@@ -182,11 +258,11 @@ pub struct Phong<'a, const DIFFUSE: bool, const SPECULAR: bool, const SMOOTH: bo
     /// normal under a constant L needs, computed once per triangle.
     pub flat: Facing,
     /// Corner normals (unit or zero).
-    pub normals: [Vec3; 3],
+    pub normals: [Vec3A; 3],
     /// The face normal (unit), used where interpolation gives zero.
     pub face: Vec3A,
     /// Corner world positions.
-    pub world: [Vec3; 3],
+    pub world: [Vec3A; 3],
     /// The light's position (point light).
     pub light_pos: Vec3A,
     /// The eye's position (perspective).
@@ -216,47 +292,48 @@ impl<const D: bool, const S: bool, const SMOOTH: bool> Phong<'_, D, S, SMOOTH> {
     }
 }
 
-/// A [`Phong`] span: the normal's and the world position's numerators
-/// `Σ qᵢ·xᵢ` at the first sample and per step (zero where not needed).
-pub struct PhongSpan {
-    n0: Vec3A,
-    dn: Vec3A,
-    p0: Vec3A,
-    dp: Vec3A,
+/// The numerators `Σ qᵢ·xᵢ` of the normal and the world position, per
+/// step ([`Phong`]'s triangle state) or at a span's first sample (its span
+/// state); zero where not needed.
+#[derive(Clone, Copy, Debug)]
+pub struct PhongLinear {
+    n: Vec3A,
+    p: Vec3A,
+}
+
+impl<const D: bool, const S: bool, const SMOOTH: bool> Phong<'_, D, S, SMOOTH> {
+    #[inline(always)]
+    fn linear(&self, q: Vec3A) -> PhongLinear {
+        PhongLinear {
+            n: if SMOOTH { lin(&self.normals, q) } else { Vec3A::ZERO },
+            p: if self.needs_world() { lin(&self.world, q) } else { Vec3A::ZERO },
+        }
+    }
 }
 
 impl<const D: bool, const S: bool, const SMOOTH: bool> SampleShader for Phong<'_, D, S, SMOOTH> {
-    type Span = PhongSpan;
+    type Tri = PhongLinear;
+    type Span = PhongLinear;
 
-    fn span(&self, q0: Vec3A, dq: Vec3A) -> PhongSpan {
-        let mut s = PhongSpan {
-            n0: Vec3A::ZERO,
-            dn: Vec3A::ZERO,
-            p0: Vec3A::ZERO,
-            dp: Vec3A::ZERO,
-        };
-        if SMOOTH {
-            let m = self.normals.map(Vec3A::from);
-            (s.n0, s.dn) = (lin(&m, q0), lin(&m, dq));
-        }
-        if self.needs_world() {
-            let m = self.world.map(Vec3A::from);
-            (s.p0, s.dp) = (lin(&m, q0), lin(&m, dq));
-        }
-        s
+    fn triangle(&self, dq: Vec3A) -> PhongLinear {
+        self.linear(dq)
+    }
+
+    fn span(&self, _: &PhongLinear, q0: Vec3A) -> PhongLinear {
+        self.linear(q0)
     }
 
     #[inline(always)]
-    fn shade(&self, s: &PhongSpan, k: f32, inv_sum: f32) -> Vec3A {
+    fn shade(&self, d: &PhongLinear, s: &PhongLinear, k: f32, inv_sum: f32) -> Vec3A {
         let face = self.face;
         // The normal is renormalised, so its numerator needs no 1/Σq.
         let n = if SMOOTH {
-            (s.n0 + s.dn * k).try_normalize().unwrap_or(face)
+            (s.n + d.n * k).try_normalize().unwrap_or(face)
         } else {
             face
         };
         let p = if self.needs_world() {
-            (s.p0 + s.dp * k) * inv_sum
+            (s.p + d.p * k) * inv_sum
         } else {
             Vec3A::ZERO
         };

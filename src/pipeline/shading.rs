@@ -2,7 +2,7 @@
 //! its plan calls for.
 //!
 //! Input: a [`Drawn`] triangle and the object's [`TriContext`]. Output:
-//! samples written through [`write_span`] with the shader —
+//! samples written through [`write_span_in`] with the shader —
 //! [`Flat`], [`Gouraud`] or one of the [`Phong`] variants, chosen by the
 //! plan's terms and whether normals are interpolated — or, for wireframe,
 //! its edges. Cost: a per-triangle setup; the per-sample work is the
@@ -10,13 +10,16 @@
 
 use glam::{I64Vec2, Mat3, Mat4, Vec3, Vec3A};
 
-use super::fragment::{Counters, Flat, Gouraud, Phong, Projected, SampleShader, write_span};
+use super::fragment::{
+    Counters, Flat, Gouraud, Phong, Projected, SampleShader, SpanCounts, TriSetup, write_span_in,
+};
 use super::{RenderOptions, Renderer};
 use crate::camera::{Eye, View};
 use crate::clip::ClipVertex;
 use crate::mesh::Mesh;
 use crate::plan::Plan;
 use crate::raster::Span;
+use crate::target::Rect;
 use crate::scene::{LightKind, Scene};
 use crate::shade::{Facing, Lighting, LightingSimd, Shading, illuminate_dyn};
 
@@ -55,27 +58,55 @@ impl Renderer {
         depth: bool,
         counters: &mut Counters,
     ) {
+        match depth {
+            true => self.fill_as::<S, true>(proj, fixed, single, s, counters),
+            false => self.fill_as::<S, false>(proj, fixed, single, s, counters),
+        }
+    }
+
+    /// Rasterize and shade one triangle: the shader is set up on its first
+    /// span, the dirty rectangle and the counters are updated once.
+    fn fill_as<S: SampleShader, const DEPTH: bool>(
+        &mut self,
+        proj: [Projected; 3],
+        fixed: Option<[I64Vec2; 3]>,
+        single: Option<Span>,
+        s: &S,
+        counters: &mut Counters,
+    ) {
         let t = &mut self.target;
+        let mut n = SpanCounts::default();
         if let Some(sp) = single {
             // The pretest already found the one covered sample.
-            match depth {
-                true => write_span::<S, true>(t, &sp, &proj, s, counters),
-                false => write_span::<S, false>(t, &sp, &proj, s, counters),
-            }
+            let setup = TriSetup::new(&proj, sp.dbary, s);
+            t.mark(sp.x0, 1, sp.y);
+            write_span_in::<S, DEPTH>(t, &sp, &setup, s, &mut n);
+            n.record(s, DEPTH, counters);
             return;
         }
         let screen = proj.map(|p| p.screen);
-        let r = &mut self.raster;
-        match (fixed, depth) {
-            (Some(f), true) => {
-                r.fill_snapped(f, screen, |sp| write_span::<S, true>(t, sp, &proj, s, counters))
-            }
-            (Some(f), false) => {
-                r.fill_snapped(f, screen, |sp| write_span::<S, false>(t, sp, &proj, s, counters))
-            }
-            (None, true) => r.fill(screen, |sp| write_span::<S, true>(t, sp, &proj, s, counters)),
-            (None, false) => r.fill(screen, |sp| write_span::<S, false>(t, sp, &proj, s, counters)),
+        let mut setup = None;
+        let mut dirty = Rect::EMPTY;
+        let mut span = |sp: &Span| {
+            let st = setup.get_or_insert_with(|| TriSetup::new(&proj, sp.dbary, s));
+            dirty = dirty.union(Rect {
+                x0: sp.x0,
+                y0: sp.y,
+                x1: sp.x0 + sp.len,
+                y1: sp.y + 1,
+            });
+            write_span_in::<S, DEPTH>(t, sp, st, s, &mut n);
         };
+        let r = &mut self.raster;
+        match fixed {
+            Some(f) => r.fill_snapped(f, screen, &mut span),
+            None => r.fill(screen, &mut span),
+        };
+        if !dirty.is_empty() {
+            t.mark(dirty.x0, dirty.x1 - dirty.x0, dirty.y0);
+            t.mark(dirty.x0, 1, dirty.y1 - 1);
+        }
+        n.record(s, DEPTH, counters);
     }
 
     fn phong(&mut self, ctx: &TriContext, tri: &Drawn, depth: bool, counters: &mut Counters) {
@@ -143,9 +174,9 @@ impl Renderer {
                     lighting: ctx.lighting,
                     k: LightingSimd::from(ctx.lighting),
                     flat: Facing::new(corners.face.into(), space.l.into()),
-                    normals: corners.normals,
+                    normals: corners.normals.map(Vec3A::from),
                     face: corners.face.into(),
-                    world: corners.world,
+                    world: corners.world.map(Vec3A::from),
                     light_pos: space.light_pos.into(),
                     eye_pos: space.eye_pos.into(),
                     l: space.l.into(),

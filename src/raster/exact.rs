@@ -22,7 +22,7 @@
 //! `i64` overflow is possible. Anything else, and zero-area triangles, draw
 //! nothing.
 
-use glam::{I64Vec2, Vec2, Vec3};
+use glam::{I64Vec2, Vec2, Vec3A};
 
 use super::Span;
 
@@ -211,22 +211,25 @@ impl Setup {
 
     /// The caller's vertex weights at sample centre (xc, yc).
     #[inline]
-    fn weights(&self, xc: i64, yc: i64, inv_area: f64) -> Vec3 {
-        let mut w = [0f32; 3];
-        for (k, e) in self.edges.iter().enumerate() {
-            w[self.order[k]] = (e.value(xc, yc) as f64 * inv_area) as f32;
-        }
-        Vec3::from_array(w)
+    fn weights(&self, xc: i64, yc: i64, inv_area: f64) -> Vec3A {
+        let w = self.edges.map(|e| (e.value(xc, yc) as f64 * inv_area) as f32);
+        self.in_caller_order(w)
     }
 
     /// Their change per column.
     #[inline]
-    fn dweights(&self, inv_area: f64) -> Vec3 {
-        let mut d = [0f32; 3];
-        for (k, e) in self.edges.iter().enumerate() {
-            d[self.order[k]] = (e.ax as f64 * ONE as f64 * inv_area) as f32;
+    fn dweights(&self, inv_area: f64) -> Vec3A {
+        let d = self.edges.map(|e| (e.ax as f64 * ONE as f64 * inv_area) as f32);
+        self.in_caller_order(d)
+    }
+
+    /// Internal vertex order → the caller's, built in registers.
+    #[inline]
+    fn in_caller_order(&self, w: [f32; 3]) -> Vec3A {
+        match self.order {
+            [0, 1, 2] => Vec3A::new(w[0], w[1], w[2]),
+            _ => Vec3A::new(w[0], w[2], w[1]),
         }
-        Vec3::from_array(d)
     }
 }
 

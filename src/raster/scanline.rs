@@ -17,7 +17,7 @@
 //! with barycentrics of the unsnapped triangle; on the overhanging edge
 //! pixels they extrapolate slightly beyond the vertices' values.
 
-use glam::{DVec2, IVec2, Vec2, Vec3};
+use glam::{DVec2, IVec2, Vec2, Vec3A};
 
 use super::Span;
 use super::exact::MAX_COORD;
@@ -79,7 +79,7 @@ impl Scanline {
             dx[k] = weight(k, origin + DVec2::X) - base[k];
             dy[k] = weight(k, origin + DVec2::Y) - base[k];
         }
-        let dbary = Vec3::new(dx[0] as f32, dx[1] as f32, dx[2] as f32);
+        let dbary = Vec3A::new(dx[0] as f32, dx[1] as f32, dx[2] as f32);
         for (r, &(lo, hi)) in rows.iter().enumerate() {
             let lo = lo.max(0);
             let hi = hi.min(i64::from(width) - 1);
@@ -92,7 +92,7 @@ impl Scanline {
                 y: y as u32,
                 x0: lo as u32,
                 len: (hi - lo + 1) as u32,
-                bary: Vec3::new(at(0), at(1), at(2)),
+                bary: Vec3A::new(at(0), at(1), at(2)),
                 dbary,
             });
         }

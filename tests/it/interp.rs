@@ -16,11 +16,15 @@ struct Probe {
 }
 
 impl SampleShader for Probe {
-    type Span = (Vec3A, Vec3A);
-    fn span(&self, q0: Vec3A, dq: Vec3A) -> Self::Span {
-        (q0, dq)
+    type Tri = Vec3A;
+    type Span = Vec3A;
+    fn triangle(&self, dq: Vec3A) -> Vec3A {
+        dq
     }
-    fn shade(&self, &(q0, dq): &Self::Span, k: f32, inv_sum: f32) -> Vec3A {
+    fn span(&self, _: &Vec3A, q0: Vec3A) -> Vec3A {
+        q0
+    }
+    fn shade(&self, &dq: &Vec3A, &q0: &Vec3A, k: f32, inv_sum: f32) -> Vec3A {
         // The corner weights write_span hands a shader, used directly.
         let w = (q0 + dq * k) * inv_sum;
         assert!((w.element_sum() - 1.0).abs() < 1e-5, "weights sum to 1: {w}");
