@@ -17,8 +17,9 @@
 pub mod fragment;
 pub mod overlay;
 mod shading;
+pub mod vertex;
 
-use glam::{I64Vec2, Mat3, Mat4, Vec2, Vec3, Vec4};
+use glam::{Mat3, Mat4, Vec3};
 
 use crate::camera::{self, View};
 use crate::cells::Grid;
@@ -36,6 +37,7 @@ use crate::target::{Rect, Target};
 use fragment::{Counters, Projected};
 pub use overlay::CulledView;
 use shading::{Drawn, PhongSpace, TriContext};
+use vertex::Snapped;
 
 /// Everything about how to draw, independent of the scene.
 #[derive(Clone, Debug, PartialEq)]
@@ -105,15 +107,6 @@ pub struct FrameInfo {
     pub plan: Plan,
 }
 
-/// A mesh vertex after the vertex stage.
-#[derive(Clone, Copy, Debug, Default)]
-struct Vert {
-    clip: Vec4,
-    /// Screen position, depth and 1/w (only meaningful when the vertex's
-    /// outcode is 0).
-    proj: Projected,
-}
-
 /// A renderer for one cell-grid size and blitter: the sample target, the
 /// rasterizer and all scratch buffers.
 #[derive(Debug)]
@@ -123,10 +116,10 @@ pub struct Renderer {
     grid: Grid,
     blit: Blit,
     aa: u32,
-    verts: Vec<Vert>,
-    /// Per vertex, apart from `verts` so culling touches little memory.
-    codes: Vec<u8>,
-    fixed: Vec<I64Vec2>,
+    /// Per mesh vertex: outcode and fixed-point position (all culling
+    /// reads), and the projection (read for triangles that are drawn).
+    snapped: Vec<Snapped>,
+    proj: Vec<Projected>,
     vcolor: Vec<Option<Vec3>>,
     poly: Vec<ClipVertex>,
     scratch: Vec<ClipVertex>,
@@ -178,9 +171,8 @@ impl Renderer {
             grid: Grid::new(width, height),
             blit: opts.blit,
             aa: opts.aa,
-            verts: Vec::new(),
-            codes: Vec::new(),
-            fixed: Vec::new(),
+            snapped: Vec::new(),
+            proj: Vec::new(),
             vcolor: Vec::new(),
             poly: Vec::new(),
             scratch: Vec::new(),
@@ -252,6 +244,7 @@ impl Renderer {
                 smooth: mesh.smooth,
                 mesh,
                 model,
+                vp: view.view_proj * model,
                 nmat,
                 world: PhongSpace::world(scene, &view, &lighting),
                 object: None,
@@ -306,36 +299,10 @@ impl Renderer {
     /// vertex once; returns whether any needs clipping. World positions and
     /// normals are computed later, only for the corners of triangles that
     /// reach shading (on a dense mesh, a small fraction).
-    #[inline(never)]
     fn vertex_stage(&mut self, mesh: &Mesh, model: Mat4, view: &View) -> bool {
         let vp = view.view_proj * model;
-        let (w, h) = (self.target.width() as f32, self.target.height() as f32);
-        let n = mesh.positions.len();
-        // Sized once per mesh size, then overwritten in place: no pushes.
-        if self.verts.len() != n {
-            self.verts.resize(n, Vert::default());
-            self.codes.resize(n, 0);
-            self.fixed.resize(n, I64Vec2::ZERO);
-        }
-        let mut any = 0u8;
-        let out = self
-            .verts
-            .iter_mut()
-            .zip(self.codes.iter_mut().zip(self.fixed.iter_mut()));
-        for (&p, (v, (code, fixed))) in mesh.positions.iter().zip(out) {
-            let clip = vp * p.extend(1.0);
-            let c = clip::outcode(clip);
-            any |= c;
-            *code = c;
-            v.clip = clip;
-            // Inside the guard band (w ≥ near > 0) the snap always
-            // succeeds; outside, the triangle goes through `clip`.
-            if c == 0 {
-                v.proj = project(clip, w, h);
-                *fixed = exact::snap(v.proj.screen).unwrap_or(I64Vec2::ZERO);
-            }
-        }
-        any != 0
+        let size = (self.target.width() as f32, self.target.height() as f32);
+        vertex::transform(&vp, &mesh.positions, size, &mut self.snapped, &mut self.proj)
     }
 
     /// The per-triangle fast path, which settles most triangles of a
@@ -345,16 +312,16 @@ impl Renderer {
     /// covered sample, if the pretest found it.
     #[inline(always)]
     fn pretest(&mut self, ctx: &TriContext, tri: [u32; 3], stats: &mut Stats) -> Option<Option<Span>> {
-        let [i0, i1, i2] = tri.map(|i| i as usize);
-        if self.codes[i0] | self.codes[i1] | self.codes[i2] != 0 {
+        let [a, b, c] = tri.map(|i| self.snapped[i as usize]);
+        if a.code | b.code | c.code != 0 {
             return Some(None);
         }
-        let p = [self.fixed[i0], self.fixed[i1], self.fixed[i2]];
+        let p = [a.fixed(), b.fixed(), c.fixed()];
         let overlay = ctx.opts.culled != CulledView::Hidden;
         if !cull::visible_fixed(p[0], p[1], p[2]) {
             stats.culled += 1;
             if overlay {
-                let clips = tri.map(|i| self.verts[i as usize].clip);
+                let clips = tri.map(|i| vertex::clip_of(&ctx.vp, ctx.mesh.positions[i as usize]));
                 self.overlay.add(ctx.opts.culled, clips, false);
             }
             return None;
@@ -384,7 +351,8 @@ impl Renderer {
         stats: &mut Stats,
         counters: &mut Counters,
     ) {
-        let code = self.codes[tri[0] as usize] | self.codes[tri[1] as usize] | self.codes[tri[2] as usize];
+        let codes = tri.map(|i| self.snapped[i as usize].code);
+        let code = codes[0] | codes[1] | codes[2];
         if let (0, Shading::Phong, CulledView::Hidden, Some(object)) =
             (code, ctx.opts.shading, ctx.opts.culled, &ctx.object)
         {
@@ -394,13 +362,12 @@ impl Renderer {
             self.phong_object(ctx, object, tri, single, counters);
             return;
         }
-        let v = tri.map(|i| self.verts[i as usize]);
+        let clips = tri.map(|i| vertex::clip_of(&ctx.vp, ctx.mesh.positions[i as usize]));
         let world = tri.map(|i| ctx.model.transform_point3(ctx.mesh.positions[i as usize]));
         let face = (world[1] - world[0]).cross(world[2] - world[0]);
         // One decision, on the coordinates the triangle is drawn with
         // (see `cull`); the world-space rule where clipping is needed.
         let visible = code == 0 || cull::visible(ctx.view.eye, face, world[0]);
-        let clips = v.map(|x| x.clip);
         if !visible {
             stats.culled += 1;
             self.overlay.add(ctx.opts.culled, clips, false);
@@ -412,7 +379,7 @@ impl Renderer {
         let shading = ctx.opts.shading;
         let normal = tri.map(|i| ctx.normal(i));
         let mut corners = [0, 1, 2].map(|k| ClipVertex {
-            clip: v[k].clip,
+            clip: clips[k],
             world: world[k],
             normal: if ctx.smooth && normal[k] != Vec3::ZERO {
                 normal[k]
@@ -442,7 +409,7 @@ impl Renderer {
 
         if code != 0 {
             stats.clipped += 1;
-            if self.codes[tri[0] as usize] & self.codes[tri[1] as usize] & self.codes[tri[2] as usize] != 0 {
+            if codes[0] & codes[1] & codes[2] != 0 {
                 return; // all outside one plane
             }
             let mut poly = std::mem::take(&mut self.poly);
@@ -451,7 +418,7 @@ impl Renderer {
                 let (w, h) = (self.target.width() as f32, self.target.height() as f32);
                 for k in 1..poly.len() - 1 {
                     let c = [poly[0], poly[k], poly[k + 1]];
-                    let proj = c.map(|x| project(x.clip, w, h));
+                    let proj = c.map(|x| vertex::project(x.clip, w, h));
                     let tri = Drawn {
                         c,
                         proj,
@@ -466,10 +433,10 @@ impl Renderer {
             self.poly = poly;
         } else {
             stats.drawn += 1;
-            let fixed = tri.map(|i| self.fixed[i as usize]);
+            let fixed = tri.map(|i| self.snapped[i as usize].fixed());
             let tri = Drawn {
                 c: corners,
-                proj: v.map(|x| x.proj),
+                proj: tri.map(|i| self.proj[i as usize]),
                 fixed: Some(fixed),
                 single,
                 face,
@@ -477,18 +444,5 @@ impl Renderer {
             };
             self.draw(ctx, &tri, counters);
         }
-    }
-}
-
-/// Divide by w and map NDC to sample coordinates (y down). Only called
-/// for points inside the clip volume, where w ≥ near > 0.
-#[inline]
-fn project(clip: Vec4, w: f32, h: f32) -> Projected {
-    let inv_w = 1.0 / clip.w;
-    let ndc = clip.truncate() * inv_w;
-    Projected {
-        screen: Vec2::new((ndc.x + 1.0) * 0.5 * w, (1.0 - ndc.y) * 0.5 * h),
-        z: ndc.z,
-        inv_w,
     }
 }

@@ -305,8 +305,16 @@ impl<const D: bool, const S: bool, const SMOOTH: bool> Phong<'_, D, S, SMOOTH> {
     #[inline(always)]
     fn linear(&self, q: Vec3A) -> PhongLinear {
         PhongLinear {
-            n: if SMOOTH { lin(&self.normals, q) } else { Vec3A::ZERO },
-            p: if self.needs_world() { lin(&self.world, q) } else { Vec3A::ZERO },
+            n: if SMOOTH {
+                lin(&self.normals, q)
+            } else {
+                Vec3A::ZERO
+            },
+            p: if self.needs_world() {
+                lin(&self.world, q)
+            } else {
+                Vec3A::ZERO
+            },
         }
     }
 }

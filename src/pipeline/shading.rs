@@ -19,9 +19,9 @@ use crate::clip::ClipVertex;
 use crate::mesh::Mesh;
 use crate::plan::Plan;
 use crate::raster::Span;
-use crate::target::Rect;
 use crate::scene::{LightKind, Scene};
 use crate::shade::{Facing, Lighting, LightingSimd, Shading, illuminate_dyn};
+use crate::target::Rect;
 
 impl Renderer {
     /// Hand a projected triangle to the shading path.
@@ -130,8 +130,8 @@ impl Renderer {
         single: Option<Span>,
         counters: &mut Counters,
     ) {
-        let proj = tri.map(|i| self.verts[i as usize].proj);
-        let fixed = tri.map(|i| self.fixed[i as usize]);
+        let proj = tri.map(|i| self.proj[i as usize]);
+        let fixed = tri.map(|i| self.snapped[i as usize].fixed());
         let mesh = ctx.mesh;
         let s = object.scale;
         let world = tri.map(|i| mesh.positions[i as usize] * s);
@@ -325,6 +325,8 @@ pub(super) struct TriContext<'a> {
     pub(super) smooth: bool,
     pub(super) mesh: &'a Mesh,
     pub(super) model: Mat4,
+    /// Object → clip space.
+    pub(super) vp: Mat4,
     pub(super) nmat: Mat3,
     /// Phong constants in world space.
     pub(super) world: PhongSpace,

@@ -42,14 +42,20 @@ pub fn snap(v: Vec2) -> Option<I64Vec2> {
     if !(a.x <= MAX_COORD && a.y <= MAX_COORD) {
         return None;
     }
+    Some(I64Vec2::new(to_fixed(v.x), to_fixed(v.y)))
+}
+
+/// One coordinate in fixed point, rounded to nearest (half away from
+/// zero); `c` must be finite and within ±[`MAX_COORD`] (what [`snap`]
+/// checks).
+#[must_use]
+#[inline(always)]
+pub fn to_fixed(c: f32) -> i64 {
     // f64 holds c·256 exactly, and c·256 ± ½ too (c has 24 significant
     // bits, |c·256| < 2^30): rounding half away from zero, like `round`,
     // without its libm call on targets lacking SSE4.1.
-    let s = |c: f32| {
-        let t = f64::from(c) * ONE as f64;
-        (t + 0.5f64.copysign(t)) as i64
-    };
-    Some(I64Vec2::new(s(v.x), s(v.y)))
+    let t = f64::from(c) * ONE as f64;
+    (t + 0.5f64.copysign(t)) as i64
 }
 
 #[derive(Clone, Copy, Debug)]

@@ -1,0 +1,232 @@
+//! The vertex stage: every mesh vertex transformed once per frame.
+//!
+//! Input: object-space positions and the object's model-view-projection
+//! matrix. Output, per vertex, a [`Snapped`]: its outcode and, inside the
+//! clip volume, its position in the exact rasterizer's fixed point; and a
+//! [`Projected`]: sample coordinates, depth and 1/w (meaningful only where
+//! the outcode is 0). Clip coordinates are not kept: the rare triangles
+//! that need them (clipping, culled outlines) recompute them with
+//! [`clip_of`].
+//!
+//! Four vertices go through together, one per SIMD lane (glam's `Vec4`,
+//! SSE2 on x86-64): the transform, the six plane tests and the divide each
+//! run once per four vertices; the fixed-point snap, which needs integer
+//! conversions SSE2 only has through `unsafe` intrinsics, runs per lane. Every lane performs
+//! the very operations, in the same order, of the scalar [`clip_of`],
+//! [`clip::outcode`], [`project`] and [`exact::snap`] (tested bit for
+//! bit), so a vertex lands on the same fixed-point position whether it
+//! came through here or through the clipper — the mesh stays watertight
+//! across clipped and unclipped triangles. Cost: about a quarter of the
+//! scalar stage's instructions.
+
+use glam::{I64Vec2, Mat4, Vec2, Vec3, Vec4};
+
+use super::fragment::Projected;
+use crate::clip::{self, GUARD};
+use crate::raster::exact;
+
+/// A vertex's outcode and, when that is 0, its snapped position.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Snapped {
+    /// Fixed-point x (8 fractional bits).
+    pub x: i32,
+    /// Fixed-point y.
+    pub y: i32,
+    /// One bit per clip plane the vertex is outside of ([`clip::outcode`]).
+    pub code: u8,
+}
+
+impl Snapped {
+    /// The fixed-point position as the rasterizer takes it.
+    #[must_use]
+    #[inline]
+    pub fn fixed(self) -> I64Vec2 {
+        I64Vec2::new(i64::from(self.x), i64::from(self.y))
+    }
+}
+
+/// The clip-space position of `p` under `m`, exactly as the vertex stage
+/// computes it.
+#[must_use]
+#[inline]
+pub fn clip_of(m: &Mat4, p: Vec3) -> Vec4 {
+    *m * p.extend(1.0)
+}
+
+/// Divide by w and map NDC to sample coordinates (y down) for a
+/// `w × h` sample grid. Only called for points inside the clip volume,
+/// where w ≥ near > 0.
+#[must_use]
+#[inline]
+pub fn project(clip: Vec4, w: f32, h: f32) -> Projected {
+    let inv_w = 1.0 / clip.w;
+    let ndc = clip.truncate() * inv_w;
+    Projected {
+        screen: Vec2::new((ndc.x + 1.0) * 0.5 * w, (1.0 - ndc.y) * 0.5 * h),
+        z: ndc.z,
+        inv_w,
+    }
+}
+
+/// Transform, classify, project and snap `positions` for a `w × h` sample
+/// grid into `snapped` and `proj` (resized to match). Returns whether any
+/// vertex is outside the clip volume.
+pub fn transform(
+    m: &Mat4,
+    positions: &[Vec3],
+    (w, h): (f32, f32),
+    snapped: &mut Vec<Snapped>,
+    proj: &mut Vec<Projected>,
+) -> bool {
+    let n = positions.len();
+    // Sized once per mesh size, then overwritten in place: no pushes.
+    snapped.resize(n, Snapped::default());
+    proj.resize(n, Projected::default());
+    let mut any = 0u8;
+    let (body, tail) = (n / 4 * 4, n % 4);
+    let lanes = positions[..body].chunks_exact(4).zip(
+        snapped[..body]
+            .chunks_exact_mut(4)
+            .zip(proj[..body].chunks_exact_mut(4)),
+    );
+    for (p, (s, q)) in lanes {
+        any |= four(m, [p[0], p[1], p[2], p[3]], (w, h), s, q);
+    }
+    if tail > 0 {
+        // The last one to three vertices: padded with copies of the first.
+        let mut p = [positions[body]; 4];
+        p[..tail].copy_from_slice(&positions[body..]);
+        let (mut s, mut q) = ([Snapped::default(); 4], [Projected::default(); 4]);
+        any |= four(m, p, (w, h), &mut s, &mut q);
+        snapped[body..].copy_from_slice(&s[..tail]);
+        proj[body..].copy_from_slice(&q[..tail]);
+    }
+    any != 0
+}
+
+/// Four vertices, one per lane. Returns the OR of their outcodes.
+#[inline(always)]
+fn four(m: &Mat4, p: [Vec3; 4], (w, h): (f32, f32), s: &mut [Snapped], q: &mut [Projected]) -> u8 {
+    let x = Vec4::new(p[0].x, p[1].x, p[2].x, p[3].x);
+    let y = Vec4::new(p[0].y, p[1].y, p[2].y, p[3].y);
+    let z = Vec4::new(p[0].z, p[1].z, p[2].z, p[3].z);
+    // Row r of the clip position: ((m0r·x + m1r·y) + m2r·z) + m3r·1, the
+    // order of glam's matrix × vector.
+    let row = |r: usize| {
+        let c = |k: usize| Vec4::splat(m.col(k)[r]);
+        ((c(0) * x + c(1) * y) + c(2) * z) + c(3) * Vec4::ONE
+    };
+    let (cx, cy, cz, cw) = (row(0), row(1), row(2), row(3));
+    // The six plane tests of `clip::outcode`, all lanes at once.
+    let g = Vec4::splat(GUARD) * cw;
+    let zero = Vec4::ZERO;
+    let inside = cz.cmpge(zero)
+        & (cw - cz).cmpge(zero)
+        & (g + cx).cmpge(zero)
+        & (g - cx).cmpge(zero)
+        & (g + cy).cmpge(zero)
+        & (g - cy).cmpge(zero);
+    let inside = inside.bitmask();
+    // `project`, four lanes.
+    let inv_w = Vec4::ONE / cw;
+    let sx = (cx * inv_w + Vec4::ONE) * Vec4::splat(0.5) * Vec4::splat(w);
+    let sy = (Vec4::ONE - cy * inv_w) * Vec4::splat(0.5) * Vec4::splat(h);
+    let sz = cz * inv_w;
+    let mut any = 0;
+    for k in 0..4 {
+        let code = if inside >> k & 1 == 1 {
+            0
+        } else {
+            clip::outcode(Vec4::new(cx[k], cy[k], cz[k], cw[k]))
+        };
+        any |= code;
+        // The snap of `exact::snap` itself (its range check is implied
+        // by the guard band): the same function, so the same position.
+        s[k] = match code {
+            0 => Snapped {
+                x: exact::to_fixed(sx[k]) as i32,
+                y: exact::to_fixed(sy[k]) as i32,
+                code,
+            },
+            _ => Snapped { x: 0, y: 0, code },
+        };
+        q[k] = Projected {
+            screen: Vec2::new(sx[k], sy[k]),
+            z: sz[k],
+            inv_w: inv_w[k],
+        };
+    }
+    any
+}
+
+/// The scalar definition the lanes follow, for tests.
+#[cfg(test)]
+fn reference(m: &Mat4, p: Vec3, (w, h): (f32, f32)) -> (Snapped, Option<Projected>) {
+    let c = clip_of(m, p);
+    let code = clip::outcode(c);
+    if code != 0 {
+        return (Snapped { x: 0, y: 0, code }, None);
+    }
+    let q = project(c, w, h);
+    let f = exact::snap(q.screen).expect("inside the guard band the snap succeeds");
+    let s = Snapped {
+        x: f.x as i32,
+        y: f.y as i32,
+        code,
+    };
+    (s, Some(q))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera;
+    use crate::scene::Camera;
+
+    #[test]
+    fn the_lanes_are_the_scalar_stage_bit_for_bit() {
+        let view = camera::view(&Camera::default(), 160, 96, 1.0).unwrap();
+        let m = view.view_proj * Mat4::from_rotation_y(0.7) * Mat4::from_scale(Vec3::splat(1.7));
+        // A deterministic spread: inside, outside every plane, behind the
+        // eye, on sample centres and half-way between fixed-point steps.
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            ((seed >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
+        };
+        let mut pts: Vec<Vec3> = (0..4001)
+            .map(|_| Vec3::new(next() * 3.0, next() * 3.0, next() * 8.0))
+            .collect();
+        pts.extend([
+            Vec3::ZERO,
+            Vec3::splat(f32::NAN),
+            Vec3::new(0.0, 0.0, 6.0),
+            Vec3::splat(1e30),
+        ]);
+        let (mut s, mut q) = (Vec::new(), Vec::new());
+        let any = transform(&m, &pts, (160.0, 96.0), &mut s, &mut q);
+        assert!(any);
+        let (mut inside, mut outside) = (0, 0);
+        for (k, &p) in pts.iter().enumerate() {
+            let (rs, rq) = reference(&m, p, (160.0, 96.0));
+            assert_eq!(s[k], rs, "{p}");
+            if let Some(rq) = rq {
+                assert_eq!(
+                    q[k].screen.to_array().map(f32::to_bits),
+                    rq.screen.to_array().map(f32::to_bits)
+                );
+                assert_eq!(
+                    (q[k].z.to_bits(), q[k].inv_w.to_bits()),
+                    (rq.z.to_bits(), rq.inv_w.to_bits())
+                );
+                inside += 1;
+            } else {
+                outside += 1;
+            }
+        }
+        assert!(
+            inside > 1000 && outside > 500,
+            "{inside} inside, {outside} outside"
+        );
+    }
+}
