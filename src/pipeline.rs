@@ -321,8 +321,7 @@ impl Renderer {
         if !cull::visible_fixed(p[0], p[1], p[2]) {
             stats.culled += 1;
             if overlay {
-                let clips = tri.map(|i| vertex::clip_of(&ctx.vp, ctx.mesh.positions[i as usize]));
-                self.overlay.add(ctx.opts.culled, clips, false);
+                self.outline_culled(ctx, tri);
             }
             return None;
         }
@@ -338,6 +337,13 @@ impl Renderer {
             exact::Candidates::One(span) => Some(Some(span)),
             exact::Candidates::Many => Some(None),
         }
+    }
+
+    /// Record a culled triangle for the `--show-culled` overlay.
+    #[inline(never)]
+    fn outline_culled(&mut self, ctx: &TriContext, tri: [u32; 3]) {
+        let clips = tri.map(|i| vertex::clip_of(&ctx.vp, ctx.mesh.positions[i as usize]));
+        self.overlay.add(ctx.opts.culled, clips, false);
     }
 
     /// A triangle that may cover samples (or must be clipped, or shown as

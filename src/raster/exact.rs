@@ -140,18 +140,35 @@ pub fn candidates(p: [I64Vec2; 3], width: u32, height: u32) -> Candidates {
         return Candidates::Many;
     }
     // One candidate sample: test it with the fill's own edge functions and
-    // top-left rule, and weigh it exactly as the fill would.
+    // top-left rule (the edges `Setup` would build, evaluated directly:
+    // most candidates fail, and then nothing else is computed), and weigh
+    // it exactly as the fill would.
+    let (xc, yc) = (x_lo * ONE + HALF, y_lo * ONE + HALF);
+    let area = cross(p[1] - p[0], p[2] - p[0]);
+    let q = if area > 0 { p } else { [p[0], p[2], p[1]] };
+    let admits = |a: I64Vec2, b: I64Vec2| {
+        let d = b - a;
+        let e = d.x * (yc - a.y) - d.y * (xc - a.x);
+        e > 0 || (e == 0 && (d.y < 0 || (d.y == 0 && d.x > 0)))
+    };
+    if area == 0 || !(admits(q[1], q[2]) && admits(q[2], q[0]) && admits(q[0], q[1])) {
+        return Candidates::None;
+    }
+    one_span(p, x_lo, y_lo)
+}
+
+/// The span of the one covered sample (x, y) of a non-degenerate
+/// triangle.
+#[inline]
+fn one_span(p: [I64Vec2; 3], x: i64, y: i64) -> Candidates {
     let Some(t) = Setup::new(p) else {
         return Candidates::None;
     };
-    let (xc, yc) = (x_lo * ONE + HALF, y_lo * ONE + HALF);
-    if !t.edges.iter().all(|e| e.value(xc, yc) + e.bias >= 0) {
-        return Candidates::None;
-    }
     let inv_area = t.inv_area();
+    let (xc, yc) = (x * ONE + HALF, y * ONE + HALF);
     Candidates::One(Span {
-        y: y_lo as u32,
-        x0: x_lo as u32,
+        y: y as u32,
+        x0: x as u32,
         len: 1,
         bary: t.weights(xc, yc, inv_area),
         dbary: t.dweights(inv_area),
