@@ -90,13 +90,12 @@ fn lin(m: &[Vec3A; 3], q: Vec3A) -> Vec3A {
 }
 
 /// What is constant over a triangle's spans: its corners' depth and `1/w`,
-/// the steps of depth, `q` and `Σq` along a row, and the shader's own
+/// the steps of `q` and `Σq` along a row, and the shader's own
 /// per-triangle state. Built from the first span (every span of a
 /// triangle has the same `dbary`).
 pub struct TriSetup<T> {
     z: Vec3A,
     inv_w: Vec3A,
-    dz: f32,
     dsum: f32,
     shader: T,
 }
@@ -113,7 +112,6 @@ impl<T> TriSetup<T> {
         TriSetup {
             z,
             inv_w,
-            dz: db.dot(z),
             dsum: dq.element_sum(),
             shader: shader.triangle(dq),
         }
@@ -168,10 +166,12 @@ pub fn write_span_in<S: SampleShader, const DEPTH: bool>(
     shader: &S,
     n: &mut SpanCounts,
 ) {
-    let b0 = s.bary;
-    // Depth z/w and q = b/w are linear along the span: first value and
-    // step, then one multiply-add per sample each.
-    let (z0, dz) = (b0.dot(tri.z), tri.dz);
+    let (b0, db) = (s.bary, s.dbary);
+    // q = b/w is linear along the span: first value and step, then one
+    // multiply-add per sample. Depth is b·z from the sample's own weights,
+    // as the rasterizer defines them, not stepped: the scanline
+    // rasterizer draws shared edges twice, and a stepped depth would
+    // round differently in the two triangles and move the tie.
     let q0 = b0 * tri.inv_w;
     let (sum0, dsum) = (q0.element_sum(), tri.dsum);
     let span = shader.span(&tri.shader, q0);
@@ -187,7 +187,7 @@ pub fn write_span_in<S: SampleShader, const DEPTH: bool>(
         .zip(depths.iter_mut())
         .zip(colors.iter_mut().zip(covered.iter_mut()))
     {
-        let (kf, depth) = (k, z0 + dz * k);
+        let (kf, depth) = (k, (b0 + db * k).dot(tri.z));
         k += 1.0;
         *f += 1;
         if DEPTH && depth >= *d {
