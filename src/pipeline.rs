@@ -4,15 +4,22 @@
 //! [`RenderOptions`]. Output: the [`Grid`] of cells (held by the
 //! [`Renderer`]) and the frame's [`FrameInfo`] (counts, counters, plan).
 //!
-//! Each mesh vertex is transformed once per frame (world position, normal,
-//! clip position, outcode). Each triangle is then culled by its world-space
-//! face normal (`cull`), clipped only if a corner is outside a plane
-//! (`clip`), projected, rasterized (`raster`) and shaded per sample
-//! (`fragment`) along the path the [`Plan`] picks. Culled triangles are
-//! kept for the `--show-culled` overlays, drawn on the cells at the end
-//! (`overlay`). Sample, vertex and clipping buffers are reused once the
-//! first frame has sized them; per frame only the plan (a dozen short
-//! reason strings) is rebuilt.
+//! Each mesh vertex is transformed once per frame, four at a time
+//! (`vertex`: outcode, projection, fixed-point position). Each triangle
+//! is then culled — on its snapped screen area when no corner needs
+//! clipping, which settles most triangles of a dense mesh in a few integer
+//! operations (`cull`, [`exact::candidates`]), else by its world-space
+//! face normal — clipped only if a corner is outside a plane (`clip`),
+//! rasterized (`raster`) and shaded per sample (`fragment`) along the
+//! path the [`Plan`] picks. Unclipped Phong triangles are lit in their
+//! object's rigid frame (`shading::PhongSpace`), so their corners come
+//! straight from the mesh. Culled triangles are kept for the
+//! `--show-culled` overlays, drawn on the cells at the end (`overlay`).
+//!
+//! Only the rectangle of samples the last frame wrote is cleared, and only
+//! it and this frame's are blitted ([`Target::dirty`]). Sample, vertex and
+//! clipping buffers are reused once the first frame has sized them; per
+//! frame only the plan (a dozen short reason strings) is rebuilt.
 
 pub mod fragment;
 pub mod overlay;

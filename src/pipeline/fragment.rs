@@ -6,9 +6,14 @@
 //!
 //! Screen-space barycentrics `b` interpolate depth (z/w is linear on the
 //! screen); attributes use perspective-correct weights `bᵢ/wᵢ / Σ bⱼ/wⱼ`.
-//! The loop is generic over the shader and over whether a depth test runs,
-//! so each plan is its own straight-line loop. Cost per sample: one
-//! fragment count, a depth compare (when planned), the shader.
+//! `q = b/w` is linear along a span, so a shader interpolates numerators
+//! `Σ qᵢ·xᵢ` by one multiply-add per sample from values set up once per
+//! triangle ([`TriSetup`]) and once per span, and divides by `Σq` only
+//! what is not renormalised anyway. The loop is generic over the shader
+//! and over whether a depth test runs, so each plan is its own
+//! straight-line loop. Cost per sample: one fragment count, a depth
+//! compare (when planned), a division, the shader; per span a few
+//! multiply-adds; the counters and the dirty rectangle once per triangle.
 
 use glam::{Vec2, Vec3, Vec3A};
 
