@@ -21,12 +21,19 @@ pub type Rgb = [u8; 3];
 #[must_use]
 #[inline]
 pub fn to_rgb(c: Vec3) -> Rgb {
-    // `max` keeps its second operand where the first is NaN (SSE
-    // `maxps`), so NaN maps to 0; + ½ then truncation rounds (without a
-    // libm call on targets lacking SSE4.1).
-    let v = Vec3A::from(c).max(Vec3A::ZERO).min(Vec3A::ONE) * 255.0 + Vec3A::splat(0.5);
-    let i = v.as_ivec3();
-    [i.x as u8, i.y as u8, i.z as u8]
+    // Clamp (`max` keeps its second operand where the first is NaN, SSE
+    // `maxps`, so NaN maps to 0), then round by + ½ and truncation, as
+    // `(v.min(1) * 255 + 0.5) as u8` does. The truncation is done in the
+    // float lanes — adding 2^23 rounds y ∈ [½, 255½] to an integer r, and
+    // r − (r > y) is ⌊y⌋ — because a float → int conversion of each lane
+    // costs more than the rest of the function (saturation and NaN checks).
+    const MAGIC: f32 = 8_388_608.0; // 2^23
+    let y = Vec3A::from(c).max(Vec3A::ZERO).min(Vec3A::ONE) * 255.0 + Vec3A::splat(0.5);
+    let r = (y + Vec3A::splat(MAGIC)) - Vec3A::splat(MAGIC);
+    let floor = r - Vec3A::select(r.cmpgt(y), Vec3A::ONE, Vec3A::ZERO);
+    // floor + 2^23 holds the integer in its low mantissa bits.
+    let bits = (floor + Vec3A::splat(MAGIC)).to_array().map(f32::to_bits);
+    [bits[0] as u8, bits[1] as u8, bits[2] as u8]
 }
 
 /// Rec. 709 luma of a 0..1 colour: `Y = 0.2126 R + 0.7152 G + 0.0722 B`.
@@ -189,6 +196,8 @@ mod tests {
         ];
         vals.extend((0..=4096).map(|i| i as f32 / 4096.0));
         vals.extend((0..=255).map(|i| (i as f32 + 0.5) / 255.0));
+        // Every 997th float from 0 to 1 (ties and near-ties included).
+        vals.extend((0..=1.0f32.to_bits()).step_by(997).map(f32::from_bits));
         for &v in &vals {
             let c = Vec3::new(v, 1.0 - v, v * 0.5);
             assert_eq!(to_rgb(c), [q(c.x), q(c.y), q(c.z)], "{c}");
