@@ -130,6 +130,8 @@ pub struct Renderer {
     vcolor: Vec<Option<Vec3>>,
     poly: Vec<ClipVertex>,
     scratch: Vec<ClipVertex>,
+    /// One triangle's spans, between the rasterizer and the shader.
+    spans: Vec<Span>,
     overlay: overlay::Overlay,
     /// Whether the last frame drew an overlay on the cells.
     overlay_drawn: bool,
@@ -183,6 +185,7 @@ impl Renderer {
             vcolor: Vec::new(),
             poly: Vec::new(),
             scratch: Vec::new(),
+            spans: Vec::new(),
             overlay: overlay::Overlay::default(),
             overlay_drawn: false,
         })

@@ -19,7 +19,7 @@ use glam::{Vec2, Vec3, Vec3A};
 
 use crate::raster::Span;
 use crate::shade::{Facing, Lighting, LightingSimd, illuminate_facing};
-use crate::target::Target;
+use crate::target::{Rect, Target};
 
 /// What each plan path did, counted per sample shaded: the proof that a
 /// skipped effect was not computed.
@@ -98,7 +98,7 @@ fn lin(m: &[Vec3A; 3], q: Vec3A) -> Vec3A {
 /// the steps of `q` and `Σq` along a row, and the shader's own
 /// per-triangle state. Built from the first span (every span of a
 /// triangle has the same `dbary`).
-pub struct TriSetup<T> {
+struct TriSetup<T> {
     z: Vec3A,
     inv_w: Vec3A,
     dsum: f32,
@@ -109,7 +109,7 @@ impl<T> TriSetup<T> {
     /// The setup for the triangle with these corners whose spans step
     /// their barycentrics by `dbary`.
     #[inline]
-    pub fn new<S: SampleShader<Tri = T>>(corners: &[Projected; 3], dbary: Vec3A, shader: &S) -> Self {
+    fn new<S: SampleShader<Tri = T>>(corners: &[Projected; 3], dbary: Vec3A, shader: &S) -> Self {
         let z = Vec3A::new(corners[0].z, corners[1].z, corners[2].z);
         let inv_w = Vec3A::new(corners[0].inv_w, corners[1].inv_w, corners[2].inv_w);
         let db = dbary;
@@ -146,7 +146,7 @@ impl SpanCounts {
 }
 
 /// One span → samples, with or without a depth test (a one-off: the
-/// triangle setup and the counting of [`write_span_in`] around it).
+/// triangle setup and the counting of [`write_spans`] around it).
 pub fn write_span<S: SampleShader, const DEPTH: bool>(
     t: &mut Target,
     s: &Span,
@@ -154,17 +154,44 @@ pub fn write_span<S: SampleShader, const DEPTH: bool>(
     shader: &S,
     counters: &mut Counters,
 ) {
-    let setup = TriSetup::new(corners, s.dbary, shader);
-    let mut n = SpanCounts::default();
-    t.mark(s.x0, s.len, s.y);
-    write_span_in::<S, DEPTH>(t, s, &setup, shader, &mut n);
+    let n = write_spans::<S, DEPTH>(t, std::slice::from_ref(s), corners, shader);
     n.record(shader, DEPTH, counters);
 }
 
-/// One span of a set-up triangle → samples. The caller marks the target's
-/// dirty rectangle (once per triangle) and records the counts.
-#[inline]
-pub fn write_span_in<S: SampleShader, const DEPTH: bool>(
+/// All spans of one triangle → samples, with or without a depth test;
+/// marks the target's dirty rectangle and returns the counts (the caller
+/// records them). One call per triangle: the shader's constants are loaded
+/// once, not once per span (on a dense mesh spans are two samples long,
+/// and that loading was most of a span's cost).
+pub fn write_spans<S: SampleShader, const DEPTH: bool>(
+    t: &mut Target,
+    spans: &[Span],
+    corners: &[Projected; 3],
+    shader: &S,
+) -> SpanCounts {
+    let mut n = SpanCounts::default();
+    let Some(first) = spans.first() else {
+        return n;
+    };
+    let tri = TriSetup::new(corners, first.dbary, shader);
+    let mut dirty = Rect::EMPTY;
+    for s in spans {
+        dirty = dirty.union(Rect {
+            x0: s.x0,
+            y0: s.y,
+            x1: s.x0 + s.len,
+            y1: s.y + 1,
+        });
+        write_span_in::<S, DEPTH>(t, s, &tri, shader, &mut n);
+    }
+    t.mark(dirty.x0, dirty.x1 - dirty.x0, dirty.y0);
+    t.mark(dirty.x0, 1, dirty.y1 - 1);
+    n
+}
+
+/// One span of a set-up triangle → samples.
+#[inline(always)]
+fn write_span_in<S: SampleShader, const DEPTH: bool>(
     t: &mut Target,
     s: &Span,
     tri: &TriSetup<S::Tri>,

@@ -2,7 +2,7 @@
 //! its plan calls for.
 //!
 //! Input: a [`Drawn`] triangle and the object's [`TriContext`]. Output:
-//! samples written through [`write_span_in`] with the shader —
+//! samples written through [`write_spans`] with the shader —
 //! [`Flat`], [`Gouraud`] or one of the [`Phong`] variants, chosen by the
 //! plan's terms and whether normals are interpolated — or, for wireframe,
 //! its edges. Cost: a per-triangle setup; the per-sample work is the
@@ -10,9 +10,7 @@
 
 use glam::{I64Vec2, Mat3, Mat4, Vec3, Vec3A};
 
-use super::fragment::{
-    Counters, Flat, Gouraud, Phong, Projected, SampleShader, SpanCounts, TriSetup, write_span_in,
-};
+use super::fragment::{Counters, Flat, Gouraud, Phong, Projected, SampleShader, write_spans};
 use super::{RenderOptions, Renderer};
 use crate::camera::{Eye, View};
 use crate::clip::ClipVertex;
@@ -21,7 +19,6 @@ use crate::plan::Plan;
 use crate::raster::Span;
 use crate::scene::{LightKind, Scene};
 use crate::shade::{Facing, Lighting, LightingSimd, Shading, illuminate_dyn};
-use crate::target::Rect;
 
 impl Renderer {
     /// Hand a projected triangle to the shading path.
@@ -75,37 +72,25 @@ impl Renderer {
         counters: &mut Counters,
     ) {
         let t = &mut self.target;
-        let mut n = SpanCounts::default();
-        if let Some(sp) = single {
+        let n = match single {
             // The pretest already found the one covered sample.
-            let setup = TriSetup::new(&proj, sp.dbary, s);
-            t.mark(sp.x0, 1, sp.y);
-            write_span_in::<S, DEPTH>(t, &sp, &setup, s, &mut n);
-            n.record(s, DEPTH, counters);
-            return;
-        }
-        let screen = proj.map(|p| p.screen);
-        let mut setup = None;
-        let mut dirty = Rect::EMPTY;
-        let mut span = |sp: &Span| {
-            let st = setup.get_or_insert_with(|| TriSetup::new(&proj, sp.dbary, s));
-            dirty = dirty.union(Rect {
-                x0: sp.x0,
-                y0: sp.y,
-                x1: sp.x0 + sp.len,
-                y1: sp.y + 1,
-            });
-            write_span_in::<S, DEPTH>(t, sp, st, s, &mut n);
+            Some(sp) => write_spans::<S, DEPTH>(t, &[sp], &proj, s),
+            None => {
+                // The rasterizer fills the reused span buffer; the spans
+                // are then shaded in one call.
+                let mut spans = std::mem::take(&mut self.spans);
+                spans.clear();
+                let screen = proj.map(|p| p.screen);
+                let push = |sp: &Span| spans.push(*sp);
+                match fixed {
+                    Some(f) => self.raster.fill_snapped(f, screen, push),
+                    None => self.raster.fill(screen, push),
+                };
+                let n = write_spans::<S, DEPTH>(&mut self.target, &spans, &proj, s);
+                self.spans = spans;
+                n
+            }
         };
-        let r = &mut self.raster;
-        match fixed {
-            Some(f) => r.fill_snapped(f, screen, &mut span),
-            None => r.fill(screen, &mut span),
-        };
-        if !dirty.is_empty() {
-            t.mark(dirty.x0, dirty.x1 - dirty.x0, dirty.y0);
-            t.mark(dirty.x0, 1, dirty.y1 - 1);
-        }
         n.record(s, DEPTH, counters);
     }
 
