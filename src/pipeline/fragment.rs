@@ -8,7 +8,7 @@
 //! screen); attributes use perspective-correct weights `bᵢ/wᵢ / Σ bⱼ/wⱼ`.
 //! `q = b/w` is linear along a span, so a shader interpolates numerators
 //! `Σ qᵢ·xᵢ` by one multiply-add per sample from values set up once per
-//! triangle ([`TriSetup`]) and once per span, and divides by `Σq` only
+//! triangle (`TriSetup`) and once per span, and divides by `Σq` only
 //! what is not renormalised anyway. The loop is generic over the shader
 //! and over whether a depth test runs, so each plan is its own
 //! straight-line loop. Cost per sample: one fragment count, a depth
