@@ -189,6 +189,41 @@ pub fn write_spans<S: SampleShader, const DEPTH: bool>(
     n
 }
 
+/// [`write_spans`] for the one covered sample the pretest found (most
+/// drawn triangles of a dense mesh at terminal sizes): the same arithmetic
+/// at step 0, without the span machinery around it.
+pub fn write_one<S: SampleShader, const DEPTH: bool>(
+    t: &mut Target,
+    s: &Span,
+    corners: &[Projected; 3],
+    shader: &S,
+) -> SpanCounts {
+    debug_assert_eq!(s.len, 1);
+    let tri = TriSetup::new(corners, s.dbary, shader);
+    let i = t.index(s.x0, s.y);
+    t.mark(s.x0, 1, s.y);
+    t.frags[i] += 1;
+    let mut n = SpanCounts {
+        fragments: 1,
+        shaded: 0,
+    };
+    let depth = s.bary.dot(tri.z);
+    if DEPTH && depth >= t.depth[i] {
+        return n;
+    }
+    let q0 = s.bary * tri.inv_w;
+    let sum = q0.element_sum();
+    let inv_sum = if sum > 0.0 { 1.0 / sum } else { 0.0 };
+    let span = shader.span(&tri.shader, q0);
+    t.color[i] = shader.shade(&tri.shader, &span, 0.0, inv_sum).into();
+    t.covered[i] = true;
+    if DEPTH {
+        t.depth[i] = depth;
+    }
+    n.shaded = 1;
+    n
+}
+
 /// One span of a set-up triangle → samples.
 #[inline(always)]
 fn write_span_in<S: SampleShader, const DEPTH: bool>(

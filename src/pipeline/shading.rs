@@ -10,7 +10,7 @@
 
 use glam::{I64Vec2, Mat3, Mat4, Vec3, Vec3A};
 
-use super::fragment::{Counters, Flat, Gouraud, Phong, Projected, SampleShader, write_spans};
+use super::fragment::{Counters, Flat, Gouraud, Phong, Projected, SampleShader, write_one, write_spans};
 use super::{RenderOptions, Renderer};
 use crate::camera::{Eye, View};
 use crate::clip::ClipVertex;
@@ -74,7 +74,7 @@ impl Renderer {
         let t = &mut self.target;
         let n = match single {
             // The pretest already found the one covered sample.
-            Some(sp) => write_spans::<S, DEPTH>(t, &[sp], &proj, s),
+            Some(sp) => write_one::<S, DEPTH>(t, &sp, &proj, s),
             None => {
                 // The rasterizer fills the reused span buffer; the spans
                 // are then shaded in one call.
