@@ -303,16 +303,30 @@ fn fill_with(
             let x0c = x_lo * ONE + HALF;
             let e0 = edges.map(|e| e.value(x0c, yc) + e.bias);
             let step = edges.map(|e| e.ax * ONE);
-            let inside = |k: i64| (0..3).all(|i| e0[i] + step[i] * k >= 0);
+            // All three edge values ≥ 0 ⟺ their OR has no sign bit: one
+            // test per sample, the values stepped by additions.
+            let inside = |e: [i64; 3]| (e[0] | e[1] | e[2]) >= 0;
+            let add = |e: [i64; 3], m: i64| [e[0] + step[0] * m, e[1] + step[1] * m, e[2] + step[2] * m];
             let n = x_hi - x_lo;
-            match (0..=n).find(|&k| inside(k)) {
-                Some(first) => {
-                    let last = (first..=n).rev().find(|&k| inside(k)).unwrap_or(first);
-                    lo = x_lo + first;
-                    hi = x_lo + last;
+            let (mut e, mut first) = (e0, None);
+            for k in 0..=n {
+                if inside(e) {
+                    first = Some(k);
+                    break;
                 }
-                None => continue,
+                e = add(e, 1);
             }
+            let Some(first) = first else { continue };
+            let (mut e, mut last) = (add(e0, n), first);
+            for k in (first..=n).rev() {
+                if inside(e) {
+                    last = k;
+                    break;
+                }
+                e = add(e, -1);
+            }
+            lo = x_lo + first;
+            hi = x_lo + last;
         } else {
             for e in edges {
                 match e.columns(yc) {
