@@ -313,10 +313,38 @@ impl SampleShader for Gouraud {
     }
 }
 
+/// Which per-sample geometry a [`Phong`] loop computes, fixed at compile
+/// time for the two common plans so their loops carry no flags and fewer
+/// live constants.
+pub mod geometry {
+    /// L, V and f_att constant (parallel light, orthographic camera).
+    pub const NONE: u8 = 0;
+    /// V per sample only (parallel light, perspective camera).
+    pub const VIEW: u8 = 1;
+    /// Whatever the run-time flags say (point lights, attenuation, forced).
+    pub const ANY: u8 = 2;
+
+    /// The constant for a plan's flags (L, V, f_att per sample).
+    #[must_use]
+    pub fn of(l: bool, v: bool, att: bool) -> u8 {
+        match (l, v, att) {
+            (false, false, false) => NONE,
+            (false, true, false) => VIEW,
+            _ => ANY,
+        }
+    }
+}
+
 /// Per-sample Phong: `DIFFUSE`/`SPECULAR` select the terms compiled in,
-/// `SMOOTH` whether normals are interpolated; the flags select per-sample
-/// geometry, each skipped entirely when off.
-pub struct Phong<'a, const DIFFUSE: bool, const SPECULAR: bool, const SMOOTH: bool> {
+/// `SMOOTH` whether normals are interpolated, `GEOM` (a [`geometry`]
+/// constant) the per-sample geometry; anything off is skipped entirely.
+pub struct Phong<
+    'a,
+    const DIFFUSE: bool,
+    const SPECULAR: bool,
+    const SMOOTH: bool,
+    const GEOM: u8 = { geometry::ANY },
+> {
     /// Material and light constants.
     pub lighting: &'a Lighting,
     /// The same, as SIMD vectors held by value.
@@ -345,7 +373,7 @@ pub struct Phong<'a, const DIFFUSE: bool, const SPECULAR: bool, const SMOOTH: bo
     pub view_dir: Option<Vec3A>,
     /// Constant f_att (when not per sample).
     pub f_att: f32,
-    /// L per sample.
+    /// L per sample (must agree with `GEOM`).
     pub per_sample_l: bool,
     /// V per sample.
     pub per_sample_v: bool,
@@ -353,9 +381,22 @@ pub struct Phong<'a, const DIFFUSE: bool, const SPECULAR: bool, const SMOOTH: bo
     pub per_sample_att: bool,
 }
 
-impl<const D: bool, const S: bool, const SMOOTH: bool> Phong<'_, D, S, SMOOTH> {
+impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'_, D, S, SMOOTH, G> {
+    #[inline(always)]
+    fn l_per_sample(&self) -> bool {
+        G == geometry::ANY && self.per_sample_l
+    }
+    #[inline(always)]
+    fn v_per_sample(&self) -> bool {
+        G == geometry::VIEW || (G == geometry::ANY && self.per_sample_v)
+    }
+    #[inline(always)]
+    fn att_per_sample(&self) -> bool {
+        G == geometry::ANY && self.per_sample_att
+    }
+    #[inline(always)]
     fn needs_world(&self) -> bool {
-        self.per_sample_l || self.per_sample_v || self.per_sample_att
+        self.l_per_sample() || self.v_per_sample() || self.att_per_sample()
     }
 }
 
@@ -368,7 +409,7 @@ pub struct PhongLinear {
     p: Vec3A,
 }
 
-impl<const D: bool, const S: bool, const SMOOTH: bool> Phong<'_, D, S, SMOOTH> {
+impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'_, D, S, SMOOTH, G> {
     #[inline(always)]
     fn linear(&self, q: Vec3A) -> PhongLinear {
         PhongLinear {
@@ -386,7 +427,9 @@ impl<const D: bool, const S: bool, const SMOOTH: bool> Phong<'_, D, S, SMOOTH> {
     }
 }
 
-impl<const D: bool, const S: bool, const SMOOTH: bool> SampleShader for Phong<'_, D, S, SMOOTH> {
+impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> SampleShader
+    for Phong<'_, D, S, SMOOTH, G>
+{
     type Tri = PhongLinear;
     type Span = PhongLinear;
 
@@ -413,12 +456,12 @@ impl<const D: bool, const S: bool, const SMOOTH: bool> SampleShader for Phong<'_
             Vec3A::ZERO
         };
         let to_light = self.light_pos - p;
-        let l = if self.per_sample_l {
+        let l = if self.l_per_sample() {
             self.light_dir.unwrap_or(to_light).try_normalize().unwrap_or(n)
         } else {
             self.l
         };
-        let v = if self.per_sample_v {
+        let v = if self.v_per_sample() {
             self.view_dir
                 .unwrap_or(self.eye_pos - p)
                 .try_normalize()
@@ -426,12 +469,12 @@ impl<const D: bool, const S: bool, const SMOOTH: bool> SampleShader for Phong<'_
         } else {
             self.v
         };
-        let f_att = if self.per_sample_att {
+        let f_att = if self.att_per_sample() {
             self.lighting.attenuation_at(to_light.length())
         } else {
             self.f_att
         };
-        let facing = if !SMOOTH && !self.per_sample_l {
+        let facing = if !SMOOTH && !self.l_per_sample() {
             self.flat
         } else {
             Facing::new(n, l)
@@ -453,13 +496,13 @@ impl<const D: bool, const S: bool, const SMOOTH: bool> SampleShader for Phong<'_
         if self.needs_world() {
             c.world_interpolated += n;
         }
-        if self.per_sample_l {
+        if self.l_per_sample() {
             c.light_dirs += n;
         }
-        if self.per_sample_v {
+        if self.v_per_sample() {
             c.view_dirs += n;
         }
-        if self.per_sample_att {
+        if self.att_per_sample() {
             c.attenuation += n;
         }
     }

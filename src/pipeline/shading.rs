@@ -10,7 +10,9 @@
 
 use glam::{I64Vec2, Mat3, Mat4, Vec3, Vec3A};
 
-use super::fragment::{Counters, Flat, Gouraud, Phong, Projected, SampleShader, write_one, write_spans};
+use super::fragment::{
+    Counters, Flat, Gouraud, Phong, Projected, SampleShader, geometry, write_one, write_spans,
+};
 use super::{RenderOptions, Renderer};
 use crate::camera::{Eye, View};
 use crate::clip::ClipVertex;
@@ -153,9 +155,21 @@ impl Renderer {
         counters: &mut Counters,
     ) {
         let plan = ctx.plan;
+        let geom = geometry::of(
+            plan.per_sample_light_dir,
+            plan.per_sample_view_dir,
+            plan.attenuation,
+        );
         macro_rules! go {
             ($d:literal, $s:literal, $m:literal) => {{
-                let shader = Phong::<$d, $s, $m> {
+                match geom {
+                    geometry::NONE => go!($d, $s, $m, { geometry::NONE }),
+                    geometry::VIEW => go!($d, $s, $m, { geometry::VIEW }),
+                    _ => go!($d, $s, $m, { geometry::ANY }),
+                }
+            }};
+            ($d:literal, $s:literal, $m:literal, $g:block) => {{
+                let shader = Phong::<$d, $s, $m, $g> {
                     lighting: ctx.lighting,
                     k: LightingSimd::from(ctx.lighting),
                     flat: Facing::new(corners.face.into(), space.l.into()),
