@@ -349,7 +349,8 @@ impl Renderer {
         }
     }
 
-    /// Record a culled triangle for the `--show-culled` overlay.
+    /// Record a culled triangle for the `--show-culled` overlay (out of
+    /// line: the pretest's loop is hot, this is not).
     #[inline(never)]
     fn outline_culled(&mut self, ctx: &TriContext, tri: [u32; 3]) {
         let clips = tri.map(|i| vertex::clip_of(&ctx.vp, ctx.mesh.positions[i as usize]));
@@ -358,6 +359,7 @@ impl Renderer {
 
     /// A triangle that may cover samples (or must be clipped, or shown as
     /// an overlay): world-space corners, culling, lighting setup, drawing.
+    /// Out of line, so the pretest's loop around it stays small.
     #[inline(never)]
     fn triangle(
         &mut self,
