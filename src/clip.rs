@@ -12,7 +12,8 @@
 //! outside one, so the two triangles that share an edge produce
 //! bit-identical new vertices: clipping keeps a mesh watertight.
 //!
-//! Cost: an outcode (two 4-wide compares) per vertex; the polygon clip only for
+//! Cost: an outcode per vertex (the vertex stage tests all six planes for
+//! four vertices at once and calls [`outcode`] only for those outside); the polygon clip only for
 //! the rare triangles that cross a plane.
 
 use glam::{Vec3, Vec4};

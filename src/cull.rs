@@ -13,7 +13,8 @@
 //! snapped coordinates: for a triangle in front of the eye, `n · (eye − p)`
 //! has the sign of its projected area (the determinant of the projection),
 //! and the exact fixed-point area is that sign without rounding. The
-//! pipeline uses it for every triangle that needs no clipping, so a
+//! pipeline uses it, as [`visible_fixed`] on the vertices it has already
+//! snapped, for every triangle that needs no clipping, so a
 //! triangle is culled or drawn by one decision made on the coordinates it
 //! is drawn with: a closed mesh cannot crack along its silhouette because
 //! two float computations disagreed. Triangles that cross a clip plane

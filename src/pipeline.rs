@@ -26,7 +26,7 @@ pub mod overlay;
 mod shading;
 pub mod vertex;
 
-use glam::{Mat3, Mat4, Vec3};
+use glam::{Mat3, Mat4, Vec3, Vec4};
 
 use crate::camera::{self, View};
 use crate::cells::Grid;
@@ -235,7 +235,8 @@ impl Renderer {
         let mut any_clip = false;
         for (obj, mesh) in scene.objects.iter().zip(meshes) {
             let model = model_matrix(obj, t, opts.rotate);
-            any_clip |= self.vertex_stage(mesh, model, &view);
+            let vp = view.view_proj * model;
+            any_clip |= self.vertex_stage(mesh, &vp);
             let lighting = Lighting::new(&scene.light, &obj.material, plan.terms);
             // Normals transform by the inverse transpose; a singular model
             // (scale 0) gives zero normals, never NaN.
@@ -245,6 +246,7 @@ impl Renderer {
             } else {
                 Mat3::ZERO
             };
+            let world = PhongSpace::world(scene, &view, &lighting);
             let ctx = TriContext {
                 scene,
                 view: &view,
@@ -254,14 +256,10 @@ impl Renderer {
                 smooth: mesh.smooth,
                 mesh,
                 model,
-                vp: view.view_proj * model,
+                vp,
                 nmat,
-                world: PhongSpace::world(scene, &view, &lighting),
-                object: None,
-            };
-            let ctx = TriContext {
-                object: PhongSpace::object(&ctx.world, model),
-                ..ctx
+                object: PhongSpace::object(&world, model),
+                world,
             };
             if opts.shading == Shading::Gouraud {
                 self.vcolor.clear();
@@ -309,10 +307,9 @@ impl Renderer {
     /// vertex once; returns whether any needs clipping. World positions and
     /// normals are computed later, only for the corners of triangles that
     /// reach shading (on a dense mesh, a small fraction).
-    fn vertex_stage(&mut self, mesh: &Mesh, model: Mat4, view: &View) -> bool {
-        let vp = view.view_proj * model;
+    fn vertex_stage(&mut self, mesh: &Mesh, vp: &Mat4) -> bool {
         let size = (self.target.width() as f32, self.target.height() as f32);
-        vertex::transform(&vp, &mesh.positions, size, &mut self.snapped, &mut self.proj)
+        vertex::transform(vp, &mesh.positions, size, &mut self.snapped, &mut self.proj)
     }
 
     /// The per-triangle fast path, which settles most triangles of a
@@ -353,8 +350,7 @@ impl Renderer {
     /// line: the pretest's loop is hot, this is not).
     #[inline(never)]
     fn outline_culled(&mut self, ctx: &TriContext, tri: [u32; 3]) {
-        let clips = tri.map(|i| vertex::clip_of(&ctx.vp, ctx.mesh.positions[i as usize]));
-        self.overlay.add(ctx.opts.culled, clips, false);
+        self.overlay.add(ctx.opts.culled, ctx.clips(tri), false);
     }
 
     /// A triangle that may cover samples (or must be clipped, or shown as
@@ -380,7 +376,11 @@ impl Renderer {
             self.phong_object(ctx, object, tri, single, counters);
             return;
         }
-        let clips = tri.map(|i| vertex::clip_of(&ctx.vp, ctx.mesh.positions[i as usize]));
+        // Clip coordinates are read only by the clipper and the overlays.
+        let clips = match (code, ctx.opts.culled) {
+            (0, CulledView::Hidden) => [Vec4::ZERO; 3],
+            _ => ctx.clips(tri),
+        };
         let world = tri.map(|i| ctx.model.transform_point3(ctx.mesh.positions[i as usize]));
         let face = (world[1] - world[0]).cross(world[2] - world[0]);
         // One decision, on the coordinates the triangle is drawn with

@@ -157,8 +157,8 @@ impl Lighting {
     }
 
     /// `rv^α` for `rv` in [0, 1].
-    #[must_use]
-    pub fn specular_power(&self, rv: f32) -> f32 {
+    #[cfg(test)]
+    fn specular_power(&self, rv: f32) -> f32 {
         power(rv, self.shininess, self.shininess_int)
     }
 
@@ -207,20 +207,8 @@ pub fn illuminate<const DIFFUSE: bool, const SPECULAR: bool>(
     v: Vec3,
     f_att: f32,
 ) -> Vec3 {
-    illuminate_simd::<DIFFUSE, SPECULAR>(k, n.into(), l.into(), v.into(), f_att).into()
-}
-
-/// [`illuminate`] on SIMD vectors (the per-sample path).
-#[must_use]
-#[inline(always)]
-pub fn illuminate_simd<const DIFFUSE: bool, const SPECULAR: bool>(
-    k: &Lighting,
-    n: Vec3A,
-    l: Vec3A,
-    v: Vec3A,
-    f_att: f32,
-) -> Vec3A {
-    illuminate_facing::<DIFFUSE, SPECULAR>(&LightingSimd::from(k), Facing::new(n, l), v, f_att)
+    let (n, l) = (Vec3A::from(n), Vec3A::from(l));
+    illuminate_facing::<DIFFUSE, SPECULAR>(&LightingSimd::from(k), Facing::new(n, l), v.into(), f_att).into()
 }
 
 /// The part of the model that depends only on `N` and `L`: `N·L` and the

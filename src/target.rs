@@ -9,7 +9,7 @@
 //! target also keeps the rectangle its writes touched ([`Target::dirty`]),
 //! so the pipeline clears and blits only that: an object covering a
 //! quarter of the screen costs a quarter of a full clear and blit. Memory
-//! is 24 bytes per sample; [`Target::new`] refuses grids that would not fit
+//! is 21 bytes per sample; [`Target::new`] refuses grids that would not fit
 //! the limits in [`MAX_SIDE`] and [`MAX_SAMPLES`] instead of aborting.
 
 use glam::Vec3;
@@ -20,7 +20,7 @@ use crate::error::Error;
 /// fixed-point arithmetic inside its proven range (see `raster::exact`).
 pub const MAX_SIDE: u32 = 1 << 15;
 
-/// The largest number of samples in one target (64 Mi samples, 1.5 GiB).
+/// The largest number of samples in one target (64 Mi samples, 1.3 GiB).
 pub const MAX_SAMPLES: u64 = 1 << 26;
 
 /// A W×H grid of samples: colour, depth, coverage and fragment count.
@@ -122,18 +122,10 @@ impl Target {
         self.height
     }
 
-    /// Reset every sample to empty, keeping the allocation. Colour is not
-    /// cleared: it is only read where `covered` is set, and every write
-    /// that sets `covered` writes the colour too.
-    pub fn clear(&mut self) {
-        self.depth.fill(f32::INFINITY);
-        self.covered.fill(false);
-        self.frags.fill(0);
-        self.dirty = Rect::EMPTY;
-    }
-
-    /// Reset only the samples marked since the last clear, and return
-    /// their rectangle. Exact as long as every write went through
+    /// Reset the samples marked since the last clear to empty (colour is
+    /// not cleared: it is only read where `covered` is set, and every write
+    /// that sets `covered` writes the colour too), and return their
+    /// rectangle. Exact as long as every write went through
     /// [`Target::mark`] (the pipeline's do; [`Target::plot`] does).
     pub fn clear_dirty(&mut self) -> Rect {
         let r = std::mem::replace(&mut self.dirty, Rect::EMPTY);
@@ -159,11 +151,18 @@ impl Target {
     /// Record a write to `len` samples of row `y` from column `x0`.
     #[inline]
     pub fn mark(&mut self, x0: u32, len: u32, y: u32) {
-        let d = &mut self.dirty;
-        d.x0 = d.x0.min(x0);
-        d.x1 = d.x1.max(x0 + len);
-        d.y0 = d.y0.min(y);
-        d.y1 = d.y1.max(y + 1);
+        self.mark_rect(Rect {
+            x0,
+            y0: y,
+            x1: x0 + len,
+            y1: y + 1,
+        });
+    }
+
+    /// Record writes anywhere in `r`.
+    #[inline]
+    pub fn mark_rect(&mut self, r: Rect) {
+        self.dirty = self.dirty.union(r);
     }
 
     /// Row-major index of sample (x, y); callers guarantee it is inside.

@@ -184,8 +184,7 @@ pub fn write_spans<S: SampleShader, const DEPTH: bool>(
         });
         write_span_in::<S, DEPTH>(t, s, &tri, shader, &mut n);
     }
-    t.mark(dirty.x0, dirty.x1 - dirty.x0, dirty.y0);
-    t.mark(dirty.x0, 1, dirty.y1 - 1);
+    t.mark_rect(dirty);
     n
 }
 

@@ -8,7 +8,7 @@
 //! its edges. Cost: a per-triangle setup; the per-sample work is the
 //! shader's.
 
-use glam::{I64Vec2, Mat3, Mat4, Vec3, Vec3A};
+use glam::{I64Vec2, Mat3, Mat4, Vec3, Vec3A, Vec4};
 
 use super::fragment::{
     Counters, Flat, Gouraud, Phong, Projected, SampleShader, geometry, write_one, write_spans,
@@ -345,24 +345,31 @@ impl TriContext<'_> {
         (self.nmat * n).try_normalize().unwrap_or(Vec3::ZERO)
     }
 
+    /// The clip-space corners of mesh triangle `tri`.
+    pub(super) fn clips(&self, tri: [u32; 3]) -> [Vec4; 3] {
+        tri.map(|i| super::vertex::clip_of(&self.vp, self.mesh.positions[i as usize]))
+    }
+
     /// The model evaluated at one point with normal `n` (flat, Gouraud).
     pub(super) fn light_at(&self, p: Vec3, n: Vec3) -> Vec3 {
-        let light = &self.scene.light;
-        let (l, f_att) = match light.kind {
-            LightKind::Directional => ((-Vec3::from(light.direction)).normalize_or_zero(), 1.0),
+        // The world-space constants Phong uses, evaluated at `p` where the
+        // light or the eye is a point.
+        let w = &self.world;
+        let (l, f_att) = match self.scene.light.kind {
+            LightKind::Directional => (w.l, w.f_att),
             LightKind::Point => {
-                let d = Vec3::from(light.position) - p;
+                let d = w.light_pos - p;
                 let f = if self.plan.attenuation {
                     self.lighting.attenuation_at(d.length())
                 } else {
-                    self.lighting.attenuation_at(0.0)
+                    w.f_att
                 };
                 (d.try_normalize().unwrap_or(n), f)
             }
         };
         let v = match self.view.eye {
             Eye::At(e) => (e - p).try_normalize().unwrap_or(n),
-            Eye::Along(d) => -d,
+            Eye::Along(_) => w.v,
         };
         illuminate_dyn(self.lighting, self.plan.terms, n, l, v, f_att)
     }

@@ -139,36 +139,20 @@ pub fn candidates(p: [I64Vec2; 3], width: u32, height: u32) -> Candidates {
     if x_lo < x_hi || y_lo < y_hi {
         return Candidates::Many;
     }
-    // One candidate sample: test it with the fill's own edge functions and
-    // top-left rule (the edges `Setup` would build, evaluated directly:
-    // most candidates fail, and then nothing else is computed), and weigh
-    // it exactly as the fill would.
-    let (xc, yc) = (x_lo * ONE + HALF, y_lo * ONE + HALF);
-    let area = cross(p[1] - p[0], p[2] - p[0]);
-    let q = if area > 0 { p } else { [p[0], p[2], p[1]] };
-    let admits = |a: I64Vec2, b: I64Vec2| {
-        let d = b - a;
-        let e = d.x * (yc - a.y) - d.y * (xc - a.x);
-        e > 0 || (e == 0 && (d.y < 0 || (d.y == 0 && d.x > 0)))
-    };
-    if area == 0 || !(admits(q[1], q[2]) && admits(q[2], q[0]) && admits(q[0], q[1])) {
-        return Candidates::None;
-    }
-    one_span(p, x_lo, y_lo)
-}
-
-/// The span of the one covered sample (x, y) of a non-degenerate
-/// triangle.
-#[inline]
-fn one_span(p: [I64Vec2; 3], x: i64, y: i64) -> Candidates {
+    // One candidate sample: test it with the fill's own edges and top-left
+    // rule, and weigh it exactly as the fill would. Most candidates fail
+    // the test, and then no division is paid.
     let Some(t) = Setup::new(p) else {
         return Candidates::None;
     };
+    let (xc, yc) = (x_lo * ONE + HALF, y_lo * ONE + HALF);
+    if !t.edges.iter().all(|e| e.value(xc, yc) + e.bias >= 0) {
+        return Candidates::None;
+    }
     let inv_area = t.inv_area();
-    let (xc, yc) = (x * ONE + HALF, y * ONE + HALF);
     Candidates::One(Span {
-        y: y as u32,
-        x0: x as u32,
+        y: y_lo as u32,
+        x0: x_lo as u32,
         len: 1,
         bary: t.weights(xc, yc, inv_area),
         dbary: t.dweights(inv_area),
@@ -258,9 +242,8 @@ impl Setup {
 
 /// Whether any sample centre of the grid is covered or may be (see
 /// [`candidates`]).
-#[must_use]
-#[inline]
-pub fn covers_a_sample(p: [I64Vec2; 3], width: u32, height: u32) -> bool {
+#[cfg(test)]
+fn covers_a_sample(p: [I64Vec2; 3], width: u32, height: u32) -> bool {
     candidates(p, width, height) != Candidates::None
 }
 
@@ -294,6 +277,8 @@ fn fill_with(
     let inv_area = t.inv_area();
     let dbary = t.dweights(inv_area);
     let narrow = x_hi - x_lo < narrow_below;
+    // Each edge's change per column, for the narrow rows' direct tests.
+    let step = edges.map(|e| e.ax * ONE);
     for y in y_lo..=y_hi {
         let yc = y * ONE + HALF;
         let (mut lo, mut hi) = (x_lo, x_hi);
@@ -302,7 +287,6 @@ fn fill_with(
             // is convex): find the first and last by direct tests.
             let x0c = x_lo * ONE + HALF;
             let e0 = edges.map(|e| e.value(x0c, yc) + e.bias);
-            let step = edges.map(|e| e.ax * ONE);
             // All three edge values ≥ 0 ⟺ their OR has no sign bit: one
             // test per sample, the values stepped by additions.
             let inside = |e: [i64; 3]| (e[0] | e[1] | e[2]) >= 0;
