@@ -170,6 +170,15 @@ pub fn check_aa(n: u32) -> Result<u32, Error> {
     }
 }
 
+/// Validate `--frames`.
+pub fn check_frames(n: u32) -> Result<u32, Error> {
+    if n == 0 {
+        Err(Error::invalid("--frames", "must be at least 1"))
+    } else {
+        Ok(n)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -51,9 +51,7 @@ pub fn render(
     out: &mut dyn Write,
     record: Option<&Path>,
 ) -> Result<Option<Plan>, Error> {
-    if frames == 0 {
-        return Err(Error::invalid("--frames", "must be at least 1"));
-    }
+    crate::config::check_frames(frames)?;
     if !(fps.is_finite() && fps > 0.0) {
         return Err(Error::invalid(
             "--fps",

@@ -32,9 +32,7 @@ pub struct Single {
 
 /// Time one setup over `frames` frames (after a warm-up of 10).
 pub fn run_single(r: &Resolved, size: (u32, u32), frames: u32) -> Result<Single, Error> {
-    if frames == 0 {
-        return Err(Error::invalid("--frames", "must be at least 1"));
-    }
+    crate::config::check_frames(frames)?;
     let mut renderer = Renderer::new(size.0, size.1, &r.opts)?;
     let mut enc = DiffEncoder::new(r.color, crate::term::TOLERANCE);
     for i in 0..10 {

@@ -380,18 +380,24 @@ fn hard_malformed_scene_files() {
         ("mesh.toml", "[[object]]\nmesh = \"torus:2x2\"\n", Some(2)),
         ("binary.toml", "\u{0}\u{1}\u{2}garbage", None),
     ] {
-        let f = scene_file(name, text);
-        let out = run(&["render", "--scene", &f]);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
-        assert_eq!(err.lines().count(), 1, "{name}: one line: {err}");
-        match line {
-            Some(l) => assert!(err.contains(&format!("{name}:{l}")), "{name}: {err}"),
-            None => assert!(err.contains(name), "{name}: {err}"),
-        }
+        rejected_with_its_place("--scene", name, text, line);
     }
     let out = run(&["render", "--scene", "/no/such.toml"]);
     assert_eq!(out.status.code(), Some(2));
+}
+
+/// `render FLAG FILE` with `text` in a file called `name` exits 2 with a
+/// one-line message naming the file, and the line when `line` is given.
+fn rejected_with_its_place(flag: &str, name: &str, text: &str, line: Option<u32>) {
+    let f = scene_file(name, text);
+    let out = run(&["render", flag, &f]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+    assert_eq!(err.lines().count(), 1, "{name}: one line: {err}");
+    match line {
+        Some(l) => assert!(err.contains(&format!("{name}:{l}")), "{name}: {err}"),
+        None => assert!(err.contains(name), "{name}: {err}"),
+    }
 }
 
 #[test]
@@ -410,15 +416,7 @@ fn hard_malformed_obj_files() {
         ("long.obj", long, Some(5)),
         ("neg.obj", "v 0 0 0\nf -1 -2 -3\n".to_string(), Some(2)),
     ] {
-        let f = scene_file(name, &text);
-        let out = run(&["render", "--mesh", &f]);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
-        assert_eq!(err.lines().count(), 1, "{name}: {err}");
-        match line {
-            Some(l) => assert!(err.contains(&format!("{name}:{l}")), "{name}: {err}"),
-            None => assert!(err.contains(name), "{name}: {err}"),
-        }
+        rejected_with_its_place("--mesh", name, &text, line);
     }
     let dir = std::env::temp_dir().join(format!("cellrast-hard-{}", std::process::id()));
     let bin = dir.join("garbage.obj");
