@@ -9,20 +9,22 @@
 //! [`clip_of`].
 //!
 //! Four vertices go through together, one per SIMD lane (glam's `Vec4`,
-//! SSE2 on x86-64): the transform, the six plane tests and the divide each
-//! run once per four vertices; the fixed-point snap, which needs integer
-//! conversions SSE2 only has through `unsafe` intrinsics, runs per lane. Every lane performs
-//! the very operations, in the same order, of the scalar [`clip_of`],
-//! [`clip::outcode`], [`project`] and [`exact::snap`] (tested bit for
-//! bit), so a vertex lands on the same fixed-point position whether it
-//! came through here or through the clipper — the mesh stays watertight
-//! across clipped and unclipped triangles. Cost: about a quarter of the
-//! scalar stage's instructions.
+//! SSE2 on x86-64): the transform, the six plane tests, the divide and the
+//! fixed-point rounding each run once per four vertices ([`snap_lanes`]
+//! rounds in `f32` lanes to the integers [`exact::to_fixed`] gives in
+//! `f64`); only the final integer conversion runs per lane. Every lane
+//! performs the very operations, in the same order, of the scalar
+//! [`clip_of`], [`clip::outcode`], [`project`] and [`exact::snap`] (tested
+//! bit for bit), so a vertex lands on the same fixed-point position
+//! whether it came through here or through the clipper — the mesh stays
+//! watertight across clipped and unclipped triangles. Cost: about 60
+//! instructions per vertex (the scalar stage takes 112).
 
 use glam::{I64Vec2, Mat4, Vec2, Vec3, Vec4};
 
 use super::fragment::Projected;
 use crate::clip::{self, GUARD};
+#[cfg(test)]
 use crate::raster::exact;
 
 /// A vertex's outcode and, when that is 0, its snapped position.
@@ -43,6 +45,20 @@ impl Snapped {
     pub fn fixed(self) -> I64Vec2 {
         I64Vec2::new(i64::from(self.x), i64::from(self.y))
     }
+}
+
+/// [`exact::to_fixed`] of four coordinates at once, as `f32`: bit for bit
+/// the same integers. `c·256` is exact (a power of two); its truncation
+/// and the fraction `t − trunc(t)` are exact in floating point; rounding
+/// half away from zero then adds ±1 where `|fraction| ≥ ½`. At and above
+/// 2²³, `t` is already an integer and is its own rounding, as in `f64`.
+#[must_use]
+#[inline]
+pub fn snap_lanes(c: Vec4) -> Vec4 {
+    let t = c * Vec4::splat(256.0);
+    let r = t.trunc();
+    let up = (t - r).abs().cmpge(Vec4::splat(0.5));
+    r + Vec4::select(up, Vec4::ONE.copysign(t), Vec4::ZERO)
 }
 
 /// The clip-space position of `p` under `m`, exactly as the vertex stage
@@ -126,34 +142,39 @@ fn four(m: &Mat4, p: [Vec3; 4], (w, h): (f32, f32), s: &mut [Snapped], q: &mut [
         & (g - cx).cmpge(zero)
         & (g + cy).cmpge(zero)
         & (g - cy).cmpge(zero);
-    let inside = inside.bitmask();
     // `project`, four lanes.
     let inv_w = Vec4::ONE / cw;
     let sx = (cx * inv_w + Vec4::ONE) * Vec4::splat(0.5) * Vec4::splat(w);
     let sy = (Vec4::ONE - cy * inv_w) * Vec4::splat(0.5) * Vec4::splat(h);
     let sz = cz * inv_w;
+    // The snap of `exact::snap` (its range check is implied by the guard
+    // band), in lanes; 0 where the vertex is outside.
+    let fx = Vec4::select(inside, snap_lanes(sx), zero);
+    let fy = Vec4::select(inside, snap_lanes(sy), zero);
+    let mut codes = [0u8; 4];
     let mut any = 0;
+    let inside = inside.bitmask();
+    if inside != 0b1111 {
+        for (k, code) in codes.iter_mut().enumerate() {
+            if inside >> k & 1 == 0 {
+                *code = clip::outcode(Vec4::new(cx[k], cy[k], cz[k], cw[k]));
+                any |= *code;
+            }
+        }
+    }
+    let cols = Mat4::from_cols(sx, sy, sz, inv_w).transpose();
     for k in 0..4 {
-        let code = if inside >> k & 1 == 1 {
-            0
-        } else {
-            clip::outcode(Vec4::new(cx[k], cy[k], cz[k], cw[k]))
+        // Integer-valued and within ±2²⁹: the conversion is exact.
+        s[k] = Snapped {
+            x: fx[k] as i32,
+            y: fy[k] as i32,
+            code: codes[k],
         };
-        any |= code;
-        // The snap of `exact::snap` itself (its range check is implied
-        // by the guard band): the same function, so the same position.
-        s[k] = match code {
-            0 => Snapped {
-                x: exact::to_fixed(sx[k]) as i32,
-                y: exact::to_fixed(sy[k]) as i32,
-                code,
-            },
-            _ => Snapped { x: 0, y: 0, code },
-        };
+        let c = cols.col(k);
         q[k] = Projected {
-            screen: Vec2::new(sx[k], sy[k]),
-            z: sz[k],
-            inv_w: inv_w[k],
+            screen: Vec2::new(c.x, c.y),
+            z: c.z,
+            inv_w: c.w,
         };
     }
     any
@@ -182,6 +203,34 @@ mod tests {
     use super::*;
     use crate::camera;
     use crate::scene::Camera;
+
+    #[test]
+    fn lane_rounding_is_to_fixed_on_ties_and_at_every_scale() {
+        let mut cs = Vec::new();
+        for k in -2000i32..2000 {
+            // Exact ties (k + ½)/256, and one ulp either side of them.
+            let tie = (k as f32 + 0.5) / 256.0;
+            cs.extend([tie, tie.next_up(), tie.next_down(), k as f32 / 256.0]);
+        }
+        for e in 0..31 {
+            // Up to the guard band's ±2²¹ samples, where c·256 ≥ 2²³ is
+            // already an integer.
+            let big = (1u64 << e) as f32 / 256.0 * 3.0;
+            cs.extend([big, -big, big.next_up(), -big.next_down(), big + 0.5 / 256.0]);
+        }
+        cs.extend([0.0, -0.0, 1e-30, -1e-30]);
+        for c in cs.chunks(4) {
+            let mut lanes = [0.0; 4];
+            lanes[..c.len()].copy_from_slice(c);
+            let r = snap_lanes(Vec4::from_array(lanes));
+            for (k, &c) in c.iter().enumerate() {
+                if c.abs() <= exact::MAX_COORD {
+                    assert_eq!(r[k] as i64, exact::to_fixed(c), "{c}");
+                    assert_eq!(r[k], exact::to_fixed(c) as f32, "{c}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn the_lanes_are_the_scalar_stage_bit_for_bit() {
