@@ -21,18 +21,43 @@ pub type Rgb = [u8; 3];
 #[must_use]
 #[inline]
 pub fn to_rgb(c: Vec3) -> Rgb {
+    lane_bytes(rgb_lanes(c.into()))
+}
+
+/// 2²³: added to a float in [0, 2²³), it leaves the integer part in the
+/// low mantissa bits.
+const MAGIC: f32 = 8_388_608.0;
+
+/// [`to_rgb`] in float lanes: each lane is `MAGIC` plus the 8-bit value,
+/// so [`lane_bytes`] reads the bytes off the bits and callers can keep
+/// computing in lanes (the half blitter averages two of them).
+#[inline]
+pub(crate) fn rgb_lanes(c: Vec3A) -> Vec3A {
     // Clamp (`max` keeps its second operand where the first is NaN, SSE
     // `maxps`, so NaN maps to 0), then round by + ½ and truncation, as
     // `(v.min(1) * 255 + 0.5) as u8` does. The truncation is done in the
     // float lanes — adding 2^23 rounds y ∈ [½, 255½] to an integer r, and
     // r − (r > y) is ⌊y⌋ — because a float → int conversion of each lane
     // costs more than the rest of the function (saturation and NaN checks).
-    const MAGIC: f32 = 8_388_608.0; // 2^23
-    let y = Vec3A::from(c).max(Vec3A::ZERO).min(Vec3A::ONE) * 255.0 + Vec3A::splat(0.5);
+    let y = c.max(Vec3A::ZERO).min(Vec3A::ONE) * 255.0 + Vec3A::splat(0.5);
     let r = (y + Vec3A::splat(MAGIC)) - Vec3A::splat(MAGIC);
     let floor = r - Vec3A::select(r.cmpgt(y), Vec3A::ONE, Vec3A::ZERO);
-    // floor + 2^23 holds the integer in its low mantissa bits.
-    let bits = (floor + Vec3A::splat(MAGIC)).to_array().map(f32::to_bits);
+    floor + Vec3A::splat(MAGIC)
+}
+
+/// The mean of two [`rgb_lanes`] values, rounding up, in the same form:
+/// `⌊(a + b + 1)/2⌋`. The sum is an integer, so `s/2 − ¼` is a quarter off
+/// an integer and rounds, on adding `MAGIC`, to the floor of `s/2`.
+#[inline]
+pub(crate) fn mean_lanes(a: Vec3A, b: Vec3A) -> Vec3A {
+    let s = (a - Vec3A::splat(MAGIC)) + (b - Vec3A::splat(MAGIC)) + Vec3A::ONE;
+    (s * 0.5 - Vec3A::splat(0.25)) + Vec3A::splat(MAGIC)
+}
+
+/// The three bytes of an [`rgb_lanes`] value.
+#[inline]
+pub(crate) fn lane_bytes(v: Vec3A) -> Rgb {
+    let bits = v.to_array().map(f32::to_bits);
     [bits[0] as u8, bits[1] as u8, bits[2] as u8]
 }
 
@@ -203,5 +228,17 @@ mod tests {
             assert_eq!(to_rgb(c), [q(c.x), q(c.y), q(c.z)], "{c}");
         }
         assert_eq!(to_rgb(Vec3::NAN), [0; 3]);
+    }
+
+    #[test]
+    fn the_lane_mean_is_the_byte_mean_rounding_up() {
+        // Every pair of bytes, in all three lanes.
+        for a in 0..=255u8 {
+            for b in 0..=255u8 {
+                let byte = |v: u8| Vec3A::splat(f32::from(v) + MAGIC);
+                let want = ((u16::from(a) + u16::from(b) + 1) >> 1) as u8;
+                assert_eq!(lane_bytes(mean_lanes(byte(a), byte(b))), [want; 3], "{a} {b}");
+            }
+        }
     }
 }

@@ -16,10 +16,10 @@
 //! samples, no allocation; [`blit_rect`] blits only a rectangle of cells
 //! (the pipeline's dirty region).
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 use super::ramp::Ramp;
-use super::{Cell, Grid, Rgb, luma, to_rgb};
+use super::{Cell, Grid, Rgb, lane_bytes, luma, mean_lanes, rgb_lanes, to_rgb};
 use std::ops::Range;
 
 use crate::target::{Rect, Target};
@@ -186,9 +186,14 @@ fn half_cell(t: &Target, x0: u32, y0: u32, aa: u32) -> Blitted {
 #[inline]
 fn half_of(up: Option<Vec3>, lo: Option<Vec3>) -> Blitted {
     // An uncovered half is black in the cell's colour (and converts to
-    // [0; 3]), so both halves are converted without branching.
-    let (u, l) = (up.unwrap_or(Vec3::ZERO), lo.unwrap_or(Vec3::ZERO));
-    let (ru, rl) = (to_rgb(u), to_rgb(l));
+    // [0; 3]), so both halves are converted without branching, and stay
+    // in float lanes until their bytes are stored.
+    let (u, l) = (
+        Vec3A::from(up.unwrap_or(Vec3::ZERO)),
+        Vec3A::from(lo.unwrap_or(Vec3::ZERO)),
+    );
+    let (lu, ll) = (rgb_lanes(u), rgb_lanes(l));
+    let (ru, rl) = (lane_bytes(lu), lane_bytes(ll));
     let (ch, fg, bg) = match (up.is_some(), lo.is_some()) {
         (false, false) => return (Cell::BLANK, [0; 3], 0.0),
         (true, false) => ('▀', ru, None),
@@ -197,10 +202,9 @@ fn half_of(up: Option<Vec3>, lo: Option<Vec3>) -> Blitted {
     };
     // The cell's colour is the mean of its halves, averaged in 8 bits
     // (rounding up): within one step of averaging first.
-    let mean = |a: u8, b: u8| ((u16::from(a) + u16::from(b) + 1) >> 1) as u8;
-    let rgb = [mean(ru[0], rl[0]), mean(ru[1], rl[1]), mean(ru[2], rl[2])];
+    let rgb = lane_bytes(mean_lanes(lu, ll));
     let cell = Cell { ch, fg: Some(fg), bg };
-    (cell, rgb, luma((u + l) * 0.5).clamp(0.0, 1.0))
+    (cell, rgb, luma(((u + l) * 0.5).into()).clamp(0.0, 1.0))
 }
 
 /// Braille dot bit for position (column 0..2, row 0..4) in a cell.
