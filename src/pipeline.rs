@@ -266,9 +266,14 @@ impl Renderer {
                 self.vcolor.resize(mesh.positions.len(), None);
             }
             stats.triangles += mesh.triangles.len() as u64;
-            for &tri in &mesh.triangles {
-                if let Some(single) = self.pretest(&ctx, tri, &mut stats) {
-                    self.triangle(&ctx, tri, single, &mut stats, &mut counters);
+            let filled = opts.shading != Shading::Wireframe && opts.raster == RasterMode::Exact;
+            if filled && opts.culled == CulledView::Hidden {
+                self.filled_pass(&ctx, &mut stats, &mut counters);
+            } else {
+                for &tri in &mesh.triangles {
+                    if let Some(single) = self.pretest(&ctx, tri, &mut stats) {
+                        self.triangle(&ctx, tri, single, &mut stats, &mut counters);
+                    }
                 }
             }
         }
@@ -310,6 +315,35 @@ impl Renderer {
     fn vertex_stage(&mut self, mesh: &Mesh, vp: &Mat4) -> bool {
         let size = (self.target.width() as f32, self.target.height() as f32);
         vertex::transform(vp, &mesh.positions, size, &mut self.snapped, &mut self.proj)
+    }
+
+    /// [`Self::pretest`] and [`Self::triangle`] over a whole mesh, for the
+    /// common case of the exact rasterizer filling without an overlay: the
+    /// same decisions in the same order, with the option checks out of
+    /// the loop and the two counters it bumps for most triangles (culled,
+    /// drawn with nothing to draw) in registers.
+    fn filled_pass(&mut self, ctx: &TriContext, stats: &mut Stats, counters: &mut Counters) {
+        let (w, h) = (self.target.width(), self.target.height());
+        let (mut culled, mut empty) = (0u64, 0u64);
+        for &tri in &ctx.mesh.triangles {
+            let [a, b, c] = tri.map(|i| self.snapped[i as usize]);
+            if a.code | b.code | c.code != 0 {
+                self.triangle(ctx, tri, None, stats, counters);
+                continue;
+            }
+            let p = [a.fixed(), b.fixed(), c.fixed()];
+            if !cull::visible_fixed(p[0], p[1], p[2]) {
+                culled += 1;
+                continue;
+            }
+            match exact::candidates(p, w, h) {
+                exact::Candidates::None => empty += 1,
+                exact::Candidates::One(span) => self.triangle(ctx, tri, Some(span), stats, counters),
+                exact::Candidates::Many => self.triangle(ctx, tri, None, stats, counters),
+            }
+        }
+        stats.culled += culled;
+        stats.drawn += empty;
     }
 
     /// The per-triangle fast path, which settles most triangles of a

@@ -131,7 +131,7 @@ pub enum Candidates {
 /// bounding box holds (a cheap test that settles most triangles of a dense
 /// mesh — one candidate or none — without the fill's setup).
 #[must_use]
-#[inline]
+#[inline(always)]
 pub fn candidates(p: [I64Vec2; 3], width: u32, height: u32) -> Candidates {
     let Some((x_lo, x_hi, y_lo, y_hi)) = sample_box(p, width, height) else {
         return Candidates::None;

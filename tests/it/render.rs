@@ -356,3 +356,63 @@ fn a_reused_renderer_draws_each_frame_as_a_fresh_one_would() {
         assert_eq!(drawn, 12, "every frame shows the torus");
     }
 }
+
+#[test]
+fn the_filled_pass_counts_and_draws_as_the_general_path() {
+    // Without an overlay, the exact rasterizer's triangles go through one
+    // loop with the option checks hoisted (`filled_pass`); with culled
+    // markers they take the general per-triangle path. Both must cull,
+    // count and cover the same triangles and samples — on a dense mesh
+    // most triangles are culled or cover no sample centre, and clipping
+    // happens too. (Colours agree to rounding only: with an overlay,
+    // Phong runs in world space rather than the object's frame.)
+    use cellrast::pipeline::{CulledView, RenderOptions, Renderer};
+    use cellrast::scene::{Camera, Object, Scene};
+    for (mesh, distance) in [
+        ("sphere:60x30", 3.0),
+        ("torus:64x32", 2.0),
+        ("sphere:40x20", 1.05),
+    ] {
+        let scene = Scene {
+            camera: Camera {
+                position: [0.0, 0.0, distance],
+                ..Camera::default()
+            },
+            objects: vec![Object {
+                mesh: mesh.into(),
+                rotation: [30.0, 20.0, 0.0],
+                ..Object::default()
+            }],
+            ..Scene::default()
+        };
+        let meshes = scene.load_meshes().unwrap();
+        let render = |culled| {
+            let opts = RenderOptions {
+                culled,
+                ..RenderOptions::default()
+            };
+            let mut r = Renderer::new(40, 12, &opts).unwrap();
+            let info = r.render(&scene, &meshes, 0.0, &opts).unwrap();
+            (info, r.target().clone())
+        };
+        let ((fast, ft), (general, gt)) = (render(CulledView::Hidden), render(CulledView::Markers));
+        assert_eq!(fast.stats, general.stats, "{mesh}");
+        assert_eq!(fast.counters, general.counters, "{mesh}");
+        assert!(
+            ft.covered == gt.covered && ft.frags == gt.frags,
+            "{mesh}: coverage"
+        );
+        assert!(ft.depth == gt.depth, "{mesh}: depth");
+        let worst = ft
+            .color
+            .iter()
+            .zip(&gt.color)
+            .map(|(a, b)| (*a - *b).abs().max_element());
+        assert!(worst.fold(0.0, f32::max) < 1e-5, "{mesh}: colour");
+        let s = fast.stats;
+        assert!(s.culled > s.triangles / 3 && s.drawn > 0, "{mesh}: {s:?}");
+        if distance < 1.1 {
+            assert!(s.clipped > 0, "{mesh}: {s:?}");
+        }
+    }
+}
