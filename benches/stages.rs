@@ -220,12 +220,7 @@ fn bench_shade(c: &mut Criterion) {
     let t = 0.75;
     // Wireframe first: it may shade no samples, and a group's throughput
     // cannot be unset once set.
-    for shading in [
-        Shading::Wireframe,
-        Shading::Flat,
-        Shading::Gouraud,
-        Shading::Phong,
-    ] {
+    for shading in Shading::ALL {
         let r = sphere(shading, Blit::Half, 1);
         let (mut renderer, samples) = rendered(&r, 160, 48, t);
         if samples > 0 {

@@ -58,7 +58,7 @@ use criterion::{Criterion, SamplingMode, Throughput};
 use euc::buffer::Buffer2d;
 use euc::rasterizer::{BackfaceCullingEnabled, Triangles};
 use euc::{Interpolate, Pipeline, Target as _};
-use glam::{Mat3, Mat4, Vec3, Vec4};
+use glam::{Mat3, Mat4, Vec3};
 
 use cellrast::cells::blit::Blit;
 use cellrast::mesh::{Mesh, builtin};
@@ -210,29 +210,17 @@ impl Pipeline for PhongPipeline<'_> {
     }
 }
 
-/// A right-handed view matrix: the eye at `eye` looking at `target`.
-fn look_at(eye: Vec3, target: Vec3, up: Vec3) -> Mat4 {
-    let f = (target - eye).normalize();
-    let r = f.cross(up).normalize();
-    let u = r.cross(f);
-    Mat4::from_cols(
-        Vec4::new(r.x, u.x, -f.x, 0.0),
-        Vec4::new(r.y, u.y, -f.y, 0.0),
-        Vec4::new(r.z, u.z, -f.z, 0.0),
-        Vec4::new(-r.dot(eye), -u.dot(eye), f.dot(eye), 1.0),
-    )
-}
-
-/// A right-handed perspective projection with clip depth 0 at `near` and 1
-/// at `far` (`w = −z_view`), the convention cellrast uses.
-fn perspective(fov_y: f32, aspect: f32, near: f32, far: f32) -> Mat4 {
-    let fy = 1.0 / (0.5 * fov_y).tan();
-    Mat4::from_cols(
-        Vec4::new(fy / aspect, 0.0, 0.0, 0.0),
-        Vec4::new(0.0, fy, 0.0, 0.0),
-        Vec4::new(0.0, 0.0, far / (near - far), -1.0),
-        Vec4::new(0.0, 0.0, far * near / (near - far), 0.0),
-    )
+/// The camera of the work, shared by both renderers.
+fn camera() -> Camera {
+    Camera {
+        position: EYE,
+        target: [0.0; 3],
+        up: [0.0, 1.0, 0.0],
+        fov_y: FOV_Y_DEG,
+        near: NEAR,
+        far: FAR,
+        ..Camera::default()
+    }
 }
 
 /// euc with its buffers, camera and mesh.
@@ -245,12 +233,13 @@ struct EucRenderer {
 
 impl EucRenderer {
     fn new(mesh: &Mesh, (w, h): (u32, u32)) -> Self {
-        let proj = perspective(FOV_Y_DEG.to_radians(), w as f32 / h as f32, NEAR, FAR);
-        let view = look_at(Vec3::from(EYE), Vec3::ZERO, Vec3::Y);
+        // cellrast's own camera matrix (square samples): both renderers
+        // transform by the very same matrix.
+        let view = cellrast::camera::view(&camera(), w, h, 1.0).expect("a valid camera");
         EucRenderer {
             color: Buffer2d::new([w as usize, h as usize], BACKGROUND),
             depth: Buffer2d::new([w as usize, h as usize], 1.0),
-            view_proj: proj * view,
+            view_proj: view.view_proj,
             mesh: EucMesh::from_cellrast(mesh),
         }
     }
@@ -299,15 +288,7 @@ struct CellRenderer {
 impl CellRenderer {
     fn new(spec: &str, mesh: &Mesh, (w, h): (u32, u32)) -> Self {
         let scene = Scene {
-            camera: Camera {
-                position: EYE,
-                target: [0.0; 3],
-                up: [0.0, 1.0, 0.0],
-                fov_y: FOV_Y_DEG,
-                near: NEAR,
-                far: FAR,
-                ..Camera::default()
-            },
+            camera: camera(),
             light: Light {
                 kind: LightKind::Directional,
                 direction: LIGHT_DIRECTION,

@@ -39,9 +39,7 @@ pub struct View {
 /// `target`, or an error when they coincide. An `up` parallel to the view
 /// direction is replaced by another axis rather than producing NaN.
 pub fn look_at(eye: Vec3, target: Vec3, up: Vec3) -> Result<Mat4, Error> {
-    let f = (target - eye)
-        .try_normalize()
-        .ok_or_else(|| Error::invalid("camera", "position and target must differ"))?;
+    let f = forward(eye, target)?;
     let r = f
         .cross(up)
         .try_normalize()
@@ -57,21 +55,21 @@ pub fn look_at(eye: Vec3, target: Vec3, up: Vec3) -> Result<Mat4, Error> {
     ))
 }
 
+/// The unit view direction from `eye` to `target`, or the error that
+/// names `camera.target` when they coincide.
+fn forward(eye: Vec3, target: Vec3) -> Result<Vec3, Error> {
+    (target - eye)
+        .try_normalize()
+        .ok_or_else(|| Error::invalid("camera.target", "must differ from camera.position"))
+}
+
 /// Check the camera's numbers; each problem names its field.
 pub fn validate(c: &Camera) -> Result<(), Error> {
     let finite3 = |v: [f32; 3]| v.iter().all(|x| x.is_finite());
     if !(finite3(c.position) && finite3(c.target) && finite3(c.up)) {
         return Err(Error::invalid("camera", "position, target and up must be finite"));
     }
-    if (Vec3::from(c.target) - Vec3::from(c.position))
-        .try_normalize()
-        .is_none()
-    {
-        return Err(Error::invalid(
-            "camera.target",
-            "must differ from camera.position",
-        ));
-    }
+    forward(Vec3::from(c.position), Vec3::from(c.target))?;
     if !(c.fov_y.is_finite() && c.fov_y > 0.0 && c.fov_y < 180.0) {
         return Err(Error::invalid(
             "camera.fov_y",

@@ -54,16 +54,16 @@ fn distances(c: Vec4) -> [f32; 6] {
     [c.z, c.w - c.z, g + c.x, g - c.x, g + c.y, g - c.y]
 }
 
-/// One bit per plane the point is outside of; non-finite points are
-/// outside everything.
+/// One bit per plane the point is outside of. A NaN distance (from a NaN
+/// coordinate, or inf − inf) counts as outside; a NaN point is outside
+/// every plane.
 #[must_use]
 #[inline]
 pub fn outcode(c: Vec4) -> u8 {
-    let g = GUARD * c.w;
-    // The six distances as two SIMD compares. `!(d >= 0)`: NaN (from NaN
-    // or inf − inf) counts as outside.
-    let a = Vec4::new(c.z, c.w - c.z, g + c.x, g - c.x);
-    let b = Vec4::new(g + c.y, g - c.y, 0.0, 0.0);
+    // The six distances as two SIMD compares, `!(d >= 0)`.
+    let d = distances(c);
+    let a = Vec4::new(d[0], d[1], d[2], d[3]);
+    let b = Vec4::new(d[4], d[5], 0.0, 0.0);
     let inside = a.cmpge(Vec4::ZERO).bitmask() | (b.cmpge(Vec4::ZERO).bitmask() << 4);
     (!inside & 0x3f) as u8
 }

@@ -9,18 +9,18 @@
 //! culled. Cost: one dot product per triangle, before any clipping or
 //! rasterization.
 //!
-//! [`visible_on_screen`] evaluates the same rule on the rasterizer's own
+//! [`visible_fixed`] evaluates the same rule on the rasterizer's own
 //! snapped coordinates: for a triangle in front of the eye, `n · (eye − p)`
 //! has the sign of its projected area (the determinant of the projection),
 //! and the exact fixed-point area is that sign without rounding. The
-//! pipeline uses it, as [`visible_fixed`] on the vertices it has already
-//! snapped, for every triangle that needs no clipping, so a
-//! triangle is culled or drawn by one decision made on the coordinates it
-//! is drawn with: a closed mesh cannot crack along its silhouette because
-//! two float computations disagreed. Triangles that cross a clip plane
+//! pipeline uses it for every triangle that needs no clipping, on the
+//! vertices the vertex stage has already snapped, so a triangle is culled
+//! or drawn by one decision made on the coordinates it is drawn with: a
+//! closed mesh cannot crack along its silhouette because two float
+//! computations disagreed. Triangles that cross a clip plane
 //! (where the projected area means nothing) use [`visible`].
 
-use glam::{I64Vec2, Vec2, Vec3};
+use glam::{I64Vec2, Vec3};
 
 use crate::camera::Eye;
 use crate::raster::exact;
@@ -36,29 +36,27 @@ pub fn visible(eye: Eye, n: Vec3, p: Vec3) -> bool {
 }
 
 /// Whether a projected triangle faces the eye, decided on the exact
-/// rasterizer's snapped fixed-point coordinates (sample space, y down):
-/// front faces are counter-clockwise in NDC, so clockwise on the screen.
-/// Zero area (edge-on) and unsnappable vertices are culled.
-#[must_use]
-#[inline]
-pub fn visible_on_screen(a: Vec2, b: Vec2, c: Vec2) -> bool {
-    match (exact::snap(a), exact::snap(b), exact::snap(c)) {
-        (Some(a), Some(b), Some(c)) => visible_fixed(a, b, c),
-        _ => false,
-    }
-}
-
-/// [`visible_on_screen`] for vertices already snapped by [`exact::snap`].
+/// rasterizer's snapped fixed-point coordinates ([`exact::snap`]; sample
+/// space, y down): front faces are counter-clockwise in NDC, so clockwise
+/// on the screen. Zero area (edge-on) is culled.
 #[must_use]
 #[inline]
 pub fn visible_fixed(a: I64Vec2, b: I64Vec2, c: I64Vec2) -> bool {
-    let (u, v) = (b - a, c - a);
-    u.x * v.y - u.y * v.x < 0
+    exact::cross(b - a, c - a) < 0
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::Vec2;
+
+    /// [`visible_fixed`] on unsnapped points; unsnappable ones are culled.
+    fn visible_on_screen(a: Vec2, b: Vec2, c: Vec2) -> bool {
+        match (exact::snap(a), exact::snap(b), exact::snap(c)) {
+            (Some(a), Some(b), Some(c)) => visible_fixed(a, b, c),
+            _ => false,
+        }
+    }
 
     #[test]
     fn screen_rule_matches_the_world_rule() {

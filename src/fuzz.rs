@@ -3,15 +3,15 @@
 //!
 //! Input: arbitrary bytes. Output: nothing; a panic is a finding. The
 //! cargo-fuzz targets in `fuzz/` call these, and the test suite runs them
-//! on random and hand-picked inputs, so a crash the fuzzer finds becomes a
-//! regression test by adding its bytes to `tests/it/hard.rs`.
+//! on random and hand-picked inputs (`tests/it/hard.rs`), where the bytes
+//! of any crash the fuzzer finds belong as a regression test.
 //!
 //! - [`obj`]: the bytes as an OBJ file (any UTF-8 or not).
 //! - [`scene`]: the bytes as a TOML scene file.
 //! - [`pipeline`]: the bytes as raw `f32` bit patterns — mesh positions,
 //!   normals, a camera, a light, a rotation — rendered through every
-//!   shading mode on a small grid; no sample may be NaN, no luma outside
-//!   [0, 1], and a closed convex mesh may not be covered twice.
+//!   shading mode on a small grid; no sample may be NaN and no luma
+//!   outside [0, 1] ([`check_frame`]).
 
 use std::path::Path;
 
@@ -88,7 +88,7 @@ pub fn pipeline(data: &[u8]) {
     if f.len() < 16 {
         return;
     }
-    let at = |i: usize| f.get(i).copied().unwrap_or(0.0);
+    let at = |i: usize| f[i];
     let v3 = |i: usize| Vec3::new(at(i), at(i + 1), at(i + 2));
     // Header: camera position, rotation, light position, flags.
     let flags = at(15).to_bits();
@@ -133,21 +133,17 @@ pub fn pipeline(data: &[u8]) {
         mesh.triangles.push([base, base + 1, base + 2]);
     }
     let meshes = [mesh];
-    for shading in [
-        Shading::Wireframe,
-        Shading::Flat,
-        Shading::Gouraud,
-        Shading::Phong,
-    ] {
+    let raster = if flags & 8 == 0 {
+        crate::raster::RasterMode::Exact
+    } else {
+        crate::raster::RasterMode::Scanline
+    };
+    for shading in Shading::ALL {
         for blit in [Blit::Ramp, Blit::Half] {
             let opts = RenderOptions {
                 shading,
                 blit,
-                raster: if flags & 8 == 0 {
-                    crate::raster::RasterMode::Exact
-                } else {
-                    crate::raster::RasterMode::Scanline
-                },
+                raster,
                 ..RenderOptions::default()
             };
             let Ok(mut r) = Renderer::new(9, 5, &opts) else {

@@ -39,7 +39,7 @@ use crate::mesh::Mesh;
 use crate::plan::{Force, Plan};
 use crate::raster::{RasterMode, Rasterizer, Span, exact};
 use crate::scene::{Object, Scene};
-use crate::shade::{Lighting, Shading, Terms};
+use crate::shade::{Lighting, LightingSimd, Shading, Terms};
 use crate::target::{Rect, Target};
 use fragment::{Counters, Projected};
 pub use overlay::CulledView;
@@ -252,8 +252,8 @@ impl Renderer {
                 view: &view,
                 plan: &plan,
                 lighting: &lighting,
+                k: LightingSimd::from(&lighting),
                 opts,
-                smooth: mesh.smooth,
                 mesh,
                 model,
                 vp,
@@ -271,8 +271,8 @@ impl Renderer {
                 self.filled_pass(&ctx, &mut stats, &mut counters);
             } else {
                 for &tri in &mesh.triangles {
-                    if let Some(single) = self.pretest(&ctx, tri, &mut stats) {
-                        self.triangle(&ctx, tri, single, &mut stats, &mut counters);
+                    if self.pretest(&ctx, tri, &mut stats) {
+                        self.triangle(&ctx, tri, None, &mut stats, &mut counters);
                     }
                 }
             }
@@ -285,12 +285,7 @@ impl Renderer {
             .to_cells(sx * self.aa, sy * self.aa);
         if self.overlay_drawn {
             // The last frame's overlay marked cells outside any sample.
-            cells = Rect {
-                x0: 0,
-                y0: 0,
-                x1: self.grid.width(),
-                y1: self.grid.height(),
-            };
+            cells = Rect::full(self.grid.width(), self.grid.height());
         }
         blit_rect(
             &self.target,
@@ -346,38 +341,24 @@ impl Renderer {
         stats.drawn += empty;
     }
 
-    /// The per-triangle fast path, which settles most triangles of a
-    /// dense mesh touching only two small per-vertex arrays: inside the
-    /// clip volume, cull on the snapped area and skip what covers no
-    /// sample centre. `None` when the triangle is done; otherwise the one
-    /// covered sample, if the pretest found it.
+    /// The general per-triangle path's first step (overlays, wireframe,
+    /// the scanline rasterizer; [`Self::filled_pass`] serves the rest):
+    /// inside the clip volume, cull on the snapped area, recording a
+    /// culled outline if one is shown. Whether the triangle goes on.
     #[inline(always)]
-    fn pretest(&mut self, ctx: &TriContext, tri: [u32; 3], stats: &mut Stats) -> Option<Option<Span>> {
+    fn pretest(&mut self, ctx: &TriContext, tri: [u32; 3], stats: &mut Stats) -> bool {
         let [a, b, c] = tri.map(|i| self.snapped[i as usize]);
         if a.code | b.code | c.code != 0 {
-            return Some(None);
+            return true;
         }
-        let p = [a.fixed(), b.fixed(), c.fixed()];
-        let overlay = ctx.opts.culled != CulledView::Hidden;
-        if !cull::visible_fixed(p[0], p[1], p[2]) {
-            stats.culled += 1;
-            if overlay {
-                self.outline_culled(ctx, tri);
-            }
-            return None;
+        if cull::visible_fixed(a.fixed(), b.fixed(), c.fixed()) {
+            return true;
         }
-        let filled = ctx.opts.shading != Shading::Wireframe && ctx.opts.raster == RasterMode::Exact;
-        if !filled || overlay {
-            return Some(None);
+        stats.culled += 1;
+        if ctx.opts.culled != CulledView::Hidden {
+            self.outline_culled(ctx, tri);
         }
-        match exact::candidates(p, self.target.width(), self.target.height()) {
-            exact::Candidates::None => {
-                stats.drawn += 1;
-                None
-            }
-            exact::Candidates::One(span) => Some(Some(span)),
-            exact::Candidates::Many => Some(None),
-        }
+        false
     }
 
     /// Record a culled triangle for the `--show-culled` overlay (out of
@@ -426,14 +407,25 @@ impl Renderer {
             return;
         }
         self.overlay.add(ctx.opts.culled, clips, true);
+        if code != 0 {
+            stats.clipped += 1;
+            if codes[0] & codes[1] & codes[2] != 0 {
+                return; // all outside one plane
+            }
+        }
         // Visible implies a non-zero face normal.
         let face = face.try_normalize().unwrap_or(Vec3::Z);
         let shading = ctx.opts.shading;
-        let normal = tri.map(|i| ctx.normal(i));
+        // Corner normals are read by Gouraud's lighting and Phong's
+        // interpolation (through the clipper) only.
+        let normal = match shading {
+            Shading::Gouraud | Shading::Phong => tri.map(|i| ctx.normal(i)),
+            Shading::Flat | Shading::Wireframe => [Vec3::ZERO; 3],
+        };
         let mut corners = [0, 1, 2].map(|k| ClipVertex {
             clip: clips[k],
             world: world[k],
-            normal: if ctx.smooth && normal[k] != Vec3::ZERO {
+            normal: if ctx.mesh.smooth && normal[k] != Vec3::ZERO {
                 normal[k]
             } else {
                 face
@@ -450,7 +442,7 @@ impl Renderer {
         };
         if shading == Shading::Gouraud {
             for (k, c) in corners.iter_mut().enumerate() {
-                c.color = if ctx.smooth && normal[k] != Vec3::ZERO {
+                c.color = if ctx.mesh.smooth && normal[k] != Vec3::ZERO {
                     let slot = &mut self.vcolor[tri[k] as usize];
                     *slot.get_or_insert_with(|| ctx.light_at(world[k], normal[k]))
                 } else {
@@ -460,10 +452,6 @@ impl Renderer {
         }
 
         if code != 0 {
-            stats.clipped += 1;
-            if codes[0] & codes[1] & codes[2] != 0 {
-                return; // all outside one plane
-            }
             let mut poly = std::mem::take(&mut self.poly);
             if clip::clip_triangle(&corners, &mut poly, &mut self.scratch) {
                 stats.drawn += 1;

@@ -9,7 +9,10 @@
 //! with `R = 2(N·L)N − L`, the specular term 0 where `N·L ≤ 0`, and
 //! `f_att = min(1, 1 / (c0 + c1·d + c2·d²))`. [`illuminate`] is generic
 //! over which terms are on, so a plan that turns a term off compiles to a
-//! path without it (nothing computed and then thrown away).
+//! path without it (nothing computed and then thrown away). A whole
+//! shininess from 1 to 256 is raised by squaring (within 2e-5 of `powf`),
+//! and the specular term is skipped where `max(R·V, 0)^α` is below 1e-6
+//! (`Lighting::specular_cut`).
 //!
 //! The modes ([`Shading`]) decide *where* the model is evaluated: once per
 //! triangle (flat), per vertex (Gouraud), per sample (Phong).
@@ -34,6 +37,14 @@ pub enum Shading {
 }
 
 impl Shading {
+    /// Every mode, in declaration order.
+    pub const ALL: [Shading; 4] = [
+        Shading::Wireframe,
+        Shading::Flat,
+        Shading::Gouraud,
+        Shading::Phong,
+    ];
+
     /// The CLI name.
     #[must_use]
     pub fn name(self) -> &'static str {
@@ -263,8 +274,7 @@ impl From<&Lighting> for LightingSimd {
     }
 }
 
-/// The model from a precomputed [`Facing`]: the same operations, in the
-/// same order, as [`illuminate`].
+/// The model from a precomputed [`Facing`] (what [`illuminate`] calls).
 #[must_use]
 #[inline(always)]
 pub fn illuminate_facing<const DIFFUSE: bool, const SPECULAR: bool>(

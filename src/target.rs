@@ -62,6 +62,30 @@ impl Rect {
         y1: 0,
     };
 
+    /// All of a `width × height` grid.
+    #[must_use]
+    #[inline]
+    pub fn full(width: u32, height: u32) -> Rect {
+        Rect {
+            x0: 0,
+            y0: 0,
+            x1: width,
+            y1: height,
+        }
+    }
+
+    /// The `len` cells of row `y` from column `x0`.
+    #[must_use]
+    #[inline]
+    pub fn row(x0: u32, len: u32, y: u32) -> Rect {
+        Rect {
+            x0,
+            y0: y,
+            x1: x0 + len,
+            y1: y + 1,
+        }
+    }
+
     /// Whether it holds nothing.
     #[must_use]
     pub fn is_empty(&self) -> bool {
@@ -151,12 +175,7 @@ impl Target {
     /// Record a write to `len` samples of row `y` from column `x0`.
     #[inline]
     pub fn mark(&mut self, x0: u32, len: u32, y: u32) {
-        self.mark_rect(Rect {
-            x0,
-            y0: y,
-            x1: x0 + len,
-            y1: y + 1,
-        });
+        self.mark_rect(Rect::row(x0, len, y));
     }
 
     /// Record writes anywhere in `r`.
@@ -178,12 +197,7 @@ impl Target {
         let w = self.width as usize;
         let h = self.height as usize;
         if !self.dirty.is_empty() {
-            self.dirty = Rect {
-                x0: 0,
-                y0: 0,
-                x1: self.width,
-                y1: self.height,
-            };
+            self.dirty = Rect::full(self.width, self.height);
         }
         for y in 0..h / 2 {
             let (a, b) = (y * w, (h - 1 - y) * w);

@@ -132,7 +132,7 @@ fn frame_loop(
         if panic_after.is_some_and(|n| frame >= n) {
             panic!("{PANIC_HOOK_VAR} reached");
         }
-        // Drain pending input without blocking.
+        // Read what input is pending (one read), without blocking.
         if !apply(reader.wait(Duration::ZERO)?, &mut state) {
             return Ok(()); // the terminal is gone
         }

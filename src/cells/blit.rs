@@ -86,12 +86,7 @@ fn position(t: &Target, x0: u32, y0: u32, aa: u32) -> Option<Vec3> {
 /// Turn `target` into `grid` with the given blitter. The target must be
 /// `grid.width() · sx · aa` by `grid.height() · sy · aa` samples.
 pub fn blit(target: &Target, mode: Blit, aa: u32, ramp: &Ramp, grid: &mut Grid) {
-    let all = Rect {
-        x0: 0,
-        y0: 0,
-        x1: grid.width(),
-        y1: grid.height(),
-    };
+    let all = Rect::full(grid.width(), grid.height());
     blit_rect(target, mode, aa, ramp, grid, all);
 }
 
@@ -113,8 +108,8 @@ pub fn blit_rect(target: &Target, mode: Blit, aa: u32, ramp: &Ramp, grid: &mut G
             let (cell, rgb, y) = match mode {
                 Blit::Ramp => ramp_cell(target, x0, y0, aa, ramp),
                 Blit::Half => half_cell(target, x0, y0, aa),
-                Blit::Braille => with_rgb(braille_cell(target, x0, y0, aa)),
-                Blit::Overdraw => with_rgb(overdraw_cell(target, x0, y0, aa)),
+                Blit::Braille => braille_cell(target, x0, y0, aa),
+                Blit::Overdraw => overdraw_cell(target, x0, y0, aa),
             };
             grid.cells[i] = cell;
             grid.rgb[i] = rgb;
@@ -140,10 +135,7 @@ fn half_rows(t: &Target, grid: &mut Grid, xs: Range<u32>, ys: Range<u32>) {
         let (cu, cl) = (&t.covered[up + x0..up + x1], &t.covered[lo + x0..lo + x1]);
         let (pu, pl) = (&t.color[up + x0..up + x1], &t.color[lo + x0..lo + x1]);
         for k in 0..cells.len() {
-            let (cell, c, y) = match (cu[k], cl[k]) {
-                (false, false) => (Cell::BLANK, [0; 3], 0.0),
-                (u, l) => half_of(u.then(|| pu[k]), l.then(|| pl[k])),
-            };
+            let (cell, c, y) = half_of(cu[k].then(|| pu[k]), cl[k].then(|| pl[k]));
             cells[k] = cell;
             rgb[k] = c;
             luma[k] = y;
@@ -154,12 +146,18 @@ fn half_rows(t: &Target, grid: &mut Grid, xs: Range<u32>, ys: Range<u32>) {
 /// A cell with the colour it came from: 8-bit colour and clamped luma.
 type Blitted = (Cell, Rgb, f32);
 
-fn with_rgb((cell, c): (Cell, Option<Vec3>)) -> Blitted {
-    (
-        cell,
-        c.map_or([0; 3], to_rgb),
-        c.map_or(0.0, |c| luma(c).clamp(0.0, 1.0)),
-    )
+/// A cell with nothing in it.
+const BLANK: Blitted = (Cell::BLANK, [0; 3], 0.0);
+
+/// Glyph `ch` in colour `c`, on the default background.
+fn glyph_in(ch: char, c: Vec3) -> Blitted {
+    let rgb = to_rgb(c);
+    let cell = Cell {
+        ch,
+        fg: Some(rgb),
+        bg: None,
+    };
+    (cell, rgb, luma(c).clamp(0.0, 1.0))
 }
 
 fn ramp_cell(t: &Target, x0: u32, y0: u32, aa: u32, ramp: &Ramp) -> Blitted {
@@ -174,7 +172,7 @@ fn ramp_cell(t: &Target, x0: u32, y0: u32, aa: u32, ramp: &Ramp) -> Blitted {
             };
             (cell, rgb, y.clamp(0.0, 1.0))
         }
-        None => (Cell::BLANK, [0; 3], 0.0),
+        None => BLANK,
     }
 }
 
@@ -185,6 +183,9 @@ fn half_cell(t: &Target, x0: u32, y0: u32, aa: u32) -> Blitted {
 /// A half-block cell from its upper and lower colours.
 #[inline]
 fn half_of(up: Option<Vec3>, lo: Option<Vec3>) -> Blitted {
+    if up.is_none() && lo.is_none() {
+        return BLANK;
+    }
     // An uncovered half is black in the cell's colour (and converts to
     // [0; 3]), so both halves are converted without branching, and stay
     // in float lanes until their bytes are stored.
@@ -195,10 +196,9 @@ fn half_of(up: Option<Vec3>, lo: Option<Vec3>) -> Blitted {
     let (lu, ll) = (rgb_lanes(u), rgb_lanes(l));
     let (ru, rl) = (lane_bytes(lu), lane_bytes(ll));
     let (ch, fg, bg) = match (up.is_some(), lo.is_some()) {
-        (false, false) => return (Cell::BLANK, [0; 3], 0.0),
         (true, false) => ('▀', ru, None),
         (false, true) => ('▄', rl, None),
-        (true, true) => ('▀', ru, Some(rl)),
+        _ => ('▀', ru, Some(rl)),
     };
     // The cell's colour is the mean of its halves, averaged in 8 bits
     // (rounding up): within one step of averaging first.
@@ -210,7 +210,7 @@ fn half_of(up: Option<Vec3>, lo: Option<Vec3>) -> Blitted {
 /// Braille dot bit for position (column 0..2, row 0..4) in a cell.
 const BRAILLE_BITS: [[u32; 4]; 2] = [[0x01, 0x02, 0x04, 0x40], [0x08, 0x10, 0x20, 0x80]];
 
-fn braille_cell(t: &Target, x0: u32, y0: u32, aa: u32) -> (Cell, Option<Vec3>) {
+fn braille_cell(t: &Target, x0: u32, y0: u32, aa: u32) -> Blitted {
     let mut bits = 0;
     let mut sum = Vec3::ZERO;
     let mut n = 0;
@@ -224,22 +224,13 @@ fn braille_cell(t: &Target, x0: u32, y0: u32, aa: u32) -> (Cell, Option<Vec3>) {
         }
     }
     if n == 0 {
-        return (Cell::BLANK, None);
+        return BLANK;
     }
-    let c = sum / n as f32;
-    let ch = char::from_u32(0x2800 + bits).unwrap_or('?');
-    (
-        Cell {
-            ch,
-            fg: Some(to_rgb(c)),
-            bg: None,
-        },
-        Some(c),
-    )
+    glyph_in(char::from_u32(0x2800 + bits).unwrap_or('?'), sum / n as f32)
 }
 
 /// Overdraw glyph and colour: the count, green for 1, yellow 2, red more.
-fn overdraw_cell(t: &Target, x0: u32, y0: u32, aa: u32) -> (Cell, Option<Vec3>) {
+fn overdraw_cell(t: &Target, x0: u32, y0: u32, aa: u32) -> Blitted {
     let mut n = 0;
     for y in y0..y0 + aa {
         for x in x0..x0 + aa {
@@ -247,7 +238,7 @@ fn overdraw_cell(t: &Target, x0: u32, y0: u32, aa: u32) -> (Cell, Option<Vec3>) 
         }
     }
     if n == 0 {
-        return (Cell::BLANK, None);
+        return BLANK;
     }
     let ch = if n >= 10 {
         '+'
@@ -259,10 +250,5 @@ fn overdraw_cell(t: &Target, x0: u32, y0: u32, aa: u32) -> (Cell, Option<Vec3>) 
         2 => Vec3::new(1.0, 0.85, 0.2),
         _ => Vec3::new(1.0, 0.25, 0.2),
     };
-    let cell = Cell {
-        ch,
-        fg: Some(to_rgb(color)),
-        bg: None,
-    };
-    (cell, Some(color))
+    glyph_in(ch, color)
 }

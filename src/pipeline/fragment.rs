@@ -176,12 +176,7 @@ pub fn write_spans<S: SampleShader, const DEPTH: bool>(
     let tri = TriSetup::new(corners, first.dbary, shader);
     let mut dirty = Rect::EMPTY;
     for s in spans {
-        dirty = dirty.union(Rect {
-            x0: s.x0,
-            y0: s.y,
-            x1: s.x0 + s.len,
-            y1: s.y + 1,
-        });
+        dirty = dirty.union(Rect::row(s.x0, s.len, s.y));
         write_span_in::<S, DEPTH>(t, s, &tri, shader, &mut n);
     }
     t.mark_rect(dirty);
@@ -337,13 +332,7 @@ pub mod geometry {
 /// Per-sample Phong: `DIFFUSE`/`SPECULAR` select the terms compiled in,
 /// `SMOOTH` whether normals are interpolated, `GEOM` (a [`geometry`]
 /// constant) the per-sample geometry; anything off is skipped entirely.
-pub struct Phong<
-    'a,
-    const DIFFUSE: bool,
-    const SPECULAR: bool,
-    const SMOOTH: bool,
-    const GEOM: u8 = { geometry::ANY },
-> {
+pub struct Phong<'a, const DIFFUSE: bool, const SPECULAR: bool, const SMOOTH: bool, const GEOM: u8> {
     /// Material and light constants.
     pub lighting: &'a Lighting,
     /// The same, as SIMD vectors held by value.

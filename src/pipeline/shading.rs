@@ -127,10 +127,7 @@ impl Renderer {
             .try_normalize()
             .unwrap_or(Vec3::Z);
         let normals = tri.map(|i| {
-            let n = match ctx.smooth {
-                true => mesh.normals.get(i as usize).copied().unwrap_or(Vec3::ZERO),
-                false => Vec3::ZERO,
-            };
+            let n = ctx.mesh_normal(i);
             if n == Vec3::ZERO {
                 face
             } else {
@@ -171,7 +168,7 @@ impl Renderer {
             ($d:literal, $s:literal, $m:literal, $g:block) => {{
                 let shader = Phong::<$d, $s, $m, $g> {
                     lighting: ctx.lighting,
-                    k: LightingSimd::from(ctx.lighting),
+                    k: ctx.k,
                     flat: Facing::new(corners.face.into(), space.l.into()),
                     normals: corners.normals.map(Vec3A::from),
                     face: corners.face.into(),
@@ -191,7 +188,7 @@ impl Renderer {
             }};
         }
         let t = plan.terms;
-        let smooth = plan.interpolate_normals && ctx.smooth;
+        let smooth = plan.interpolate_normals && ctx.mesh.smooth;
         match (t.diffuse, t.specular, smooth) {
             (true, true, true) => go!(true, true, true),
             (true, true, false) => go!(true, true, false),
@@ -320,8 +317,9 @@ pub(super) struct TriContext<'a> {
     pub(super) view: &'a View,
     pub(super) plan: &'a Plan,
     pub(super) lighting: &'a Lighting,
+    /// The same, as the shaders' SIMD constants (built once per object).
+    pub(super) k: LightingSimd,
     pub(super) opts: &'a RenderOptions,
-    pub(super) smooth: bool,
     pub(super) mesh: &'a Mesh,
     pub(super) model: Mat4,
     /// Object → clip space.
@@ -334,14 +332,24 @@ pub(super) struct TriContext<'a> {
 }
 
 impl TriContext<'_> {
+    /// The object-space normal of mesh vertex `i`: zero where the mesh is
+    /// not smooth or has none.
+    #[inline]
+    pub(super) fn mesh_normal(&self, i: u32) -> Vec3 {
+        match self.mesh.smooth {
+            true => self.mesh.normals.get(i as usize).copied().unwrap_or(Vec3::ZERO),
+            false => Vec3::ZERO,
+        }
+    }
+
     /// The world-space unit normal of mesh vertex `i` (zero where the mesh
     /// has none, or the model is singular), computed when a corner needs it.
     #[inline]
     pub(super) fn normal(&self, i: u32) -> Vec3 {
-        if !self.smooth {
+        let n = self.mesh_normal(i);
+        if n == Vec3::ZERO {
             return Vec3::ZERO;
         }
-        let n = self.mesh.normals.get(i as usize).copied().unwrap_or(Vec3::ZERO);
         (self.nmat * n).try_normalize().unwrap_or(Vec3::ZERO)
     }
 

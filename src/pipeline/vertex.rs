@@ -11,10 +11,10 @@
 //! Four vertices go through together, one per SIMD lane (glam's `Vec4`,
 //! SSE2 on x86-64): the transform, the six plane tests, the divide and the
 //! fixed-point rounding each run once per four vertices ([`snap_lanes`]
-//! rounds in `f32` lanes to the integers [`exact::to_fixed`] gives in
+//! rounds in `f32` lanes to the integers `exact::to_fixed` gives in
 //! `f64`); only the final integer conversion runs per lane. Every lane
 //! performs the very operations, in the same order, of the scalar
-//! [`clip_of`], [`clip::outcode`], [`project`] and [`exact::snap`] (tested
+//! [`clip_of`], [`clip::outcode`], [`project`] and `exact::snap` (tested
 //! bit for bit), so a vertex lands on the same fixed-point position
 //! whether it came through here or through the clipper — the mesh stays
 //! watertight across clipped and unclipped triangles. Cost: about 60
@@ -47,7 +47,7 @@ impl Snapped {
     }
 }
 
-/// [`exact::to_fixed`] of four coordinates at once, as `f32`: bit for bit
+/// `exact::to_fixed` of four coordinates at once, as `f32`: bit for bit
 /// the same integers. `c·256` is exact (a power of two); its truncation
 /// and the fraction `t − trunc(t)` are exact in floating point; rounding
 /// half away from zero then adds ±1 where `|fraction| ≥ ½`. At and above

@@ -12,9 +12,13 @@
 //!
 //! Per row, each edge bounds the span by one exact integer division (the
 //! first and last sample with `E ≥ 0`) rather than by testing every sample
-//! of the bounding box, and nothing is accumulated from row to row, so no
-//! error can creep in along a tall triangle. Cost: setup plus three
-//! divisions per row, then one callback per row.
+//! of the bounding box; in a box under 8 samples wide, where a division
+//! costs more than a few tests, the row is scanned from both ends with
+//! exact stepped edge values instead. Nothing is accumulated from row to
+//! row, so no error can creep in along a tall triangle. Cost: setup plus
+//! three divisions (or a few edge tests) per row, then one callback per
+//! row. [`candidates`] settles triangles with at most one candidate sample
+//! before any of that.
 //!
 //! Range: coordinates must be finite and within ±[`MAX_COORD`] samples
 //! (the pipeline's guard band guarantees it). Then fixed-point coordinates
@@ -339,7 +343,12 @@ fn fill_with(
     true
 }
 
-fn cross(a: I64Vec2, b: I64Vec2) -> i64 {
+/// The 2D cross product `a.x·b.y − a.y·b.x`: twice the signed area of the
+/// triangle (0, a, b), exact in `i64` for the coordinates the rasterizer
+/// accepts.
+#[must_use]
+#[inline]
+pub(crate) fn cross(a: I64Vec2, b: I64Vec2) -> i64 {
     a.x * b.y - a.y * b.x
 }
 

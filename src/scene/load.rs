@@ -1,9 +1,9 @@
 //! Scene files: TOML text → [`Scene`], with errors that name the line.
 //!
 //! Input: a path or TOML text. Output: a validated [`Scene`]. Syntax,
-//! unknown keys, wrong types and short vectors are reported by the TOML
-//! parser with the line of the offending value; values that parse but make
-//! no sense (a negative scale, NaN, a zero directional light) are reported
+//! unknown keys, wrong types and vectors of the wrong length are reported
+//! while parsing, with the line of the offending value; values that parse
+//! but make no sense (a negative scale, NaN, a zero directional light) are reported
 //! here with their key.
 
 use std::path::Path;

@@ -5,6 +5,8 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
+use cellrast::raster::{RasterMode, Rasterizer};
+use glam::Vec2;
 use proptest::test_runner::Config;
 
 /// A proptest config with `default` cases, or `CELLRAST_CASES` if set.
@@ -42,6 +44,21 @@ pub fn golden(name: &str, actual: &str) {
     }
 }
 
+/// A scratch directory for this test process, `cellrast-TAG-PID` (one
+/// tag per test module, so parallel tests never share a file name).
+pub fn temp_dir(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("cellrast-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Write `contents` to `name` in [`temp_dir`]`(tag)`; its path.
+pub fn temp(tag: &str, name: &str, contents: impl AsRef<[u8]>) -> PathBuf {
+    let p = temp_dir(tag).join(name);
+    std::fs::write(&p, contents).unwrap();
+    p
+}
+
 /// Run the cellrast binary with `args`.
 pub fn run(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_cellrast"))
@@ -62,4 +79,27 @@ pub fn stdout_ok(args: &[&str]) -> String {
         String::from_utf8_lossy(&out.stderr)
     );
     String::from_utf8(out.stdout).expect("utf-8 output")
+}
+
+/// Per-sample fragment counts of a set of triangles.
+pub fn coverage(tris: &[[Vec2; 3]], w: u32, h: u32) -> Vec<u32> {
+    coverage_by(RasterMode::Exact, tris, w, h)
+}
+
+/// [`coverage`] with the rasterizer `mode`; every span must lie in the grid.
+pub fn coverage_by(mode: RasterMode, tris: &[[Vec2; 3]], w: u32, h: u32) -> Vec<u32> {
+    let mut counts = vec![0u32; (w * h) as usize];
+    let mut r = Rasterizer::new(mode, w, h);
+    for &t in tris {
+        r.fill(t, |s| {
+            assert!(
+                s.len >= 1 && s.x0 + s.len <= w && s.y < h,
+                "span outside the grid: {s:?}"
+            );
+            for x in s.x0..s.x0 + s.len {
+                counts[(s.y * w + x) as usize] += 1;
+            }
+        });
+    }
+    counts
 }

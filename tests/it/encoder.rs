@@ -220,8 +220,7 @@ fn bytes_per_frame_report() {
 
 #[test]
 fn render_records_an_asciicast_that_replays_to_the_frames() {
-    let dir = std::env::temp_dir().join(format!("cellrast-cast-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = crate::common::temp_dir("cast");
     let cast = dir.join("cube.cast");
     let text = crate::common::stdout_ok(&[
         "render",

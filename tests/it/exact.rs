@@ -2,32 +2,13 @@
 //! translation-invariant, silent on degenerate input.
 
 use cellrast::raster::exact::{self, snap};
-use cellrast::raster::{RasterMode, Rasterizer};
 use glam::{I64Vec2, Vec2};
 use proptest::prelude::*;
 
-use crate::common::cases;
+use crate::common::{cases, coverage};
 
 const W: u32 = 48;
 const H: u32 = 40;
-
-/// Per-sample fragment counts of a set of triangles.
-fn coverage(tris: &[[Vec2; 3]], w: u32, h: u32) -> Vec<u32> {
-    let mut counts = vec![0u32; (w * h) as usize];
-    let mut r = Rasterizer::new(RasterMode::Exact, w, h);
-    for &t in tris {
-        r.fill(t, |s| {
-            assert!(
-                s.len >= 1 && s.x0 + s.len <= w && s.y < h,
-                "span outside the grid: {s:?}"
-            );
-            for x in s.x0..s.x0 + s.len {
-                counts[(s.y * w + x) as usize] += 1;
-            }
-        });
-    }
-    counts
-}
 
 /// Exact orientation of sample centre (x, y) against a snapped edge a→b:
 /// the sign of (b − a) × (p − a) in fixed point, in i128.

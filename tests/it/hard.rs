@@ -5,13 +5,13 @@
 use cellrast::cells::blit::Blit;
 use cellrast::mesh::{Mesh, builtin};
 use cellrast::pipeline::{FrameInfo, RenderOptions, Renderer};
-use cellrast::raster::{RasterMode, Rasterizer};
+use cellrast::raster::RasterMode;
 use cellrast::scene::{Object, Scene};
 use cellrast::shade::Shading;
 use glam::{Vec2, Vec3};
 use proptest::prelude::*;
 
-use crate::common::{cases, run};
+use crate::common::{cases, coverage, run, temp};
 
 fn scene_of(n: usize) -> Scene {
     Scene {
@@ -31,12 +31,7 @@ fn scene_of(n: usize) -> Scene {
 fn sane(mesh: Mesh, rotate: [f32; 3]) -> Vec<FrameInfo> {
     let scene = scene_of(1);
     let mut infos = Vec::new();
-    for shading in [
-        Shading::Wireframe,
-        Shading::Flat,
-        Shading::Gouraud,
-        Shading::Phong,
-    ] {
+    for shading in Shading::ALL {
         for raster in [RasterMode::Exact, RasterMode::Scanline] {
             let opts = RenderOptions {
                 shading,
@@ -64,17 +59,6 @@ fn soup(points: &[[f32; 3]]) -> Mesh {
         triangles,
         ..Mesh::default()
     }
-}
-
-fn coverage(tris: &[[Vec2; 3]], w: u32, h: u32) -> Vec<u32> {
-    let mut c = vec![0u32; (w * h) as usize];
-    let mut r = Rasterizer::new(RasterMode::Exact, w, h);
-    for &t in tris {
-        r.fill(t, |s| {
-            (s.x0..s.x0 + s.len).for_each(|x| c[(s.y * w + x) as usize] += 1)
-        });
-    }
-    c
 }
 
 #[test]
@@ -191,10 +175,7 @@ fn hard_huge_overflowing_nan_and_infinite_coordinates() {
     nan_normals.smooth = true;
     sane(nan_normals, [0.0; 3]);
     // 1e39 overflows f32 in an OBJ: refused with the line, not rendered.
-    let dir = std::env::temp_dir().join(format!("cellrast-hard-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let obj = dir.join("overflow.obj");
-    std::fs::write(&obj, "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    let obj = temp("hard", "overflow.obj", "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n");
     let out = run(&["render", "--mesh", obj.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("overflow.obj:2"));
@@ -225,11 +206,7 @@ fn hard_scale_zero_and_non_finite_rotation_draw_nothing_without_nan() {
 }
 
 fn scene_file(name: &str, text: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("cellrast-hard-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.to_str().unwrap().to_string()
+    temp("hard", name, text).to_str().unwrap().to_string()
 }
 
 #[test]
@@ -418,9 +395,11 @@ fn hard_malformed_obj_files() {
     ] {
         rejected_with_its_place("--mesh", name, &text, line);
     }
-    let dir = std::env::temp_dir().join(format!("cellrast-hard-{}", std::process::id()));
-    let bin = dir.join("garbage.obj");
-    std::fs::write(&bin, [0xffu8, 0xfe, 0x00, 0x9c, b'\n', b'f', 0x80]).unwrap();
+    let bin = temp(
+        "hard",
+        "garbage.obj",
+        [0xffu8, 0xfe, 0x00, 0x9c, b'\n', b'f', 0x80],
+    );
     let out = run(&["render", "--mesh", bin.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("garbage.obj:1"));

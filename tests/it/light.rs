@@ -274,14 +274,11 @@ fn forcing_a_skipped_effect_changes_no_pixel() {
 
 #[test]
 fn zero_and_cancelling_normals_never_reach_a_sample_as_nan() {
-    let dir = std::env::temp_dir().join(format!("cellrast-normals-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let obj = dir.join("zero.obj");
-    std::fs::write(
-        &obj,
+    let obj = crate::common::temp(
+        "normals",
+        "zero.obj",
         "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nvn 0 0 0\nvn 0 0 5\nf 1//1 2//2 3//1\n",
-    )
-    .unwrap();
+    );
     for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
         let s = still(obj.to_str().unwrap());
         let (r, _) = frame(

@@ -18,11 +18,7 @@ fn stat(f: &serde_json::Value, k: &str) -> u64 {
 }
 
 fn temp(name: &str, contents: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("cellrast-it-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, contents).unwrap();
-    p
+    crate::common::temp("it", name, contents)
 }
 
 #[test]
@@ -286,7 +282,7 @@ fn scene_and_obj_errors_name_the_file_and_line() {
 
 #[test]
 fn an_obj_relative_to_its_scene_file_is_found() {
-    let dir = std::env::temp_dir().join(format!("cellrast-rel-{}", std::process::id()));
+    let dir = crate::common::temp_dir("rel");
     std::fs::create_dir_all(dir.join("models")).unwrap();
     std::fs::write(
         dir.join("models/tri.obj"),
@@ -322,13 +318,14 @@ fn a_reused_renderer_draws_each_frame_as_a_fresh_one_would() {
         }],
         ..Scene::default()
     };
+    // The mesh is the same in every frame.
+    let meshes = scene(0.0).load_meshes().unwrap();
     for (blit, aa) in [(Blit::Half, 1), (Blit::Ramp, 2), (Blit::Braille, 1)] {
         let mut reused = None;
         let mut drawn = 0;
         for i in 0..12 {
             let t = i as f32 * 0.25;
             let s = scene(t);
-            let meshes = s.load_meshes().unwrap();
             let opts = RenderOptions {
                 blit,
                 aa,

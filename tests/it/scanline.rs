@@ -1,24 +1,13 @@
 //! The scanline fill: covers the interior, stays inside the grid.
 
-use cellrast::raster::{RasterMode, Rasterizer};
+use cellrast::raster::RasterMode;
 use glam::Vec2;
 use proptest::prelude::*;
 
-use crate::common::cases;
+use crate::common::{cases, coverage_by};
 
 fn counts(t: [Vec2; 3], w: u32, h: u32) -> Vec<u32> {
-    let mut c = vec![0u32; (w * h) as usize];
-    let mut r = Rasterizer::new(RasterMode::Scanline, w, h);
-    r.fill(t, |s| {
-        assert!(
-            s.len >= 1 && s.x0 + s.len <= w && s.y < h,
-            "span outside the grid: {s:?}"
-        );
-        for x in s.x0..s.x0 + s.len {
-            c[(s.y * w + x) as usize] += 1;
-        }
-    });
-    c
+    coverage_by(RasterMode::Scanline, &[t], w, h)
 }
 
 /// Distance from p to the line through a and b, signed inward.
