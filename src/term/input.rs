@@ -8,12 +8,18 @@
 //! [`KeyParser`] — pure, tested without a terminal — turns bytes into keys:
 //! printable characters, Ctrl-C, Esc, and the arrow keys in both cursor
 //! modes (`ESC [ A` and `ESC O A`). Other escape sequences are skipped. A
-//! lone `ESC` at the end of a read is held until the next wait times out,
-//! so an arrow split across two reads is still an arrow.
+//! lone `ESC` at the end of a read is held until a wait times out at
+//! least [`ESC_WAIT`] after it arrived, so an arrow split across two reads
+//! is still an arrow — even when the next poll, as the frame loop's does,
+//! has a zero timeout.
 
 use std::io::Read;
 use std::os::fd::AsFd;
-use std::time::Duration;
+use std::time::{Duration, Instant};
+
+/// How long a lone `ESC` waits for the rest of a sequence before it is
+/// the Esc key (Neovim's `ttimeoutlen` default).
+pub const ESC_WAIT: Duration = Duration::from_millis(50);
 
 use super::state::Key;
 
@@ -30,11 +36,21 @@ pub enum Input {
 #[derive(Clone, Debug, Default)]
 pub struct KeyParser {
     pending: Vec<u8>,
+    /// When the bytes now pending started to wait.
+    since: Option<Instant>,
 }
 
 impl KeyParser {
-    /// Parse `bytes` (after anything pending) into `out`.
-    pub fn feed(&mut self, bytes: &[u8], out: &mut Vec<Key>) {
+    /// Parse `bytes`, read at `now`, (after anything pending) into `out`.
+    pub fn feed(&mut self, bytes: &[u8], now: Instant, out: &mut Vec<Key>) {
+        self.feed_bytes(bytes, out);
+        self.since = match self.pending.is_empty() {
+            true => None,
+            false => Some(self.since.unwrap_or(now)),
+        };
+    }
+
+    fn feed_bytes(&mut self, bytes: &[u8], out: &mut Vec<Key>) {
         self.pending.extend_from_slice(bytes);
         let buf = std::mem::take(&mut self.pending);
         let mut i = 0;
@@ -102,12 +118,19 @@ impl KeyParser {
         }
     }
 
-    /// A wait timed out: a held lone `ESC` was the Esc key.
-    pub fn timeout(&mut self, out: &mut Vec<Key>) {
+    /// A wait timed out at `now`: what is pending and has waited
+    /// [`ESC_WAIT`] is final — a held lone `ESC` was the Esc key, any
+    /// other unfinished sequence is dropped. Sooner, it keeps waiting.
+    pub fn timeout(&mut self, now: Instant, out: &mut Vec<Key>) {
+        let Some(since) = self.since else { return };
+        if now.saturating_duration_since(since) < ESC_WAIT {
+            return;
+        }
         if self.pending == [0x1b] {
             out.push(Key::Esc);
         }
         self.pending.clear();
+        self.since = None;
     }
 }
 
@@ -134,7 +157,7 @@ impl Reader {
             Err(e) => return Err(e.into()),
         };
         if ready == 0 {
-            self.parser.timeout(&mut keys);
+            self.parser.timeout(Instant::now(), &mut keys);
             return Ok(Input::Keys(keys));
         }
         let flags = fds[0].revents();
@@ -151,7 +174,7 @@ impl Reader {
         if n == 0 {
             return Ok(Input::Closed);
         }
-        self.parser.feed(&buf[..n], &mut keys);
+        self.parser.feed(&buf[..n], Instant::now(), &mut keys);
         Ok(Input::Keys(keys))
     }
 }
@@ -163,11 +186,63 @@ mod tests {
     fn keys(chunks: &[&[u8]]) -> Vec<Key> {
         let mut p = KeyParser::default();
         let mut out = Vec::new();
+        let t0 = Instant::now();
         for c in chunks {
-            p.feed(c, &mut out);
+            p.feed(c, t0, &mut out);
         }
-        p.timeout(&mut out);
+        p.timeout(t0 + ESC_WAIT, &mut out);
         out
+    }
+
+    /// Reads and timeouts at the given milliseconds after a start.
+    enum At<'a> {
+        Read(u64, &'a [u8]),
+        Timeout(u64),
+    }
+
+    fn timed(events: &[At]) -> Vec<Key> {
+        let (mut p, mut out, t0) = (KeyParser::default(), Vec::new(), Instant::now());
+        let at = |ms: u64| t0 + Duration::from_millis(ms);
+        for e in events {
+            match *e {
+                At::Read(ms, b) => p.feed(b, at(ms), &mut out),
+                At::Timeout(ms) => p.timeout(at(ms), &mut out),
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn an_arrow_split_across_a_zero_timeout_poll_is_not_esc() {
+        use At::*;
+        // The frame loop polls with a zero timeout between reads: the
+        // ESC that ended one read must survive it.
+        assert_eq!(
+            timed(&[Read(0, b"\x1b"), Timeout(0), Timeout(3), Read(4, b"[D")]),
+            [Key::Left]
+        );
+        // Long enough alone, it is the Esc key, once.
+        assert_eq!(
+            timed(&[Read(0, b"\x1b"), Timeout(10), Timeout(50), Timeout(90)]),
+            [Key::Esc]
+        );
+        // The wait counts from the ESC, not from a later part of the
+        // sequence: at 60 ms the unfinished one is dropped.
+        assert_eq!(
+            timed(&[Read(0, b"\x1b"), Read(30, b"["), Timeout(60), Read(61, b"A")]),
+            [Key::Char('A')]
+        );
+        // After an Esc, a new ESC waits afresh.
+        assert_eq!(
+            timed(&[
+                Read(0, b"\x1b"),
+                Timeout(60),
+                Read(100, b"\x1b"),
+                Timeout(101),
+                Read(102, b"OA")
+            ]),
+            [Key::Esc, Key::Up]
+        );
     }
 
     #[test]

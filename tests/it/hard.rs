@@ -150,8 +150,37 @@ fn hard_a_1000_gon_from_obj() {
     s.push('\n');
     let m = cellrast::mesh::obj::parse(&s, std::path::Path::new("gon.obj")).unwrap();
     assert_eq!(m.triangles.len(), 998);
-    for info in sane(m, [0.0; 3]) {
-        assert!(info.stats.drawn > 0 || info.stats.samples_shaded == 0);
+    // `sane` renders wireframe, flat, Gouraud, Phong, each exact then
+    // scanline. The disc faces the camera: every filled mode draws it, the
+    // exact rasterizer the same samples whatever the shading, the
+    // scanline one at least as many (it writes shared edges twice).
+    let infos = sane(m, [0.0; 3]);
+    let shaded: Vec<u64> = infos.iter().map(|i| i.stats.samples_shaded).collect();
+    let (exact, scan) = (shaded[2], shaded[3]);
+    assert!(exact > 0, "the disc drew nothing: {shaded:?}");
+    assert!(scan >= exact, "{shaded:?}");
+    assert_eq!(shaded[2..], [exact, scan, exact, scan, exact, scan], "{shaded:?}");
+    assert!(infos.iter().all(|i| i.stats.drawn + i.stats.culled == 998));
+
+    // The same fan in 2D, big: its 998 slivers cover every sample centre
+    // of the disc exactly once — none twice, none missed — and nothing
+    // outside it (the polygon lies within 1e-4 samples of the circle).
+    let (c, r) = (Vec2::new(40.0, 40.0), 30.0f32);
+    let p = |k: usize| {
+        let a = k as f32 * std::f32::consts::TAU / 1000.0;
+        c + r * Vec2::new(a.cos(), a.sin())
+    };
+    let tris: Vec<[Vec2; 3]> = (1..999).map(|k| [p(0), p(k), p(k + 1)]).collect();
+    let counts = coverage(&tris, 80, 80);
+    for (i, &n) in counts.iter().enumerate() {
+        let centre = Vec2::new((i % 80) as f32 + 0.5, (i / 80) as f32 + 0.5);
+        let d = centre.distance(c);
+        assert!(n <= 1, "sample {centre} covered {n} times");
+        if d < r - 0.01 {
+            assert_eq!(n, 1, "sample {centre} inside the disc missed");
+        } else if d > r + 0.01 {
+            assert_eq!(n, 0, "sample {centre} outside the disc covered");
+        }
     }
 }
 

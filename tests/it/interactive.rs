@@ -142,16 +142,34 @@ fn a_terminal_that_goes_away_ends_the_session() {
             }
         }
     };
+    // It must be up and drawing before the hang-up, or the test below
+    // would pass on a cellrast that never ran.
+    while !String::from_utf8_lossy(&seen).contains("\x1b[?1049h") {
+        let n = out.read(&mut buf).unwrap();
+        assert!(
+            n > 0,
+            "cellrast ended before it drew: {:?}",
+            String::from_utf8_lossy(&seen)
+        );
+        seen.extend_from_slice(&buf[..n]);
+    }
+    // Keep draining the pty so its output never blocks cellrast.
+    let drain = std::thread::spawn(move || while out.read(&mut buf).is_ok_and(|n| n > 0) {});
     std::thread::sleep(Duration::from_millis(800));
-    child.kill().unwrap();
-    let _ = child.wait();
-    drop(out);
     let alive = || {
         std::path::Path::new(&format!("/proc/{pid}")).exists()
             && !std::fs::read_to_string(format!("/proc/{pid}/stat"))
                 .unwrap_or_default()
                 .contains(") Z")
     };
+    let comm = std::fs::read_to_string(format!("/proc/{pid}/comm")).unwrap_or_default();
+    assert!(
+        alive() && comm.trim() == "cellrast",
+        "cellrast (pid {pid}) was not running before the hang-up: {comm:?}"
+    );
+    child.kill().unwrap();
+    let _ = child.wait();
+    let _ = drain.join();
     for _ in 0..50 {
         if !alive() {
             return;
