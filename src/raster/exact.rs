@@ -274,58 +274,89 @@ fn fill_with(
     let Some(t) = Setup::new(p) else {
         return false;
     };
-    let Some((x_lo, x_hi, y_lo, y_hi)) = sample_box(p, width, height) else {
+    let Some(b) = sample_box(p, width, height) else {
         return true;
     };
-    let edges = &t.edges;
+    match b.1 - b.0 < narrow_below {
+        true => narrow_rows(&t, b, &mut span),
+        false => divided_rows(&t, b, &mut span),
+    }
+    true
+}
+
+/// The three edge values after `m` steps of `d`.
+#[inline(always)]
+fn step3(e: [i64; 3], d: [i64; 3], m: i64) -> [i64; 3] {
+    [e[0] + d[0] * m, e[1] + d[1] * m, e[2] + d[2] * m]
+}
+
+/// The rows of a narrow box, each sample tested directly. Edge values
+/// (bias included) are stepped by exact integer additions — one per
+/// column scanned, one per row — from one evaluation at the box's first
+/// sample; the covered samples of a row are contiguous (the triangle is
+/// convex), so a row is scanned from its left end to the first covered
+/// sample and from its right end to the last.
+#[inline(always)]
+fn narrow_rows(t: &Setup, (x_lo, x_hi, y_lo, y_hi): (i64, i64, i64, i64), span: &mut impl FnMut(&Span)) {
     let inv_area = t.inv_area();
     let dbary = t.dweights(inv_area);
-    let narrow = x_hi - x_lo < narrow_below;
-    // Each edge's change per column, for the narrow rows' direct tests.
-    let step = edges.map(|e| e.ax * ONE);
+    let edges = &t.edges;
+    let (dx, dy) = (edges.map(|e| e.ax * ONE), edges.map(|e| e.by * ONE));
+    let n = x_hi - x_lo;
+    let (x0c, y0c) = (x_lo * ONE + HALF, y_lo * ONE + HALF);
+    let mut row = edges.map(|e| e.value(x0c, y0c) + e.bias);
+    // All three edge values ≥ 0 ⟺ their OR has no sign bit.
+    let inside = |e: [i64; 3]| (e[0] | e[1] | e[2]) >= 0;
+    for y in y_lo..=y_hi {
+        let e0 = row;
+        row = step3(row, dy, 1);
+        let (mut e, mut first) = (e0, None);
+        for k in 0..=n {
+            if inside(e) {
+                first = Some(k);
+                break;
+            }
+            e = step3(e, dx, 1);
+        }
+        let Some(first) = first else { continue };
+        let (mut back, mut last) = (step3(e0, dx, n), first);
+        for k in (first..=n).rev() {
+            if inside(back) {
+                last = k;
+                break;
+            }
+            back = step3(back, dx, -1);
+        }
+        // The weights at the first covered sample: its edge values
+        // without the bias, as `Setup::weights` evaluates them.
+        let w = [0, 1, 2].map(|i| ((e[i] - edges[i].bias) as f64 * inv_area) as f32);
+        span(&Span {
+            y: y as u32,
+            x0: (x_lo + first) as u32,
+            len: (last - first + 1) as u32,
+            bary: t.in_caller_order(w),
+            dbary,
+        });
+    }
+}
+
+/// The rows of a wide box, each bounded by one exact division per edge.
+#[inline(always)]
+fn divided_rows(t: &Setup, (x_lo, x_hi, y_lo, y_hi): (i64, i64, i64, i64), span: &mut impl FnMut(&Span)) {
+    let inv_area = t.inv_area();
+    let dbary = t.dweights(inv_area);
     for y in y_lo..=y_hi {
         let yc = y * ONE + HALF;
         let (mut lo, mut hi) = (x_lo, x_hi);
-        if narrow {
-            // The covered samples of a row are contiguous (the triangle
-            // is convex): find the first and last by direct tests.
-            let x0c = x_lo * ONE + HALF;
-            let e0 = edges.map(|e| e.value(x0c, yc) + e.bias);
-            // All three edge values ≥ 0 ⟺ their OR has no sign bit: one
-            // test per sample, the values stepped by additions.
-            let inside = |e: [i64; 3]| (e[0] | e[1] | e[2]) >= 0;
-            let add = |e: [i64; 3], m: i64| [e[0] + step[0] * m, e[1] + step[1] * m, e[2] + step[2] * m];
-            let n = x_hi - x_lo;
-            let (mut e, mut first) = (e0, None);
-            for k in 0..=n {
-                if inside(e) {
-                    first = Some(k);
-                    break;
+        for e in &t.edges {
+            match e.columns(yc) {
+                Some((a, b)) => {
+                    lo = lo.max(a);
+                    hi = hi.min(b);
                 }
-                e = add(e, 1);
-            }
-            let Some(first) = first else { continue };
-            let (mut e, mut last) = (add(e0, n), first);
-            for k in (first..=n).rev() {
-                if inside(e) {
-                    last = k;
+                None => {
+                    hi = lo - 1;
                     break;
-                }
-                e = add(e, -1);
-            }
-            lo = x_lo + first;
-            hi = x_lo + last;
-        } else {
-            for e in edges {
-                match e.columns(yc) {
-                    Some((a, b)) => {
-                        lo = lo.max(a);
-                        hi = hi.min(b);
-                    }
-                    None => {
-                        hi = lo - 1;
-                        break;
-                    }
                 }
             }
         }
@@ -340,7 +371,6 @@ fn fill_with(
             dbary,
         });
     }
-    true
 }
 
 /// The 2D cross product `a.x·b.y − a.y·b.x`: twice the signed area of the
@@ -367,8 +397,21 @@ mod tests {
     }
 
     fn spans(p: [I64Vec2; 3], narrow_below: i64) -> Vec<(u32, u32, u32)> {
+        spans_weighed(p, narrow_below)
+            .into_iter()
+            .map(|(s, _)| s)
+            .collect()
+    }
+
+    /// Spans with the bits of their weights and weight steps.
+    #[allow(clippy::type_complexity)]
+    fn spans_weighed(p: [I64Vec2; 3], narrow_below: i64) -> Vec<((u32, u32, u32), [u32; 6])> {
         let mut v = Vec::new();
-        fill_with(p, 40, 30, narrow_below, |s| v.push((s.y, s.x0, s.len)));
+        fill_with(p, 40, 30, narrow_below, |s| {
+            let (b, d) = (s.bary.to_array(), s.dbary.to_array());
+            let bits = [b[0], b[1], b[2], d[0], d[1], d[2]].map(f32::to_bits);
+            v.push(((s.y, s.x0, s.len), bits));
+        });
         v
     }
 
@@ -417,7 +460,8 @@ mod tests {
             let size = [4, 16, 64, 2400][next(4) as usize];
             let base = I64Vec2::new(next(48 * 256) - 1024, next(38 * 256) - 1024);
             let p = [0, 1, 2].map(|_| base + I64Vec2::new(next(size * 64), next(size * 64)));
-            assert_eq!(spans(p, 0), spans(p, i64::MAX), "{p:?}");
+            // The same samples, weighed bit for bit the same.
+            assert_eq!(spans_weighed(p, 0), spans_weighed(p, i64::MAX), "{p:?}");
         }
     }
 }
