@@ -39,7 +39,7 @@ use crate::mesh::Mesh;
 use crate::plan::{Force, Plan};
 use crate::raster::{RasterMode, Rasterizer, Span, exact};
 use crate::scene::{Object, Scene};
-use crate::shade::{Lighting, LightingSimd, Shading, Terms};
+use crate::shade::{Lighting, Shading, Terms};
 use crate::target::{Rect, Target};
 use fragment::{Counters, Projected};
 pub use overlay::CulledView;
@@ -247,18 +247,20 @@ impl Renderer {
                 Mat3::ZERO
             };
             let world = PhongSpace::world(scene, &view, &lighting);
+            let object = PhongSpace::object(&world, model);
             let ctx = TriContext {
                 scene,
                 view: &view,
                 plan: &plan,
                 lighting: &lighting,
-                k: LightingSimd::from(&lighting),
                 opts,
                 mesh,
                 model,
                 vp,
                 nmat,
-                object: PhongSpace::object(&world, model),
+                world_const: world.constants(&lighting, &plan),
+                object_const: object.map(|o| o.constants(&lighting, &plan)),
+                object,
                 world,
             };
             if opts.shading == Shading::Gouraud {
@@ -382,13 +384,17 @@ impl Renderer {
     ) {
         let codes = tri.map(|i| self.snapped[i as usize].code);
         let code = codes[0] | codes[1] | codes[2];
-        if let (0, Shading::Phong, CulledView::Hidden, Some(object)) =
-            (code, ctx.opts.shading, ctx.opts.culled, &ctx.object)
-        {
+        if let (0, Shading::Phong, CulledView::Hidden, Some(object), Some(c)) = (
+            code,
+            ctx.opts.shading,
+            ctx.opts.culled,
+            &ctx.object,
+            &ctx.object_const,
+        ) {
             // Visible (the pretest culled on the snapped area) and inside
             // the clip volume: shade in the object's frame.
             stats.drawn += 1;
-            self.phong_object(ctx, object, tri, single, counters);
+            self.phong_object(ctx, object, c, tri, single, counters);
             return;
         }
         // Clip coordinates are read only by the clipper and the overlays.

@@ -329,23 +329,16 @@ pub mod geometry {
     }
 }
 
-/// Per-sample Phong: `DIFFUSE`/`SPECULAR` select the terms compiled in,
-/// `SMOOTH` whether normals are interpolated, `GEOM` (a [`geometry`]
-/// constant) the per-sample geometry; anything off is skipped entirely.
-pub struct Phong<'a, const DIFFUSE: bool, const SPECULAR: bool, const SMOOTH: bool, const GEOM: u8> {
+/// What a [`Phong`] shader reads that is constant over an object, in the
+/// frame its triangles are lit in (world space, or the object's rigid
+/// frame): built once per object, so a triangle's shader is its corners
+/// and a reference to this.
+#[derive(Clone, Copy, Debug)]
+pub struct PhongConst<'a> {
     /// Material and light constants.
     pub lighting: &'a Lighting,
-    /// The same, as SIMD vectors held by value.
+    /// The same, as SIMD vectors.
     pub k: LightingSimd,
-    /// `N·L` and `R` of the face normal and the constant L: what a flat
-    /// normal under a constant L needs, computed once per triangle.
-    pub flat: Facing,
-    /// Corner normals (unit or zero).
-    pub normals: [Vec3A; 3],
-    /// The face normal (unit), used where interpolation gives zero.
-    pub face: Vec3A,
-    /// Corner world positions.
-    pub world: [Vec3A; 3],
     /// The light's position (point light).
     pub light_pos: Vec3A,
     /// The eye's position (perspective).
@@ -369,18 +362,38 @@ pub struct Phong<'a, const DIFFUSE: bool, const SPECULAR: bool, const SMOOTH: bo
     pub per_sample_att: bool,
 }
 
+/// Per-sample Phong: `DIFFUSE`/`SPECULAR` select the terms compiled in,
+/// `SMOOTH` whether normals are interpolated, `GEOM` (a [`geometry`]
+/// constant) the per-sample geometry; anything off is skipped entirely.
+pub struct Phong<'a, const DIFFUSE: bool, const SPECULAR: bool, const SMOOTH: bool, const GEOM: u8> {
+    /// The object's constants.
+    pub c: &'a PhongConst<'a>,
+    /// Their material and light, held by value: the sample loop reads
+    /// them for every sample.
+    pub k: LightingSimd,
+    /// `N·L` and `R` of the face normal and the constant L: what a flat
+    /// normal under a constant L needs, computed once per triangle.
+    pub flat: Facing,
+    /// Corner normals (unit or zero).
+    pub normals: [Vec3A; 3],
+    /// The face normal (unit), used where interpolation gives zero.
+    pub face: Vec3A,
+    /// Corner world positions.
+    pub world: [Vec3A; 3],
+}
+
 impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'_, D, S, SMOOTH, G> {
     #[inline(always)]
     fn l_per_sample(&self) -> bool {
-        G == geometry::ANY && self.per_sample_l
+        G == geometry::ANY && self.c.per_sample_l
     }
     #[inline(always)]
     fn v_per_sample(&self) -> bool {
-        G == geometry::VIEW || (G == geometry::ANY && self.per_sample_v)
+        G == geometry::VIEW || (G == geometry::ANY && self.c.per_sample_v)
     }
     #[inline(always)]
     fn att_per_sample(&self) -> bool {
-        G == geometry::ANY && self.per_sample_att
+        G == geometry::ANY && self.c.per_sample_att
     }
     #[inline(always)]
     fn needs_world(&self) -> bool {
@@ -443,24 +456,25 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> SampleShader
         } else {
             Vec3A::ZERO
         };
-        let to_light = self.light_pos - p;
+        let to_light = self.c.light_pos - p;
         let l = if self.l_per_sample() {
-            self.light_dir.unwrap_or(to_light).try_normalize().unwrap_or(n)
+            self.c.light_dir.unwrap_or(to_light).try_normalize().unwrap_or(n)
         } else {
-            self.l
+            self.c.l
         };
         let v = if self.v_per_sample() {
-            self.view_dir
-                .unwrap_or(self.eye_pos - p)
+            self.c
+                .view_dir
+                .unwrap_or(self.c.eye_pos - p)
                 .try_normalize()
                 .unwrap_or(n)
         } else {
-            self.v
+            self.c.v
         };
         let f_att = if self.att_per_sample() {
-            self.lighting.attenuation_at(to_light.length())
+            self.c.lighting.attenuation_at(to_light.length())
         } else {
-            self.f_att
+            self.c.f_att
         };
         let facing = if !SMOOTH && !self.l_per_sample() {
             self.flat

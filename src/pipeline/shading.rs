@@ -11,7 +11,7 @@
 use glam::{I64Vec2, Mat3, Mat4, Vec3, Vec3A, Vec4};
 
 use super::fragment::{
-    Counters, Flat, Gouraud, Phong, Projected, SampleShader, geometry, write_one, write_spans,
+    Counters, Flat, Gouraud, Phong, PhongConst, Projected, SampleShader, geometry, write_one, write_spans,
 };
 use super::{RenderOptions, Renderer};
 use crate::camera::{Eye, View};
@@ -103,7 +103,14 @@ impl Renderer {
             world: tri.c.map(|v| v.world),
         };
         self.phong_in(
-            ctx, &ctx.world, &corners, tri.proj, tri.fixed, tri.single, depth, counters,
+            ctx,
+            &ctx.world_const,
+            &corners,
+            tri.proj,
+            tri.fixed,
+            tri.single,
+            depth,
+            counters,
         );
     }
 
@@ -113,6 +120,7 @@ impl Renderer {
         &mut self,
         ctx: &TriContext,
         object: &PhongSpace,
+        c: &PhongConst,
         tri: [u32; 3],
         single: Option<Span>,
         counters: &mut Counters,
@@ -136,14 +144,14 @@ impl Renderer {
         });
         let corners = Corners { normals, face, world };
         let depth = ctx.plan.depth_test;
-        self.phong_in(ctx, object, &corners, proj, Some(fixed), single, depth, counters);
+        self.phong_in(ctx, c, &corners, proj, Some(fixed), single, depth, counters);
     }
 
     #[allow(clippy::too_many_arguments)]
     fn phong_in(
         &mut self,
         ctx: &TriContext,
-        space: &PhongSpace,
+        space: &PhongConst,
         corners: &Corners,
         proj: [Projected; 3],
         fixed: Option<[I64Vec2; 3]>,
@@ -167,22 +175,12 @@ impl Renderer {
             }};
             ($d:literal, $s:literal, $m:literal, $g:block) => {{
                 let shader = Phong::<$d, $s, $m, $g> {
-                    lighting: ctx.lighting,
-                    k: ctx.k,
-                    flat: Facing::new(corners.face.into(), space.l.into()),
+                    c: space,
+                    k: space.k,
+                    flat: Facing::new(corners.face.into(), space.l),
                     normals: corners.normals.map(Vec3A::from),
                     face: corners.face.into(),
                     world: corners.world.map(Vec3A::from),
-                    light_pos: space.light_pos.into(),
-                    eye_pos: space.eye_pos.into(),
-                    l: space.l.into(),
-                    v: space.v.into(),
-                    light_dir: space.light_dir.map(Vec3A::from),
-                    view_dir: space.view_dir.map(Vec3A::from),
-                    f_att: space.f_att,
-                    per_sample_l: plan.per_sample_light_dir,
-                    per_sample_v: plan.per_sample_view_dir,
-                    per_sample_att: plan.attenuation,
                 };
                 self.fill(proj, fixed, single, &shader, depth, counters)
             }};
@@ -262,6 +260,24 @@ impl PhongSpace {
         }
     }
 
+    /// What the Phong shaders of an object lit in this frame read.
+    pub(super) fn constants<'a>(&self, lighting: &'a Lighting, plan: &Plan) -> PhongConst<'a> {
+        PhongConst {
+            lighting,
+            k: LightingSimd::from(lighting),
+            light_pos: self.light_pos.into(),
+            eye_pos: self.eye_pos.into(),
+            l: self.l.into(),
+            v: self.v.into(),
+            light_dir: self.light_dir.map(Vec3A::from),
+            view_dir: self.view_dir.map(Vec3A::from),
+            f_att: self.f_att,
+            per_sample_l: plan.per_sample_light_dir,
+            per_sample_v: plan.per_sample_view_dir,
+            per_sample_att: plan.attenuation,
+        }
+    }
+
     /// The constants in the rigid frame of an object with this model
     /// matrix, or `None` unless the model is a similarity (rotation,
     /// uniform scale, translation — all a scene can express), where
@@ -317,8 +333,6 @@ pub(super) struct TriContext<'a> {
     pub(super) view: &'a View,
     pub(super) plan: &'a Plan,
     pub(super) lighting: &'a Lighting,
-    /// The same, as the shaders' SIMD constants (built once per object).
-    pub(super) k: LightingSimd,
     pub(super) opts: &'a RenderOptions,
     pub(super) mesh: &'a Mesh,
     pub(super) model: Mat4,
@@ -329,6 +343,10 @@ pub(super) struct TriContext<'a> {
     pub(super) world: PhongSpace,
     /// Phong constants in the object's rigid frame, when it has one.
     pub(super) object: Option<PhongSpace>,
+    /// What the shaders read of `world`, built once per object.
+    pub(super) world_const: PhongConst<'a>,
+    /// What they read of `object`.
+    pub(super) object_const: Option<PhongConst<'a>>,
 }
 
 impl TriContext<'_> {
