@@ -61,6 +61,26 @@ pub fn snap_lanes(c: Vec4) -> Vec4 {
     r + Vec4::select(up, Vec4::ONE.copysign(t), Vec4::ZERO)
 }
 
+/// The integers held by four integer-valued lanes within ±2²⁹ (what
+/// [`snap_lanes`] gives inside the guard band). Under 2²² in magnitude —
+/// 16,384 samples, which on a grid under about 1,000 samples wide covers
+/// the whole guard band — adding
+/// 1.5·2²³ puts each in the binade where one unit is one ulp, so its bits
+/// less those of 1.5·2²³ are the integer: one add and one subtract for
+/// four lanes, where `as i32` costs six instructions per lane (saturation
+/// and NaN checks). Anything larger is converted lane by lane, exactly.
+#[must_use]
+#[inline]
+pub fn lane_ints(v: Vec4) -> [i32; 4] {
+    const M: f32 = 12_582_912.0; // 1.5·2²³
+    if v.abs().cmplt(Vec4::splat(4_194_304.0)).all() {
+        let bits = (v + Vec4::splat(M)).to_array().map(f32::to_bits);
+        bits.map(|b| b.wrapping_sub(M.to_bits()) as i32)
+    } else {
+        v.to_array().map(|x| x as i32)
+    }
+}
+
 /// The clip-space position of `p` under `m`, exactly as the vertex stage
 /// computes it.
 #[must_use]
@@ -163,11 +183,11 @@ fn four(m: &Mat4, p: [Vec3; 4], (w, h): (f32, f32), s: &mut [Snapped], q: &mut [
         }
     }
     let cols = Mat4::from_cols(sx, sy, sz, inv_w).transpose();
+    let (ix, iy) = (lane_ints(fx), lane_ints(fy));
     for k in 0..4 {
-        // Integer-valued and within ±2²⁹: the conversion is exact.
         s[k] = Snapped {
-            x: fx[k] as i32,
-            y: fy[k] as i32,
+            x: ix[k],
+            y: iy[k],
             code: codes[k],
         };
         let c = cols.col(k);
@@ -196,6 +216,32 @@ fn reference(m: &Mat4, p: Vec3, (w, h): (f32, f32)) -> (Snapped, Option<Projecte
         code,
     };
     (s, Some(q))
+}
+
+#[cfg(test)]
+mod lane_int_tests {
+    use super::*;
+
+    #[test]
+    fn lane_integers_are_the_conversions_at_every_magnitude() {
+        // Both sides of each power of two up to 2²⁹, both signs, and the
+        // switch between the two methods at 2²².
+        let mut vals = vec![0.0f32, -0.0, 1.0, -1.0];
+        for e in 0..=29 {
+            let p = (1u32 << e) as f32;
+            for v in [p - 1.0, p, p + 1.0] {
+                vals.extend([v, -v]);
+            }
+        }
+        for chunk in vals.chunks(4) {
+            let mut a = [0.0f32; 4];
+            a[..chunk.len()].copy_from_slice(chunk);
+            assert_eq!(lane_ints(Vec4::from_array(a)), a.map(|x| x as i32), "{a:?}");
+        }
+        // All four under the bound, one over: the fallback keeps all exact.
+        let a = [5.0, -7.0, 4_194_304.0, 3.0];
+        assert_eq!(lane_ints(Vec4::from_array(a)), [5, -7, 4_194_304, 3]);
+    }
 }
 
 #[cfg(test)]

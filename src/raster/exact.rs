@@ -14,11 +14,11 @@
 //! first and last sample with `E ≥ 0`) rather than by testing every sample
 //! of the bounding box; in a box under 8 samples wide, where a division
 //! costs more than a few tests, the row is scanned from both ends with
-//! exact stepped edge values instead. Nothing is accumulated from row to
-//! row, so no error can creep in along a tall triangle. Cost: setup plus
-//! three divisions (or a few edge tests) per row, then one callback per
-//! row. [`candidates`] settles triangles with at most one candidate sample
-//! before any of that.
+//! edge values stepped from one evaluation at the box's corner. Steps are
+//! integer additions, exact, so nothing drifts along a tall triangle.
+//! Cost: setup plus three divisions (or a few additions and tests) per
+//! row, then one callback per row. [`candidates`] settles triangles with
+//! at most one candidate sample before any of that.
 //!
 //! Range: coordinates must be finite and within ±[`MAX_COORD`] samples
 //! (the pipeline's guard band guarantees it). Then fixed-point coordinates
