@@ -116,9 +116,9 @@ impl EucMesh {
     fn from_cellrast(m: &Mesh) -> Self {
         if m.smooth {
             return EucMesh {
-                positions: m.positions.clone(),
+                positions: m.positions().to_vec(),
                 normals: m.normals.clone(),
-                indices: m.triangles.iter().flatten().copied().collect(),
+                indices: m.triangles().iter().flatten().copied().collect(),
             };
         }
         let mut out = EucMesh {
@@ -126,11 +126,11 @@ impl EucMesh {
             normals: Vec::with_capacity(3 * m.len()),
             indices: Vec::with_capacity(3 * m.len()),
         };
-        for &t in &m.triangles {
+        for &t in m.triangles() {
             let n = m.face_normal(t).normalize_or_zero();
             for i in t {
                 out.indices.push(out.positions.len() as u32);
-                out.positions.push(m.positions[i as usize]);
+                out.positions.push(m.positions()[i as usize]);
                 out.normals.push(n);
             }
         }

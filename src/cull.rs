@@ -20,6 +20,8 @@
 //! computations disagreed. Triangles that cross a clip plane
 //! (where the projected area means nothing) use [`visible`].
 
+pub mod cluster;
+
 use glam::{I64Vec2, Vec3};
 
 use crate::camera::Eye;
@@ -68,10 +70,10 @@ mod tests {
             Vec2::new((c.x / c.w + 1.0) * 40.0, (1.0 - c.y / c.w) * 12.0)
         };
         let cube = crate::mesh::builtin::cube();
-        for &t in &cube.triangles {
+        for &t in cube.triangles() {
             for rot in [0.3f32, 1.1, 2.5] {
                 let m = glam::Mat3::from_rotation_y(rot) * glam::Mat3::from_rotation_x(rot * 0.7);
-                let p = t.map(|i| m * cube.positions[i as usize]);
+                let p = t.map(|i| m * cube.positions()[i as usize]);
                 let n = (p[1] - p[0]).cross(p[2] - p[0]);
                 let world = visible(Eye::At(Vec3::new(0.0, 0.0, 6.0)), n, p[0]);
                 assert_eq!(

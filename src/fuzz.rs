@@ -41,11 +41,14 @@ pub fn obj(data: &[u8]) {
     if let Ok(text) = std::str::from_utf8(data)
         && let Ok(m) = crate::mesh::obj::parse(text, Path::new("fuzz.obj"))
     {
-        let n = m.positions.len() as u32;
-        assert!(m.triangles.iter().flatten().all(|&i| i < n), "index out of range");
-        assert_eq!(m.normals.len(), m.positions.len());
+        let n = m.positions().len() as u32;
+        assert!(
+            m.triangles().iter().flatten().all(|&i| i < n),
+            "index out of range"
+        );
+        assert_eq!(m.normals.len(), m.positions().len());
         assert!(m.normals.iter().all(|v| v.is_finite()));
-        assert!(m.positions.iter().all(|v| v.is_finite()));
+        assert!(m.positions().iter().all(|v| v.is_finite()));
     }
 }
 
@@ -118,20 +121,19 @@ pub fn pipeline(data: &[u8]) {
     scene.objects[0].material.shininess = at(12);
     // The rest: triangles of three positions and three normals each.
     let body = &f[16..];
-    let mut mesh = Mesh {
-        smooth: flags & 4 != 0,
-        ..Mesh::default()
-    };
+    let (mut positions, mut normals, mut triangles) = (Vec::new(), Vec::new(), Vec::new());
     for tri in body.chunks_exact(18).take(64) {
-        let base = mesh.positions.len() as u32;
+        let base = positions.len() as u32;
         for k in 0..3 {
             let p = Vec3::new(tri[k * 6], tri[k * 6 + 1], tri[k * 6 + 2]);
             let n = Vec3::new(tri[k * 6 + 3], tri[k * 6 + 4], tri[k * 6 + 5]);
-            mesh.positions.push(p);
-            mesh.normals.push(n.try_normalize().unwrap_or(Vec3::ZERO));
+            positions.push(p);
+            normals.push(n.try_normalize().unwrap_or(Vec3::ZERO));
         }
-        mesh.triangles.push([base, base + 1, base + 2]);
+        triangles.push([base, base + 1, base + 2]);
     }
+    let mut mesh = Mesh::new(positions, normals, triangles);
+    mesh.smooth = flags & 4 != 0;
     let meshes = [mesh];
     let raster = if flags & 8 == 0 {
         crate::raster::RasterMode::Exact

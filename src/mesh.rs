@@ -7,6 +7,7 @@
 //! normals the culling test sees.
 
 pub mod builtin;
+pub mod cluster;
 pub mod obj;
 
 use glam::Vec3;
@@ -15,15 +16,20 @@ use glam::Vec3;
 pub const MAX_TRIANGLES: usize = 1 << 23;
 
 /// An indexed triangle mesh.
+///
+/// Positions and triangles are fixed once the mesh is made ([`Mesh::new`],
+/// or [`Mesh::with_triangles`] for a new mesh on the same positions): the
+/// mesh's [`cluster::Clusters`] are derived from them, and culling trusts
+/// them to be current.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
     /// Vertex positions in object space.
-    pub positions: Vec<Vec3>,
+    positions: Vec<Vec3>,
     /// Unit vertex normals (or zero where none can be defined), one per
     /// position; read only when the mesh is smooth.
     pub normals: Vec<Vec3>,
     /// Triangles as indices into `positions`, counter-clockwise from outside.
-    pub triangles: Vec<[u32; 3]>,
+    triangles: Vec<[u32; 3]>,
     /// Whether vertex normals describe a smooth surface (sphere, torus, OBJ
     /// `vn`, `smooth = true`); otherwise shading uses face normals.
     pub smooth: bool,
@@ -31,9 +37,65 @@ pub struct Mesh {
     /// sphere): with back faces culled, no two of its visible triangles
     /// overlap, so it needs no depth test.
     pub convex: bool,
+    /// Runs of triangles culled as a whole when back-facing.
+    clusters: cluster::Clusters,
 }
 
 impl Mesh {
+    /// A mesh of these positions, normals (one per position, or none) and
+    /// triangles (indices into `positions`, counter-clockwise from outside);
+    /// not smooth, not known to be convex. Its clusters are built here.
+    #[must_use]
+    pub fn new(positions: Vec<Vec3>, normals: Vec<Vec3>, triangles: Vec<[u32; 3]>) -> Mesh {
+        let mut m = Mesh {
+            positions,
+            normals,
+            triangles,
+            ..Mesh::default()
+        };
+        m.clusters = cluster::Clusters::build(&m);
+        m
+    }
+
+    /// The same positions, normals and flags with other triangles.
+    #[must_use]
+    pub fn with_triangles(&self, triangles: Vec<[u32; 3]>) -> Mesh {
+        Mesh {
+            smooth: self.smooth,
+            convex: self.convex,
+            ..Mesh::new(self.positions.clone(), self.normals.clone(), triangles)
+        }
+    }
+
+    /// Vertex positions in object space.
+    #[must_use]
+    pub fn positions(&self) -> &[Vec3] {
+        &self.positions
+    }
+
+    /// Triangles as indices into [`Mesh::positions`].
+    #[must_use]
+    pub fn triangles(&self) -> &[[u32; 3]] {
+        &self.triangles
+    }
+
+    /// The same mesh without clusters: every triangle is tested on its own
+    /// (for measuring what clusters save, and for tests that they change
+    /// nothing else).
+    #[must_use]
+    pub fn without_clusters(&self) -> Mesh {
+        Mesh {
+            clusters: cluster::Clusters::default(),
+            ..self.clone()
+        }
+    }
+
+    /// Its clusters (none for a mesh without triangles).
+    #[must_use]
+    pub fn clusters(&self) -> Option<&cluster::Clusters> {
+        (!self.clusters.list.is_empty()).then_some(&self.clusters)
+    }
+
     /// The unnormalised normal of triangle `t` (its winding's cross product).
     #[must_use]
     pub fn face_normal(&self, t: [u32; 3]) -> Vec3 {

@@ -33,9 +33,10 @@ use crate::cells::Grid;
 use crate::cells::blit::{Blit, blit_rect};
 use crate::cells::ramp::Ramp;
 use crate::clip::{self, ClipVertex};
-use crate::cull;
+use crate::cull::{self, cluster::ClusterCull};
 use crate::error::Error;
 use crate::mesh::Mesh;
+use crate::mesh::cluster::Clusters;
 use crate::plan::{Force, Plan};
 use crate::raster::{RasterMode, Rasterizer, Span, exact};
 use crate::scene::{Object, Scene};
@@ -132,6 +133,12 @@ pub struct Renderer {
     scratch: Vec<ClipVertex>,
     /// One triangle's spans, between the rasterizer and the shader.
     spans: Vec<Span>,
+    /// Per cluster of the current mesh: culled whole this frame.
+    cluster_culled: Vec<bool>,
+    /// Per vertex: used by a cluster that is not culled whole.
+    needed: Vec<bool>,
+    /// Triangles culled with their whole cluster in the last frame.
+    cluster_culled_tris: u64,
     overlay: overlay::Overlay,
     /// Whether the last frame drew an overlay on the cells.
     overlay_drawn: bool,
@@ -186,6 +193,9 @@ impl Renderer {
             poly: Vec::new(),
             scratch: Vec::new(),
             spans: Vec::new(),
+            cluster_culled: Vec::new(),
+            needed: Vec::new(),
+            cluster_culled_tris: 0,
             overlay: overlay::Overlay::default(),
             overlay_drawn: false,
         })
@@ -201,6 +211,14 @@ impl Renderer {
     #[must_use]
     pub fn target(&self) -> &Target {
         &self.target
+    }
+
+    /// How many triangles of the last frame were culled with their whole
+    /// cluster, before their vertices were transformed (counted in
+    /// `culled` too).
+    #[must_use]
+    pub fn cluster_culled(&self) -> u64 {
+        self.cluster_culled_tris
     }
 
     /// The camera for this renderer's sample grid.
@@ -229,6 +247,7 @@ impl Renderer {
         // samples and the ones this frame writes need blitting: every
         // other cell is still blank.
         let stale = self.target.clear_dirty();
+        self.cluster_culled_tris = 0;
         self.overlay.clear();
         let mut stats = Stats::default();
         let mut counters = Counters::default();
@@ -236,7 +255,12 @@ impl Renderer {
         for (obj, mesh) in scene.objects.iter().zip(meshes) {
             let model = model_matrix(obj, t, opts.rotate);
             let vp = view.view_proj * model;
-            any_clip |= self.vertex_stage(mesh, &vp);
+            let filled = opts.shading != Shading::Wireframe && opts.raster == RasterMode::Exact;
+            let fast = filled && opts.culled == CulledView::Hidden;
+            // The filled pass skips back-facing clusters, and the vertex
+            // stage the vertices only they use.
+            let clusters = self.cull_clusters(mesh, &vp, fast);
+            any_clip |= self.vertex_stage(mesh, &vp, clusters.is_some());
             let lighting = Lighting::new(&scene.light, &obj.material, plan.terms);
             // Normals transform by the inverse transpose; a singular model
             // (scale 0) gives zero normals, never NaN.
@@ -265,14 +289,13 @@ impl Renderer {
             };
             if opts.shading == Shading::Gouraud {
                 self.vcolor.clear();
-                self.vcolor.resize(mesh.positions.len(), None);
+                self.vcolor.resize(mesh.positions().len(), None);
             }
-            stats.triangles += mesh.triangles.len() as u64;
-            let filled = opts.shading != Shading::Wireframe && opts.raster == RasterMode::Exact;
-            if filled && opts.culled == CulledView::Hidden {
-                self.filled_pass(&ctx, &mut stats, &mut counters);
+            stats.triangles += mesh.triangles().len() as u64;
+            if fast {
+                self.filled_pass(&ctx, clusters, &mut stats, &mut counters);
             } else {
-                for &tri in &mesh.triangles {
+                for &tri in mesh.triangles() {
                     if self.pretest(&ctx, tri, &mut stats) {
                         self.triangle(&ctx, tri, None, &mut stats, &mut counters);
                     }
@@ -309,9 +332,41 @@ impl Renderer {
     /// vertex once; returns whether any needs clipping. World positions and
     /// normals are computed later, only for the corners of triangles that
     /// reach shading (on a dense mesh, a small fraction).
-    fn vertex_stage(&mut self, mesh: &Mesh, vp: &Mat4) -> bool {
+    fn vertex_stage(&mut self, mesh: &Mesh, vp: &Mat4, masked: bool) -> bool {
         let size = (self.target.width() as f32, self.target.height() as f32);
-        vertex::transform(vp, &mesh.positions, size, &mut self.snapped, &mut self.proj)
+        let needed = masked.then_some(&self.needed[..]);
+        vertex::transform(
+            vp,
+            mesh.positions(),
+            size,
+            &mut self.snapped,
+            &mut self.proj,
+            needed,
+        )
+    }
+
+    /// Test `mesh`'s clusters for this frame (when the filled pass draws
+    /// it and it has clusters): which are culled whole
+    /// (`self.cluster_culled`) and which vertices the others use
+    /// (`self.needed`). `None` when every triangle is to be tested.
+    fn cull_clusters<'m>(&mut self, mesh: &'m Mesh, vp: &Mat4, fast: bool) -> Option<&'m Clusters> {
+        let cl = mesh.clusters().filter(|_| fast)?;
+        let cc = ClusterCull::new(vp, self.target.width(), self.target.height())?;
+        self.cluster_culled.clear();
+        self.cluster_culled.extend(cl.list.iter().map(|c| cc.culls(c)));
+        self.needed.clear();
+        self.needed.resize(mesh.positions().len(), false);
+        for (c, _) in cl
+            .list
+            .iter()
+            .zip(&self.cluster_culled)
+            .filter(|(_, gone)| !**gone)
+        {
+            for &v in &cl.vertices[c.v_start as usize..c.v_end as usize] {
+                self.needed[v as usize] = true;
+            }
+        }
+        Some(cl)
     }
 
     /// [`Self::pretest`] and [`Self::triangle`] over a whole mesh, for the
@@ -319,10 +374,49 @@ impl Renderer {
     /// same decisions in the same order, with the option checks out of
     /// the loop and the two counters it bumps for most triangles (culled,
     /// drawn with nothing to draw) in registers.
-    fn filled_pass(&mut self, ctx: &TriContext, stats: &mut Stats, counters: &mut Counters) {
-        let (w, h) = (self.target.width(), self.target.height());
+    fn filled_pass(
+        &mut self,
+        ctx: &TriContext,
+        clusters: Option<&Clusters>,
+        stats: &mut Stats,
+        counters: &mut Counters,
+    ) {
         let (mut culled, mut empty) = (0u64, 0u64);
-        for &tri in &ctx.mesh.triangles {
+        let all = &ctx.mesh.triangles();
+        match clusters {
+            None => self.filled_range(ctx, all, (&mut culled, &mut empty), stats, counters),
+            Some(cl) => {
+                let gone = std::mem::take(&mut self.cluster_culled);
+                for (c, &g) in cl.list.iter().zip(&gone) {
+                    let tris = &all[c.start as usize..c.end as usize];
+                    match g {
+                        // Every one would be culled by the test below.
+                        true => {
+                            culled += tris.len() as u64;
+                            self.cluster_culled_tris += tris.len() as u64;
+                        }
+                        false => self.filled_range(ctx, tris, (&mut culled, &mut empty), stats, counters),
+                    }
+                }
+                self.cluster_culled = gone;
+            }
+        }
+        stats.culled += culled;
+        stats.drawn += empty;
+    }
+
+    /// [`Self::filled_pass`] over some of the mesh's triangles.
+    #[inline(always)]
+    fn filled_range(
+        &mut self,
+        ctx: &TriContext,
+        tris: &[[u32; 3]],
+        (culled, empty): (&mut u64, &mut u64),
+        stats: &mut Stats,
+        counters: &mut Counters,
+    ) {
+        let (w, h) = (self.target.width(), self.target.height());
+        for &tri in tris {
             let [a, b, c] = tri.map(|i| self.snapped[i as usize]);
             if a.code | b.code | c.code != 0 {
                 self.triangle(ctx, tri, None, stats, counters);
@@ -330,17 +424,15 @@ impl Renderer {
             }
             let p = [a.fixed(), b.fixed(), c.fixed()];
             if !cull::visible_fixed(p[0], p[1], p[2]) {
-                culled += 1;
+                *culled += 1;
                 continue;
             }
             match exact::candidates(p, w, h) {
-                exact::Candidates::None => empty += 1,
+                exact::Candidates::None => *empty += 1,
                 exact::Candidates::One(span) => self.triangle(ctx, tri, Some(span), stats, counters),
                 exact::Candidates::Many => self.triangle(ctx, tri, None, stats, counters),
             }
         }
-        stats.culled += culled;
-        stats.drawn += empty;
     }
 
     /// The general per-triangle path's first step (overlays, wireframe,
@@ -402,7 +494,7 @@ impl Renderer {
             (0, CulledView::Hidden) => [Vec4::ZERO; 3],
             _ => ctx.clips(tri),
         };
-        let world = tri.map(|i| ctx.model.transform_point3(ctx.mesh.positions[i as usize]));
+        let world = tri.map(|i| ctx.model.transform_point3(ctx.mesh.positions()[i as usize]));
         let face = (world[1] - world[0]).cross(world[2] - world[0]);
         // One decision, on the coordinates the triangle is drawn with
         // (see `cull`); the world-space rule where clipping is needed.

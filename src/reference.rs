@@ -127,8 +127,8 @@ pub fn render(
         let model: DMat4 = model_matrix(obj, time, opts.rotate).as_dmat4();
         let nmat = DMat3::from_mat4(model).inverse().transpose();
         let nfin = nmat.is_finite();
-        for &t in &mesh.triangles {
-            let p = t.map(|i| model.transform_point3(mesh.positions[i as usize].as_dvec3()));
+        for &t in mesh.triangles() {
+            let p = t.map(|i| model.transform_point3(mesh.positions()[i as usize].as_dvec3()));
             let face = (p[1] - p[0]).cross(p[2] - p[0]);
             let visible = match view.eye {
                 Eye::At(e) => face.dot(e.as_dvec3() - p[0]) > 0.0,

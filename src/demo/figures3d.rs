@@ -74,7 +74,7 @@ pub fn cube_wireframe(layout: &Layout) -> Result<Grid, Error> {
     let model = rotation_xyz(Vec3::new(20.0, -30.0, 0.0));
     let cube = builtin::cube();
     let clip: Vec<Vec4> = cube
-        .positions
+        .positions()
         .iter()
         .map(|&p| view.view_proj * model * p.extend(1.0))
         .collect();

@@ -52,11 +52,8 @@ pub fn cube() -> Mesh {
         [A, F, E],
     ];
     Mesh {
-        normals: vec![Vec3::ZERO; positions.len()],
-        positions,
-        triangles,
-        smooth: false,
         convex: true,
+        ..Mesh::new(positions.clone(), vec![Vec3::ZERO; positions.len()], triangles)
     }
 }
 
@@ -113,23 +110,19 @@ pub fn sphere(slices: u32, stacks: u32) -> Result<Mesh, Error> {
     }
     let at = |i: usize, j: usize| (i * (s + 1) + j) as u32;
     let mut triangles = Vec::with_capacity(tris as usize);
-    for i in 0..t {
-        for j in 0..s {
-            let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
-            if i != t - 1 {
-                triangles.push([a, c, b]);
-            }
-            if i != 0 {
-                triangles.push([a, d, c]);
-            }
+    for (i, j) in blocks(t, s) {
+        let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+        if i != t - 1 {
+            triangles.push([a, c, b]);
+        }
+        if i != 0 {
+            triangles.push([a, d, c]);
         }
     }
     Ok(Mesh {
-        normals: positions.clone(),
-        positions,
-        triangles,
         smooth: true,
         convex: true,
+        ..Mesh::new(positions.clone(), positions, triangles)
     })
 }
 
@@ -159,19 +152,30 @@ pub fn torus(major: u32, minor: u32) -> Result<Mesh, Error> {
     }
     let at = |i: usize, j: usize| (i * (n + 1) + j) as u32;
     let mut triangles = Vec::with_capacity(tris as usize);
-    for i in 0..m {
-        for j in 0..n {
-            let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
-            triangles.push([a, b, c]);
-            triangles.push([a, c, d]);
-        }
+    for (i, j) in blocks(m, n) {
+        let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+        triangles.push([a, b, c]);
+        triangles.push([a, c, d]);
     }
     Ok(Mesh {
-        positions,
-        normals,
-        triangles,
         smooth: true,
-        convex: false,
+        ..Mesh::new(positions, normals, triangles)
+    })
+}
+
+/// The quads `(i, j)` of a `rows × cols` grid in blocks of 4 rows × 8
+/// columns, row by row within a block: each block's 64 triangles are
+/// neighbours with normals within about 16° of each other, one cluster
+/// (`mesh::cluster`) that can be culled whole. Any order draws the same
+/// picture on the exact rasterizer (a closed mesh covers each sample once
+/// per layer); this one keeps neighbours together.
+fn blocks(rows: usize, cols: usize) -> impl Iterator<Item = (usize, usize)> {
+    const ROWS: usize = 4;
+    const COLS: usize = 8;
+    (0..rows).step_by(ROWS).flat_map(move |bi| {
+        (0..cols).step_by(COLS).flat_map(move |bj| {
+            (bi..(bi + ROWS).min(rows)).flat_map(move |i| (bj..(bj + COLS).min(cols)).map(move |j| (i, j)))
+        })
     })
 }
 

@@ -189,11 +189,8 @@ impl Builder {
             }
         }
         Mesh {
-            positions: self.positions,
-            normals,
-            triangles: self.triangles,
             smooth,
-            convex: false,
+            ..Mesh::new(self.positions, normals, self.triangles)
         }
     }
 }

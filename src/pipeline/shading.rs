@@ -129,7 +129,7 @@ impl Renderer {
         let fixed = tri.map(|i| self.snapped[i as usize].fixed());
         let mesh = ctx.mesh;
         let s = object.scale;
-        let world = tri.map(|i| mesh.positions[i as usize] * s);
+        let world = tri.map(|i| mesh.positions()[i as usize] * s);
         let face = (world[1] - world[0])
             .cross(world[2] - world[0])
             .try_normalize()
@@ -373,7 +373,7 @@ impl TriContext<'_> {
 
     /// The clip-space corners of mesh triangle `tri`.
     pub(super) fn clips(&self, tri: [u32; 3]) -> [Vec4; 3] {
-        tri.map(|i| super::vertex::clip_of(&self.vp, self.mesh.positions[i as usize]))
+        tri.map(|i| super::vertex::clip_of(&self.vp, self.mesh.positions()[i as usize]))
     }
 
     /// The model evaluated at one point with normal `n` (flat, Gouraud).

@@ -106,13 +106,17 @@ pub fn project(clip: Vec4, w: f32, h: f32) -> Projected {
 
 /// Transform, classify, project and snap `positions` for a `w × h` sample
 /// grid into `snapped` and `proj` (resized to match). Returns whether any
-/// vertex is outside the clip volume.
+/// vertex is outside the clip volume. With `needed`, a run of four
+/// vertices none of which is needed is skipped, its entries left as they
+/// were (only triangles of culled clusters use them; see
+/// `cull::cluster`).
 pub fn transform(
     m: &Mat4,
     positions: &[Vec3],
     (w, h): (f32, f32),
     snapped: &mut Vec<Snapped>,
     proj: &mut Vec<Projected>,
+    needed: Option<&[bool]>,
 ) -> bool {
     let n = positions.len();
     // Sized once per mesh size, then overwritten in place: no pushes.
@@ -125,7 +129,12 @@ pub fn transform(
             .chunks_exact_mut(4)
             .zip(proj[..body].chunks_exact_mut(4)),
     );
-    for (p, (s, q)) in lanes {
+    for (k, (p, (s, q))) in lanes.enumerate() {
+        if let Some(n) = needed
+            && !(n[4 * k] | n[4 * k + 1] | n[4 * k + 2] | n[4 * k + 3])
+        {
+            continue;
+        }
         any |= four(m, [p[0], p[1], p[2], p[3]], (w, h), s, q);
     }
     if tail > 0 {
@@ -299,7 +308,7 @@ mod tests {
             Vec3::splat(1e30),
         ]);
         let (mut s, mut q) = (Vec::new(), Vec::new());
-        let any = transform(&m, &pts, (160.0, 96.0), &mut s, &mut q);
+        let any = transform(&m, &pts, (160.0, 96.0), &mut s, &mut q, None);
         assert!(any);
         let (mut inside, mut outside) = (0, 0);
         for (k, &p) in pts.iter().enumerate() {

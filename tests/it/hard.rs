@@ -53,12 +53,7 @@ fn soup(points: &[[f32; 3]]) -> Mesh {
     let triangles = (0..positions.len() as u32 / 3)
         .map(|k| [3 * k, 3 * k + 1, 3 * k + 2])
         .collect();
-    Mesh {
-        normals: vec![Vec3::Z; positions.len()],
-        positions,
-        triangles,
-        ..Mesh::default()
-    }
+    Mesh::new(positions.clone(), vec![Vec3::Z; positions.len()], triangles)
 }
 
 #[test]
@@ -149,7 +144,7 @@ fn hard_a_1000_gon_from_obj() {
     }
     s.push('\n');
     let m = cellrast::mesh::obj::parse(&s, std::path::Path::new("gon.obj")).unwrap();
-    assert_eq!(m.triangles.len(), 998);
+    assert_eq!(m.triangles().len(), 998);
     // `sane` renders wireframe, flat, Gouraud, Phong, each exact then
     // scanline. The disc faces the camera: every filled mode draws it, the
     // exact rasterizer the same samples whatever the shading, the
@@ -479,10 +474,7 @@ fn adversarial() -> impl Strategy<Value = f32> {
 
 /// A closed convex mesh with its winding reversed: its back faces.
 fn flipped(m: &Mesh) -> Mesh {
-    Mesh {
-        triangles: m.triangles.iter().map(|&[a, b, c]| [a, c, b]).collect(),
-        ..m.clone()
-    }
+    m.with_triangles(m.triangles().iter().map(|&[a, b, c]| [a, c, b]).collect())
 }
 
 proptest! {

@@ -293,11 +293,11 @@ fn zero_and_cancelling_normals_never_reach_a_sample_as_nan() {
         assert!(r.target().color.iter().all(|c| c.is_finite()));
         assert!(r.grid().luma.iter().all(|l| l.is_finite()));
     }
-    let mut m = Mesh {
-        positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::ZERO],
-        triangles: vec![[0, 1, 2], [0, 2, 1]],
-        ..Mesh::default()
-    };
+    let mut m = Mesh::new(
+        vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::ZERO],
+        Vec::new(),
+        vec![[0, 1, 2], [0, 2, 1]],
+    );
     m.average_normals();
     assert!(
         m.normals.iter().all(|n| n.is_finite()),

@@ -9,6 +9,7 @@ mod common;
 mod bench;
 mod bresenham;
 mod cli;
+mod cluster;
 mod demos;
 mod encoder;
 mod exact;

@@ -1,0 +1,281 @@
+//! Back-face culling of whole clusters, before their vertices are
+//! transformed.
+//!
+//! Input: an object's object → clip matrix, the sample grid, and its
+//! mesh's [`Cluster`]s. Output: for each cluster, whether every one of
+//! its triangles is certainly culled — then neither its triangles nor the
+//! vertices only it uses are touched this frame. The test must never
+//! cull a triangle the per-triangle test ([`super::visible_fixed`] on the
+//! snapped vertices) would draw, so it is a bound, not an estimate:
+//!
+//! - With `(x, y, w) = Q·p + t` the clip rows of a point and `e = −Q⁻¹t`
+//!   the eye in object space, a triangle's exact screen area is
+//!   `cross = −(W·H/4)·det Q·(p₀ − e)·N / (w₀w₁w₂)`, `N` its unnormalised
+//!   normal (`(x, y, w)(p) = Q(p − e)`, and a determinant of three points
+//!   so mapped is `det Q` times theirs). It is culled when `cross ≥ 0`.
+//! - Every vertex is within `radius` of the centre and every unit normal
+//!   within θ of the axis, so the angle between `k·N` (k = −sign det Q)
+//!   and `p₀ − e` is at most `α + θ + φ` — α the axis's angle to the
+//!   centre's direction, φ the radius's from the eye — and its cosine σ
+//!   bounds `k·(p₀ − e)·N ≥ σ·|p₀ − e|·|N|` from below.
+//! - Snapping moves each screen coordinate by at most δ = 1/512 plus the
+//!   vertex stage's `f32` error (bounded from the matrix and the
+//!   cluster's extent), which changes `cross` by at most
+//!   `2δ(‖e₁‖₁ + ‖e₂‖₁) + 8δ²`, the edges' screen lengths bounded by the
+//!   projection's derivative over the cluster.
+//! - The cluster is culled when the smallest possible `cross` exceeds the
+//!   largest possible change, with a factor of two to spare, and its
+//!   bounding sphere lies inside the guard-band clip volume with a margin
+//!   for rounding (so every vertex has outcode 0 and none of the skipped
+//!   vertices could have needed clipping).
+//!
+//! Cost: about 100 floating-point operations and three square roots per
+//! cluster per frame; a cluster of 16–64 triangles would cost the
+//! per-triangle path 25–30 instructions per triangle and 56 per vertex.
+
+use glam::{DMat3, DVec3, DVec4, Mat4};
+
+use crate::clip::GUARD;
+use crate::mesh::cluster::Cluster;
+
+/// One object's constants for testing its clusters this frame.
+#[derive(Clone, Copy, Debug)]
+pub struct ClusterCull {
+    /// Clip rows x, y, z, w as functions of object-space points.
+    rows: [DVec4; 4],
+    /// The six plane functions of the outcode (near, far, the guard band's
+    /// four sides) and their gradients' lengths.
+    planes: [(DVec4, f64); 6],
+    /// The eye in object space.
+    eye: DVec3,
+    /// −sign det Q: culled iff `k·(p₀ − e)·N ≥ 0`.
+    k: f64,
+    /// `W·H/4·|det Q|`.
+    area: f64,
+    /// Half the grid, in samples.
+    half: (f64, f64),
+    /// Lengths of the x, y, w rows' gradients.
+    norms: (f64, f64, f64),
+}
+
+/// The unit roundoff of `f32`.
+const U: f64 = 1.0 / 16_777_216.0;
+
+impl ClusterCull {
+    /// The test for an object drawn with `m` (object → clip) on a
+    /// `width × height` sample grid; `None` where it does not apply (an
+    /// orthographic camera, a singular or non-finite matrix).
+    #[must_use]
+    pub fn new(m: &Mat4, width: u32, height: u32) -> Option<ClusterCull> {
+        let rows = [0, 1, 2, 3].map(|r| m.row(r).as_dvec4());
+        let [x, y, z, w] = rows;
+        let q = DMat3::from_cols(x.truncate(), y.truncate(), w.truncate()).transpose();
+        let det = q.determinant();
+        if !det.is_finite() || det.abs() < 1e-12 {
+            return None;
+        }
+        let eye = -(q.inverse() * DVec3::new(x.w, y.w, w.w));
+        if !eye.is_finite() {
+            return None;
+        }
+        let g = f64::from(GUARD);
+        let planes =
+            [z, w - z, w * g + x, w * g - x, w * g + y, w * g - y].map(|p| (p, p.truncate().length()));
+        let half = (f64::from(width) / 2.0, f64::from(height) / 2.0);
+        Some(ClusterCull {
+            rows,
+            planes,
+            eye,
+            k: -det.signum(),
+            area: half.0 * half.1 * det.abs(),
+            half,
+            norms: (
+                x.truncate().length(),
+                y.truncate().length(),
+                w.truncate().length(),
+            ),
+        })
+    }
+
+    /// Whether every triangle of `c` is certainly culled, and every vertex
+    /// inside the clip volume.
+    #[must_use]
+    // `!(x > 0)` on purpose: a NaN anywhere must fail the test.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    pub fn culls(&self, c: &Cluster) -> bool {
+        if c.thinness <= 0.0 {
+            return false;
+        }
+        let (centre, r) = (c.centre, c.radius);
+        // Angles first (most clusters face the eye and leave here): α
+        // (axis to the centre's direction), θ (the cone), φ (the sphere
+        // seen from the eye); σ = cos(α + θ + φ) when that is under 90°.
+        let d = centre - self.eye;
+        let along = self.k * c.axis.dot(d);
+        if !(along > 0.0) {
+            return false;
+        }
+        let dist2 = d.length_squared();
+        if !(dist2 > r * r) {
+            return false;
+        }
+        let dist = dist2.sqrt();
+        let cos_a = along / dist;
+        let sin_a = (1.0 - cos_a * cos_a).max(0.0).sqrt();
+        let (sin_p, cos_t) = (r / dist, c.cos_cone - 1e-9);
+        let cos_p = (1.0 - sin_p * sin_p).sqrt();
+        let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
+        let (cos_tp, sin_tp) = (cos_t * cos_p - sin_t * sin_p, sin_t * cos_p + cos_t * sin_p);
+        let sigma = cos_a * cos_tp - sin_a * sin_tp;
+        if !(cos_tp > 0.0 && sigma > 0.0) {
+            return false;
+        }
+        // Inside the clip volume, with a margin for the vertex stage's
+        // rounding: |row|·(|centre| + r) + |translation| bounds a row's
+        // terms, and so that rounding.
+        let at = centre.extend(1.0);
+        let reach = centre.abs() + DVec3::splat(r);
+        let [tx, ty, tz, tw] = self.rows.map(|row| row.truncate().abs().dot(reach) + row.w.abs());
+        let g = f64::from(GUARD);
+        let slack = 1e-5 * (g * tw + tx + ty + tz + tw);
+        if !self.planes.iter().all(|&(p, n)| p.dot(at) - r * n > slack) {
+            return false;
+        }
+        let (nx, ny, nw) = self.norms;
+        let wc = self.rows[3].dot(at);
+        let (w_min, w_max) = (wc - r * nw, wc + r * nw);
+        if !(w_min > 0.0) {
+            return false;
+        }
+        // Screen edges per unit of object length, and δ.
+        let u_max = (self.rows[0].dot(at).abs() + r * nx) / w_min;
+        let v_max = (self.rows[1].dot(at).abs() + r * ny) / w_min;
+        let (hw, hh) = self.half;
+        let edge = (hw * (nx + u_max * nw) + hh * (ny + v_max * nw)) / w_min;
+        let ew = 6.0 * U * tw;
+        let err = |half: f64, t: f64, m: f64| {
+            half * ((6.0 * U * t + m * ew) / w_min + 2.0 * U * m) + 3.0 * U * half * (m + 1.0)
+        };
+        let delta = 1.0 / 512.0 + err(hw, tx, u_max).max(err(hh, ty, v_max));
+        // The smallest |cross| per unit of |N|, against the largest change.
+        let lhs = self.area * sigma * (dist - r) / (w_max * w_max * w_max);
+        lhs * c.thinness >= 8.0 * delta * edge && lhs * c.min_normal >= 32.0 * delta * delta
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cull::visible_fixed;
+    use crate::pipeline::vertex;
+    use glam::Vec3;
+
+    /// A tiny deterministic generator of floats in [0, 1).
+    fn rng(mut s: u64) -> impl FnMut() -> f64 {
+        move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// A back-facing patch of `radius` at distance `z` straight ahead of
+    /// an eye at the origin looking down −z (near plane 0.1).
+    fn patch(z: f64, radius: f64) -> Cluster {
+        Cluster {
+            start: 0,
+            end: 1,
+            v_start: 0,
+            v_end: 0,
+            centre: DVec3::new(0.0, 0.0, -z),
+            radius,
+            axis: DVec3::NEG_Z,
+            cos_cone: 1.0,
+            sin_cone: 0.0,
+            thinness: radius * 0.2,
+            min_normal: radius * radius * 0.1,
+        }
+    }
+
+    #[test]
+    fn a_back_facing_patch_is_culled_only_inside_the_clip_volume() {
+        let cam = crate::scene::Camera {
+            position: [0.0; 3],
+            target: [0.0, 0.0, -1.0],
+            ..crate::scene::Camera::default()
+        };
+        let m = crate::camera::view(&cam, 160, 96, 1.0).unwrap().view_proj;
+        let cc = ClusterCull::new(&m, 160, 96).unwrap();
+        assert!(cc.culls(&patch(2.0, 0.1)));
+        // Straddling the near plane, or beyond the far one: its vertices
+        // may need clipping, so it is left to the per-triangle path.
+        assert!(!cc.culls(&patch(0.12, 0.05)));
+        assert!(!cc.culls(&patch(99.99, 0.05)));
+        // Facing the eye, edge-on, or around it: never.
+        assert!(!cc.culls(&Cluster {
+            axis: DVec3::Z,
+            ..patch(2.0, 0.1)
+        }));
+        assert!(!cc.culls(&Cluster {
+            axis: DVec3::X,
+            ..patch(2.0, 0.1)
+        }));
+        assert!(!cc.culls(&patch(0.05, 0.1)));
+        // A sliver or a degenerate triangle in it: never.
+        assert!(!cc.culls(&Cluster {
+            thinness: 0.0,
+            ..patch(2.0, 0.1)
+        }));
+        assert!(!cc.culls(&Cluster {
+            min_normal: 1e-30,
+            ..patch(2.0, 0.1)
+        }));
+    }
+
+    #[test]
+    fn the_screen_area_formula_has_the_snapped_areas_sign() {
+        // Random cameras and triangles: wherever the exact formula is far
+        // from zero, the snapped area the cull test reads agrees with it.
+        let mut r = rng(11);
+        let (w, h) = (160u32, 96u32);
+        let mut checked = 0;
+        for _ in 0..2000 {
+            let eye = Vec3::new(
+                r() as f32 * 6.0 - 3.0,
+                r() as f32 * 6.0 - 3.0,
+                2.0 + r() as f32 * 4.0,
+            );
+            let cam = crate::scene::Camera {
+                position: eye.into(),
+                target: [0.0; 3],
+                ..crate::scene::Camera::default()
+            };
+            let m = crate::camera::view(&cam, w, h, 1.0).unwrap().view_proj;
+            let cc = ClusterCull::new(&m, w, h).unwrap();
+            let p = [0; 3].map(|_| Vec3::new(r() as f32 - 0.5, r() as f32 - 0.5, r() as f32 - 0.5));
+            let clip = p.map(|p| vertex::clip_of(&m, p));
+            if clip.iter().any(|c| crate::clip::outcode(*c) != 0) {
+                continue;
+            }
+            let n = (p[1] - p[0]).cross(p[2] - p[0]).as_dvec3();
+            let along = (p[0].as_dvec3() - cc.eye).dot(n);
+            let ws: f64 = clip.iter().map(|c| f64::from(c.w)).product();
+            let snapped = p.map(|p| {
+                let q = vertex::project(vertex::clip_of(&m, p), w as f32, h as f32);
+                crate::raster::exact::snap(q.screen).unwrap()
+            });
+            // |cross| well above what snapping can change: the signs agree.
+            if cc.area * along.abs() / ws > 1.0 {
+                checked += 1;
+                let culled = cc.k * along > 0.0;
+                assert_eq!(
+                    !visible_fixed(snapped[0], snapped[1], snapped[2]),
+                    culled,
+                    "{p:?} from {eye}"
+                );
+            }
+        }
+        assert!(checked > 500, "{checked}");
+    }
+}

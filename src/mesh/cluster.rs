@@ -1,0 +1,223 @@
+//! Clusters: runs of neighbouring triangles with similar normals, so a
+//! whole run can be found back-facing by one test ([`crate::cull::cluster`]).
+//!
+//! Input: a [`Mesh`]. Output: [`Clusters`] — consecutive triangle ranges
+//! (the mesh's order is kept, so drawing order and every tie it decides
+//! stay as they were), each with a bounding sphere, a cone holding its unit
+//! face normals, two measures of how thin its thinnest triangle is, and the
+//! vertices only it and its neighbours use. A run grows while its normals
+//! stay within [`MAX_SPREAD`] of its first one, up to [`MAX_TRIANGLES`].
+//! Cost: one pass over the triangles and a sort of each run's vertex
+//! indices, once per mesh; about 5 bytes per triangle (a 104-byte record
+//! per run of up to 64, its vertex list, a flag per vertex when drawn).
+//!
+//! Clusters are derived from positions and triangles, which a [`Mesh`]
+//! keeps private for that reason: they cannot change under its clusters.
+
+use glam::DVec3;
+
+use super::Mesh;
+
+/// Most triangles in one cluster.
+pub const MAX_TRIANGLES: usize = 64;
+
+/// Largest angle between a cluster's first face normal and any other, in
+/// degrees: wider cones are culled only further behind the silhouette.
+pub const MAX_SPREAD: f64 = 20.0;
+
+/// One run of triangles.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cluster {
+    /// Triangles `start..end` of the mesh.
+    pub start: u32,
+    /// One past the last.
+    pub end: u32,
+    /// Its vertices: `Clusters::vertices[v_start..v_end]`.
+    pub v_start: u32,
+    /// One past the last.
+    pub v_end: u32,
+    /// Bounding sphere centre (object space).
+    pub centre: DVec3,
+    /// Bounding sphere radius.
+    pub radius: f64,
+    /// Unit cone axis: every unit face normal is within the cone angle θ.
+    pub axis: DVec3,
+    /// cos θ.
+    pub cos_cone: f64,
+    /// sin θ.
+    pub sin_cone: f64,
+    /// The least `|N| / (|p1 − p0| + |p2 − p0|)` over the triangles (`N`
+    /// the unnormalised face normal, edges from the first vertex as the
+    /// snapped cull test takes them): how far the thinnest is from a
+    /// sliver, as a length.
+    pub thinness: f64,
+    /// The least `|N|`: twice the smallest triangle's area.
+    pub min_normal: f64,
+}
+
+/// A mesh's clusters.
+#[derive(Clone, Debug, Default)]
+pub struct Clusters {
+    /// The runs, in triangle order, covering every triangle.
+    pub list: Vec<Cluster>,
+    /// Each cluster's distinct vertex indices, concatenated.
+    pub vertices: Vec<u32>,
+}
+
+/// Derived data: meshes with equal positions and triangles have equal
+/// clusters.
+impl PartialEq for Clusters {
+    fn eq(&self, _: &Clusters) -> bool {
+        true
+    }
+}
+
+impl Clusters {
+    /// The clusters of `mesh`.
+    #[must_use]
+    pub fn build(mesh: &Mesh) -> Clusters {
+        let mut out = Clusters::default();
+        let pos = |i: u32| mesh.positions[i as usize].as_dvec3();
+        let normal = |t: [u32; 3]| (pos(t[1]) - pos(t[0])).cross(pos(t[2]) - pos(t[0]));
+        let spread = MAX_SPREAD.to_radians().cos();
+        let mut start = 0;
+        while start < mesh.triangles.len() {
+            let first = normal(mesh.triangles[start]).try_normalize();
+            let mut end = start + 1;
+            while end < mesh.triangles.len() && end - start < MAX_TRIANGLES {
+                let n = normal(mesh.triangles[end]).try_normalize();
+                match (first, n) {
+                    (Some(f), Some(n)) if f.dot(n) >= spread => end += 1,
+                    _ => break,
+                }
+            }
+            let c = out.cluster(mesh, start, end);
+            out.list.push(c);
+            start = end;
+        }
+        out
+    }
+
+    /// Triangles `start..end` as one cluster; its vertices are appended.
+    fn cluster(&mut self, mesh: &Mesh, start: usize, end: usize) -> Cluster {
+        let tris = &mesh.triangles[start..end];
+        let v_start = self.vertices.len();
+        self.vertices.extend(tris.iter().flatten());
+        self.vertices[v_start..].sort_unstable();
+        let mut w = v_start;
+        for r in v_start..self.vertices.len() {
+            if r == v_start || self.vertices[r] != self.vertices[w - 1] {
+                self.vertices[w] = self.vertices[r];
+                w += 1;
+            }
+        }
+        self.vertices.truncate(w);
+        let verts = &self.vertices[v_start..];
+        let pos = |i: u32| mesh.positions[i as usize].as_dvec3();
+        let (lo, hi) = verts
+            .iter()
+            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), &v| {
+                (lo.min(pos(v)), hi.max(pos(v)))
+            });
+        let centre = (lo + hi) * 0.5;
+        let radius = verts.iter().map(|&v| pos(v).distance(centre)).fold(0.0, f64::max);
+        let mut sum = DVec3::ZERO;
+        let (mut thinness, mut min_normal) = (f64::INFINITY, f64::INFINITY);
+        for t in tris {
+            let (e1, e2) = (pos(t[1]) - pos(t[0]), pos(t[2]) - pos(t[0]));
+            let n = e1.cross(e2);
+            sum += n.normalize_or_zero();
+            thinness = thinness.min(n.length() / (e1.length() + e2.length()));
+            min_normal = min_normal.min(n.length());
+        }
+        let axis = sum.try_normalize().unwrap_or(DVec3::ZERO);
+        let cos_cone = tris
+            .iter()
+            .map(|t| {
+                let n = (pos(t[1]) - pos(t[0])).cross(pos(t[2]) - pos(t[0]));
+                n.try_normalize().map_or(-1.0, |n| n.dot(axis))
+            })
+            .fold(1.0, f64::min)
+            .clamp(-1.0, 1.0);
+        // A degenerate triangle, a non-finite position or a cone wider
+        // than a hemisphere: never culled as a whole (zero thinness).
+        let finite = centre.is_finite() && radius.is_finite() && axis != DVec3::ZERO;
+        let usable = finite && cos_cone > 0.0 && thinness.is_finite() && min_normal > 0.0;
+        Cluster {
+            start: start as u32,
+            end: end as u32,
+            v_start: v_start as u32,
+            v_end: self.vertices.len() as u32,
+            centre: if finite { centre } else { DVec3::ZERO },
+            radius: if finite { radius } else { 0.0 },
+            axis,
+            cos_cone,
+            sin_cone: (1.0 - cos_cone * cos_cone).max(0.0).sqrt(),
+            thinness: if usable { thinness } else { 0.0 },
+            min_normal: if usable { min_normal } else { 0.0 },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::builtin;
+
+    #[test]
+    fn clusters_cover_the_mesh_in_order_and_bound_their_triangles() {
+        for m in [
+            builtin::sphere(200, 100).unwrap(),
+            builtin::torus(64, 32).unwrap(),
+            builtin::cube(),
+        ] {
+            let c = Clusters::build(&m);
+            let mut next = 0;
+            for cl in &c.list {
+                assert_eq!(cl.start, next);
+                assert!(cl.end > cl.start && (cl.end - cl.start) as usize <= MAX_TRIANGLES);
+                next = cl.end;
+                let verts = &c.vertices[cl.v_start as usize..cl.v_end as usize];
+                for t in &m.triangles[cl.start as usize..cl.end as usize] {
+                    for &v in t {
+                        assert!(verts.binary_search(&v).is_ok(), "vertex {v} missing");
+                        let d = m.positions[v as usize].as_dvec3().distance(cl.centre);
+                        assert!(d <= cl.radius + 1e-12);
+                    }
+                    let p = t.map(|i| m.positions[i as usize].as_dvec3());
+                    let n = (p[1] - p[0]).cross(p[2] - p[0]).normalize();
+                    assert!(n.dot(cl.axis) >= cl.cos_cone - 1e-12);
+                }
+                assert!(verts.windows(2).all(|w| w[0] < w[1]));
+            }
+            assert_eq!(next as usize, m.triangles.len());
+        }
+    }
+
+    #[test]
+    fn new_triangles_get_new_clusters() {
+        let m = builtin::sphere(8, 4).unwrap();
+        let flipped = m.with_triangles(m.triangles().iter().map(|&[a, b, c]| [a, c, b]).collect());
+        let (a, b) = (m.clusters().unwrap(), flipped.clusters().unwrap());
+        assert_eq!(a.list.len(), b.list.len());
+        for (x, y) in a.list.iter().zip(&b.list) {
+            assert!((x.axis + y.axis).length() < 1e-12, "{} vs {}", x.axis, y.axis);
+        }
+        assert!(Mesh::default().clusters().is_none());
+    }
+
+    #[test]
+    fn degenerate_triangles_make_their_cluster_uncullable() {
+        let mut m = builtin::cube();
+        m.positions[1] = m.positions[0]; // collapses every triangle on A–B
+        let c = Clusters::build(&m);
+        let with_ab = |cl: &Cluster| {
+            m.triangles[cl.start as usize..cl.end as usize]
+                .iter()
+                .any(|t| t.contains(&0) && t.contains(&1))
+        };
+        for cl in c.list.iter().filter(|cl| with_ab(cl)) {
+            assert_eq!((cl.thinness, cl.min_normal), (0.0, 0.0));
+        }
+    }
+}
