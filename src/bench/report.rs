@@ -182,26 +182,28 @@ pub fn single(r: &Single, format: BenchFormat) -> String {
     match format {
         BenchFormat::Json => serde_json::to_string(r).unwrap_or_default() + "\n",
         BenchFormat::Csv => format!(
-            "width,height,frames,triangles,ms_per_frame,encode_ms_per_frame,bytes_per_frame\n\
-             {},{},{},{},{:.4},{:.4},{:.0}\n",
+            "width,height,frames,triangles,ms_per_frame,encode_ms_per_frame,bytes_per_frame,cluster_culled\n\
+             {},{},{},{},{:.4},{:.4},{:.0},{:.0}\n",
             r.size.0,
             r.size.1,
             r.frames,
             r.triangles,
             r.ms_per_frame,
             r.encode_ms_per_frame,
-            r.bytes_per_frame
+            r.bytes_per_frame,
+            r.cluster_culled
         ),
         BenchFormat::Table => format!(
             "{}x{} cells, {} triangles, {} frames (median, single thread)\n  render {:.3} ms/frame\n  \
-             encode {:.3} ms/frame\n  {:.0} bytes/frame\n",
+             encode {:.3} ms/frame\n  {:.0} bytes/frame\n  {:.0} triangles/frame culled with their cluster\n",
             r.size.0,
             r.size.1,
             r.triangles,
             r.frames,
             r.ms_per_frame,
             r.encode_ms_per_frame,
-            r.bytes_per_frame
+            r.bytes_per_frame,
+            r.cluster_culled
         ),
     }
 }

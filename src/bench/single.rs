@@ -28,6 +28,9 @@ pub struct Single {
     pub bytes_per_frame: f64,
     /// Triangles per frame.
     pub triangles: u64,
+    /// Mean triangles per frame culled with their whole cluster, before
+    /// their vertices were transformed (part of the culled ones).
+    pub cluster_culled: f64,
 }
 
 /// Time one setup over `frames` frames (after a warm-up of 10).
@@ -39,6 +42,7 @@ pub fn run_single(r: &Resolved, size: (u32, u32), frames: u32) -> Result<Single,
         renderer.render(&r.scene, &r.meshes, i as f32 / FPS, &r.opts)?;
     }
     let (mut render, mut encode, mut bytes, mut tris) = (Vec::new(), Vec::new(), 0usize, 0);
+    let mut whole = 0u64;
     for i in 0..frames {
         let t0 = Instant::now();
         let info = renderer.render(&r.scene, &r.meshes, i as f32 / FPS, &r.opts)?;
@@ -48,6 +52,7 @@ pub fn run_single(r: &Resolved, size: (u32, u32), frames: u32) -> Result<Single,
         render.push((t1 - t0).as_secs_f64() * 1e3);
         encode.push((t2 - t1).as_secs_f64() * 1e3);
         tris = info.stats.triangles;
+        whole += renderer.cluster_culled();
     }
     Ok(Single {
         size,
@@ -56,5 +61,6 @@ pub fn run_single(r: &Resolved, size: (u32, u32), frames: u32) -> Result<Single,
         encode_ms_per_frame: median(encode),
         bytes_per_frame: bytes as f64 / f64::from(frames),
         triangles: tris,
+        cluster_culled: whole as f64 / f64::from(frames),
     })
 }

@@ -24,7 +24,8 @@
 //!   `2δ(‖e₁‖₁ + ‖e₂‖₁) + 8δ²`, the edges' screen lengths bounded by the
 //!   projection's derivative over the cluster.
 //! - The cluster is culled when the smallest possible `cross` exceeds the
-//!   largest possible change, with a factor of two to spare, and its
+//!   largest possible change (with 1e-9 to spare for the f64 evaluation
+//!   of these bounds), and its
 //!   bounding sphere lies inside the guard-band clip volume with a margin
 //!   for rounding (so every vertex has outcode 0 and none of the skipped
 //!   vertices could have needed clipping).
@@ -157,9 +158,13 @@ impl ClusterCull {
             half * ((6.0 * U * t + m * ew) / w_min + 2.0 * U * m) + 3.0 * U * half * (m + 1.0)
         };
         let delta = 1.0 / 512.0 + err(hw, tx, u_max).max(err(hh, ty, v_max));
-        // The smallest |cross| per unit of |N|, against the largest change.
+        // The smallest |cross| per unit of |N|, against the largest change:
+        // half of it covers each term of the change. The bounds are
+        // evaluated in f64 from exact inputs (f32 positions and matrix
+        // entries), to about 1e-15; 1e-9 more covers that.
         let lhs = self.area * sigma * (dist - r) / (w_max * w_max * w_max);
-        lhs * c.thinness >= 8.0 * delta * edge && lhs * c.min_normal >= 32.0 * delta * delta
+        let slack = 1.0 + 1e-9;
+        lhs * c.thinness >= 4.0 * delta * edge * slack && lhs * c.min_normal >= 16.0 * delta * delta * slack
     }
 }
 
@@ -167,6 +172,7 @@ impl ClusterCull {
 mod tests {
     use super::*;
     use crate::cull::visible_fixed;
+    use crate::mesh::Mesh;
     use crate::pipeline::vertex;
     use glam::Vec3;
 
@@ -231,6 +237,93 @@ mod tests {
             min_normal: 1e-30,
             ..patch(2.0, 0.1)
         }));
+    }
+
+    #[test]
+    fn nearly_edge_on_sub_sample_triangles_culled_whole_are_culled_one_by_one() {
+        // The bound where it is tight: single triangles of 0.02 to 3
+        // samples, turned from 0.001° to 20° past edge-on, anywhere on a
+        // grid; whenever the cluster test culls one, the per-triangle test
+        // on the vertex stage's own snapped positions must cull it too.
+        let mut r = rng(29);
+        let (w, h) = (160u32, 96u32);
+        let cam = crate::scene::Camera {
+            position: [0.3, -0.2, 3.0],
+            target: [0.0; 3],
+            ..crate::scene::Camera::default()
+        };
+        let m = crate::camera::view(&cam, w, h, 1.0).unwrap().view_proj;
+        let cc = ClusterCull::new(&m, w, h).unwrap();
+        let eye = Vec3::from(cam.position);
+        let (mut culled, mut tight) = (0, 0);
+        let n = if cfg!(debug_assertions) { 20_000 } else { 200_000 };
+        for _ in 0..n {
+            let centre = Vec3::new(
+                r() as f32 * 3.0 - 1.5,
+                r() as f32 * 2.0 - 1.0,
+                r() as f32 * 2.0 - 1.0,
+            );
+            let view = (centre - eye).normalize();
+            // A normal `beta` past perpendicular to the view, away from the eye.
+            let side = view.any_orthonormal_vector();
+            let beta = (10f64.powf(-3.0 + 4.3 * r()) as f32).to_radians();
+            let normal = side * beta.cos() + view * beta.sin();
+            let (u, v) = (normal.any_orthonormal_pair().0, normal.any_orthonormal_pair().1);
+            let size = 10f32.powf(-3.2 + 2.3 * r() as f32);
+            let spin = r() as f32 * std::f32::consts::TAU;
+            let (a, b) = (u * spin.cos() + v * spin.sin(), v * spin.cos() - u * spin.sin());
+            let mut p = [centre, centre + a * size, centre + (a * 0.3 + b) * size];
+            if (p[1] - p[0]).cross(p[2] - p[0]).dot(normal) < 0.0 {
+                p.swap(1, 2);
+            }
+            let mesh = Mesh::new(p.to_vec(), Vec::new(), vec![[0, 1, 2]]);
+            let cl = mesh.clusters().unwrap().list[0];
+            if !cc.culls(&cl) {
+                continue;
+            }
+            culled += 1;
+            // Exact screen positions, each moved by ±1/512 in x and y every
+            // way (the snap's worst cases; the area is multilinear in them,
+            // so its extremes are at these corners): never front-facing.
+            let md = m.as_dmat4();
+            let exact = p.map(|p| {
+                let c = md * p.as_dvec3().extend(1.0);
+                glam::DVec2::new(
+                    (c.x / c.w + 1.0) * f64::from(w) / 2.0,
+                    (1.0 - c.y / c.w) * f64::from(h) / 2.0,
+                )
+            });
+            for k in 0..64u32 {
+                let d = |i: u32| {
+                    if k >> i & 1 == 1 {
+                        1.0 / 512.0
+                    } else {
+                        -1.0 / 512.0
+                    }
+                };
+                let q = [0u32, 1, 2].map(|v| exact[v as usize] + glam::DVec2::new(d(2 * v), d(2 * v + 1)));
+                let (e1, e2) = (q[1] - q[0], q[2] - q[0]);
+                assert!(
+                    e1.x * e2.y - e1.y * e2.x >= 0.0,
+                    "{p:?}: a snap could make it visible"
+                );
+            }
+            let (mut s, mut q) = (Vec::new(), Vec::new());
+            vertex::transform(&m, mesh.positions(), (w as f32, h as f32), &mut s, &mut q, None);
+            assert!(s.iter().all(|v| v.code == 0));
+            let f = [s[0].fixed(), s[1].fixed(), s[2].fixed()];
+            assert!(
+                !visible_fixed(f[0], f[1], f[2]),
+                "{p:?}: culled whole, drawn alone"
+            );
+            let area = crate::raster::exact::cross(f[1] - f[0], f[2] - f[0]);
+            if area < 256 * 16 {
+                tight += 1;
+            }
+        }
+        // It culls, and some of what it culls is within a quarter of a
+        // square sample of edge-on.
+        assert!(culled > n / 20 && tight > 0, "{culled} culled, {tight} tight");
     }
 
     #[test]

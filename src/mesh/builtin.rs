@@ -163,15 +163,18 @@ pub fn torus(major: u32, minor: u32) -> Result<Mesh, Error> {
     })
 }
 
-/// The quads `(i, j)` of a `rows × cols` grid in blocks of 4 rows × 8
-/// columns, row by row within a block: each block's 64 triangles are
-/// neighbours with normals within about 16° of each other, one cluster
-/// (`mesh::cluster`) that can be culled whole. Any order draws the same
-/// picture on the exact rasterizer (a closed mesh covers each sample once
-/// per layer); this one keeps neighbours together.
+/// The quads `(i, j)` of a `rows × cols` grid in blocks of 4 × 4, row by
+/// row within a block: each block's 32 triangles are neighbours with
+/// normals within about 10° of each other on the default meshes, one
+/// cluster (`mesh::cluster`) that can be culled whole (measured against
+/// 4 × 8 blocks, 2% more instructions on the torus at 160×96, and 2 × 4,
+/// 1.4% more). The exact
+/// rasterizer draws the same picture in any order (a closed mesh covers
+/// each sample once per layer); the scanline one, which writes shared
+/// edges twice, may colour a few edge samples from the other triangle.
 fn blocks(rows: usize, cols: usize) -> impl Iterator<Item = (usize, usize)> {
     const ROWS: usize = 4;
-    const COLS: usize = 8;
+    const COLS: usize = 4;
     (0..rows).step_by(ROWS).flat_map(move |bi| {
         (0..cols).step_by(COLS).flat_map(move |bj| {
             (bi..(bi + ROWS).min(rows)).flat_map(move |i| (bj..(bj + COLS).min(cols)).map(move |j| (i, j)))
