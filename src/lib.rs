@@ -5,6 +5,7 @@
 //!
 //! ```text
 //!  Scene + Mesh ──plan──▶ Plan
+//!  clusters ──cull::cluster──▶ back-facing runs skipped whole
 //!  vertices ──pipeline (vertex stage)──▶ clip space ──cull──▶ visible triangles
 //!  ──clip (near, far, guard band)──▶ ──raster::{exact, scanline}──▶ Span
 //!  Span ──pipeline::fragment (interpolate, depth test, shade::illuminate)──▶ target::Target

@@ -4,8 +4,11 @@
 //! [`RenderOptions`]. Output: the [`Grid`] of cells (held by the
 //! [`Renderer`]) and the frame's [`FrameInfo`] (counts, counters, plan).
 //!
-//! Each mesh vertex is transformed once per frame, four at a time
-//! (`vertex`: outcode, projection, fixed-point position). Each triangle
+//! First, whole clusters of triangles that are certainly back-facing are
+//! culled (`cull::cluster`; the filled pass only), and the vertices no
+//! other cluster uses are left out. Every other mesh vertex is
+//! transformed once per frame, four at a time (`vertex`: outcode,
+//! projection, fixed-point position). Each remaining triangle
 //! is then culled — on its snapped screen area when no corner needs
 //! clipping, which settles most triangles of a dense mesh in a few integer
 //! operations (`cull`, [`exact::candidates`]), else by its world-space
