@@ -45,6 +45,9 @@ impl Mesh {
     /// A mesh of these positions, normals (one per position, or none) and
     /// triangles (indices into `positions`, counter-clockwise from outside);
     /// not smooth, not known to be convex. Its clusters are built here.
+    ///
+    /// # Panics
+    /// If a triangle indexes past `positions` (the loaders check).
     #[must_use]
     pub fn new(positions: Vec<Vec3>, normals: Vec<Vec3>, triangles: Vec<[u32; 3]>) -> Mesh {
         let mut m = Mesh {

@@ -369,6 +369,10 @@ impl Renderer {
                 self.needed[v as usize] = true;
             }
         }
+        // Used by no triangle, but their outcodes count (`any_clip`).
+        for &v in &cl.unused {
+            self.needed[v as usize] = true;
+        }
         Some(cl)
     }
 

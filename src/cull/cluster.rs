@@ -24,8 +24,9 @@
 //!   `2δ(‖e₁‖₁ + ‖e₂‖₁) + 8δ²`, the edges' screen lengths bounded by the
 //!   projection's derivative over the cluster.
 //! - The cluster is culled when the smallest possible `cross` exceeds the
-//!   largest possible change (with 1e-9 to spare for the f64 evaluation
-//!   of these bounds), and its
+//!   largest possible change (σ less 1e-7, the rest with 1e-9 to spare for
+//!   the f64 evaluation of these bounds; the row terms under 1e30, where
+//!   the vertex stage's `f32` neither overflows nor underflows), and its
 //!   bounding sphere lies inside the guard-band clip volume with a margin
 //!   for rounding (so every vertex has outcode 0 and none of the skipped
 //!   vertices could have needed clipping).
@@ -122,12 +123,15 @@ impl ClusterCull {
         }
         let dist = dist2.sqrt();
         let cos_a = along / dist;
-        let sin_a = (1.0 - cos_a * cos_a).max(0.0).sqrt();
+        // From the cross product, not √(1 − cos²), which cancels to 0
+        // when α is tiny.
+        let sin_a = (c.axis.cross(d).length() / dist).min(1.0);
         let (sin_p, cos_t) = (r / dist, c.cos_cone - 1e-9);
-        let cos_p = (1.0 - sin_p * sin_p).sqrt();
+        let cos_p = ((dist - r) * (dist + r)).sqrt() / dist;
         let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
         let (cos_tp, sin_tp) = (cos_t * cos_p - sin_t * sin_p, sin_t * cos_p + cos_t * sin_p);
-        let sigma = cos_a * cos_tp - sin_a * sin_tp;
+        // Less an absolute 1e-7 for the rounding of the terms above.
+        let sigma = cos_a * cos_tp - sin_a * sin_tp - 1e-7;
         if !(cos_tp > 0.0 && sigma > 0.0) {
             return false;
         }
@@ -138,6 +142,11 @@ impl ClusterCull {
         let reach = centre.abs() + DVec3::splat(r);
         let [tx, ty, tz, tw] = self.rows.map(|row| row.truncate().abs().dot(reach) + row.w.abs());
         let g = f64::from(GUARD);
+        // Far from f32 overflow and underflow, where the vertex stage's
+        // rounding is what the error terms below assume.
+        if !(tx.max(ty).max(tz).max(tw) < 1e30) {
+            return false;
+        }
         let slack = 1e-5 * (g * tw + tx + ty + tz + tw);
         if !self.planes.iter().all(|&(p, n)| p.dot(at) - r * n > slack) {
             return false;
@@ -145,7 +154,7 @@ impl ClusterCull {
         let (nx, ny, nw) = self.norms;
         let wc = self.rows[3].dot(at);
         let (w_min, w_max) = (wc - r * nw, wc + r * nw);
-        if !(w_min > 0.0) {
+        if !(w_min > 1e-30) {
             return false;
         }
         // Screen edges per unit of object length, and δ.

@@ -62,6 +62,10 @@ pub struct Clusters {
     pub list: Vec<Cluster>,
     /// Each cluster's distinct vertex indices, concatenated.
     pub vertices: Vec<u32>,
+    /// Vertices no triangle uses: always transformed (they are in no
+    /// cluster, and their outcodes still say whether anything is outside
+    /// the clip volume).
+    pub unused: Vec<u32>,
 }
 
 /// Derived data: meshes with equal positions and triangles have equal
@@ -95,6 +99,11 @@ impl Clusters {
             out.list.push(c);
             start = end;
         }
+        let mut used = vec![false; mesh.positions.len()];
+        for &v in &out.vertices {
+            used[v as usize] = true;
+        }
+        out.unused = (0..used.len() as u32).filter(|&v| !used[v as usize]).collect();
         out
     }
 
@@ -141,7 +150,10 @@ impl Clusters {
             .clamp(-1.0, 1.0);
         // A degenerate triangle, a non-finite position or a cone wider
         // than a hemisphere: never culled as a whole (zero thinness).
-        let finite = centre.is_finite() && radius.is_finite() && axis != DVec3::ZERO;
+        let finite = verts.iter().all(|&v| mesh.positions[v as usize].is_finite())
+            && centre.is_finite()
+            && radius.is_finite()
+            && axis != DVec3::ZERO;
         let usable = finite && cos_cone > 0.0 && thinness.is_finite() && min_normal > 0.0;
         Cluster {
             start: start as u32,

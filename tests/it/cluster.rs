@@ -124,3 +124,36 @@ fn frames_with_and_without_clusters_are_identical() {
         "{culled} triangles in {frames} frames"
     );
 }
+
+#[test]
+fn vertices_no_triangle_uses_still_say_whether_anything_needs_clipping() {
+    // Four unused vertices behind the eye, then a sphere: its back is
+    // culled a cluster at a time, but the plan must still see a vertex
+    // outside the clip volume, as it does without clusters.
+    let s = builtin::sphere(48, 24).unwrap();
+    let mut positions = vec![glam::Vec3::new(0.0, 0.0, 50.0); 4];
+    positions.extend_from_slice(s.positions());
+    let mut normals = vec![glam::Vec3::Z; 4];
+    normals.extend_from_slice(&s.normals);
+    let tris = s.triangles().iter().map(|t| t.map(|i| i + 4)).collect();
+    let mut m = Mesh::new(positions, normals, tris);
+    m.smooth = true;
+    let scene = Scene {
+        objects: vec![Object {
+            spin: [0.0; 3],
+            ..Object::default()
+        }],
+        ..Scene::default()
+    };
+    let opts = RenderOptions::default();
+    let (mut a, mut b) = (
+        Renderer::new(80, 24, &opts).unwrap(),
+        Renderer::new(80, 24, &opts).unwrap(),
+    );
+    let ia = a.render(&scene, std::slice::from_ref(&m), 0.0, &opts).unwrap();
+    let ib = b.render(&scene, &[m.without_clusters()], 0.0, &opts).unwrap();
+    assert!(a.cluster_culled() > 0);
+    assert!(ib.plan.near_clip);
+    assert_eq!(ia.plan, ib.plan);
+    assert_eq!(ia.stats, ib.stats);
+}
