@@ -207,7 +207,6 @@ mod tests {
             radius,
             axis: DVec3::NEG_Z,
             cos_cone: 1.0,
-            sin_cone: 0.0,
             thinness: radius * 0.2,
             min_normal: radius * radius * 0.1,
         }

@@ -53,7 +53,7 @@ pub fn cube() -> Mesh {
     ];
     Mesh {
         convex: true,
-        ..Mesh::new(positions.clone(), vec![Vec3::ZERO; positions.len()], triangles)
+        ..Mesh::new(positions, vec![Vec3::ZERO; CUBE_CORNER_NAMES.len()], triangles)
     }
 }
 

@@ -44,8 +44,6 @@ pub struct Cluster {
     pub axis: DVec3,
     /// cos θ.
     pub cos_cone: f64,
-    /// sin θ.
-    pub sin_cone: f64,
     /// The least `|N| / (|p1 − p0| + |p2 − p0|)` over the triangles (`N`
     /// the unnormalised face normal, edges from the first vertex as the
     /// snapped cull test takes them): how far the thinnest is from a
@@ -76,20 +74,25 @@ impl PartialEq for Clusters {
     }
 }
 
+/// The unnormalised face normal of triangle `t`, in f64 (exact
+/// differences of f32 positions, products rounded once).
+fn face(mesh: &Mesh, t: [u32; 3]) -> DVec3 {
+    let p = t.map(|i| mesh.positions[i as usize].as_dvec3());
+    (p[1] - p[0]).cross(p[2] - p[0])
+}
+
 impl Clusters {
     /// The clusters of `mesh`.
     #[must_use]
     pub fn build(mesh: &Mesh) -> Clusters {
         let mut out = Clusters::default();
-        let pos = |i: u32| mesh.positions[i as usize].as_dvec3();
-        let normal = |t: [u32; 3]| (pos(t[1]) - pos(t[0])).cross(pos(t[2]) - pos(t[0]));
         let spread = MAX_SPREAD.to_radians().cos();
         let mut start = 0;
         while start < mesh.triangles.len() {
-            let first = normal(mesh.triangles[start]).try_normalize();
+            let first = face(mesh, mesh.triangles[start]).try_normalize();
             let mut end = start + 1;
             while end < mesh.triangles.len() && end - start < MAX_TRIANGLES {
-                let n = normal(mesh.triangles[end]).try_normalize();
+                let n = face(mesh, mesh.triangles[end]).try_normalize();
                 match (first, n) {
                     (Some(f), Some(n)) if f.dot(n) >= spread => end += 1,
                     _ => break,
@@ -111,17 +114,11 @@ impl Clusters {
     fn cluster(&mut self, mesh: &Mesh, start: usize, end: usize) -> Cluster {
         let tris = &mesh.triangles[start..end];
         let v_start = self.vertices.len();
-        self.vertices.extend(tris.iter().flatten());
-        self.vertices[v_start..].sort_unstable();
-        let mut w = v_start;
-        for r in v_start..self.vertices.len() {
-            if r == v_start || self.vertices[r] != self.vertices[w - 1] {
-                self.vertices[w] = self.vertices[r];
-                w += 1;
-            }
-        }
-        self.vertices.truncate(w);
-        let verts = &self.vertices[v_start..];
+        let mut own: Vec<u32> = tris.iter().flatten().copied().collect();
+        own.sort_unstable();
+        own.dedup();
+        self.vertices.extend(&own);
+        let verts = &own;
         let pos = |i: u32| mesh.positions[i as usize].as_dvec3();
         let (lo, hi) = verts
             .iter()
@@ -132,9 +129,9 @@ impl Clusters {
         let radius = verts.iter().map(|&v| pos(v).distance(centre)).fold(0.0, f64::max);
         let mut sum = DVec3::ZERO;
         let (mut thinness, mut min_normal) = (f64::INFINITY, f64::INFINITY);
-        for t in tris {
+        for &t in tris {
             let (e1, e2) = (pos(t[1]) - pos(t[0]), pos(t[2]) - pos(t[0]));
-            let n = e1.cross(e2);
+            let n = face(mesh, t);
             sum += n.normalize_or_zero();
             thinness = thinness.min(n.length() / (e1.length() + e2.length()));
             min_normal = min_normal.min(n.length());
@@ -142,10 +139,7 @@ impl Clusters {
         let axis = sum.try_normalize().unwrap_or(DVec3::ZERO);
         let cos_cone = tris
             .iter()
-            .map(|t| {
-                let n = (pos(t[1]) - pos(t[0])).cross(pos(t[2]) - pos(t[0]));
-                n.try_normalize().map_or(-1.0, |n| n.dot(axis))
-            })
+            .map(|&t| face(mesh, t).try_normalize().map_or(-1.0, |n| n.dot(axis)))
             .fold(1.0, f64::min)
             .clamp(-1.0, 1.0);
         // A degenerate triangle, a non-finite position or a cone wider
@@ -164,7 +158,6 @@ impl Clusters {
             radius: if finite { radius } else { 0.0 },
             axis,
             cos_cone,
-            sin_cone: (1.0 - cos_cone * cos_cone).max(0.0).sqrt(),
             thinness: if usable { thinness } else { 0.0 },
             min_normal: if usable { min_normal } else { 0.0 },
         }

@@ -277,9 +277,11 @@ fn fill_with(
     let Some(b) = sample_box(p, width, height) else {
         return true;
     };
+    let inv_area = t.inv_area();
+    let dbary = t.dweights(inv_area);
     match b.1 - b.0 < narrow_below {
-        true => narrow_rows(&t, b, &mut span),
-        false => divided_rows(&t, b, &mut span),
+        true => narrow_rows(&t, b, (inv_area, dbary), &mut span),
+        false => divided_rows(&t, b, (inv_area, dbary), &mut span),
     }
     true
 }
@@ -297,9 +299,12 @@ fn step3(e: [i64; 3], d: [i64; 3], m: i64) -> [i64; 3] {
 /// convex), so a row is scanned from its left end to the first covered
 /// sample and from its right end to the last.
 #[inline(always)]
-fn narrow_rows(t: &Setup, (x_lo, x_hi, y_lo, y_hi): (i64, i64, i64, i64), span: &mut impl FnMut(&Span)) {
-    let inv_area = t.inv_area();
-    let dbary = t.dweights(inv_area);
+fn narrow_rows(
+    t: &Setup,
+    (x_lo, x_hi, y_lo, y_hi): (i64, i64, i64, i64),
+    (inv_area, dbary): (f64, Vec3A),
+    span: &mut impl FnMut(&Span),
+) {
     let edges = &t.edges;
     let (dx, dy) = (edges.map(|e| e.ax * ONE), edges.map(|e| e.by * ONE));
     let n = x_hi - x_lo;
@@ -342,9 +347,12 @@ fn narrow_rows(t: &Setup, (x_lo, x_hi, y_lo, y_hi): (i64, i64, i64, i64), span: 
 
 /// The rows of a wide box, each bounded by one exact division per edge.
 #[inline(always)]
-fn divided_rows(t: &Setup, (x_lo, x_hi, y_lo, y_hi): (i64, i64, i64, i64), span: &mut impl FnMut(&Span)) {
-    let inv_area = t.inv_area();
-    let dbary = t.dweights(inv_area);
+fn divided_rows(
+    t: &Setup,
+    (x_lo, x_hi, y_lo, y_hi): (i64, i64, i64, i64),
+    (inv_area, dbary): (f64, Vec3A),
+    span: &mut impl FnMut(&Span),
+) {
     for y in y_lo..=y_hi {
         let yc = y * ONE + HALF;
         let (mut lo, mut hi) = (x_lo, x_hi);

@@ -53,7 +53,8 @@ fn soup(points: &[[f32; 3]]) -> Mesh {
     let triangles = (0..positions.len() as u32 / 3)
         .map(|k| [3 * k, 3 * k + 1, 3 * k + 2])
         .collect();
-    Mesh::new(positions.clone(), vec![Vec3::Z; positions.len()], triangles)
+    let normals = vec![Vec3::Z; positions.len()];
+    Mesh::new(positions, normals, triangles)
 }
 
 #[test]
