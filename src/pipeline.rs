@@ -47,7 +47,7 @@ use crate::shade::{Lighting, Shading, Terms};
 use crate::target::{Rect, Target};
 use fragment::{Counters, Projected};
 pub use overlay::CulledView;
-use shading::{Drawn, PhongSpace, TriContext};
+use shading::{Drawn, Found, PhongSpace, TriContext};
 use vertex::Snapped;
 
 /// Everything about how to draw, independent of the scene.
@@ -300,7 +300,7 @@ impl Renderer {
             } else {
                 for &tri in mesh.triangles() {
                     if self.pretest(&ctx, tri, &mut stats) {
-                        self.triangle(&ctx, tri, None, &mut stats, &mut counters);
+                        self.triangle(&ctx, tri, Found::Nothing, &mut stats, &mut counters);
                     }
                 }
             }
@@ -426,7 +426,7 @@ impl Renderer {
         for &tri in tris {
             let [a, b, c] = tri.map(|i| self.snapped[i as usize]);
             if a.code | b.code | c.code != 0 {
-                self.triangle(ctx, tri, None, stats, counters);
+                self.triangle(ctx, tri, Found::Nothing, stats, counters);
                 continue;
             }
             let p = [a.fixed(), b.fixed(), c.fixed()];
@@ -436,9 +436,32 @@ impl Renderer {
             }
             match exact::candidates(p, w, h) {
                 exact::Candidates::None => *empty += 1,
-                exact::Candidates::One(span) => self.triangle(ctx, tri, Some(span), stats, counters),
-                exact::Candidates::Many => self.triangle(ctx, tri, None, stats, counters),
+                exact::Candidates::One(span) => self.triangle(ctx, tri, Found::One(span), stats, counters),
+                exact::Candidates::Many => self.several(ctx, tri, stats, counters),
             }
+        }
+    }
+
+    /// A triangle whose box holds several candidate samples: rasterized
+    /// here, before any shading setup, so that one covering no sample
+    /// costs its fill only, and one covering one sample takes the
+    /// one-sample path.
+    #[inline(never)]
+    fn several(&mut self, ctx: &TriContext, tri: [u32; 3], stats: &mut Stats, counters: &mut Counters) {
+        // Read again, not passed: the loop then keeps them in registers.
+        let p = tri.map(|i| self.snapped[i as usize].fixed());
+        let mut spans = std::mem::take(&mut self.spans);
+        spans.clear();
+        exact::fill_fixed(p, self.target.width(), self.target.height(), |s| spans.push(*s));
+        let found = match spans[..] {
+            [] => None,
+            [one] if one.len == 1 => Some(Found::One(one)),
+            _ => Some(Found::Spans),
+        };
+        self.spans = spans;
+        match found {
+            None => stats.drawn += 1,
+            Some(found) => self.triangle(ctx, tri, found, stats, counters),
         }
     }
 
@@ -477,7 +500,7 @@ impl Renderer {
         &mut self,
         ctx: &TriContext,
         tri: [u32; 3],
-        single: Option<Span>,
+        found: Found,
         stats: &mut Stats,
         counters: &mut Counters,
     ) {
@@ -493,7 +516,7 @@ impl Renderer {
             // Visible (the pretest culled on the snapped area) and inside
             // the clip volume: shade in the object's frame.
             stats.drawn += 1;
-            self.phong_object(ctx, object, c, tri, single, counters);
+            self.phong_object(ctx, object, c, tri, found, counters);
             return;
         }
         // Clip coordinates are read only by the clipper and the overlays.
@@ -568,7 +591,7 @@ impl Renderer {
                         c,
                         proj,
                         fixed: None,
-                        single: None,
+                        found: Found::Nothing,
                         face,
                         flat,
                     };
@@ -583,7 +606,7 @@ impl Renderer {
                 c: corners,
                 proj: tri.map(|i| self.proj[i as usize]),
                 fixed: Some(fixed),
-                single,
+                found,
                 face,
                 flat,
             };

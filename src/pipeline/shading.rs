@@ -35,11 +35,11 @@ impl Renderer {
                 let (w, h) = (t.width(), t.height());
                 crate::raster::outline(proj.map(|p| p.screen), w, h, |p| t.plot(p.x, p.y, flat));
             }
-            Shading::Flat => self.fill(proj, fixed, tri.single, &Flat(flat), depth, counters),
+            Shading::Flat => self.fill(proj, fixed, tri.found, &Flat(flat), depth, counters),
             Shading::Gouraud => self.fill(
                 proj,
                 fixed,
-                tri.single,
+                tri.found,
                 &Gouraud(c.map(|v| v.color)),
                 depth,
                 counters,
@@ -52,14 +52,14 @@ impl Renderer {
         &mut self,
         proj: [Projected; 3],
         fixed: Option<[I64Vec2; 3]>,
-        single: Option<Span>,
+        found: Found,
         s: &S,
         depth: bool,
         counters: &mut Counters,
     ) {
         match depth {
-            true => self.fill_as::<S, true>(proj, fixed, single, s, counters),
-            false => self.fill_as::<S, false>(proj, fixed, single, s, counters),
+            true => self.fill_as::<S, true>(proj, fixed, found, s, counters),
+            false => self.fill_as::<S, false>(proj, fixed, found, s, counters),
         }
     }
 
@@ -69,30 +69,29 @@ impl Renderer {
         &mut self,
         proj: [Projected; 3],
         fixed: Option<[I64Vec2; 3]>,
-        single: Option<Span>,
+        found: Found,
         s: &S,
         counters: &mut Counters,
     ) {
-        let t = &mut self.target;
-        let n = match single {
+        if let Found::One(sp) = found {
             // The pretest already found the one covered sample.
-            Some(sp) => write_one::<S, DEPTH>(t, &sp, &proj, s),
-            None => {
-                // The rasterizer fills the reused span buffer; the spans
-                // are then shaded in one call.
-                let mut spans = std::mem::take(&mut self.spans);
-                spans.clear();
-                let screen = proj.map(|p| p.screen);
-                let push = |sp: &Span| spans.push(*sp);
-                match fixed {
-                    Some(f) => self.raster.fill_snapped(f, screen, push),
-                    None => self.raster.fill(screen, push),
-                };
-                let n = write_spans::<S, DEPTH>(&mut self.target, &spans, &proj, s);
-                self.spans = spans;
-                n
-            }
-        };
+            let n = write_one::<S, DEPTH>(&mut self.target, &sp, &proj, s);
+            return n.record(s, DEPTH, counters);
+        }
+        if let Found::Nothing = found {
+            // The rasterizer fills the reused span buffer (unless the
+            // triangle loop already did); the spans are then shaded in
+            // one call.
+            self.spans.clear();
+            let screen = proj.map(|p| p.screen);
+            let spans = &mut self.spans;
+            let push = |sp: &Span| spans.push(*sp);
+            match fixed {
+                Some(f) => self.raster.fill_snapped(f, screen, push),
+                None => self.raster.fill(screen, push),
+            };
+        }
+        let n = write_spans::<S, DEPTH>(&mut self.target, &self.spans, &proj, s);
         n.record(s, DEPTH, counters);
     }
 
@@ -108,7 +107,7 @@ impl Renderer {
             &corners,
             tri.proj,
             tri.fixed,
-            tri.single,
+            tri.found,
             depth,
             counters,
         );
@@ -122,7 +121,7 @@ impl Renderer {
         object: &PhongSpace,
         c: &PhongConst,
         tri: [u32; 3],
-        single: Option<Span>,
+        found: Found,
         counters: &mut Counters,
     ) {
         let proj = tri.map(|i| self.proj[i as usize]);
@@ -144,7 +143,7 @@ impl Renderer {
         });
         let corners = Corners { normals, face, world };
         let depth = ctx.plan.depth_test;
-        self.phong_in(ctx, c, &corners, proj, Some(fixed), single, depth, counters);
+        self.phong_in(ctx, c, &corners, proj, Some(fixed), found, depth, counters);
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -155,7 +154,7 @@ impl Renderer {
         corners: &Corners,
         proj: [Projected; 3],
         fixed: Option<[I64Vec2; 3]>,
-        single: Option<Span>,
+        found: Found,
         depth: bool,
         counters: &mut Counters,
     ) {
@@ -182,7 +181,7 @@ impl Renderer {
                     face: corners.face.into(),
                     world: corners.world.map(Vec3A::from),
                 };
-                self.fill(proj, fixed, single, &shader, depth, counters)
+                self.fill(proj, fixed, found, &shader, depth, counters)
             }};
         }
         let t = plan.terms;
@@ -321,10 +320,22 @@ pub(super) struct Drawn {
     pub(super) c: [ClipVertex; 3],
     pub(super) proj: [Projected; 3],
     pub(super) fixed: Option<[I64Vec2; 3]>,
-    /// The triangle's only covered sample, found by the pretest.
-    pub(super) single: Option<Span>,
+    /// What the triangle loop already rasterized.
+    pub(super) found: Found,
     pub(super) face: Vec3,
     pub(super) flat: Vec3,
+}
+
+/// What the triangle loop has already rasterized of a triangle it hands
+/// on to be shaded.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Found {
+    /// Nothing yet: rasterize it.
+    Nothing,
+    /// Its only covered sample.
+    One(Span),
+    /// Its spans, in the renderer's span buffer.
+    Spans,
 }
 
 /// Per-object constants shared by its triangles.
