@@ -27,6 +27,7 @@
 pub mod fragment;
 pub mod overlay;
 mod shading;
+mod triage;
 pub mod vertex;
 
 use glam::{Mat3, Mat4, Vec3, Vec4};
@@ -134,8 +135,12 @@ pub struct Renderer {
     vcolor: Vec<Option<Vec3>>,
     poly: Vec<ClipVertex>,
     scratch: Vec<ClipVertex>,
+    /// Per mesh vertex: the fixed-point position as `f32` (the triage's).
+    xy: vertex::Lanes,
     /// One triangle's spans, between the rasterizer and the shader.
     spans: Vec<Span>,
+    /// Per four triangles of a run: those triage passed on (bits).
+    rest: Vec<u8>,
     /// Per cluster of the current mesh: culled whole this frame.
     cluster_culled: Vec<bool>,
     /// Per vertex: used by a cluster that is not culled whole.
@@ -195,7 +200,9 @@ impl Renderer {
             vcolor: Vec::new(),
             poly: Vec::new(),
             scratch: Vec::new(),
+            xy: vertex::Lanes::default(),
             spans: Vec::new(),
+            rest: Vec::new(),
             cluster_culled: Vec::new(),
             needed: Vec::new(),
             cluster_culled_tris: 0,
@@ -344,6 +351,7 @@ impl Renderer {
             size,
             &mut self.snapped,
             &mut self.proj,
+            &mut self.xy,
             needed,
         )
     }
@@ -390,8 +398,9 @@ impl Renderer {
     ) {
         let (mut culled, mut empty) = (0u64, 0u64);
         let all = &ctx.mesh.triangles();
+        let size = (self.target.width(), self.target.height());
         match clusters {
-            None => self.filled_range(ctx, all, (&mut culled, &mut empty), stats, counters),
+            None => self.filled_range(ctx, all, false, (&mut culled, &mut empty), stats, counters),
             Some(cl) => {
                 let gone = std::mem::take(&mut self.cluster_culled);
                 for (c, &g) in cl.list.iter().zip(&gone) {
@@ -402,7 +411,10 @@ impl Renderer {
                             culled += tris.len() as u64;
                             self.cluster_culled_tris += tris.len() as u64;
                         }
-                        false => self.filled_range(ctx, tris, (&mut culled, &mut empty), stats, counters),
+                        false => {
+                            let tiny = triage::tiny(&ctx.vp, c, size);
+                            self.filled_range(ctx, tris, tiny, (&mut culled, &mut empty), stats, counters)
+                        }
                     }
                 }
                 self.cluster_culled = gone;
@@ -418,27 +430,59 @@ impl Renderer {
         &mut self,
         ctx: &TriContext,
         tris: &[[u32; 3]],
+        tiny: bool,
         (culled, empty): (&mut u64, &mut u64),
         stats: &mut Stats,
         counters: &mut Counters,
     ) {
         let (w, h) = (self.target.width(), self.target.height());
-        for &tri in tris {
-            let [a, b, c] = tri.map(|i| self.snapped[i as usize]);
-            if a.code | b.code | c.code != 0 {
-                self.triangle(ctx, tri, Found::Nothing, stats, counters);
-                continue;
+        if !tiny {
+            for &tri in tris {
+                self.one_by_one(ctx, tri, (culled, empty), stats, counters);
             }
-            let p = [a.fixed(), b.fixed(), c.fixed()];
-            if !cull::visible_fixed(p[0], p[1], p[2]) {
-                *culled += 1;
-                continue;
+            return;
+        }
+        // Tiny triangles are mostly settled four at a time (`triage`), the
+        // rest one by one.
+        let mut rest = std::mem::take(&mut self.rest);
+        let t = triage::triage(&self.xy, tris, w, h, &mut rest);
+        (*culled, *empty) = (*culled + t.culled, *empty + t.empty);
+        for (k, &m) in rest[..t.groups].iter().enumerate() {
+            let mut m = u32::from(m);
+            while m != 0 {
+                let tri = tris[4 * k + m.trailing_zeros() as usize];
+                m &= m - 1;
+                self.one_by_one(ctx, tri, (culled, empty), stats, counters);
             }
-            match exact::candidates(p, w, h) {
-                exact::Candidates::None => *empty += 1,
-                exact::Candidates::One(span) => self.triangle(ctx, tri, Found::One(span), stats, counters),
-                exact::Candidates::Many => self.several(ctx, tri, stats, counters),
-            }
+        }
+        self.rest = rest;
+    }
+
+    /// One triangle of [`Self::filled_range`]: clipped, culled on its
+    /// snapped area, settled by its candidate samples, or drawn.
+    #[inline(always)]
+    fn one_by_one(
+        &mut self,
+        ctx: &TriContext,
+        tri: [u32; 3],
+        (culled, empty): (&mut u64, &mut u64),
+        stats: &mut Stats,
+        counters: &mut Counters,
+    ) {
+        let (w, h) = (self.target.width(), self.target.height());
+        let [a, b, c] = tri.map(|i| self.snapped[i as usize]);
+        if a.code | b.code | c.code != 0 {
+            return self.triangle(ctx, tri, Found::Nothing, stats, counters);
+        }
+        let p = [a.fixed(), b.fixed(), c.fixed()];
+        if !cull::visible_fixed(p[0], p[1], p[2]) {
+            *culled += 1;
+            return;
+        }
+        match exact::candidates(p, w, h) {
+            exact::Candidates::None => *empty += 1,
+            exact::Candidates::One(span) => self.triangle(ctx, tri, Found::One(span), stats, counters),
+            exact::Candidates::Many => self.several(ctx, tri, stats, counters),
         }
     }
 

@@ -316,8 +316,16 @@ mod tests {
                     "{p:?}: a snap could make it visible"
                 );
             }
-            let (mut s, mut q) = (Vec::new(), Vec::new());
-            vertex::transform(&m, mesh.positions(), (w as f32, h as f32), &mut s, &mut q, None);
+            let (mut s, mut q, mut xy) = (Vec::new(), Vec::new(), vertex::Lanes::default());
+            vertex::transform(
+                &m,
+                mesh.positions(),
+                (w as f32, h as f32),
+                &mut s,
+                &mut q,
+                &mut xy,
+                None,
+            );
             assert!(s.iter().all(|v| v.code == 0));
             let f = [s[0].fixed(), s[1].fixed(), s[2].fixed()];
             assert!(

@@ -104,8 +104,50 @@ pub fn project(clip: Vec4, w: f32, h: f32) -> Projected {
     }
 }
 
+/// One lane set's outputs: four [`Snapped`], [`Projected`] and triage
+/// positions.
+type Out4<'a> = (
+    &'a mut [Snapped],
+    &'a mut [Projected],
+    (&'a mut [f32], &'a mut [f32]),
+);
+
+/// The triage's copy of the snapped positions, structure of arrays: `x[i]`
+/// and `y[i]` are vertex i's fixed-point coordinates as `f32`, or NaN.
+/// Both are a power of two long (NaN beyond the mesh), so an index masked
+/// by [`Lanes::mask`] needs no bounds check.
+#[derive(Clone, Debug, Default)]
+pub struct Lanes {
+    /// x per vertex.
+    pub x: Vec<f32>,
+    /// y per vertex.
+    pub y: Vec<f32>,
+}
+
+impl Lanes {
+    /// Room for `n` vertices, rounded up to a power of two.
+    fn resize(&mut self, n: usize) {
+        let len = n.next_power_of_two();
+        self.x.resize(len, f32::NAN);
+        self.y.resize(len, f32::NAN);
+    }
+
+    /// `len − 1`: what a vertex index is masked with.
+    #[must_use]
+    pub fn mask(&self) -> usize {
+        self.x.len().saturating_sub(1)
+    }
+}
+
+/// Fixed-point coordinates under this magnitude (2²², 16,384 samples) are
+/// also given to the triage as `f32` (`pipeline::triage`, which needs
+/// their differences and `(c − 128)/256` exact).
+pub const TRIAGE_RANGE: f32 = 4_194_304.0;
+
 /// Transform, classify, project and snap `positions` for a `w × h` sample
-/// grid into `snapped` and `proj` (resized to match). Returns whether any
+/// grid into `snapped`, `proj` and `xy` (resized to match, `xy` to a power
+/// of two; `xy` holds the fixed-point position as `f32`, NaN where the
+/// vertex is outside or at or beyond [`TRIAGE_RANGE`]). Returns whether any
 /// vertex is outside the clip volume. With `needed`, a run of four
 /// vertices none of which is needed is skipped, its entries left as they
 /// were (only triangles of culled clusters use them; see
@@ -116,42 +158,51 @@ pub fn transform(
     (w, h): (f32, f32),
     snapped: &mut Vec<Snapped>,
     proj: &mut Vec<Projected>,
+    xy: &mut Lanes,
     needed: Option<&[bool]>,
 ) -> bool {
     let n = positions.len();
     // Sized once per mesh size, then overwritten in place: no pushes.
     snapped.resize(n, Snapped::default());
     proj.resize(n, Projected::default());
+    xy.resize(n);
     let mut any = 0u8;
     let (body, tail) = (n / 4 * 4, n % 4);
+    let xy4 = xy.x[..body]
+        .chunks_exact_mut(4)
+        .zip(xy.y[..body].chunks_exact_mut(4));
     let lanes = positions[..body].chunks_exact(4).zip(
         snapped[..body]
             .chunks_exact_mut(4)
-            .zip(proj[..body].chunks_exact_mut(4)),
+            .zip(proj[..body].chunks_exact_mut(4))
+            .zip(xy4),
     );
-    for (k, (p, (s, q))) in lanes.enumerate() {
+    for (k, (p, ((s, q), xy))) in lanes.enumerate() {
         if let Some(n) = needed
             && !(n[4 * k] | n[4 * k + 1] | n[4 * k + 2] | n[4 * k + 3])
         {
             continue;
         }
-        any |= four(m, [p[0], p[1], p[2], p[3]], (w, h), s, q);
+        any |= four(m, [p[0], p[1], p[2], p[3]], (w, h), (s, q, xy));
     }
     if tail > 0 {
         // The last one to three vertices: padded with copies of the first.
         let mut p = [positions[body]; 4];
         p[..tail].copy_from_slice(&positions[body..]);
         let (mut s, mut q) = ([Snapped::default(); 4], [Projected::default(); 4]);
-        any |= four(m, p, (w, h), &mut s, &mut q);
+        let (mut gx, mut gy) = ([0.0; 4], [0.0; 4]);
+        any |= four(m, p, (w, h), (&mut s, &mut q, (&mut gx, &mut gy)));
         snapped[body..].copy_from_slice(&s[..tail]);
         proj[body..].copy_from_slice(&q[..tail]);
+        xy.x[body..n].copy_from_slice(&gx[..tail]);
+        xy.y[body..n].copy_from_slice(&gy[..tail]);
     }
     any != 0
 }
 
 /// Four vertices, one per lane. Returns the OR of their outcodes.
 #[inline(always)]
-fn four(m: &Mat4, p: [Vec3; 4], (w, h): (f32, f32), s: &mut [Snapped], q: &mut [Projected]) -> u8 {
+fn four(m: &Mat4, p: [Vec3; 4], (w, h): (f32, f32), (s, q, xy): Out4) -> u8 {
     let x = Vec4::new(p[0].x, p[1].x, p[2].x, p[3].x);
     let y = Vec4::new(p[0].y, p[1].y, p[2].y, p[3].y);
     let z = Vec4::new(p[0].z, p[1].z, p[2].z, p[3].z);
@@ -182,6 +233,7 @@ fn four(m: &Mat4, p: [Vec3; 4], (w, h): (f32, f32), s: &mut [Snapped], q: &mut [
     let fy = Vec4::select(inside, snap_lanes(sy), zero);
     let mut codes = [0u8; 4];
     let mut any = 0;
+    let inside_lanes = inside;
     let inside = inside.bitmask();
     if inside != 0b1111 {
         for (k, code) in codes.iter_mut().enumerate() {
@@ -193,6 +245,16 @@ fn four(m: &Mat4, p: [Vec3; 4], (w, h): (f32, f32), s: &mut [Snapped], q: &mut [
     }
     let cols = Mat4::from_cols(sx, sy, sz, inv_w).transpose();
     let (ix, iy) = (lane_ints(fx), lane_ints(fy));
+    // The same positions as f32 for the four-lane triage, NaN where a
+    // lane is outside or too far out for f32 to step it exactly.
+    let near = Vec4::splat(TRIAGE_RANGE);
+    let exact = inside_lanes & fx.abs().cmplt(near) & fy.abs().cmplt(near);
+    let (gx, gy) = (
+        Vec4::select(exact, fx, Vec4::NAN),
+        Vec4::select(exact, fy, Vec4::NAN),
+    );
+    gx.write_to_slice(&mut xy.0[..4]);
+    gy.write_to_slice(&mut xy.1[..4]);
     for k in 0..4 {
         s[k] = Snapped {
             x: ix[k],
@@ -307,13 +369,19 @@ mod tests {
             Vec3::new(0.0, 0.0, 6.0),
             Vec3::splat(1e30),
         ]);
-        let (mut s, mut q) = (Vec::new(), Vec::new());
-        let any = transform(&m, &pts, (160.0, 96.0), &mut s, &mut q, None);
+        let (mut s, mut q, mut xy) = (Vec::new(), Vec::new(), Lanes::default());
+        let any = transform(&m, &pts, (160.0, 96.0), &mut s, &mut q, &mut xy, None);
         assert!(any);
         let (mut inside, mut outside) = (0, 0);
         for (k, &p) in pts.iter().enumerate() {
             let (rs, rq) = reference(&m, p, (160.0, 96.0));
             assert_eq!(s[k], rs, "{p}");
+            // The triage's copy: the same integers, or NaN.
+            let near = |c: i32| rs.code == 0 && (c.abs() as f32) < TRIAGE_RANGE;
+            match near(rs.x) && near(rs.y) {
+                true => assert_eq!([xy.x[k], xy.y[k]], [rs.x as f32, rs.y as f32], "{p}"),
+                false => assert!(xy.x[k].is_nan() && xy.y[k].is_nan(), "{p}"),
+            }
             if let Some(rq) = rq {
                 assert_eq!(
                     q[k].screen.to_array().map(f32::to_bits),

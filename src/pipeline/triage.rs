@@ -1,0 +1,348 @@
+//! Triangle triage, four at a time: the first look at each triangle of a
+//! filled pass.
+//!
+//! Input: the frame's triage positions (the vertex stage's fixed-point
+//! positions as `f32`, NaN outside the clip volume) and a run of mesh
+//! triangles. Output ([`Triaged`]): how many are certainly culled, how many
+//! are certainly visible with no sample centre in their bounding box, and
+//! the indices of the rest, in order, for the exact per-triangle tests.
+//!
+//! On a dense mesh at terminal sizes most triangles stop here: a sphere of
+//! 40,000 triangles at 160×96 samples covers 2,700 samples, so nine in ten
+//! triangles that reach this stage are culled or cover nothing. Four
+//! triangles share one set of SIMD lanes (glam's `Vec4`): their corners are
+//! gathered, and the facing test and the box test run once for all four.
+//!
+//! Exactness. The positions are integers under 2²² in magnitude, so edge
+//! vectors and `(c − 128)/256` are exact in `f32`, and so is the box
+//! test. The signed area `a − b` (`a = e₁ₓ·e₂ᵧ`, `b = e₁ᵧ·e₂ₓ`) is not, but
+//! its sign is: rounding is monotonic, so `a > b` gives `fl(a) ≥ fl(b)`,
+//! and the rounded difference of two floats has the sign of their exact
+//! difference. So a positive computed area means a positive exact one,
+//! a negative one a negative one; zero (the products rounded to the same
+//! float) decides nothing, and the triangle is passed on. A NaN corner
+//! makes the area NaN, which passes such a triangle on too. Triage thus
+//! decides nothing the exact tests (`cull::visible_fixed`,
+//! `exact::any_candidate`) would decide differently: it only decides less.
+//! Cost: about 30 instructions per triangle, against about 75 for the
+//! exact tests one triangle at a time.
+
+use glam::Vec4;
+
+use super::vertex::Lanes;
+
+/// What triage found in a run of triangles.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Triaged {
+    /// Culled (back-facing or edge-on on the snapped area).
+    pub culled: u64,
+    /// Visible, inside the clip volume, and no sample centre in the box.
+    pub empty: u64,
+    /// How many masks (one per four triangles) were written.
+    pub groups: usize,
+}
+
+/// Triage `tris` (whose corners index `xy`) for a `width × height` sample
+/// grid. Per four triangles, a mask of those passed on is written to the
+/// start of `rest` (grown if shorter): bit t for triangle `4k + t`. A
+/// run's last one to three triangles are passed on as they are.
+#[must_use]
+pub fn triage(xy: &Lanes, tris: &[[u32; 3]], width: u32, height: u32, rest: &mut Vec<u8>) -> Triaged {
+    let groups = tris.len().div_ceil(4);
+    if rest.len() < groups {
+        rest.resize(groups, 0);
+    }
+    let grid = (Vec4::splat(width as f32 - 1.0), Vec4::splat(height as f32 - 1.0));
+    // Indices are below the vertex count, which the lanes' power-of-two
+    // length covers: masked, they need no bounds check.
+    let mask = xy.mask();
+    let (xs, ys) = (&xy.x[..=mask], &xy.y[..=mask]);
+    let (mut culled, mut empty) = (0u64, 0u64);
+    let quads = tris.chunks_exact(4);
+    let tail = quads.remainder().len();
+    for (four, out) in quads.zip(rest.iter_mut()) {
+        let corner = |c| gather(four, c, (xs, ys), mask);
+        let (m_culled, m_empty) = classify([corner(0), corner(1), corner(2)], grid);
+        culled += u64::from(m_culled.count_ones());
+        empty += u64::from(m_empty.count_ones());
+        *out = !(m_culled | m_empty) as u8 & 0b1111;
+    }
+    if tail > 0 {
+        rest[groups - 1] = (1u8 << tail) - 1;
+    }
+    Triaged {
+        culled,
+        empty,
+        groups,
+    }
+}
+
+/// Whether a cluster's triangles are small enough on a `w × h` sample grid
+/// under the clip matrix `m` for triage to pay: at most [`TINY`] samples
+/// per triangle on average, estimated from its bounding sphere. (On
+/// larger ones most visible triangles cover a sample and are passed on,
+/// and triage only adds its cost to theirs.)
+#[must_use]
+pub fn tiny(m: &glam::Mat4, c: &crate::mesh::cluster::Cluster, (w, h): (u32, u32)) -> bool {
+    let centre = c.centre.as_vec3();
+    let r = c.radius as f32;
+    let depth = (*m * centre.extend(1.0)).w - r;
+    // Samples per object-space unit at depth 1, along x and y.
+    let row = |k: usize| glam::Vec3::new(m.x_axis[k], m.y_axis[k], m.z_axis[k]).length();
+    let scale = (row(0) * w as f32).max(row(1) * h as f32) * 0.5;
+    let radius = r * scale / depth;
+    let n = (c.end - c.start) as f32;
+    depth > 0.0 && std::f32::consts::PI * radius * radius <= TINY * n
+}
+
+/// Samples per triangle below which a cluster is triaged ([`tiny`]).
+pub const TINY: f32 = 2.0;
+
+/// The indices of the triangles `masks` (from [`triage`], over a run of
+/// `len`) passed on, in order (the pipeline walks the bits itself).
+#[cfg(test)]
+fn passed_on(masks: &[u8], len: usize) -> impl Iterator<Item = usize> + '_ {
+    masks.iter().enumerate().flat_map(move |(k, &m)| {
+        (0..4)
+            .filter(move |t| m >> t & 1 == 1)
+            .map(move |t| 4 * k + t)
+            .filter(move |&i| i < len)
+    })
+}
+
+/// Corner `c` of four triangles, as x and y lanes.
+#[inline(always)]
+fn gather(four: &[[u32; 3]], c: usize, (xs, ys): (&[f32], &[f32]), mask: usize) -> (Vec4, Vec4) {
+    let i = [0, 1, 2, 3].map(|t| four[t][c] as usize & mask);
+    (
+        Vec4::new(xs[i[0]], xs[i[1]], xs[i[2]], xs[i[3]]),
+        Vec4::new(ys[i[0]], ys[i[1]], ys[i[2]], ys[i[3]]),
+    )
+}
+
+/// Four triangles' corners `(x, y)` → bit masks of the lanes certainly
+/// culled and certainly visible with no sample centre in their box, on a
+/// grid whose last column and row are `grid`.
+#[inline(always)]
+fn classify(p: [(Vec4, Vec4); 3], (last_x, last_y): (Vec4, Vec4)) -> (u32, u32) {
+    let [(x0, y0), (x1, y1), (x2, y2)] = p;
+    let (e1x, e1y, e2x, e2y) = (x1 - x0, y1 - y0, x2 - x0, y2 - y0);
+    let (a, b) = (e1x * e2y, e1y * e2x);
+    // Its sign is exact (see the module docs); `cull::visible_fixed`:
+    // visible where it is negative.
+    let area = a - b;
+    let culled = area.cmpgt(Vec4::ZERO);
+    let visible = area.cmplt(Vec4::ZERO);
+    let some_x = any_centre(x0.min(x1).min(x2), x0.max(x1).max(x2), last_x);
+    let some_y = any_centre(y0.min(y1).min(y2), y0.max(y1).max(y2), last_y);
+    let empty = visible & !(some_x & some_y);
+    (culled.bitmask(), empty.bitmask())
+}
+
+/// Lanes where a sample centre `256·k + 128`, `k` in `0..=last`, lies in
+/// `[lo, hi]` (fixed-point integers under 2²²): an integer in
+/// `[max((lo − 128)/256, 0), min((hi − 128)/256, last)]`, every step exact.
+#[inline(always)]
+fn any_centre(lo: Vec4, hi: Vec4, last: Vec4) -> glam::BVec4A {
+    let (half, inv) = (Vec4::splat(128.0), Vec4::splat(1.0 / 256.0));
+    let a = ((lo - half) * inv).max(Vec4::ZERO);
+    let b = ((hi - half) * inv).min(last);
+    floor(b).cmpge(a)
+}
+
+/// `⌊v⌋` for lanes under 2²² in magnitude: adding 1.5·2²³ rounds to an
+/// integer (to nearest), less one where that rounded up.
+#[inline(always)]
+fn floor(v: Vec4) -> Vec4 {
+    let m = Vec4::splat(12_582_912.0);
+    let r = (v + m) - m;
+    r - Vec4::select(r.cmpgt(v), Vec4::ONE, Vec4::ZERO)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cull;
+    use crate::raster::exact;
+    use glam::I64Vec2;
+
+    /// The exact per-triangle tests' verdict: culled, empty, or neither.
+    fn exact_verdict(p: [I64Vec2; 3], w: u32, h: u32) -> (bool, bool) {
+        let visible = cull::visible_fixed(p[0], p[1], p[2]);
+        (!visible, visible && !exact::any_candidate(p, w, h))
+    }
+
+    fn lcg(mut seed: u64) -> impl FnMut(i64) -> i64 {
+        move |m| {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            ((seed >> 33) as i64).rem_euclid(m)
+        }
+    }
+
+    /// Triage lanes for fixed-point points (NaN at or beyond 2²²).
+    fn lanes(pts: &[I64Vec2]) -> Lanes {
+        let f = |c: i64, p: I64Vec2| match p.abs().max_element() < (1 << 22) {
+            true => c as f32,
+            false => f32::NAN,
+        };
+        let mut xy = Lanes {
+            x: pts.iter().map(|&p| f(p.x, p)).collect(),
+            y: pts.iter().map(|&p| f(p.y, p)).collect(),
+        };
+        let len = pts.len().next_power_of_two();
+        xy.x.resize(len, f32::NAN);
+        xy.y.resize(len, f32::NAN);
+        xy
+    }
+
+    #[test]
+    fn triage_decides_only_what_the_exact_tests_decide() {
+        let mut next = lcg(0x5851_f42d_4c95_7f2d);
+        let (w, h) = (40u32, 30u32);
+        let (mut decided, mut passed) = (0, 0);
+        for round in 0..4000 {
+            // Tiny, thin, large, off-grid and near-degenerate triangles.
+            let size = [3, 40, 300, 5000, 1 << 21][next(5) as usize];
+            let base = I64Vec2::new(next(60 * 256) - 10 * 256, next(50 * 256) - 10 * 256);
+            let mut pts: Vec<I64Vec2> = (0..12)
+                .map(|_| base + I64Vec2::new(next(size) - size / 2, next(size) - size / 2))
+                .collect();
+            if round % 7 == 0 {
+                // Nearly collinear: the third corner close to the line of
+                // the first two, where rounding could flip the sign.
+                let (a, b) = (pts[0], pts[1]);
+                pts[2] = a + (b - a) * 3 + I64Vec2::new(next(3) - 1, next(3) - 1);
+            }
+            let xy = lanes(&pts);
+            let tris: Vec<[u32; 3]> = (0..4).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+            let mut rest = Vec::new();
+            let got = triage(&xy, &tris, w, h, &mut rest);
+            let passed_on: Vec<usize> = passed_on(&rest[..got.groups], tris.len()).collect();
+            let (mut culled, mut empty) = (0, 0);
+            for (t, tri) in tris.iter().enumerate() {
+                let p = tri.map(|i| pts[i as usize]);
+                let (c, e) = exact_verdict(p, w, h);
+                if passed_on.contains(&t) {
+                    passed += 1;
+                } else {
+                    // Decided by triage: the exact tests agree.
+                    assert!(c || e, "{p:?} was decided but is neither culled nor empty");
+                    assert!(tri.iter().all(|&i| xy.x[i as usize].is_finite()));
+                    culled += u64::from(c);
+                    empty += u64::from(e);
+                    decided += 1;
+                }
+            }
+            assert_eq!((got.culled, got.empty), (culled, empty), "round {round}");
+        }
+        assert!(
+            decided > 8000 && passed > 2000,
+            "{decided} decided, {passed} passed on"
+        );
+    }
+
+    /// `(g, x, y)` with `p·x + q·y = g = gcd(p, q)`.
+    fn ext_gcd(p: i64, q: i64) -> (i64, i64, i64) {
+        match q {
+            0 => (p, 1, 0),
+            _ => {
+                let (g, x, y) = ext_gcd(q, p.rem_euclid(q));
+                (g, y, x - p.div_euclid(q) * y)
+            }
+        }
+    }
+
+    #[test]
+    fn slivers_far_out_keep_their_exact_sign() {
+        // Integer triangles with edges up to about 2²¹ long and an exact
+        // area of gcd(p, q) — mostly 1 — where the f32 products round by up
+        // to 2¹⁸: the computed area is mostly 0 (passed on), and where it
+        // is not, its sign must be the exact one.
+        let mut next = lcg(0x2f6b_1d3c_95e4_a7c3);
+        let r = 1 << 20;
+        let (mut decided, mut slivers) = (0, 0);
+        for _ in 0..20_000 {
+            let (p, q) = (next(2 * r) - r, next(2 * r) - r);
+            let (g, x, y) = ext_gcd(p, q);
+            if g == 0 || g.abs() > 4 {
+                continue;
+            }
+            // p·s − q·r' = g with (r', s) = (−y, x), moved along (p, q).
+            let e1 = I64Vec2::new(p, q);
+            let t = (next(5) - 2) + if x.abs() + y.abs() > 0 { 0 } else { 1 };
+            let e2 = I64Vec2::new(-y, x) + e1 * t;
+            if e2.abs().max_element() >= 1 << 21 {
+                continue;
+            }
+            let a = I64Vec2::new(next(r) - r / 2, next(r) - r / 2);
+            let pts = [
+                a,
+                a + e1,
+                a + e2,
+                a,
+                a + e2,
+                a + e1,
+                a + e1,
+                a,
+                a + e2,
+                a + e2,
+                a + e1,
+                a,
+            ];
+            let xy = lanes(&pts);
+            let tris: Vec<[u32; 3]> = (0..4).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+            let mut rest = Vec::new();
+            let got = triage(&xy, &tris, 1 << 14, 1 << 14, &mut rest);
+            let kept: Vec<usize> = passed_on(&rest[..got.groups], 4).collect();
+            let mut culled = 0;
+            for (t, tri) in tris.iter().enumerate() {
+                let p = tri.map(|i| pts[i as usize]);
+                slivers += usize::from(exact::cross(p[1] - p[0], p[2] - p[0]).abs() <= 4);
+                if !kept.contains(&t) {
+                    decided += 1;
+                    let (c, e) = exact_verdict(p, 1 << 14, 1 << 14);
+                    assert!(c || e, "{p:?}");
+                    culled += u64::from(c);
+                }
+            }
+            assert_eq!(got.culled, culled, "{pts:?}");
+        }
+        assert!(
+            slivers > 20_000 && decided > 100,
+            "{slivers} slivers, {decided} decided"
+        );
+    }
+
+    #[test]
+    fn outside_corners_and_tails_are_passed_on_in_order() {
+        let at = |x: f64, y: f64| I64Vec2::new((x * 256.0) as i64, (y * 256.0) as i64);
+        // Between sample centres (k·256 + 128): no centre in the box.
+        let xy = lanes(&[
+            at(1.1, 1.1),
+            at(1.3, 1.1),
+            at(1.1, 1.3),
+            I64Vec2::splat(1 << 23),
+            at(5.0, 5.0),
+        ]);
+        let tris = [
+            [0, 2, 1], // front, empty: decided
+            [0, 1, 2], // back: decided
+            [0, 3, 1], // a corner outside: passed on
+            [0, 4, 1], // front, covers samples: passed on
+            [0, 2, 1], // the tail: passed on
+        ];
+        let mut rest = Vec::new();
+        let t = triage(&xy, &tris, 8, 8, &mut rest);
+        assert_eq!(
+            t,
+            Triaged {
+                culled: 1,
+                empty: 1,
+                groups: 2
+            }
+        );
+        assert_eq!(passed_on(&rest[..2], 5).collect::<Vec<_>>(), [2, 3, 4]);
+    }
+}
