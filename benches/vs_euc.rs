@@ -326,7 +326,10 @@ impl CellRenderer {
             ..RenderOptions::default()
         };
         let (sx, sy) = Blit::Half.samples_per_cell();
-        let renderer = Renderer::new(w / sx, h / sy, &opts).expect("renderer");
+        // Cells, as the terminal takes them (not the JSON frames' values).
+        let renderer = Renderer::new(w / sx, h / sy, &opts)
+            .expect("renderer")
+            .without_cell_values();
         CellRenderer {
             scene,
             meshes: vec![mesh.clone()],

@@ -8,7 +8,9 @@
 //! culled (`cull::cluster`; the filled pass only), and the vertices no
 //! other cluster uses are left out. Every other mesh vertex is
 //! transformed once per frame, four at a time (`vertex`: outcode,
-//! projection, fixed-point position). Each remaining triangle
+//! projection, fixed-point position). In clusters of tiny triangles,
+//! four at a time are then triaged (`triage`): most are certainly culled
+//! or certainly cover no sample, and stop there. Each remaining triangle
 //! is then culled — on its snapped screen area when no corner needs
 //! clipping, which settles most triangles of a dense mesh in a few integer
 //! operations (`cull`, [`exact::candidates`]), else by its world-space
@@ -150,6 +152,8 @@ pub struct Renderer {
     overlay: overlay::Overlay,
     /// Whether the last frame drew an overlay on the cells.
     overlay_drawn: bool,
+    /// Whether the blit stores each cell's colour and luma too.
+    cell_values: bool,
 }
 
 /// Rotation by degrees about X, then Y, then Z.
@@ -208,7 +212,18 @@ impl Renderer {
             cluster_culled_tris: 0,
             overlay: overlay::Overlay::default(),
             overlay_drawn: false,
+            cell_values: true,
         })
+    }
+
+    /// This renderer without the cells' 8-bit colour and luma
+    /// ([`Grid::rgb`], [`Grid::luma`]: what JSON frames and the accuracy
+    /// report read, not the terminal encoders): with the half blitter they
+    /// stay zero, and a covered cell costs about a third less to blit.
+    #[must_use]
+    pub fn without_cell_values(mut self) -> Self {
+        self.cell_values = false;
+        self
     }
 
     /// The cells of the last frame.
@@ -329,6 +344,7 @@ impl Renderer {
             &opts.ramp,
             &mut self.grid,
             cells,
+            self.cell_values,
         );
         self.overlay_drawn = self.overlay.draw(&mut self.grid);
         Ok(FrameInfo {

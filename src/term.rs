@@ -63,7 +63,8 @@ impl Screen {
         }
         let opts = s.options(&r.opts);
         if self.renderer.is_none() || self.blit != opts.blit {
-            self.renderer = Some(Renderer::new(w, scene_h, &opts)?);
+            // The terminal encoder reads only the cells.
+            self.renderer = Some(Renderer::new(w, scene_h, &opts)?.without_cell_values());
             self.blit = opts.blit;
         }
         let mut scene = r.scene.clone();

@@ -36,7 +36,8 @@ pub struct Single {
 /// Time one setup over `frames` frames (after a warm-up of 10).
 pub fn run_single(r: &Resolved, size: (u32, u32), frames: u32) -> Result<Single, Error> {
     crate::config::check_frames(frames)?;
-    let mut renderer = Renderer::new(size.0, size.1, &r.opts)?;
+    // Timed as the terminal uses it: cells only.
+    let mut renderer = Renderer::new(size.0, size.1, &r.opts)?.without_cell_values();
     let mut enc = DiffEncoder::new(r.color, crate::term::TOLERANCE);
     for i in 0..10 {
         renderer.render(&r.scene, &r.meshes, i as f32 / FPS, &r.opts)?;

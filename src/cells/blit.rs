@@ -87,19 +87,33 @@ fn position(t: &Target, x0: u32, y0: u32, aa: u32) -> Option<Vec3> {
 /// `grid.width() · sx · aa` by `grid.height() · sy · aa` samples.
 pub fn blit(target: &Target, mode: Blit, aa: u32, ramp: &Ramp, grid: &mut Grid) {
     let all = Rect::full(grid.width(), grid.height());
-    blit_rect(target, mode, aa, ramp, grid, all);
+    blit_rect(target, mode, aa, ramp, grid, all, true);
 }
 
 /// [`blit`] for the cells of `cells` only (clipped to the grid); the
-/// others keep what they hold. Cost: proportional to the rectangle.
-pub fn blit_rect(target: &Target, mode: Blit, aa: u32, ramp: &Ramp, grid: &mut Grid, cells: Rect) {
+/// others keep what they hold. Without `values`, the half blitter (no
+/// anti-aliasing) leaves the cells' `rgb` and `luma` as they were — the
+/// terminal encoders read only the cells — and saves about a third of its
+/// work per covered cell. Cost: proportional to the rectangle.
+pub fn blit_rect(
+    target: &Target,
+    mode: Blit,
+    aa: u32,
+    ramp: &Ramp,
+    grid: &mut Grid,
+    cells: Rect,
+    values: bool,
+) {
     let (sx, sy) = mode.samples_per_cell();
     debug_assert_eq!(target.width(), grid.width() * sx * aa);
     debug_assert_eq!(target.height(), grid.height() * sy * aa);
     let w = grid.width();
     let (x1, y1) = (cells.x1.min(w), cells.y1.min(grid.height()));
     if mode == Blit::Half && aa == 1 {
-        return half_rows(target, grid, cells.x0..x1, cells.y0..y1);
+        return match values {
+            true => half_rows::<true>(target, grid, cells.x0..x1, cells.y0..y1),
+            false => half_rows::<false>(target, grid, cells.x0..x1, cells.y0..y1),
+        };
     }
     for cy in cells.y0..y1 {
         for cx in cells.x0..x1 {
@@ -120,8 +134,9 @@ pub fn blit_rect(target: &Target, mode: Blit, aa: u32, ramp: &Ramp, grid: &mut G
 
 /// The half blitter without anti-aliasing, row by row over slices (the
 /// interactive default, and the benchmarks'): no per-cell index maths or
-/// bounds checks; the same cells as [`half_cell`].
-fn half_rows(t: &Target, grid: &mut Grid, xs: Range<u32>, ys: Range<u32>) {
+/// bounds checks; the same cells as [`half_cell`] (and, with `VALUES`,
+/// the same colours and luma).
+fn half_rows<const VALUES: bool>(t: &Target, grid: &mut Grid, xs: Range<u32>, ys: Range<u32>) {
     if xs.is_empty() {
         return;
     }
@@ -135,10 +150,12 @@ fn half_rows(t: &Target, grid: &mut Grid, xs: Range<u32>, ys: Range<u32>) {
         let (cu, cl) = (&t.covered[up + x0..up + x1], &t.covered[lo + x0..lo + x1]);
         let (pu, pl) = (&t.color[up + x0..up + x1], &t.color[lo + x0..lo + x1]);
         for k in 0..cells.len() {
-            let (cell, c, y) = half_of(cu[k].then(|| pu[k]), cl[k].then(|| pl[k]));
-            cells[k] = cell;
-            rgb[k] = c;
-            luma[k] = y;
+            let (up, lo) = (cu[k].then(|| pu[k]), cl[k].then(|| pl[k]));
+            if VALUES {
+                (cells[k], rgb[k], luma[k]) = half_of(up, lo);
+            } else {
+                cells[k] = half_glyph(up, lo);
+            }
         }
     }
 }
@@ -178,6 +195,25 @@ fn ramp_cell(t: &Target, x0: u32, y0: u32, aa: u32, ramp: &Ramp) -> Blitted {
 
 fn half_cell(t: &Target, x0: u32, y0: u32, aa: u32) -> Blitted {
     half_of(position(t, x0, y0, aa), position(t, x0, y0 + aa, aa))
+}
+
+/// [`half_of`]'s cell alone.
+#[inline]
+fn half_glyph(up: Option<Vec3>, lo: Option<Vec3>) -> Cell {
+    if up.is_none() && lo.is_none() {
+        return Cell::BLANK;
+    }
+    let (u, l) = (
+        Vec3A::from(up.unwrap_or(Vec3::ZERO)),
+        Vec3A::from(lo.unwrap_or(Vec3::ZERO)),
+    );
+    let (ru, rl) = (lane_bytes(rgb_lanes(u)), lane_bytes(rgb_lanes(l)));
+    let (ch, fg, bg) = match (up.is_some(), lo.is_some()) {
+        (true, false) => ('▀', ru, None),
+        (false, true) => ('▄', rl, None),
+        _ => ('▀', ru, Some(rl)),
+    };
+    Cell { ch, fg: Some(fg), bg }
 }
 
 /// A half-block cell from its upper and lower colours.

@@ -322,6 +322,8 @@ fn a_reused_renderer_draws_each_frame_as_a_fresh_one_would() {
     let meshes = scene(0.0).load_meshes().unwrap();
     for (blit, aa) in [(Blit::Half, 1), (Blit::Ramp, 2), (Blit::Braille, 1)] {
         let mut reused = None;
+        // Cells only (as the terminal takes them): the same cells.
+        let mut cells_only = None;
         let mut drawn = 0;
         for i in 0..12 {
             let t = i as f32 * 0.25;
@@ -346,6 +348,15 @@ fn a_reused_renderer_draws_each_frame_as_a_fresh_one_would() {
             let mut fresh = Renderer::new(50, 16, &opts).unwrap();
             fresh.render(&s, &meshes, t, &opts).unwrap();
             assert_eq!(r.grid(), fresh.grid(), "{blit:?} aa {aa}, frame {i}");
+            let c =
+                cells_only.get_or_insert_with(|| Renderer::new(50, 16, &opts).unwrap().without_cell_values());
+            c.render(&s, &meshes, t, &opts).unwrap();
+            assert_eq!(c.grid().cells, fresh.grid().cells, "{blit:?} aa {aa}, frame {i}");
+            if blit == Blit::Half {
+                let g = c.grid();
+                assert!(g.rgb.iter().all(|&v| v == [0; 3]) && g.luma.iter().all(|&y| y == 0.0));
+                assert!(fresh.grid().luma.iter().any(|&y| y > 0.0), "frame {i}");
+            }
             assert_eq!(r.target().covered, fresh.target().covered, "frame {i}");
             assert_eq!(r.target().frags, fresh.target().frags, "frame {i}");
             drawn += usize::from(r.grid().cells.iter().any(|c| c.ch != ' '));
