@@ -177,13 +177,19 @@ pub fn transform(
             .zip(proj[..body].chunks_exact_mut(4))
             .zip(xy4),
     );
-    for (k, (p, ((s, q), xy))) in lanes.enumerate() {
-        if let Some(n) = needed
-            && !(n[4 * k] | n[4 * k + 1] | n[4 * k + 2] | n[4 * k + 3])
-        {
-            continue;
+    match needed {
+        None => {
+            for (p, ((s, q), xy)) in lanes {
+                any |= four(m, [p[0], p[1], p[2], p[3]], (w, h), (s, q, xy));
+            }
         }
-        any |= four(m, [p[0], p[1], p[2], p[3]], (w, h), (s, q, xy));
+        Some(needed) => {
+            for ((p, ((s, q), xy)), n) in lanes.zip(needed.chunks_exact(4)) {
+                if n[0] | n[1] | n[2] | n[3] {
+                    any |= four(m, [p[0], p[1], p[2], p[3]], (w, h), (s, q, xy));
+                }
+            }
+        }
     }
     if tail > 0 {
         // The last one to three vertices: padded with copies of the first.
