@@ -3,7 +3,7 @@
 //! Input: benchmark scenes (built in, or the user's `--scene`/`--mesh`)
 //! and a grid size. Output: for every raster × shading × `--aa` setting the
 //! median render time per frame (single thread, after a warm-up) and its
-//! error against the [`reference`](crate::reference) renderer on the cell
+//! error against the [`reference`](mod@crate::reference) renderer on the cell
 //! grid; plus what each effect the plan skips would cost if forced on.
 //! [`report`] formats the result as a table with a scatter plot, CSV or
 //! JSON. With `--frames N` it times one setup instead (render and encode

@@ -13,10 +13,11 @@
 //! or certainly cover no sample, and stop there. Each remaining triangle
 //! is then culled — on its snapped screen area when no corner needs
 //! clipping, which settles most triangles of a dense mesh in a few integer
-//! operations (`cull`, [`exact::candidates`]), else by its world-space
-//! face normal — clipped only if a corner is outside a plane (`clip`),
-//! rasterized (`raster`) and shaded per sample (`fragment`) along the
-//! path the [`Plan`] picks. Unclipped Phong triangles are lit in their
+//! operations (`cull`, [`candidates`](crate::raster::exact::candidates)),
+//! else by its world-space face normal — clipped only if a corner is
+//! outside a plane (`clip`), rasterized (`raster`) and shaded per sample
+//! (`fragment`) along the path the [`Plan`] picks. Unclipped Phong
+//! triangles are lit in their
 //! object's rigid frame (`shading::PhongSpace`), so their corners come
 //! straight from the mesh. Culled triangles are kept for the
 //! `--show-culled` overlays, drawn on the cells at the end (`overlay`).
@@ -26,31 +27,31 @@
 //! clipping buffers are reused once the first frame has sized them; per
 //! frame only the plan (a dozen short reason strings) is rebuilt.
 
+mod filled;
 pub mod fragment;
 pub mod overlay;
 mod shading;
 mod triage;
+mod triangle;
 pub mod vertex;
 
-use glam::{Mat3, Mat4, Vec3, Vec4};
+use glam::{Mat3, Mat4, Vec3};
 
 use crate::camera::{self, View};
 use crate::cells::Grid;
 use crate::cells::blit::{Blit, blit_rect};
 use crate::cells::ramp::Ramp;
-use crate::clip::{self, ClipVertex};
-use crate::cull::{self, cluster::ClusterCull};
+use crate::clip::ClipVertex;
 use crate::error::Error;
 use crate::mesh::Mesh;
-use crate::mesh::cluster::Clusters;
 use crate::plan::{Force, Plan};
-use crate::raster::{RasterMode, Rasterizer, Span, exact};
+use crate::raster::{RasterMode, Rasterizer, Span};
 use crate::scene::{Object, Scene};
 use crate::shade::{Lighting, Shading, Terms};
 use crate::target::{Rect, Target};
 use fragment::{Counters, Projected};
 pub use overlay::CulledView;
-use shading::{Drawn, Found, PhongSpace, TriContext};
+use shading::{Found, PhongSpace, TriContext};
 use vertex::Snapped;
 
 /// Everything about how to draw, independent of the scene.
@@ -370,307 +371,5 @@ impl Renderer {
             &mut self.xy,
             needed,
         )
-    }
-
-    /// Test `mesh`'s clusters for this frame (when the filled pass draws
-    /// it and it has clusters): which are culled whole
-    /// (`self.cluster_culled`) and which vertices the others use
-    /// (`self.needed`). `None` when every triangle is to be tested.
-    fn cull_clusters<'m>(&mut self, mesh: &'m Mesh, vp: &Mat4, fast: bool) -> Option<&'m Clusters> {
-        let cl = mesh.clusters().filter(|_| fast)?;
-        let cc = ClusterCull::new(vp, self.target.width(), self.target.height())?;
-        self.cluster_culled.clear();
-        self.cluster_culled.extend(cl.list.iter().map(|c| cc.culls(c)));
-        self.needed.clear();
-        self.needed.resize(mesh.positions().len(), false);
-        for (c, _) in cl
-            .list
-            .iter()
-            .zip(&self.cluster_culled)
-            .filter(|(_, gone)| !**gone)
-        {
-            for &v in &cl.vertices[c.v_start as usize..c.v_end as usize] {
-                self.needed[v as usize] = true;
-            }
-        }
-        // Used by no triangle, but their outcodes count (`any_clip`).
-        for &v in &cl.unused {
-            self.needed[v as usize] = true;
-        }
-        Some(cl)
-    }
-
-    /// [`Self::pretest`] and [`Self::triangle`] over a whole mesh, for the
-    /// common case of the exact rasterizer filling without an overlay: the
-    /// same decisions in the same order, with the option checks out of
-    /// the loop and the two counters it bumps for most triangles (culled,
-    /// drawn with nothing to draw) in registers.
-    fn filled_pass(
-        &mut self,
-        ctx: &TriContext,
-        clusters: Option<&Clusters>,
-        stats: &mut Stats,
-        counters: &mut Counters,
-    ) {
-        let (mut culled, mut empty) = (0u64, 0u64);
-        let all = &ctx.mesh.triangles();
-        let size = (self.target.width(), self.target.height());
-        match clusters {
-            None => self.filled_range(ctx, all, false, (&mut culled, &mut empty), stats, counters),
-            Some(cl) => {
-                let gone = std::mem::take(&mut self.cluster_culled);
-                for (c, &g) in cl.list.iter().zip(&gone) {
-                    let tris = &all[c.start as usize..c.end as usize];
-                    match g {
-                        // Every one would be culled by the test below.
-                        true => {
-                            culled += tris.len() as u64;
-                            self.cluster_culled_tris += tris.len() as u64;
-                        }
-                        false => {
-                            let tiny = triage::tiny(&ctx.vp, c, size);
-                            self.filled_range(ctx, tris, tiny, (&mut culled, &mut empty), stats, counters)
-                        }
-                    }
-                }
-                self.cluster_culled = gone;
-            }
-        }
-        stats.culled += culled;
-        stats.drawn += empty;
-    }
-
-    /// [`Self::filled_pass`] over some of the mesh's triangles.
-    #[inline(always)]
-    fn filled_range(
-        &mut self,
-        ctx: &TriContext,
-        tris: &[[u32; 3]],
-        tiny: bool,
-        (culled, empty): (&mut u64, &mut u64),
-        stats: &mut Stats,
-        counters: &mut Counters,
-    ) {
-        let (w, h) = (self.target.width(), self.target.height());
-        if !tiny {
-            for &tri in tris {
-                self.one_by_one(ctx, tri, (culled, empty), stats, counters);
-            }
-            return;
-        }
-        // Tiny triangles are mostly settled four at a time (`triage`), the
-        // rest one by one.
-        let mut rest = std::mem::take(&mut self.rest);
-        let t = triage::triage(&self.xy, tris, w, h, &mut rest);
-        (*culled, *empty) = (*culled + t.culled, *empty + t.empty);
-        for (k, &m) in rest[..t.groups].iter().enumerate() {
-            let mut m = u32::from(m);
-            while m != 0 {
-                let tri = tris[4 * k + m.trailing_zeros() as usize];
-                m &= m - 1;
-                self.one_by_one(ctx, tri, (culled, empty), stats, counters);
-            }
-        }
-        self.rest = rest;
-    }
-
-    /// One triangle of [`Self::filled_range`]: clipped, culled on its
-    /// snapped area, settled by its candidate samples, or drawn.
-    #[inline(always)]
-    fn one_by_one(
-        &mut self,
-        ctx: &TriContext,
-        tri: [u32; 3],
-        (culled, empty): (&mut u64, &mut u64),
-        stats: &mut Stats,
-        counters: &mut Counters,
-    ) {
-        let (w, h) = (self.target.width(), self.target.height());
-        let [a, b, c] = tri.map(|i| self.snapped[i as usize]);
-        if a.code | b.code | c.code != 0 {
-            return self.triangle(ctx, tri, Found::Nothing, stats, counters);
-        }
-        let p = [a.fixed(), b.fixed(), c.fixed()];
-        if !cull::visible_fixed(p[0], p[1], p[2]) {
-            *culled += 1;
-            return;
-        }
-        match exact::candidates(p, w, h) {
-            exact::Candidates::None => *empty += 1,
-            exact::Candidates::One(span) => self.triangle(ctx, tri, Found::One(span), stats, counters),
-            exact::Candidates::Many => self.several(ctx, tri, stats, counters),
-        }
-    }
-
-    /// A triangle whose box holds several candidate samples: rasterized
-    /// here, before any shading setup, so that one covering no sample
-    /// costs its fill only, and one covering one sample takes the
-    /// one-sample path.
-    #[inline(never)]
-    fn several(&mut self, ctx: &TriContext, tri: [u32; 3], stats: &mut Stats, counters: &mut Counters) {
-        // Read again, not passed: the loop then keeps them in registers.
-        let p = tri.map(|i| self.snapped[i as usize].fixed());
-        let mut spans = std::mem::take(&mut self.spans);
-        spans.clear();
-        exact::fill_fixed(p, self.target.width(), self.target.height(), |s| spans.push(*s));
-        let found = match spans[..] {
-            [] => None,
-            [one] if one.len == 1 => Some(Found::One(one)),
-            _ => Some(Found::Spans),
-        };
-        self.spans = spans;
-        match found {
-            None => stats.drawn += 1,
-            Some(found) => self.triangle(ctx, tri, found, stats, counters),
-        }
-    }
-
-    /// The general per-triangle path's first step (overlays, wireframe,
-    /// the scanline rasterizer; [`Self::filled_pass`] serves the rest):
-    /// inside the clip volume, cull on the snapped area, recording a
-    /// culled outline if one is shown. Whether the triangle goes on.
-    #[inline(always)]
-    fn pretest(&mut self, ctx: &TriContext, tri: [u32; 3], stats: &mut Stats) -> bool {
-        let [a, b, c] = tri.map(|i| self.snapped[i as usize]);
-        if a.code | b.code | c.code != 0 {
-            return true;
-        }
-        if cull::visible_fixed(a.fixed(), b.fixed(), c.fixed()) {
-            return true;
-        }
-        stats.culled += 1;
-        if ctx.opts.culled != CulledView::Hidden {
-            self.outline_culled(ctx, tri);
-        }
-        false
-    }
-
-    /// Record a culled triangle for the `--show-culled` overlay (out of
-    /// line: the pretest's loop is hot, this is not).
-    #[inline(never)]
-    fn outline_culled(&mut self, ctx: &TriContext, tri: [u32; 3]) {
-        self.overlay.add(ctx.opts.culled, ctx.clips(tri), false);
-    }
-
-    /// A triangle that may cover samples (or must be clipped, or shown as
-    /// an overlay): world-space corners, culling, lighting setup, drawing.
-    /// Out of line, so the pretest's loop around it stays small.
-    #[inline(never)]
-    fn triangle(
-        &mut self,
-        ctx: &TriContext,
-        tri: [u32; 3],
-        found: Found,
-        stats: &mut Stats,
-        counters: &mut Counters,
-    ) {
-        let codes = tri.map(|i| self.snapped[i as usize].code);
-        let code = codes[0] | codes[1] | codes[2];
-        if let (0, Shading::Phong, CulledView::Hidden, Some(object), Some(c)) = (
-            code,
-            ctx.opts.shading,
-            ctx.opts.culled,
-            &ctx.object,
-            &ctx.object_const,
-        ) {
-            // Visible (the pretest culled on the snapped area) and inside
-            // the clip volume: shade in the object's frame.
-            stats.drawn += 1;
-            self.phong_object(ctx, object, c, tri, found, counters);
-            return;
-        }
-        // Clip coordinates are read only by the clipper and the overlays.
-        let clips = match (code, ctx.opts.culled) {
-            (0, CulledView::Hidden) => [Vec4::ZERO; 3],
-            _ => ctx.clips(tri),
-        };
-        let world = tri.map(|i| ctx.model.transform_point3(ctx.mesh.positions()[i as usize]));
-        let face = (world[1] - world[0]).cross(world[2] - world[0]);
-        // One decision, on the coordinates the triangle is drawn with
-        // (see `cull`); the world-space rule where clipping is needed.
-        let visible = code == 0 || cull::visible(ctx.view.eye, face, world[0]);
-        if !visible {
-            stats.culled += 1;
-            self.overlay.add(ctx.opts.culled, clips, false);
-            return;
-        }
-        self.overlay.add(ctx.opts.culled, clips, true);
-        if code != 0 {
-            stats.clipped += 1;
-            if codes[0] & codes[1] & codes[2] != 0 {
-                return; // all outside one plane
-            }
-        }
-        // Visible implies a non-zero face normal.
-        let face = face.try_normalize().unwrap_or(Vec3::Z);
-        let shading = ctx.opts.shading;
-        // Corner normals are read by Gouraud's lighting and Phong's
-        // interpolation (through the clipper) only.
-        let normal = match shading {
-            Shading::Gouraud | Shading::Phong => tri.map(|i| ctx.normal(i)),
-            Shading::Flat | Shading::Wireframe => [Vec3::ZERO; 3],
-        };
-        let mut corners = [0, 1, 2].map(|k| ClipVertex {
-            clip: clips[k],
-            world: world[k],
-            normal: if ctx.mesh.smooth && normal[k] != Vec3::ZERO {
-                normal[k]
-            } else {
-                face
-            },
-            color: Vec3::ZERO,
-        });
-        let flat = match shading {
-            Shading::Flat => {
-                let c = (world[0] + world[1] + world[2]) / 3.0;
-                ctx.light_at(c, face)
-            }
-            Shading::Wireframe => ctx.lighting.color,
-            _ => Vec3::ZERO,
-        };
-        if shading == Shading::Gouraud {
-            for (k, c) in corners.iter_mut().enumerate() {
-                c.color = if ctx.mesh.smooth && normal[k] != Vec3::ZERO {
-                    let slot = &mut self.vcolor[tri[k] as usize];
-                    *slot.get_or_insert_with(|| ctx.light_at(world[k], normal[k]))
-                } else {
-                    ctx.light_at(world[k], face)
-                };
-            }
-        }
-
-        if code != 0 {
-            let mut poly = std::mem::take(&mut self.poly);
-            if clip::clip_triangle(&corners, &mut poly, &mut self.scratch) {
-                stats.drawn += 1;
-                let (w, h) = (self.target.width() as f32, self.target.height() as f32);
-                for k in 1..poly.len() - 1 {
-                    let c = [poly[0], poly[k], poly[k + 1]];
-                    let proj = c.map(|x| vertex::project(x.clip, w, h));
-                    let tri = Drawn {
-                        c,
-                        proj,
-                        fixed: None,
-                        found: Found::Nothing,
-                        face,
-                        flat,
-                    };
-                    self.draw(ctx, &tri, counters);
-                }
-            }
-            self.poly = poly;
-        } else {
-            stats.drawn += 1;
-            let fixed = tri.map(|i| self.snapped[i as usize].fixed());
-            let tri = Drawn {
-                c: corners,
-                proj: tri.map(|i| self.proj[i as usize]),
-                fixed: Some(fixed),
-                found,
-                face,
-                flat,
-            };
-            self.draw(ctx, &tri, counters);
-        }
     }
 }

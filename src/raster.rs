@@ -12,7 +12,7 @@
 //! - [`scanline`] — the report's method: snapped vertices, Bresenham edges,
 //!   min–max spans. Cheaper setup, doubled shared edges.
 //!
-//! [`line`] holds the Bresenham line both the scanline fill and every
+//! [`line`](mod@line) holds the Bresenham line both the scanline fill and every
 //! wireframe use.
 
 pub mod exact;

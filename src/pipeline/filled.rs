@@ -1,0 +1,181 @@
+//! The filled pass: the triangle loop for the exact rasterizer without
+//! overlays, the common case.
+//!
+//! Input: a mesh's triangles, the frame's [`Snapped`](super::vertex::Snapped)
+//! vertices and triage lanes, and its clusters. Output: triangles culled
+//! (whole clusters, four at a time by `triage`, or one by one), counted as
+//! drawn with no sample, or handed to [`Renderer::triangle`] with what was
+//! already rasterized of them ([`Found`]). The option checks of the general
+//! path are out of the loop, and its two most frequent counters stay in
+//! registers. Cost: per cluster ~100 flops (`cull::cluster`); per triangle
+//! ~38 instructions in a tiny cluster's triage, 50–100 one by one.
+
+use glam::Mat4;
+
+use super::shading::{Found, TriContext};
+use super::{Renderer, Stats, triage};
+use crate::cull::{self, cluster::ClusterCull};
+use crate::mesh::Mesh;
+use crate::mesh::cluster::Clusters;
+use crate::pipeline::fragment::Counters;
+use crate::raster::exact;
+
+impl Renderer {
+    /// Test `mesh`'s clusters for this frame (when the filled pass draws
+    /// it and it has clusters): which are culled whole
+    /// (`self.cluster_culled`) and which vertices the others use
+    /// (`self.needed`). `None` when every triangle is to be tested.
+    pub(super) fn cull_clusters<'m>(
+        &mut self,
+        mesh: &'m Mesh,
+        vp: &Mat4,
+        fast: bool,
+    ) -> Option<&'m Clusters> {
+        let cl = mesh.clusters().filter(|_| fast)?;
+        let cc = ClusterCull::new(vp, self.target.width(), self.target.height())?;
+        self.cluster_culled.clear();
+        self.cluster_culled.extend(cl.list.iter().map(|c| cc.culls(c)));
+        self.needed.clear();
+        self.needed.resize(mesh.positions().len(), false);
+        for (c, _) in cl
+            .list
+            .iter()
+            .zip(&self.cluster_culled)
+            .filter(|(_, gone)| !**gone)
+        {
+            for &v in &cl.vertices[c.v_start as usize..c.v_end as usize] {
+                self.needed[v as usize] = true;
+            }
+        }
+        // Used by no triangle, but their outcodes count (`any_clip`).
+        for &v in &cl.unused {
+            self.needed[v as usize] = true;
+        }
+        Some(cl)
+    }
+
+    /// [`Self::pretest`] and [`Self::triangle`] over a whole mesh, for the
+    /// common case of the exact rasterizer filling without an overlay: the
+    /// same decisions in the same order, with the option checks out of
+    /// the loop and the two counters it bumps for most triangles (culled,
+    /// drawn with nothing to draw) in registers.
+    pub(super) fn filled_pass(
+        &mut self,
+        ctx: &TriContext,
+        clusters: Option<&Clusters>,
+        stats: &mut Stats,
+        counters: &mut Counters,
+    ) {
+        let (mut culled, mut empty) = (0u64, 0u64);
+        let all = &ctx.mesh.triangles();
+        let size = (self.target.width(), self.target.height());
+        match clusters {
+            None => self.filled_range(ctx, all, false, (&mut culled, &mut empty), stats, counters),
+            Some(cl) => {
+                let gone = std::mem::take(&mut self.cluster_culled);
+                for (c, &g) in cl.list.iter().zip(&gone) {
+                    let tris = &all[c.start as usize..c.end as usize];
+                    match g {
+                        // Every one would be culled by the test below.
+                        true => {
+                            culled += tris.len() as u64;
+                            self.cluster_culled_tris += tris.len() as u64;
+                        }
+                        false => {
+                            let tiny = triage::tiny(&ctx.vp, c, size);
+                            self.filled_range(ctx, tris, tiny, (&mut culled, &mut empty), stats, counters)
+                        }
+                    }
+                }
+                self.cluster_culled = gone;
+            }
+        }
+        stats.culled += culled;
+        stats.drawn += empty;
+    }
+
+    /// [`Self::filled_pass`] over some of the mesh's triangles.
+    #[inline(always)]
+    fn filled_range(
+        &mut self,
+        ctx: &TriContext,
+        tris: &[[u32; 3]],
+        tiny: bool,
+        (culled, empty): (&mut u64, &mut u64),
+        stats: &mut Stats,
+        counters: &mut Counters,
+    ) {
+        let (w, h) = (self.target.width(), self.target.height());
+        if !tiny {
+            for &tri in tris {
+                self.one_by_one(ctx, tri, (culled, empty), stats, counters);
+            }
+            return;
+        }
+        // Tiny triangles are mostly settled four at a time (`triage`), the
+        // rest one by one.
+        let mut rest = std::mem::take(&mut self.rest);
+        let t = triage::triage(&self.xy, tris, w, h, &mut rest);
+        (*culled, *empty) = (*culled + t.culled, *empty + t.empty);
+        for (k, &m) in rest[..t.groups].iter().enumerate() {
+            let mut m = u32::from(m);
+            while m != 0 {
+                let tri = tris[4 * k + m.trailing_zeros() as usize];
+                m &= m - 1;
+                self.one_by_one(ctx, tri, (culled, empty), stats, counters);
+            }
+        }
+        self.rest = rest;
+    }
+
+    /// One triangle of [`Self::filled_range`]: clipped, culled on its
+    /// snapped area, settled by its candidate samples, or drawn.
+    #[inline(always)]
+    fn one_by_one(
+        &mut self,
+        ctx: &TriContext,
+        tri: [u32; 3],
+        (culled, empty): (&mut u64, &mut u64),
+        stats: &mut Stats,
+        counters: &mut Counters,
+    ) {
+        let (w, h) = (self.target.width(), self.target.height());
+        let [a, b, c] = tri.map(|i| self.snapped[i as usize]);
+        if a.code | b.code | c.code != 0 {
+            return self.triangle(ctx, tri, Found::Nothing, stats, counters);
+        }
+        let p = [a.fixed(), b.fixed(), c.fixed()];
+        if !cull::visible_fixed(p[0], p[1], p[2]) {
+            *culled += 1;
+            return;
+        }
+        match exact::candidates(p, w, h) {
+            exact::Candidates::None => *empty += 1,
+            exact::Candidates::One(span) => self.triangle(ctx, tri, Found::One(span), stats, counters),
+            exact::Candidates::Many => self.several(ctx, tri, stats, counters),
+        }
+    }
+
+    /// A triangle whose box holds several candidate samples: rasterized
+    /// here, before any shading setup, so that one covering no sample
+    /// costs its fill only, and one covering one sample takes the
+    /// one-sample path.
+    #[inline(never)]
+    fn several(&mut self, ctx: &TriContext, tri: [u32; 3], stats: &mut Stats, counters: &mut Counters) {
+        // Read again, not passed: the loop then keeps them in registers.
+        let p = tri.map(|i| self.snapped[i as usize].fixed());
+        let mut spans = std::mem::take(&mut self.spans);
+        spans.clear();
+        exact::fill_fixed(p, self.target.width(), self.target.height(), |s| spans.push(*s));
+        let found = match spans[..] {
+            [] => None,
+            [one] if one.len == 1 => Some(Found::One(one)),
+            _ => Some(Found::Spans),
+        };
+        self.spans = spans;
+        match found {
+            None => stats.drawn += 1,
+            Some(found) => self.triangle(ctx, tri, found, stats, counters),
+        }
+    }
+}
