@@ -6,18 +6,17 @@
 //!
 //! First, whole clusters of triangles that are certainly back-facing are
 //! culled (`cull::cluster`; the filled pass only), and the vertices no
-//! other cluster uses are left out. Every other mesh vertex is
-//! transformed once per frame, four at a time (`vertex`: outcode,
-//! projection, fixed-point position). In clusters of tiny triangles,
-//! four at a time are then triaged (`triage`): most are certainly culled
-//! or certainly cover no sample, and stop there. Each remaining triangle
-//! is then culled — on its snapped screen area when no corner needs
-//! clipping, which settles most triangles of a dense mesh in a few integer
-//! operations (`cull`, [`candidates`](crate::raster::exact::candidates)),
-//! else by its world-space face normal — clipped only if a corner is
-//! outside a plane (`clip`), rasterized (`raster`) and shaded per sample
-//! (`fragment`) along the path the [`Plan`] picks. Unclipped Phong
-//! triangles are lit in their
+//! other cluster uses are left out. Every other mesh vertex is transformed
+//! once per frame, four at a time (`vertex`: outcode, projection,
+//! fixed-point position). In clusters of tiny triangles, four at a time are
+//! then triaged (`triage`): most are certainly culled or certainly cover no
+//! sample, and stop there. Each remaining triangle is then culled — on its
+//! snapped screen area when no corner needs clipping, which settles most
+//! triangles of a dense mesh in a few integer operations (`cull`,
+//! [`candidates`](crate::raster::exact::candidates)), else by its
+//! world-space face normal — clipped only if a corner is outside a plane
+//! (`clip`), rasterized (`raster`) and shaded per sample (`fragment`) along
+//! the path the [`Plan`] picks. Unclipped Phong triangles are lit in their
 //! object's rigid frame (`shading::PhongSpace`), so their corners come
 //! straight from the mesh. Culled triangles are kept for the
 //! `--show-culled` overlays, drawn on the cells at the end (`overlay`).
