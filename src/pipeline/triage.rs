@@ -1,11 +1,12 @@
 //! Triangle triage, four at a time: the first look at each triangle of a
 //! filled pass.
 //!
-//! Input: the frame's triage positions (the vertex stage's fixed-point
-//! positions as `f32`, NaN outside the clip volume) and a run of mesh
-//! triangles. Output ([`Triaged`]): how many are certainly culled, how many
-//! are certainly visible with no sample centre in their bounding box, and
-//! the indices of the rest, in order, for the exact per-triangle tests.
+//! Input: the frame's triage positions ([`Lanes`]: the vertex stage's
+//! fixed-point positions as `f32`, NaN outside the clip volume or beyond
+//! 2²²) and a run of mesh triangles. Output ([`Triaged`]): how many are
+//! certainly culled, how many are certainly visible with no sample centre
+//! in their bounding box, and a bit mask per four of the rest, which the
+//! caller takes in order through the exact per-triangle tests.
 //!
 //! On a dense mesh at terminal sizes most triangles stop here: a sphere of
 //! 40,000 triangles at 160×96 samples covers 2,700 samples, so nine in ten
@@ -24,8 +25,10 @@
 //! makes the area NaN, which passes such a triangle on too. Triage thus
 //! decides nothing the exact tests (`cull::visible_fixed`,
 //! `exact::any_candidate`) would decide differently: it only decides less.
-//! Cost: about 30 instructions per triangle, against about 75 for the
-//! exact tests one triangle at a time.
+//! Cost: about 38 instructions per triangle (measured with callgrind on
+//! the sphere at 160×96), against 50 (culled) to 100 (visible) for the
+//! exact tests one triangle at a time; the passed-on ones pay both, which
+//! is why only clusters of tiny triangles are triaged ([`tiny`]).
 
 use glam::Vec4;
 
