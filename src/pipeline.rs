@@ -218,8 +218,9 @@ impl Renderer {
 
     /// This renderer without the cells' 8-bit colour and luma
     /// ([`Grid::rgb`], [`Grid::luma`]: what JSON frames and the accuracy
-    /// report read, not the terminal encoders): with the half blitter they
-    /// stay zero, and a covered cell costs about a third less to blit.
+    /// report read, not the terminal encoders): with the half blitter
+    /// without anti-aliasing they stay zero, and a covered cell costs
+    /// about a third less to blit (other blitters still fill them).
     #[must_use]
     pub fn without_cell_values(mut self) -> Self {
         self.cell_values = false;

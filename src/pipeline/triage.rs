@@ -89,9 +89,12 @@ pub fn triage(xy: &Lanes, tris: &[[u32; 3]], width: u32, height: u32, rest: &mut
 pub fn tiny(m: &glam::Mat4, c: &crate::mesh::cluster::Cluster, (w, h): (u32, u32)) -> bool {
     let centre = c.centre.as_vec3();
     let r = c.radius as f32;
-    let depth = (*m * centre.extend(1.0)).w - r;
-    // Samples per object-space unit at depth 1, along x and y.
+    // Row k's change per object-space unit: w's (row 3) gives the nearest
+    // depth of the sphere (the model's scale included; 0 for an
+    // orthographic camera, whose w is 1), x's and y's the samples per
+    // unit at depth 1.
     let row = |k: usize| glam::Vec3::new(m.x_axis[k], m.y_axis[k], m.z_axis[k]).length();
+    let depth = (*m * centre.extend(1.0)).w - r * row(3);
     let scale = (row(0) * w as f32).max(row(1) * h as f32) * 0.5;
     let radius = r * scale / depth;
     let n = (c.end - c.start) as f32;

@@ -114,8 +114,9 @@ type Out4<'a> = (
 
 /// The triage's copy of the snapped positions, structure of arrays: `x[i]`
 /// and `y[i]` are vertex i's fixed-point coordinates as `f32`, or NaN.
-/// Both are a power of two long (NaN beyond the mesh), so an index masked
-/// by [`Lanes::mask`] needs no bounds check.
+/// Both are a power of two long, at least the vertex count, so an index
+/// masked by [`Lanes::mask`] needs no bounds check (entries beyond the
+/// mesh are never read).
 #[derive(Clone, Debug, Default)]
 pub struct Lanes {
     /// x per vertex.
