@@ -152,7 +152,7 @@ impl Renderer {
         match exact::candidates(p, w, h) {
             exact::Candidates::None => *empty += 1,
             exact::Candidates::One(span) => self.triangle(ctx, tri, Found::One(span), stats, counters),
-            exact::Candidates::Many => self.several(ctx, tri, stats, counters),
+            exact::Candidates::Many(b) => self.several(ctx, tri, b, stats, counters),
         }
     }
 
@@ -161,12 +161,19 @@ impl Renderer {
     /// costs its fill only, and one covering one sample takes the
     /// one-sample path.
     #[inline(never)]
-    fn several(&mut self, ctx: &TriContext, tri: [u32; 3], stats: &mut Stats, counters: &mut Counters) {
+    fn several(
+        &mut self,
+        ctx: &TriContext,
+        tri: [u32; 3],
+        b: exact::SampleBox,
+        stats: &mut Stats,
+        counters: &mut Counters,
+    ) {
         // Read again, not passed: the loop then keeps them in registers.
         let p = tri.map(|i| self.snapped[i as usize].fixed());
         let mut spans = std::mem::take(&mut self.spans);
         spans.clear();
-        exact::fill_fixed(p, self.target.width(), self.target.height(), |s| spans.push(*s));
+        exact::fill_in_box(p, b, |s| spans.push(*s));
         let found = match spans[..] {
             [] => None,
             [one] if one.len == 1 => Some(Found::One(one)),

@@ -127,9 +127,14 @@ pub enum Candidates {
     /// Exactly one candidate sample, and it is covered: its span (what
     /// [`fill_fixed`] would produce, bit for bit).
     One(Span),
-    /// Several candidates: let the fill decide.
-    Many,
+    /// Several candidates in this box (columns and rows `x_lo, x_hi,
+    /// y_lo, y_hi`): let the fill decide ([`fill_in_box`]).
+    Many(SampleBox),
 }
+
+/// The sample columns and rows `(x_lo, x_hi, y_lo, y_hi)` whose centres a
+/// triangle's bounding box holds, clipped to the grid.
+pub type SampleBox = (i64, i64, i64, i64);
 
 /// Classify a snapped, non-degenerate triangle by the sample centres its
 /// bounding box holds (a cheap test that settles most triangles of a dense
@@ -141,7 +146,7 @@ pub fn candidates(p: [I64Vec2; 3], width: u32, height: u32) -> Candidates {
         return Candidates::None;
     };
     if x_lo < x_hi || y_lo < y_hi {
-        return Candidates::Many;
+        return Candidates::Many((x_lo, x_hi, y_lo, y_hi));
     }
     // One candidate sample: test it with the fill's own edges and top-left
     // rule, and weigh it exactly as the fill would. Most candidates fail
@@ -285,13 +290,28 @@ fn fill_with(
     let Some(b) = sample_box(p, width, height) else {
         return true;
     };
+    rows(&t, b, narrow_below, &mut span);
+    true
+}
+
+/// [`fill_fixed`] for a triangle whose [`candidates`] were
+/// [`Candidates::Many`] in box `b`: the same spans, without finding the
+/// box again.
+pub fn fill_in_box(p: [I64Vec2; 3], b: SampleBox, mut span: impl FnMut(&Span)) {
+    if let Some(t) = Setup::new(p) {
+        rows(&t, b, NARROW, &mut span);
+    }
+}
+
+/// The rows of box `b`, by the strategy its width calls for.
+#[inline(always)]
+fn rows(t: &Setup, b: SampleBox, narrow_below: i64, span: &mut impl FnMut(&Span)) {
     let inv_area = t.inv_area();
     let dbary = t.dweights(inv_area);
     match b.1 - b.0 < narrow_below {
-        true => narrow_rows(&t, b, (inv_area, dbary), &mut span),
-        false => divided_rows(&t, b, (inv_area, dbary), &mut span),
+        true => narrow_rows(t, b, (inv_area, dbary), span),
+        false => divided_rows(t, b, (inv_area, dbary), span),
     }
-    true
 }
 
 /// The three edge values after `m` steps of `d`.
@@ -466,6 +486,25 @@ mod tests {
             }
         }
         assert!(ones > 1000);
+    }
+
+    #[test]
+    fn a_many_candidate_box_fills_as_the_whole_fill() {
+        let mut next = lcg(0x6a09_e667_f3bc_c908u64);
+        let mut many = 0;
+        for _ in 0..20_000 {
+            let size = [300, 1200, 5000][next(3) as usize];
+            let base = I64Vec2::new(next(50 * 256) - 5 * 256, next(40 * 256) - 5 * 256);
+            let p = [0, 1, 2].map(|_| base + I64Vec2::new(next(size), next(size)));
+            if let Candidates::Many(b) = candidates(p, 40, 30) {
+                let (mut whole, mut boxed) = (Vec::new(), Vec::new());
+                fill_fixed(p, 40, 30, |s| whole.push(*s));
+                fill_in_box(p, b, |s| boxed.push(*s));
+                assert_eq!(whole, boxed, "{p:?}");
+                many += 1;
+            }
+        }
+        assert!(many > 5000, "{many}");
     }
 
     #[test]
