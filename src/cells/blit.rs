@@ -197,34 +197,13 @@ fn half_cell(t: &Target, x0: u32, y0: u32, aa: u32) -> Blitted {
     half_of(position(t, x0, y0, aa), position(t, x0, y0 + aa, aa))
 }
 
-/// [`half_of`]'s cell alone.
-#[inline]
-fn half_glyph(up: Option<Vec3>, lo: Option<Vec3>) -> Cell {
-    if up.is_none() && lo.is_none() {
-        return Cell::BLANK;
-    }
-    let (u, l) = (
-        Vec3A::from(up.unwrap_or(Vec3::ZERO)),
-        Vec3A::from(lo.unwrap_or(Vec3::ZERO)),
-    );
-    let (ru, rl) = (lane_bytes(rgb_lanes(u)), lane_bytes(rgb_lanes(l)));
-    let (ch, fg, bg) = match (up.is_some(), lo.is_some()) {
-        (true, false) => ('▀', ru, None),
-        (false, true) => ('▄', rl, None),
-        _ => ('▀', ru, Some(rl)),
-    };
-    Cell { ch, fg: Some(fg), bg }
-}
-
-/// A half-block cell from its upper and lower colours.
-#[inline]
-fn half_of(up: Option<Vec3>, lo: Option<Vec3>) -> Blitted {
-    if up.is_none() && lo.is_none() {
-        return BLANK;
-    }
-    // An uncovered half is black in the cell's colour (and converts to
-    // [0; 3]), so both halves are converted without branching, and stay
-    // in float lanes until their bytes are stored.
+/// A half-block cell's glyph and colours from its upper and lower
+/// colours (at least one of them covered), and the two halves as colours
+/// and as [`rgb_lanes`]. An uncovered half is black in the cell's colour
+/// (and converts to [0; 3]), so both halves are converted without
+/// branching, and stay in float lanes until their bytes are stored.
+#[inline(always)]
+fn half_split(up: Option<Vec3>, lo: Option<Vec3>) -> (Cell, [Vec3A; 2], [Vec3A; 2]) {
     let (u, l) = (
         Vec3A::from(up.unwrap_or(Vec3::ZERO)),
         Vec3A::from(lo.unwrap_or(Vec3::ZERO)),
@@ -236,10 +215,28 @@ fn half_of(up: Option<Vec3>, lo: Option<Vec3>) -> Blitted {
         (false, true) => ('▄', rl, None),
         _ => ('▀', ru, Some(rl)),
     };
+    (Cell { ch, fg: Some(fg), bg }, [u, l], [lu, ll])
+}
+
+/// [`half_of`]'s cell alone.
+#[inline]
+fn half_glyph(up: Option<Vec3>, lo: Option<Vec3>) -> Cell {
+    if up.is_none() && lo.is_none() {
+        return Cell::BLANK;
+    }
+    half_split(up, lo).0
+}
+
+/// A half-block cell from its upper and lower colours.
+#[inline]
+fn half_of(up: Option<Vec3>, lo: Option<Vec3>) -> Blitted {
+    if up.is_none() && lo.is_none() {
+        return BLANK;
+    }
+    let (cell, [u, l], [lu, ll]) = half_split(up, lo);
     // The cell's colour is the mean of its halves, averaged in 8 bits
     // (rounding up): within one step of averaging first.
     let rgb = lane_bytes(mean_lanes(lu, ll));
-    let cell = Cell { ch, fg: Some(fg), bg };
     (cell, rgb, luma(((u + l) * 0.5).into()).clamp(0.0, 1.0))
 }
 

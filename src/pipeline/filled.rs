@@ -68,10 +68,10 @@ impl Renderer {
     ) {
         let (mut culled, mut empty) = (0u64, 0u64);
         let all = &ctx.mesh.triangles();
-        let size = (self.target.width(), self.target.height());
         match clusters {
             None => self.filled_range(ctx, all, false, (&mut culled, &mut empty), stats, counters),
             Some(cl) => {
+                let tiny = triage::Tiny::new(&ctx.vp, (self.target.width(), self.target.height()));
                 let gone = std::mem::take(&mut self.cluster_culled);
                 for (c, &g) in cl.list.iter().zip(&gone) {
                     let tris = &all[c.start as usize..c.end as usize];
@@ -82,7 +82,7 @@ impl Renderer {
                             self.cluster_culled_tris += tris.len() as u64;
                         }
                         false => {
-                            let tiny = triage::tiny(&ctx.vp, c, size);
+                            let tiny = tiny.holds(c);
                             self.filled_range(ctx, tris, tiny, (&mut culled, &mut empty), stats, counters)
                         }
                     }

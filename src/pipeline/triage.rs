@@ -28,7 +28,7 @@
 //! Cost: about 38 instructions per triangle (measured with callgrind on
 //! the sphere at 160×96), against 50 (culled) to 100 (visible) for the
 //! exact tests one triangle at a time; the passed-on ones pay both, which
-//! is why only clusters of tiny triangles are triaged ([`tiny`]).
+//! is why only clusters of tiny triangles are triaged ([`Tiny`]).
 
 use glam::Vec4;
 
@@ -80,28 +80,46 @@ pub fn triage(xy: &Lanes, tris: &[[u32; 3]], width: u32, height: u32, rest: &mut
     }
 }
 
-/// Whether a cluster's triangles are small enough on a `w × h` sample grid
-/// under the clip matrix `m` for triage to pay: at most [`TINY`] samples
-/// per triangle on average, estimated from its bounding sphere. (On
-/// larger ones most visible triangles cover a sample and are passed on,
-/// and triage only adds its cost to theirs.)
-#[must_use]
-pub fn tiny(m: &glam::Mat4, c: &crate::mesh::cluster::Cluster, (w, h): (u32, u32)) -> bool {
-    let centre = c.centre.as_vec3();
-    let r = c.radius as f32;
-    // Row k's change per object-space unit: w's (row 3) gives the nearest
-    // depth of the sphere (the model's scale included; 0 for an
-    // orthographic camera, whose w is 1), x's and y's the samples per
-    // unit at depth 1.
-    let row = |k: usize| glam::Vec3::new(m.x_axis[k], m.y_axis[k], m.z_axis[k]).length();
-    let depth = (*m * centre.extend(1.0)).w - r * row(3);
-    let scale = (row(0) * w as f32).max(row(1) * h as f32) * 0.5;
-    let radius = r * scale / depth;
-    let n = (c.end - c.start) as f32;
-    depth > 0.0 && std::f32::consts::PI * radius * radius <= TINY * n
+/// Which clusters are tiny enough on a `w × h` sample grid under one
+/// object's clip matrix for triage to pay: at most [`TINY`] samples per
+/// triangle on average, estimated from the bounding sphere. (On larger
+/// ones most visible triangles cover a sample and are passed on, and
+/// triage only adds its cost to theirs.) Built once per object.
+#[derive(Clone, Copy, Debug)]
+pub struct Tiny {
+    m: glam::Mat4,
+    /// w's change per object-space unit (the model's scale included; 0
+    /// for an orthographic camera, whose w is 1).
+    w_rate: f32,
+    /// Samples per object-space unit at depth 1, the larger of x and y.
+    scale: f32,
 }
 
-/// Samples per triangle below which a cluster is triaged ([`tiny`]).
+impl Tiny {
+    /// The test for clip matrix `m` on a `w × h` sample grid.
+    #[must_use]
+    pub fn new(m: &glam::Mat4, (w, h): (u32, u32)) -> Self {
+        let row = |k: usize| glam::Vec3::new(m.x_axis[k], m.y_axis[k], m.z_axis[k]).length();
+        Tiny {
+            m: *m,
+            w_rate: row(3),
+            scale: (row(0) * w as f32).max(row(1) * h as f32) * 0.5,
+        }
+    }
+
+    /// Whether cluster `c` is triaged.
+    #[must_use]
+    pub fn holds(&self, c: &crate::mesh::cluster::Cluster) -> bool {
+        let r = c.radius as f32;
+        // The nearest depth of the sphere.
+        let depth = (self.m * c.centre.as_vec3().extend(1.0)).w - r * self.w_rate;
+        let radius = r * self.scale / depth;
+        let n = (c.end - c.start) as f32;
+        depth > 0.0 && std::f32::consts::PI * radius * radius <= TINY * n
+    }
+}
+
+/// Samples per triangle below which a cluster is triaged ([`Tiny`]).
 pub const TINY: f32 = 2.0;
 
 /// The indices of the triangles `masks` (from [`triage`], over a run of
@@ -160,7 +178,7 @@ fn any_centre(lo: Vec4, hi: Vec4, last: Vec4) -> glam::BVec4A {
 /// integer (to nearest), less one where that rounded up.
 #[inline(always)]
 fn floor(v: Vec4) -> Vec4 {
-    let m = Vec4::splat(12_582_912.0);
+    let m = Vec4::splat(super::vertex::ROUND_MAGIC);
     let r = (v + m) - m;
     r - Vec4::select(r.cmpgt(v), Vec4::ONE, Vec4::ZERO)
 }
@@ -169,22 +187,13 @@ fn floor(v: Vec4) -> Vec4 {
 mod tests {
     use super::*;
     use crate::cull;
-    use crate::raster::exact;
+    use crate::raster::exact::{self, lcg};
     use glam::I64Vec2;
 
     /// The exact per-triangle tests' verdict: culled, empty, or neither.
     fn exact_verdict(p: [I64Vec2; 3], w: u32, h: u32) -> (bool, bool) {
         let visible = cull::visible_fixed(p[0], p[1], p[2]);
         (!visible, visible && !exact::any_candidate(p, w, h))
-    }
-
-    fn lcg(mut seed: u64) -> impl FnMut(i64) -> i64 {
-        move |m| {
-            seed = seed
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            ((seed >> 33) as i64).rem_euclid(m)
-        }
     }
 
     /// Triage lanes for fixed-point points (NaN at or beyond 2²²).

@@ -72,8 +72,8 @@ pub fn snap_lanes(c: Vec4) -> Vec4 {
 #[must_use]
 #[inline]
 pub fn lane_ints(v: Vec4) -> [i32; 4] {
-    const M: f32 = 12_582_912.0; // 1.5·2²³
-    if v.abs().cmplt(Vec4::splat(4_194_304.0)).all() {
+    const M: f32 = ROUND_MAGIC;
+    if v.abs().cmplt(Vec4::splat(TRIAGE_RANGE)).all() {
         let bits = (v + Vec4::splat(M)).to_array().map(f32::to_bits);
         bits.map(|b| b.wrapping_sub(M.to_bits()) as i32)
     } else {
@@ -142,8 +142,13 @@ impl Lanes {
 
 /// Fixed-point coordinates under this magnitude (2²², 16,384 samples) are
 /// also given to the triage as `f32` (`pipeline::triage`, which needs
-/// their differences and `(c − 128)/256` exact).
+/// their differences and `(c − 128)/256` exact); under it, too,
+/// [`ROUND_MAGIC`] rounds exactly.
 pub const TRIAGE_RANGE: f32 = 4_194_304.0;
+
+/// 1.5·2²³: added to a float under 2²² in magnitude, it rounds it to an
+/// integer, which the sum's low mantissa bits then hold.
+pub const ROUND_MAGIC: f32 = 12_582_912.0;
 
 /// Transform, classify, project and snap `positions` for a `w × h` sample
 /// grid into `snapped`, `proj` and `xy` (resized to match, `xy` to a power

@@ -169,10 +169,11 @@ pub fn candidates(p: [I64Vec2; 3], width: u32, height: u32) -> Candidates {
 }
 
 /// Whether the triangle's bounding box holds a sample centre of the grid
-/// (what [`candidates`] tests first; none, and it is [`Candidates::None`]).
+/// (what [`candidates`] tests first; none, and it is [`Candidates::None`]):
+/// the definition the pipeline's triage is tested against.
+#[cfg(test)]
 #[must_use]
-#[inline]
-pub fn any_candidate(p: [I64Vec2; 3], width: u32, height: u32) -> bool {
+pub(crate) fn any_candidate(p: [I64Vec2; 3], width: u32, height: u32) -> bool {
     sample_box(p, width, height).is_some()
 }
 
@@ -418,19 +419,20 @@ pub(crate) fn cross(a: I64Vec2, b: I64Vec2) -> i64 {
     a.x * b.y - a.y * b.x
 }
 
+/// A small deterministic generator for tests: `next(m)` is in `0..m`.
+#[cfg(test)]
+pub(crate) fn lcg(mut seed: u64) -> impl FnMut(i64) -> i64 {
+    move |m| {
+        seed = seed
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        ((seed >> 33) as i64).rem_euclid(m)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A small deterministic generator: `next(m)` is in `0..m`.
-    fn lcg(mut seed: u64) -> impl FnMut(i64) -> i64 {
-        move |m| {
-            seed = seed
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            ((seed >> 33) as i64).rem_euclid(m)
-        }
-    }
 
     fn spans(p: [I64Vec2; 3], narrow_below: i64) -> Vec<(u32, u32, u32)> {
         spans_weighed(p, narrow_below)
