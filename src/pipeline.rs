@@ -310,6 +310,10 @@ impl Renderer {
                 nmat,
                 world_const: world.constants(&lighting, &plan),
                 object_const: object.map(|o| o.constants(&lighting, &plan)),
+                draw: (object.is_some()
+                    && opts.shading == Shading::Phong
+                    && opts.culled == CulledView::Hidden)
+                    .then(|| shading::phong_draw(&plan, mesh)),
                 object,
                 world,
             };

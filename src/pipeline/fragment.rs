@@ -376,10 +376,35 @@ pub struct Phong<'a, const DIFFUSE: bool, const SPECULAR: bool, const SMOOTH: bo
     pub flat: Facing,
     /// Corner normals (unit or zero).
     pub normals: [Vec3A; 3],
-    /// The face normal (unit), used where interpolation gives zero.
+    /// The face normal (unit), used where interpolation gives zero — or
+    /// zero, for a smooth triangle whose corners all have normals: then
+    /// computed from `world` only where needed (it must be that
+    /// triangle's, in the frame `world` is in). Never zero unless `SMOOTH`.
     pub face: Vec3A,
     /// Corner world positions.
     pub world: [Vec3A; 3],
+}
+
+/// The unit normal of the triangle with these corners (`Z` when it has no
+/// area).
+#[must_use]
+#[inline]
+pub fn face_normal(p: &[Vec3A; 3]) -> Vec3A {
+    (p[1] - p[0])
+        .cross(p[2] - p[0])
+        .try_normalize()
+        .unwrap_or(Vec3A::Z)
+}
+
+impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'_, D, S, SMOOTH, G> {
+    /// The face normal, where an interpolated normal is zero.
+    #[inline]
+    fn face_fallback(&self) -> Vec3A {
+        match self.face == Vec3A::ZERO {
+            true => face_normal(&self.world),
+            false => self.face,
+        }
+    }
 }
 
 impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'_, D, S, SMOOTH, G> {
@@ -444,12 +469,13 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> SampleShader
 
     #[inline(always)]
     fn shade(&self, d: &PhongLinear, s: &PhongLinear, k: f32, inv_sum: f32) -> Vec3A {
-        let face = self.face;
         // The normal is renormalised, so its numerator needs no 1/Σq.
         let n = if SMOOTH {
-            (s.n + d.n * k).try_normalize().unwrap_or(face)
+            (s.n + d.n * k)
+                .try_normalize()
+                .unwrap_or_else(|| self.face_fallback())
         } else {
-            face
+            self.face
         };
         let p = if self.needs_world() {
             (s.p + d.p * k) * inv_sum
@@ -507,5 +533,76 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> SampleShader
         if self.att_per_sample() {
             c.attenuation += n;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shade::{specular_cut, whole_power};
+
+    /// A smooth triangle built without its face normal computes it where
+    /// the interpolated normal is zero: the same colour as with the face
+    /// normal given.
+    #[test]
+    fn a_face_normal_left_out_is_computed_where_needed() {
+        let lighting = Lighting {
+            color: Vec3::ONE,
+            ambient: Vec3::splat(0.1),
+            diffuse: Vec3::splat(0.7),
+            specular: Vec3::splat(0.5),
+            shininess: 8.0,
+            attenuation: Vec3::X,
+            specular_cut: specular_cut(8.0),
+            shininess_int: whole_power(8.0),
+        };
+        let l = Vec3A::new(0.2, 0.3, 1.0).normalize();
+        let c = PhongConst {
+            lighting: &lighting,
+            k: LightingSimd::from(&lighting),
+            light_pos: Vec3A::ZERO,
+            eye_pos: Vec3A::new(0.0, 0.0, 5.0),
+            l,
+            v: Vec3A::Z,
+            light_dir: None,
+            view_dir: None,
+            f_att: 1.0,
+            per_sample_l: false,
+            per_sample_v: true,
+            per_sample_att: false,
+        };
+        // Tilted, so its normal is not the fallback's Z.
+        let world = [Vec3A::ZERO, Vec3A::new(1.0, 0.0, 0.5), Vec3A::Y];
+        let face = face_normal(&world);
+        assert!((face - Vec3A::new(-0.4472136, 0.0, 0.8944272)).length() < 1e-6);
+        let shader = |face| Phong::<true, true, true, { geometry::VIEW }> {
+            c: &c,
+            k: c.k,
+            flat: Facing::new(face, l),
+            normals: [Vec3A::X, -Vec3A::X, Vec3A::Y],
+            face,
+            world,
+        };
+        let (given, left_out) = (shader(face), shader(Vec3A::ZERO));
+        // Normals that cancel here: zero numerator at step 0.
+        let zero = PhongLinear {
+            n: Vec3A::ZERO,
+            p: Vec3A::new(0.2, 0.3, 0.1),
+        };
+        let a = given.shade(&zero, &zero, 0.0, 1.0);
+        let b = left_out.shade(&zero, &zero, 0.0, 1.0);
+        assert_eq!(a, b);
+        // And not what the zero stand-in itself would give.
+        let lit = |n: Vec3A| illuminate_facing::<true, true>(&c.k, Facing::new(n, l), Vec3A::Z, 1.0);
+        assert_ne!(a, lit(Vec3A::ZERO));
+        // Elsewhere the face normal is not read.
+        let some = PhongLinear {
+            n: Vec3A::new(0.3, 0.1, 0.9),
+            p: zero.p,
+        };
+        assert_eq!(
+            given.shade(&zero, &some, 0.0, 1.0),
+            left_out.shade(&zero, &some, 0.0, 1.0)
+        );
     }
 }

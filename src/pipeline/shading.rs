@@ -11,7 +11,8 @@
 use glam::{I64Vec2, Mat3, Mat4, Vec3, Vec3A, Vec4};
 
 use super::fragment::{
-    Counters, Flat, Gouraud, Phong, PhongConst, Projected, SampleShader, geometry, write_one, write_spans,
+    Counters, Flat, Gouraud, Phong, PhongConst, Projected, SampleShader, face_normal, geometry, write_one,
+    write_spans,
 };
 use super::{RenderOptions, Renderer};
 use crate::camera::{Eye, View};
@@ -65,6 +66,7 @@ impl Renderer {
 
     /// Rasterize and shade one triangle: the shader is set up on its first
     /// span, the dirty rectangle and the counters are updated once.
+    #[inline(always)]
     fn fill_as<S: SampleShader, const DEPTH: bool>(
         &mut self,
         proj: [Projected; 3],
@@ -114,8 +116,11 @@ impl Renderer {
     }
 
     /// Draw an unclipped triangle with Phong shading in its object's rigid
-    /// frame: corners straight from the mesh, no matrix per corner.
-    pub(super) fn phong_object(
+    /// frame: corners straight from the mesh, no matrix per corner. The
+    /// shader variant is fixed per object ([`PhongDraw`]), so a triangle
+    /// pays no dispatch, and a smooth mesh's face normal is computed only
+    /// where a corner has no normal.
+    fn phong_object_as<const D: bool, const S: bool, const SMOOTH: bool, const G: u8, const DEPTH: bool>(
         &mut self,
         ctx: &TriContext,
         object: &PhongSpace,
@@ -125,25 +130,31 @@ impl Renderer {
         counters: &mut Counters,
     ) {
         let proj = tri.map(|i| self.proj[i as usize]);
-        let fixed = tri.map(|i| self.snapped[i as usize].fixed());
         let mesh = ctx.mesh;
         let s = object.scale;
-        let world = tri.map(|i| mesh.positions()[i as usize] * s);
-        let face = (world[1] - world[0])
-            .cross(world[2] - world[0])
-            .try_normalize()
-            .unwrap_or(Vec3::Z);
-        let normals = tri.map(|i| {
-            let n = ctx.mesh_normal(i);
-            if n == Vec3::ZERO {
-                face
-            } else {
-                n * object.normal_sign
-            }
-        });
-        let corners = Corners { normals, face, world };
-        let depth = ctx.plan.depth_test;
-        self.phong_in(ctx, c, &corners, proj, Some(fixed), found, depth, counters);
+        let world = tri.map(|i| Vec3A::from(mesh.positions()[i as usize] * s));
+        let normals = tri.map(|i| Vec3A::from(ctx.mesh_normal(i)));
+        // A smooth triangle whose corners all have normals reads its face
+        // normal only where they interpolate to zero: computed then.
+        let face = match SMOOTH && !normals.contains(&Vec3A::ZERO) {
+            true => Vec3A::ZERO,
+            false => face_normal(&world),
+        };
+        let sign = object.normal_sign;
+        let normals = normals.map(|n| if n == Vec3A::ZERO { face } else { n * sign });
+        let shader = Phong::<D, S, SMOOTH, G> {
+            c,
+            k: c.k,
+            flat: Facing::new(face, c.l),
+            normals,
+            face,
+            world,
+        };
+        let fixed = match found {
+            Found::Nothing => Some(tri.map(|i| self.snapped[i as usize].fixed())),
+            _ => None,
+        };
+        self.fill_as::<_, DEPTH>(proj, fixed, found, &shader, counters);
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -195,6 +206,47 @@ impl Renderer {
             (false, true, false) => go!(false, true, false),
             (false, false, _) => go!(false, false, false),
         }
+    }
+}
+
+/// Draws one triangle of an object that is inside the clip volume, Phong
+/// shaded in the object's rigid frame ([`PhongSpace`] and its constants),
+/// counting nothing in `Stats` (the caller does): the shader variant,
+/// depth test included, chosen once per object ([`phong_draw`]).
+pub(super) type PhongDraw =
+    fn(&mut Renderer, &TriContext, &PhongSpace, &PhongConst, [u32; 3], Found, &mut Counters);
+
+/// The [`PhongDraw`] for an object under this plan: its terms, whether
+/// normals are interpolated on this mesh, its per-sample geometry and
+/// depth test.
+pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh) -> PhongDraw {
+    let geom = geometry::of(
+        plan.per_sample_light_dir,
+        plan.per_sample_view_dir,
+        plan.attenuation,
+    );
+    let depth = plan.depth_test;
+    macro_rules! pick {
+        ($d:literal, $s:literal, $m:literal) => {
+            match (geom, depth) {
+                (geometry::NONE, true) => Renderer::phong_object_as::<$d, $s, $m, { geometry::NONE }, true>,
+                (geometry::NONE, false) => Renderer::phong_object_as::<$d, $s, $m, { geometry::NONE }, false>,
+                (geometry::VIEW, true) => Renderer::phong_object_as::<$d, $s, $m, { geometry::VIEW }, true>,
+                (geometry::VIEW, false) => Renderer::phong_object_as::<$d, $s, $m, { geometry::VIEW }, false>,
+                (_, true) => Renderer::phong_object_as::<$d, $s, $m, { geometry::ANY }, true>,
+                (_, false) => Renderer::phong_object_as::<$d, $s, $m, { geometry::ANY }, false>,
+            }
+        };
+    }
+    let t = plan.terms;
+    match (t.diffuse, t.specular, plan.interpolate_normals && mesh.smooth) {
+        (true, true, true) => pick!(true, true, true),
+        (true, true, false) => pick!(true, true, false),
+        (true, false, true) => pick!(true, false, true),
+        (true, false, false) => pick!(true, false, false),
+        (false, true, true) => pick!(false, true, true),
+        (false, true, false) => pick!(false, true, false),
+        (false, false, _) => pick!(false, false, false),
     }
 }
 
@@ -358,6 +410,9 @@ pub(super) struct TriContext<'a> {
     pub(super) world_const: PhongConst<'a>,
     /// What they read of `object`.
     pub(super) object_const: Option<PhongConst<'a>>,
+    /// How an unclipped triangle is drawn in the object's frame, when it
+    /// is (Phong shading, an object frame, no overlay).
+    pub(super) draw: Option<PhongDraw>,
 }
 
 impl TriContext<'_> {

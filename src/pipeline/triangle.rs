@@ -61,18 +61,11 @@ impl Renderer {
     ) {
         let codes = tri.map(|i| self.snapped[i as usize].code);
         let code = codes[0] | codes[1] | codes[2];
-        if let (0, Shading::Phong, CulledView::Hidden, Some(object), Some(c)) = (
-            code,
-            ctx.opts.shading,
-            ctx.opts.culled,
-            &ctx.object,
-            &ctx.object_const,
-        ) {
+        if let (0, Some(draw), Some(object), Some(c)) = (code, ctx.draw, &ctx.object, &ctx.object_const) {
             // Visible (the pretest culled on the snapped area) and inside
             // the clip volume: shade in the object's frame.
             stats.drawn += 1;
-            self.phong_object(ctx, object, c, tri, found, counters);
-            return;
+            return draw(self, ctx, object, c, tri, found, counters);
         }
         // Clip coordinates are read only by the clipper and the overlays.
         let clips = match (code, ctx.opts.culled) {
