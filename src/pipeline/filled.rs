@@ -151,7 +151,7 @@ impl Renderer {
         }
         match exact::candidates(p, w, h) {
             exact::Candidates::None => *empty += 1,
-            exact::Candidates::One(span) => self.triangle(ctx, tri, Found::One(span), stats, counters),
+            exact::Candidates::One(span) => self.unclipped(ctx, tri, Found::One(span), stats, counters),
             exact::Candidates::Many(b) => self.several(ctx, tri, b, stats, counters),
         }
     }
@@ -182,7 +182,28 @@ impl Renderer {
         self.spans = spans;
         match found {
             None => stats.drawn += 1,
-            Some(found) => self.triangle(ctx, tri, found, stats, counters),
+            Some(found) => self.unclipped(ctx, tri, found, stats, counters),
+        }
+    }
+
+    /// Draw a triangle inside the clip volume: by the object's
+    /// [`PhongDraw`](super::shading::PhongDraw) when it has one, else by
+    /// [`Self::triangle`].
+    #[inline(always)]
+    fn unclipped(
+        &mut self,
+        ctx: &TriContext,
+        tri: [u32; 3],
+        found: Found,
+        stats: &mut Stats,
+        counters: &mut Counters,
+    ) {
+        match (ctx.draw, &ctx.object, &ctx.object_const) {
+            (Some(draw), Some(object), Some(c)) => {
+                stats.drawn += 1;
+                draw(self, ctx, object, c, tri, found, counters);
+            }
+            _ => self.triangle(ctx, tri, found, stats, counters),
         }
     }
 }
