@@ -397,8 +397,11 @@ pub fn face_normal(p: &[Vec3A; 3]) -> Vec3A {
 }
 
 impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'_, D, S, SMOOTH, G> {
-    /// The face normal, where an interpolated normal is zero.
-    #[inline]
+    /// The face normal, where an interpolated normal is zero (out of line
+    /// and cold, so that it is not hoisted out of the sample loop and
+    /// computed for every triangle after all).
+    #[cold]
+    #[inline(never)]
     fn face_fallback(&self) -> Vec3A {
         match self.face == Vec3A::ZERO {
             true => face_normal(&self.world),
