@@ -163,6 +163,7 @@ pub fn write_span<S: SampleShader, const DEPTH: bool>(
 /// records them). One call per triangle: the shader's constants are loaded
 /// once, not once per span (on a dense mesh spans are two samples long,
 /// and that loading was most of a span's cost).
+#[inline(always)]
 pub fn write_spans<S: SampleShader, const DEPTH: bool>(
     t: &mut Target,
     spans: &[Span],
@@ -186,6 +187,7 @@ pub fn write_spans<S: SampleShader, const DEPTH: bool>(
 /// [`write_spans`] for the one covered sample the pretest found (most
 /// drawn triangles of a dense mesh at terminal sizes): the same arithmetic
 /// at step 0, without the span machinery around it.
+#[inline(always)]
 pub fn write_one<S: SampleShader, const DEPTH: bool>(
     t: &mut Target,
     s: &Span,
