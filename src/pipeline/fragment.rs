@@ -271,6 +271,19 @@ fn write_span_in<S: SampleShader, const DEPTH: bool>(
     n.shaded += shaded;
 }
 
+/// [`Vec3A::try_normalize`], bit for bit, with its test — `1/|v|` finite
+/// and positive — as one unsigned compare: the positive finite non-zero
+/// floats are exactly the bit patterns 1 to `0x7f7f_ffff`, so one less
+/// is below `0x7f7f_ffff` (zero wraps round, infinity, NaN and the
+/// negatives lie above). glam's test compiles to 14 instructions, run per
+/// sample for each vector the Phong loop normalises.
+#[must_use]
+#[inline(always)]
+pub fn unit(v: Vec3A) -> Option<Vec3A> {
+    let rcp = v.length_recip();
+    (rcp.to_bits().wrapping_sub(1) < 0x7f7f_ffff).then(|| v * rcp)
+}
+
 /// One colour for the whole triangle (flat shading, or unlit).
 pub struct Flat(pub Vec3);
 
@@ -476,9 +489,7 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> SampleShader
     fn shade(&self, d: &PhongLinear, s: &PhongLinear, k: f32, inv_sum: f32) -> Vec3A {
         // The normal is renormalised, so its numerator needs no 1/Σq.
         let n = if SMOOTH {
-            (s.n + d.n * k)
-                .try_normalize()
-                .unwrap_or_else(|| self.face_fallback())
+            unit(s.n + d.n * k).unwrap_or_else(|| self.face_fallback())
         } else {
             self.face
         };
@@ -489,16 +500,12 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> SampleShader
         };
         let to_light = self.c.light_pos - p;
         let l = if self.l_per_sample() {
-            self.c.light_dir.unwrap_or(to_light).try_normalize().unwrap_or(n)
+            unit(self.c.light_dir.unwrap_or(to_light)).unwrap_or(n)
         } else {
             self.c.l
         };
         let v = if self.v_per_sample() {
-            self.c
-                .view_dir
-                .unwrap_or(self.c.eye_pos - p)
-                .try_normalize()
-                .unwrap_or(n)
+            unit(self.c.view_dir.unwrap_or(self.c.eye_pos - p)).unwrap_or(n)
         } else {
             self.c.v
         };
@@ -545,6 +552,55 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> SampleShader
 mod tests {
     use super::*;
     use crate::shade::{specular_cut, whole_power};
+
+    #[test]
+    fn unit_is_try_normalize() {
+        let special = [
+            0.0,
+            -0.0,
+            1e-30,
+            1e-20,
+            1e-19,
+            1e19,
+            1e20,
+            3e38,
+            f32::MIN_POSITIVE,
+            1e-45,
+            f32::INFINITY,
+            f32::NAN,
+            1.0,
+            -2.5,
+        ];
+        let mut all = Vec::new();
+        for &x in &special {
+            for &y in &special {
+                all.push(Vec3A::new(x, y, 0.0));
+                all.push(Vec3A::new(-x, 0.5, y));
+            }
+        }
+        let mut s = 1u32;
+        all.extend((0..20_000).map(|_| {
+            let mut f = || {
+                s = s.wrapping_mul(747_796_405).wrapping_add(2_891_336_453);
+                f32::from_bits(s)
+            };
+            Vec3A::new(f(), f(), f())
+        }));
+        let (mut some, mut none) = (0, 0);
+        for v in all {
+            let (a, b) = (v.try_normalize(), unit(v));
+            assert_eq!(
+                a.map(|a| a.to_array().map(f32::to_bits)),
+                b.map(|b| b.to_array().map(f32::to_bits)),
+                "{v:?}"
+            );
+            match a {
+                Some(_) => some += 1,
+                None => none += 1,
+            }
+        }
+        assert!(some > 1000 && none > 1000, "{some} {none}");
+    }
 
     /// A smooth triangle built without its face normal computes it where
     /// the interpolated normal is zero: the same colour as with the face
