@@ -298,6 +298,7 @@ impl Renderer {
             };
             let world = PhongSpace::world(scene, &view, &lighting);
             let object = PhongSpace::object(&world, model);
+            let object_const = object.map(|o| o.constants(&lighting, &plan));
             let ctx = TriContext {
                 scene,
                 view: &view,
@@ -309,11 +310,11 @@ impl Renderer {
                 vp,
                 nmat,
                 world_const: world.constants(&lighting, &plan),
-                object_const: object.map(|o| o.constants(&lighting, &plan)),
-                draw: (object.is_some()
-                    && opts.shading == Shading::Phong
-                    && opts.culled == CulledView::Hidden)
-                    .then(|| shading::phong_draw(&plan, mesh)),
+                draw: object_const
+                    .as_ref()
+                    .filter(|_| opts.shading == Shading::Phong && opts.culled == CulledView::Hidden)
+                    .map(|c| shading::phong_draw(&plan, mesh, c)),
+                object_const,
                 object,
                 world,
             };

@@ -328,17 +328,19 @@ impl SampleShader for Gouraud {
 pub mod geometry {
     /// L, V and f_att constant (parallel light, orthographic camera).
     pub const NONE: u8 = 0;
-    /// V per sample only (parallel light, perspective camera).
+    /// V per sample only, towards an eye point (parallel light,
+    /// perspective camera).
     pub const VIEW: u8 = 1;
     /// Whatever the run-time flags say (point lights, attenuation, forced).
     pub const ANY: u8 = 2;
 
-    /// The constant for a plan's flags (L, V, f_att per sample).
+    /// The constant for a plan's flags (L, V, f_att per sample) and
+    /// whether the eye is a point (`VIEW` then reads no direction).
     #[must_use]
-    pub fn of(l: bool, v: bool, att: bool) -> u8 {
-        match (l, v, att) {
-            (false, false, false) => NONE,
-            (false, true, false) => VIEW,
+    pub fn of(l: bool, v: bool, att: bool, eye_at_point: bool) -> u8 {
+        match (l, v, att, eye_at_point) {
+            (false, false, false, _) => NONE,
+            (false, true, false, true) => VIEW,
             _ => ANY,
         }
     }
@@ -505,7 +507,12 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> SampleShader
             self.c.l
         };
         let v = if self.v_per_sample() {
-            unit(self.c.view_dir.unwrap_or(self.c.eye_pos - p)).unwrap_or(n)
+            // `VIEW` has an eye point (`view_dir` is `None`).
+            let to_eye = match G {
+                geometry::VIEW => self.c.eye_pos - p,
+                _ => self.c.view_dir.unwrap_or(self.c.eye_pos - p),
+            };
+            unit(to_eye).unwrap_or(n)
         } else {
             self.c.v
         };

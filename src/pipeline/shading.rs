@@ -145,7 +145,14 @@ impl Renderer {
         let shader = Phong::<D, S, SMOOTH, G> {
             c,
             k: c.k,
-            flat: Facing::new(face, c.l),
+            // Read only by a flat normal (and a constant L).
+            flat: match SMOOTH {
+                true => Facing {
+                    ndl: 0.0,
+                    r: Vec3A::ZERO,
+                },
+                false => Facing::new(face, c.l),
+            },
             normals,
             face,
             world,
@@ -174,6 +181,7 @@ impl Renderer {
             plan.per_sample_light_dir,
             plan.per_sample_view_dir,
             plan.attenuation,
+            space.view_dir.is_none(),
         );
         macro_rules! go {
             ($d:literal, $s:literal, $m:literal) => {{
@@ -219,11 +227,12 @@ pub(super) type PhongDraw =
 /// The [`PhongDraw`] for an object under this plan: its terms, whether
 /// normals are interpolated on this mesh, its per-sample geometry and
 /// depth test.
-pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh) -> PhongDraw {
+pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh, c: &PhongConst) -> PhongDraw {
     let geom = geometry::of(
         plan.per_sample_light_dir,
         plan.per_sample_view_dir,
         plan.attenuation,
+        c.view_dir.is_none(),
     );
     let depth = plan.depth_test;
     macro_rules! pick {
