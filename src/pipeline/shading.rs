@@ -23,6 +23,23 @@ use crate::raster::Span;
 use crate::scene::{LightKind, Scene};
 use crate::shade::{Facing, Lighting, LightingSimd, Shading, illuminate_dyn};
 
+/// `$go!(DIFFUSE, SPECULAR, SMOOTH)` for the plan's terms and whether
+/// normals are interpolated: the seven Phong variants (with neither term
+/// on, nothing reads the normal).
+macro_rules! by_terms {
+    ($terms:expr, $smooth:expr, $go:ident) => {
+        match ($terms.diffuse, $terms.specular, $smooth) {
+            (true, true, true) => $go!(true, true, true),
+            (true, true, false) => $go!(true, true, false),
+            (true, false, true) => $go!(true, false, true),
+            (true, false, false) => $go!(true, false, false),
+            (false, true, true) => $go!(false, true, true),
+            (false, true, false) => $go!(false, true, false),
+            (false, false, _) => $go!(false, false, false),
+        }
+    };
+}
+
 impl Renderer {
     /// Hand a projected triangle to the shading path.
     pub(super) fn draw(&mut self, ctx: &TriContext, tri: &Drawn, counters: &mut Counters) {
@@ -203,17 +220,7 @@ impl Renderer {
                 self.fill(proj, fixed, found, &shader, depth, counters)
             }};
         }
-        let t = plan.terms;
-        let smooth = plan.interpolate_normals && ctx.mesh.smooth;
-        match (t.diffuse, t.specular, smooth) {
-            (true, true, true) => go!(true, true, true),
-            (true, true, false) => go!(true, true, false),
-            (true, false, true) => go!(true, false, true),
-            (true, false, false) => go!(true, false, false),
-            (false, true, true) => go!(false, true, true),
-            (false, true, false) => go!(false, true, false),
-            (false, false, _) => go!(false, false, false),
-        }
+        by_terms!(plan.terms, plan.interpolate_normals && ctx.mesh.smooth, go)
     }
 }
 
@@ -247,16 +254,7 @@ pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh, c: &PhongConst) -> PhongDraw 
             }
         };
     }
-    let t = plan.terms;
-    match (t.diffuse, t.specular, plan.interpolate_normals && mesh.smooth) {
-        (true, true, true) => pick!(true, true, true),
-        (true, true, false) => pick!(true, true, false),
-        (true, false, true) => pick!(true, false, true),
-        (true, false, false) => pick!(true, false, false),
-        (false, true, true) => pick!(false, true, true),
-        (false, true, false) => pick!(false, true, false),
-        (false, false, _) => pick!(false, false, false),
-    }
+    by_terms!(plan.terms, plan.interpolate_normals && mesh.smooth, pick)
 }
 
 /// What Phong interpolates over one triangle, in the coordinates of its
