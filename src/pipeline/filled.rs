@@ -4,8 +4,10 @@
 //! Input: a mesh's triangles, the frame's [`Snapped`](super::vertex::Snapped)
 //! vertices and triage lanes, and its clusters. Output: triangles culled
 //! (whole clusters, four at a time by `triage`, or one by one), counted as
-//! drawn with no sample, or handed to [`Renderer::triangle`] with what was
-//! already rasterized of them ([`Found`]). The option checks of the general
+//! drawn with no sample, or handed with what was already rasterized of
+//! them ([`Found`]) to the object's
+//! [`PhongDraw`](super::shading::PhongDraw) — or, without one, or where
+//! a corner is outside the clip volume, to [`Renderer::triangle`]. The option checks of the general
 //! path are out of the loop, and its two most frequent counters stay in
 //! registers. Cost: per cluster ~100 flops (`cull::cluster`); per triangle
 //! ~38 instructions in a tiny cluster's triage, 50–100 one by one.

@@ -403,7 +403,9 @@ pub struct Phong<'a, const DIFFUSE: bool, const SPECULAR: bool, const SMOOTH: bo
 }
 
 /// The unit normal of the triangle with these corners (`Z` when it has no
-/// area).
+/// area): bit for bit what `Vec3`'s cross product and `try_normalize`
+/// give, on the default x86-64 target (with the `fma` target feature,
+/// glam's `Vec3A::cross` fuses its products and rounds differently).
 #[must_use]
 #[inline]
 pub fn face_normal(p: &[Vec3A; 3]) -> Vec3A {
@@ -660,9 +662,9 @@ mod tests {
         let a = given.shade(&zero, &zero, 0.0, 1.0);
         let b = left_out.shade(&zero, &zero, 0.0, 1.0);
         assert_eq!(a, b);
-        // And not what the zero stand-in itself would give.
-        let lit = |n: Vec3A| illuminate_facing::<true, true>(&c.k, Facing::new(n, l), Vec3A::Z, 1.0);
-        assert_ne!(a, lit(Vec3A::ZERO));
+        // The face normal decides the colour there: another one gives
+        // another colour.
+        assert_ne!(a, shader(Vec3A::Z).shade(&zero, &zero, 0.0, 1.0));
         // Elsewhere the face normal is not read.
         let some = PhongLinear {
             n: Vec3A::new(0.3, 0.1, 0.9),

@@ -437,35 +437,101 @@ fn blit_choice_follows_colour_for_spin_only() {
     assert_eq!(resolve(&args, &no_tc, true).unwrap().opts.blit, Blit::Ramp);
 }
 
+/// The samples of `s` lit in the object's rigid frame (the per-object
+/// `PhongDraw`) and in world space (what an overlay forces), compared:
+/// the same coverage and counts, colours within rounding.
+fn object_frame_matches_world(s: &Scene, object: &RenderOptions, what: &str) -> usize {
+    let world = RenderOptions {
+        culled: CulledView::Outline,
+        ..object.clone()
+    };
+    let (a, fa) = frame(s, object, 60, 30);
+    let (b, fb) = frame(s, &world, 60, 30);
+    assert_eq!(fa.plan, fb.plan, "{what}");
+    assert_eq!(a.target().covered, b.target().covered, "{what}");
+    let mut lit = 0;
+    for (x, y) in a.target().color.iter().zip(&b.target().color) {
+        assert!((*x - *y).abs().max_element() < 2e-5, "{what}: {x} vs {y}");
+        lit += usize::from(x.max_element() > 0.1);
+    }
+    assert_eq!(fa.stats.samples_shaded, fb.stats.samples_shaded, "{what}");
+    assert_eq!(fa.counters, fb.counters, "{what}");
+    lit
+}
+
 #[test]
 fn phong_in_the_object_frame_is_phong_in_world_space() {
-    // Unclipped triangles are lit in their object's rigid frame, clipped
-    // ones (and all of them when an overlay is drawn) in world space: on
-    // rotated, scaled, mirrored and moved objects under a point light
-    // with attenuation, both must give the same samples.
+    // Unclipped triangles are lit in their object's rigid frame by a
+    // shader variant chosen once per object (terms, smooth normals,
+    // per-sample geometry, depth test), clipped ones (and all of them when
+    // an overlay is drawn) in world space through a per-triangle dispatch:
+    // on rotated, scaled, mirrored and moved objects, under every variant,
+    // both must give the same samples. The torus needs its depth test, so
+    // a variant with the wrong one changes its coverage.
+    let terms = [
+        "ambient,diffuse,specular",
+        "ambient,diffuse",
+        "ambient,specular",
+        "diffuse",
+        "specular",
+        "ambient",
+    ];
+    let mut lit = 0;
     for (mesh, scale) in [("sphere:40x20", 1.3), ("torus:32x16", -0.8), ("cube", 0.6)] {
-        let mut s = still(mesh);
-        s.light.attenuation = [0.5, 0.2, 0.05];
-        s.light.position = [2.0, 1.5, 3.0];
-        s.objects[0].scale = scale;
-        s.objects[0].position = [0.3, -0.2, 0.5];
-        s.objects[0].rotation = [10.0, -70.0, 20.0];
-        s.objects[0].material.shininess = 20.0;
-        let object = opts(Shading::Phong);
-        let world = RenderOptions {
-            culled: CulledView::Outline,
-            ..object.clone()
-        };
-        let (a, fa) = frame(&s, &object, 60, 30);
-        let (b, fb) = frame(&s, &world, 60, 30);
-        assert!(fa.plan.per_sample_light_dir && fa.plan.attenuation);
-        assert_eq!(a.target().covered, b.target().covered, "{mesh}");
-        let mut lit = 0;
-        for (x, y) in a.target().color.iter().zip(&b.target().color) {
-            assert!((*x - *y).abs().max_element() < 2e-5, "{mesh}: {x} vs {y}");
-            lit += usize::from(x.max_element() > 0.1);
+        for (light, projection) in [
+            (LightKind::Point, Projection::Perspective),
+            (LightKind::Directional, Projection::Perspective),
+            (LightKind::Directional, Projection::Orthographic),
+        ] {
+            for (t, force_depth) in terms.iter().flat_map(|t| [(t, false), (t, true)]) {
+                let mut s = still(mesh);
+                s.light.kind = light;
+                s.light.attenuation = [0.5, 0.2, 0.05];
+                s.light.position = [2.0, 1.5, 3.0];
+                s.light.direction = [-1.0, -0.5, -0.8];
+                s.camera.projection = projection;
+                s.objects[0].scale = scale;
+                s.objects[0].position = [0.3, -0.2, 0.5];
+                s.objects[0].rotation = [10.0, -70.0, 20.0];
+                s.objects[0].material.shininess = 20.0;
+                let mut o = opts(Shading::Phong);
+                o.terms = Terms::parse(t).unwrap();
+                o.force.depth_test = force_depth;
+                let what = format!("{mesh} {light:?} {projection:?} {t} depth forced {force_depth}");
+                lit += object_frame_matches_world(&s, &o, &what);
+            }
         }
-        assert!(lit > 50, "{mesh}: {lit} lit samples");
-        assert_eq!(fa.stats.samples_shaded, fb.stats.samples_shaded);
     }
+    assert!(lit > 20_000, "{lit} lit samples");
+}
+
+#[test]
+fn a_missing_corner_normal_is_the_face_normal_in_the_object_frame() {
+    // A smooth mesh with one zero normal: that corner takes the face
+    // normal (here exactly +z), so the frame is the one of the same
+    // triangle with +z written there.
+    let tri = |n1: &str| {
+        let obj = format!("v -1 -1 0\nv 1 -1 0\nv -1 1 0\nvn {n1}\nvn 0.6 0 0.8\nf 1//1 2//2 3//2\n");
+        crate::common::temp("facenormal", &format!("n{}.obj", n1.replace(' ', "_")), obj)
+    };
+    let (zero, given) = (tri("0 0 0"), tri("0 0 1"));
+    let o = RenderOptions {
+        rotate: [0.0; 3],
+        ..opts(Shading::Phong)
+    };
+    let (a, _) = frame(&still(zero.to_str().unwrap()), &o, 120, 60);
+    let (b, _) = frame(&still(given.to_str().unwrap()), &o, 120, 60);
+    let bits = |r: &Renderer| {
+        r.target()
+            .color
+            .iter()
+            .map(|c| c.to_array().map(f32::to_bits))
+            .collect::<Vec<_>>()
+    };
+    assert!(a.target().covered.iter().filter(|c| **c).count() > 200);
+    assert_eq!(a.target().covered, b.target().covered);
+    assert_eq!(bits(&a), bits(&b));
+    // Not the same as leaving the corner out of the interpolation.
+    let (c, _) = frame(&still(tri("0.6 0 0.8").to_str().unwrap()), &o, 120, 60);
+    assert_ne!(bits(&a), bits(&c));
 }
