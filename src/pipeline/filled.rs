@@ -173,7 +173,7 @@ impl Renderer {
     ) {
         // Read again, not passed: the loop then keeps them in registers.
         let p = tri.map(|i| self.snapped[i as usize].fixed());
-        let mut spans = std::mem::take(&mut self.spans);
+        let spans = &mut self.spans;
         spans.clear();
         exact::fill_in_box(p, b, |s| spans.push(*s));
         let found = match spans[..] {
@@ -181,7 +181,6 @@ impl Renderer {
             [one] if one.len == 1 => Some(Found::One(one)),
             _ => Some(Found::Spans),
         };
-        self.spans = spans;
         match found {
             None => stats.drawn += 1,
             Some(found) => self.unclipped(ctx, tri, found, stats, counters),
