@@ -67,6 +67,8 @@ pub struct SceneArgs {
     pub scene: Option<PathBuf>,
     /// Replace the scene's objects by one mesh: cube, sphere[:SxT],
     /// torus[:MxN] or PATH.obj.
+    // The brackets are `--help` text, not links: escaped, they would show.
+    #[allow(rustdoc::broken_intra_doc_links)]
     #[arg(long)]
     pub mesh: Option<String>,
     /// Where lighting is evaluated.
