@@ -175,12 +175,21 @@ pub fn write_spans<S: SampleShader, const DEPTH: bool>(
         return n;
     };
     let tri = TriSetup::new(corners, first.dbary, shader);
-    let mut dirty = Rect::EMPTY;
+    // Both rasterizers emit rows in order: the rows are the first's to
+    // the last's, and only the columns are gathered span by span.
+    let last = spans[spans.len() - 1];
+    let (mut x0, mut x1) = (u32::MAX, 0);
     for s in spans {
-        dirty = dirty.union(Rect::row(s.x0, s.len, s.y));
+        (x0, x1) = (x0.min(s.x0), x1.max(s.x0 + s.len));
         write_span_in::<S, DEPTH>(t, s, &tri, shader, &mut n);
     }
-    t.mark_rect(dirty);
+    debug_assert!(spans.windows(2).all(|w| w[0].y < w[1].y));
+    t.mark_rect(Rect {
+        x0,
+        y0: first.y,
+        x1,
+        y1: last.y + 1,
+    });
     n
 }
 

@@ -85,3 +85,20 @@ fn degenerate_and_non_finite_triangles_draw_nothing() {
         assert!(counts(t, 10, 10).iter().all(|&n| n == 0), "{t:?}");
     }
 }
+
+proptest! {
+    #![proptest_config(cases(256))]
+
+    /// Both rasterizers emit at most one span per row, rows in increasing
+    /// order (the per-sample stage takes a triangle's dirty rows from its
+    /// first and last span), including triangles that leave the grid.
+    #[test]
+    fn spans_come_one_per_row_in_order(v in proptest::collection::vec((-20.0f32..80.0, -20.0f32..60.0), 3)) {
+        let t = tri(&v);
+        for mode in [RasterMode::Exact, RasterMode::Scanline] {
+            let mut rows = Vec::new();
+            cellrast::raster::Rasterizer::new(mode, 60, 40).fill(t, |s| rows.push(s.y));
+            prop_assert!(rows.windows(2).all(|w| w[0] < w[1]), "{mode:?} {t:?}: {rows:?}");
+        }
+    }
+}
