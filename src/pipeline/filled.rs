@@ -199,12 +199,12 @@ impl Renderer {
         stats: &mut Stats,
         counters: &mut Counters,
     ) {
-        match (ctx.draw, &ctx.object, &ctx.object_const) {
-            (Some(draw), Some(object), Some(c)) => {
+        match ctx.object_draw() {
+            Some((draw, object, c)) => {
                 stats.drawn += 1;
                 draw(self, ctx, object, c, tri, found, counters);
             }
-            _ => self.triangle(ctx, tri, found, stats, counters),
+            None => self.triangle(ctx, tri, found, stats, counters),
         }
     }
 }

@@ -388,6 +388,19 @@ pub struct PhongConst<'a> {
     pub per_sample_att: bool,
 }
 
+impl PhongConst<'_> {
+    /// The [`geometry`] constant its per-sample flags and eye call for.
+    #[must_use]
+    pub fn geometry(&self) -> u8 {
+        geometry::of(
+            self.per_sample_l,
+            self.per_sample_v,
+            self.per_sample_att,
+            self.view_dir.is_none(),
+        )
+    }
+}
+
 /// Per-sample Phong: `DIFFUSE`/`SPECULAR` select the terms compiled in,
 /// `SMOOTH` whether normals are interpolated, `GEOM` (a [`geometry`]
 /// constant) the per-sample geometry; anything off is skipped entirely.
@@ -424,7 +437,29 @@ pub fn face_normal(p: &[Vec3A; 3]) -> Vec3A {
         .unwrap_or(Vec3A::Z)
 }
 
-impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'_, D, S, SMOOTH, G> {
+impl<'a, const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'a, D, S, SMOOTH, G> {
+    /// A triangle's shader under `c`: its corners' normals (unit or zero),
+    /// face normal (see [`Phong::face`]) and positions.
+    #[must_use]
+    #[inline(always)]
+    pub fn new(c: &'a PhongConst<'a>, normals: [Vec3A; 3], face: Vec3A, world: [Vec3A; 3]) -> Self {
+        Phong {
+            c,
+            k: c.k,
+            // Read only for a flat normal (under a constant L).
+            flat: match SMOOTH {
+                true => Facing {
+                    ndl: 0.0,
+                    r: Vec3A::ZERO,
+                },
+                false => Facing::new(face, c.l),
+            },
+            normals,
+            face,
+            world,
+        }
+    }
+
     /// The face normal, where an interpolated normal is zero (out of line
     /// and cold, so that it is not hoisted out of the sample loop and
     /// computed for every triangle after all).
@@ -436,9 +471,7 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'_, D,
             false => self.face,
         }
     }
-}
 
-impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'_, D, S, SMOOTH, G> {
     #[inline(always)]
     fn l_per_sample(&self) -> bool {
         G == geometry::ANY && self.c.per_sample_l

@@ -21,7 +21,7 @@ use crate::mesh::Mesh;
 use crate::plan::Plan;
 use crate::raster::Span;
 use crate::scene::{LightKind, Scene};
-use crate::shade::{Facing, Lighting, LightingSimd, Shading, illuminate_dyn};
+use crate::shade::{Lighting, LightingSimd, Shading, illuminate_dyn};
 
 /// `$go!(DIFFUSE, SPECULAR, SMOOTH)` for the plan's terms and whether
 /// normals are interpolated: the seven Phong variants (with neither term
@@ -159,21 +159,7 @@ impl Renderer {
         };
         let sign = object.normal_sign;
         let normals = normals.map(|n| if n == Vec3A::ZERO { face } else { n * sign });
-        let shader = Phong::<D, S, SMOOTH, G> {
-            c,
-            k: c.k,
-            // Read only by a flat normal (and a constant L).
-            flat: match SMOOTH {
-                true => Facing {
-                    ndl: 0.0,
-                    r: Vec3A::ZERO,
-                },
-                false => Facing::new(face, c.l),
-            },
-            normals,
-            face,
-            world,
-        };
+        let shader = Phong::<D, S, SMOOTH, G>::new(c, normals, face, world);
         let fixed = match found {
             Found::Nothing => Some(tri.map(|i| self.snapped[i as usize].fixed())),
             _ => None,
@@ -194,12 +180,7 @@ impl Renderer {
         counters: &mut Counters,
     ) {
         let plan = ctx.plan;
-        let geom = geometry::of(
-            plan.per_sample_light_dir,
-            plan.per_sample_view_dir,
-            plan.attenuation,
-            space.view_dir.is_none(),
-        );
+        let geom = space.geometry();
         macro_rules! go {
             ($d:literal, $s:literal, $m:literal) => {{
                 match geom {
@@ -209,14 +190,12 @@ impl Renderer {
                 }
             }};
             ($d:literal, $s:literal, $m:literal, $g:block) => {{
-                let shader = Phong::<$d, $s, $m, $g> {
-                    c: space,
-                    k: space.k,
-                    flat: Facing::new(corners.face.into(), space.l),
-                    normals: corners.normals.map(Vec3A::from),
-                    face: corners.face.into(),
-                    world: corners.world.map(Vec3A::from),
-                };
+                let shader = Phong::<$d, $s, $m, $g>::new(
+                    space,
+                    corners.normals.map(Vec3A::from),
+                    corners.face.into(),
+                    corners.world.map(Vec3A::from),
+                );
                 self.fill(proj, fixed, found, &shader, depth, counters)
             }};
         }
@@ -235,12 +214,7 @@ pub(super) type PhongDraw =
 /// normals are interpolated on this mesh, its per-sample geometry and
 /// depth test.
 pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh, c: &PhongConst) -> PhongDraw {
-    let geom = geometry::of(
-        plan.per_sample_light_dir,
-        plan.per_sample_view_dir,
-        plan.attenuation,
-        c.view_dir.is_none(),
-    );
+    let geom = c.geometry();
     let depth = plan.depth_test;
     macro_rules! pick {
         ($d:literal, $s:literal, $m:literal) => {
@@ -422,7 +396,14 @@ pub(super) struct TriContext<'a> {
     pub(super) draw: Option<PhongDraw>,
 }
 
-impl TriContext<'_> {
+impl<'a> TriContext<'a> {
+    /// The object's [`PhongDraw`] with the frame and constants it draws
+    /// in, when it has one.
+    #[inline(always)]
+    pub(super) fn object_draw(&self) -> Option<(PhongDraw, &PhongSpace, &PhongConst<'a>)> {
+        Some((self.draw?, self.object.as_ref()?, self.object_const.as_ref()?))
+    }
+
     /// The object-space normal of mesh vertex `i`: zero where the mesh is
     /// not smooth or has none.
     #[inline]

@@ -61,7 +61,7 @@ impl Renderer {
     ) {
         let codes = tri.map(|i| self.snapped[i as usize].code);
         let code = codes[0] | codes[1] | codes[2];
-        if let (0, Some(draw), Some(object), Some(c)) = (code, ctx.draw, &ctx.object, &ctx.object_const) {
+        if let (0, Some((draw, object, c))) = (code, ctx.object_draw()) {
             // Visible (the pretest culled on the snapped area) and inside
             // the clip volume: shade in the object's frame.
             stats.drawn += 1;

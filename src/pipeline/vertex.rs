@@ -72,10 +72,9 @@ pub fn snap_lanes(c: Vec4) -> Vec4 {
 #[must_use]
 #[inline]
 pub fn lane_ints(v: Vec4) -> [i32; 4] {
-    const M: f32 = ROUND_MAGIC;
     if v.abs().cmplt(Vec4::splat(TRIAGE_RANGE)).all() {
-        let bits = (v + Vec4::splat(M)).to_array().map(f32::to_bits);
-        bits.map(|b| b.wrapping_sub(M.to_bits()) as i32)
+        let bits = (v + Vec4::splat(ROUND_MAGIC)).to_array().map(f32::to_bits);
+        bits.map(|b| b.wrapping_sub(ROUND_MAGIC.to_bits()) as i32)
     } else {
         v.to_array().map(|x| x as i32)
     }
@@ -245,11 +244,10 @@ fn four(m: &Mat4, p: [Vec3; 4], (w, h): (f32, f32), (s, q, xy): Out4) -> u8 {
     let fy = Vec4::select(inside, snap_lanes(sy), zero);
     let mut codes = [0u8; 4];
     let mut any = 0;
-    let inside_lanes = inside;
-    let inside = inside.bitmask();
-    if inside != 0b1111 {
+    let inside_bits = inside.bitmask();
+    if inside_bits != 0b1111 {
         for (k, code) in codes.iter_mut().enumerate() {
-            if inside >> k & 1 == 0 {
+            if inside_bits >> k & 1 == 0 {
                 *code = clip::outcode(Vec4::new(cx[k], cy[k], cz[k], cw[k]));
                 any |= *code;
             }
@@ -260,7 +258,7 @@ fn four(m: &Mat4, p: [Vec3; 4], (w, h): (f32, f32), (s, q, xy): Out4) -> u8 {
     // The same positions as f32 for the four-lane triage, NaN where a
     // lane is outside or too far out for f32 to step it exactly.
     let near = Vec4::splat(TRIAGE_RANGE);
-    let exact = inside_lanes & fx.abs().cmplt(near) & fy.abs().cmplt(near);
+    let exact = inside & fx.abs().cmplt(near) & fy.abs().cmplt(near);
     let (gx, gy) = (
         Vec4::select(exact, fx, Vec4::NAN),
         Vec4::select(exact, fy, Vec4::NAN),

@@ -181,7 +181,7 @@ pub(crate) fn any_candidate(p: [I64Vec2; 3], width: u32, height: u32) -> bool {
 /// lie in the triangle's bounding box, clipped to the grid; `None` when
 /// there are none. Floor and ceiling division by 256 are shifts.
 #[inline]
-fn sample_box(p: [I64Vec2; 3], width: u32, height: u32) -> Option<(i64, i64, i64, i64)> {
+fn sample_box(p: [I64Vec2; 3], width: u32, height: u32) -> Option<SampleBox> {
     let min = p[0].min(p[1]).min(p[2]);
     let max = p[0].max(p[1]).max(p[2]);
     let x_lo = (-((HALF - min.x) >> SUBPIXEL_BITS)).max(0);
@@ -330,7 +330,7 @@ fn step3(e: [i64; 3], d: [i64; 3], m: i64) -> [i64; 3] {
 #[inline(always)]
 fn narrow_rows(
     t: &Setup,
-    (x_lo, x_hi, y_lo, y_hi): (i64, i64, i64, i64),
+    (x_lo, x_hi, y_lo, y_hi): SampleBox,
     (inv_area, dbary): (f64, Vec3A),
     span: &mut impl FnMut(&Span),
 ) {
@@ -378,7 +378,7 @@ fn narrow_rows(
 #[inline(always)]
 fn divided_rows(
     t: &Setup,
-    (x_lo, x_hi, y_lo, y_hi): (i64, i64, i64, i64),
+    (x_lo, x_hi, y_lo, y_hi): SampleBox,
     (inv_area, dbary): (f64, Vec3A),
     span: &mut impl FnMut(&Span),
 ) {
