@@ -30,6 +30,8 @@ use glam::{I64Vec2, Vec2, Vec3A};
 
 use super::Span;
 
+mod lanes;
+
 /// Fractional bits of the fixed-point vertex coordinates.
 pub const SUBPIXEL_BITS: u32 = 8;
 const ONE: i64 = 1 << SUBPIXEL_BITS;
@@ -310,7 +312,11 @@ fn rows(t: &Setup, b: SampleBox, narrow_below: i64, span: &mut impl FnMut(&Span)
     let inv_area = t.inv_area();
     let dbary = t.dweights(inv_area);
     match b.1 - b.0 < narrow_below {
-        true => narrow_rows(t, b, (inv_area, dbary), span),
+        true => {
+            if !lanes::rows(t, b, (inv_area, dbary), span) {
+                narrow_rows(t, b, (inv_area, dbary), span);
+            }
+        }
         false => divided_rows(t, b, (inv_area, dbary), span),
     }
 }
