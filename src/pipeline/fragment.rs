@@ -81,11 +81,22 @@ pub trait SampleShader {
     fn triangle(&self, dq: Vec3A) -> Self::Tri;
     /// Set up a span from `q` at its first sample.
     fn span(&self, tri: &Self::Tri, q0: Vec3A) -> Self::Span;
-    /// The colour at step `k` of the span, where `1/Σq` is `inv_sum` (so
-    /// the corner weights are `(q0 + k·dq)·inv_sum`; they sum to 1).
-    fn shade(&self, tri: &Self::Tri, span: &Self::Span, k: f32, inv_sum: f32) -> Vec3A;
+    /// The colour at step `k` of the span, where `Σq` is `sum` (so the
+    /// corner weights are `(q0 + k·dq)/sum`; they sum to 1). A shader
+    /// divides by it only where it needs the weights themselves
+    /// ([`recip_sum`]): a renormalised direction does not.
+    fn shade(&self, tri: &Self::Tri, span: &Self::Span, k: f32, sum: f32) -> Vec3A;
     /// Record in `c` what shading `n` samples cost.
     fn count(&self, c: &mut Counters, n: u64);
+}
+
+/// `1/Σq`, or 0 where `Σq ≤ 0`: spans only cover samples inside the
+/// triangle, where `Σ b/w > 0`; the guard keeps an overhanging scanline
+/// sample finite.
+#[must_use]
+#[inline(always)]
+pub fn recip_sum(sum: f32) -> f32 {
+    if sum > 0.0 { 1.0 / sum } else { 0.0 }
 }
 
 /// Interpolate three corner values with weights `q`: `Σ qᵢ·mᵢ`.
@@ -217,10 +228,8 @@ pub fn write_one<S: SampleShader, const DEPTH: bool>(
         return n;
     }
     let q0 = s.bary * tri.inv_w;
-    let sum = q0.element_sum();
-    let inv_sum = if sum > 0.0 { 1.0 / sum } else { 0.0 };
     let span = shader.span(&tri.shader, q0);
-    t.color[i] = shader.shade(&tri.shader, &span, 0.0, inv_sum).into();
+    t.color[i] = shader.shade(&tri.shader, &span, 0.0, q0.element_sum()).into();
     t.covered[i] = true;
     if DEPTH {
         t.depth[i] = depth;
@@ -265,11 +274,7 @@ fn write_span_in<S: SampleShader, const DEPTH: bool>(
         if DEPTH && depth >= *d {
             continue;
         }
-        let sum = sum0 + dsum * kf;
-        // Spans only cover samples inside the triangle, where Σ b/w > 0;
-        // the guard keeps an overhanging scanline sample finite.
-        let inv_sum = if sum > 0.0 { 1.0 / sum } else { 0.0 };
-        *c = shader.shade(&tri.shader, &span, kf, inv_sum).into();
+        *c = shader.shade(&tri.shader, &span, kf, sum0 + dsum * kf).into();
         *cov = true;
         if DEPTH {
             *d = depth;
@@ -323,8 +328,8 @@ impl SampleShader for Gouraud {
         lin(&self.0.map(Vec3A::from), q0)
     }
     #[inline(always)]
-    fn shade(&self, dc: &Vec3A, c0: &Vec3A, k: f32, inv_sum: f32) -> Vec3A {
-        (*c0 + *dc * k) * inv_sum
+    fn shade(&self, dc: &Vec3A, c0: &Vec3A, k: f32, sum: f32) -> Vec3A {
+        (*c0 + *dc * k) * recip_sum(sum)
     }
     fn count(&self, c: &mut Counters, n: u64) {
         c.colors_interpolated += n;
@@ -532,15 +537,17 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> SampleShader
     }
 
     #[inline(always)]
-    fn shade(&self, d: &PhongLinear, s: &PhongLinear, k: f32, inv_sum: f32) -> Vec3A {
+    fn shade(&self, d: &PhongLinear, s: &PhongLinear, k: f32, sum: f32) -> Vec3A {
         // The normal is renormalised, so its numerator needs no 1/Σq.
         let n = if SMOOTH {
             unit(s.n + d.n * k).unwrap_or_else(|| self.face_fallback())
         } else {
             self.face
         };
-        let p = if self.needs_world() {
-            (s.p + d.p * k) * inv_sum
+        // `VIEW` reads the position only through V, a direction: `e − p/Σq`
+        // points where `e·Σq − p` does, with no division by `Σq`.
+        let p = if self.needs_world() && G != geometry::VIEW {
+            (s.p + d.p * k) * recip_sum(sum)
         } else {
             Vec3A::ZERO
         };
@@ -553,7 +560,8 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> SampleShader
         let v = if self.v_per_sample() {
             // `VIEW` has an eye point (`view_dir` is `None`).
             let to_eye = match G {
-                geometry::VIEW => self.c.eye_pos - p,
+                geometry::VIEW if sum > 0.0 => self.c.eye_pos * sum - (s.p + d.p * k),
+                geometry::VIEW => self.c.eye_pos,
                 _ => self.c.view_dir.unwrap_or(self.c.eye_pos - p),
             };
             unit(to_eye).unwrap_or(n)
@@ -602,7 +610,7 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> SampleShader
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::shade::{specular_cut, whole_power};
+    use crate::shade::{illuminate, specular_cut, whole_power};
 
     #[test]
     fn unit_is_try_normalize() {
@@ -653,12 +661,8 @@ mod tests {
         assert!(some > 1000 && none > 1000, "{some} {none}");
     }
 
-    /// A smooth triangle built without its face normal computes it where
-    /// the interpolated normal is zero: the same colour as with the face
-    /// normal given.
-    #[test]
-    fn a_face_normal_left_out_is_computed_where_needed() {
-        let lighting = Lighting {
+    fn lighting() -> Lighting {
+        Lighting {
             color: Vec3::ONE,
             ambient: Vec3::splat(0.1),
             diffuse: Vec3::splat(0.7),
@@ -667,11 +671,14 @@ mod tests {
             attenuation: Vec3::X,
             specular_cut: specular_cut(8.0),
             shininess_int: whole_power(8.0),
-        };
-        let l = Vec3A::new(0.2, 0.3, 1.0).normalize();
-        let c = PhongConst {
-            lighting: &lighting,
-            k: LightingSimd::from(&lighting),
+        }
+    }
+
+    /// A parallel light `l` seen in perspective from (0, 0, 5).
+    fn view_const(lighting: &Lighting, l: Vec3A) -> PhongConst<'_> {
+        PhongConst {
+            lighting,
+            k: LightingSimd::from(lighting),
             light_pos: Vec3A::ZERO,
             eye_pos: Vec3A::new(0.0, 0.0, 5.0),
             l,
@@ -682,7 +689,74 @@ mod tests {
             per_sample_l: false,
             per_sample_v: true,
             per_sample_att: false,
-        };
+        }
+    }
+
+    /// `VIEW` takes V from `e·Σq − Σ qᵢ·pᵢ`, without dividing by `Σq`: the
+    /// colour of the model at the interpolated point `p = Σ qᵢ·pᵢ / Σq`, lit
+    /// with V towards the eye, and V = the eye's direction where `Σq ≤ 0`.
+    #[test]
+    fn view_geometry_sees_the_interpolated_point_from_the_eye() {
+        let lighting = lighting();
+        let l = Vec3A::new(0.2, 0.3, 1.0).normalize();
+        let c = view_const(&lighting, l);
+        let world = [Vec3A::ZERO, Vec3A::new(1.0, 0.0, 0.5), Vec3A::Y];
+        let shader = Phong::<true, true, true, { geometry::VIEW }>::new(
+            &c,
+            [Vec3A::Z, Vec3A::new(0.6, 0.0, 0.8), Vec3A::new(0.0, 0.6, 0.8)],
+            Vec3A::ZERO,
+            world,
+        );
+        let mut next = crate::raster::exact::lcg(0x1f83_d9ab_fb41_bd6bu64);
+        let mut unit_f = || next(1 << 20) as f32 / (1 << 20) as f32;
+        let (mut lit, mut checked) = (0, 0);
+        for _ in 0..2_000 {
+            let q0 = Vec3A::new(unit_f(), unit_f(), unit_f()) * 0.5;
+            let dq = (Vec3A::new(unit_f(), unit_f(), unit_f()) - 0.5) * 0.1;
+            let k = (unit_f() * 4.0).floor();
+            let tri = shader.triangle(dq);
+            let span = shader.span(&tri, q0);
+            let q = q0 + dq * k;
+            let sum = q.element_sum();
+            let got = shader.shade(&tri, &span, k, sum);
+            let n = lin(&shader.normals, q).normalize();
+            let p = lin(&world, q) / sum;
+            let v = (c.eye_pos - p).normalize();
+            let want = illuminate::<true, true>(&lighting, n.into(), l.into(), v.into(), 1.0);
+            assert!(
+                (Vec3::from(got) - want).abs().max_element() < 2e-5,
+                "{q0} {dq} {k}: {got} {want}"
+            );
+            lit += usize::from(want.x > 0.2);
+            checked += 1;
+        }
+        assert!(checked == 2_000 && lit > 500, "{lit}");
+        // Σq ≤ 0 (an overhanging scanline sample): V is the eye's direction,
+        // here where the normal faces it and the highlight depends on V.
+        let normals = [Vec3A::Z, -Vec3A::Z, Vec3A::X];
+        let shader = Phong::<true, true, true, { geometry::VIEW }>::new(&c, normals, Vec3A::ZERO, world);
+        let q0 = Vec3A::new(0.2, -0.5, 0.25);
+        let tri = shader.triangle(Vec3A::ZERO);
+        let got = shader.shade(&tri, &shader.span(&tri, q0), 0.0, q0.element_sum());
+        let n = lin(&normals, q0).normalize();
+        let want = illuminate::<true, true>(&lighting, n.into(), l.into(), Vec3::Z, 1.0);
+        let off_axis = Vec3::new(-0.2, 0.0, 1.0).normalize();
+        let other = illuminate::<true, true>(&lighting, n.into(), l.into(), off_axis, 1.0);
+        assert!((want - other).abs().max_element() > 1e-3, "{want} {other}");
+        assert!(
+            (Vec3::from(got) - want).abs().max_element() < 2e-5,
+            "{got} {want}"
+        );
+    }
+
+    /// A smooth triangle built without its face normal computes it where
+    /// the interpolated normal is zero: the same colour as with the face
+    /// normal given.
+    #[test]
+    fn a_face_normal_left_out_is_computed_where_needed() {
+        let lighting = lighting();
+        let l = Vec3A::new(0.2, 0.3, 1.0).normalize();
+        let c = view_const(&lighting, l);
         // Tilted, so its normal is not the fallback's Z.
         let world = [Vec3A::ZERO, Vec3A::new(1.0, 0.0, 0.5), Vec3A::Y];
         let face = face_normal(&world);

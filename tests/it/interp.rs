@@ -2,7 +2,7 @@
 //! the screen.
 
 use cellrast::camera;
-use cellrast::pipeline::fragment::{Counters, Projected, SampleShader, write_span};
+use cellrast::pipeline::fragment::{Counters, Projected, SampleShader, recip_sum, write_span};
 use cellrast::raster::exact;
 use cellrast::scene::Camera;
 use cellrast::target::Target;
@@ -24,9 +24,9 @@ impl SampleShader for Probe {
     fn span(&self, _: &Vec3A, q0: Vec3A) -> Vec3A {
         q0
     }
-    fn shade(&self, &dq: &Vec3A, &q0: &Vec3A, k: f32, inv_sum: f32) -> Vec3A {
+    fn shade(&self, &dq: &Vec3A, &q0: &Vec3A, k: f32, sum: f32) -> Vec3A {
         // The corner weights write_span hands a shader, used directly.
-        let w = (q0 + dq * k) * inv_sum;
+        let w = (q0 + dq * k) * recip_sum(sum);
         assert!((w.element_sum() - 1.0).abs() < 1e-5, "weights sum to 1: {w}");
         let p = self.world[0] * w.x + self.world[1] * w.y + self.world[2] * w.z;
         self.seen.borrow_mut().push(p);
