@@ -220,10 +220,15 @@ impl Renderer {
     /// ([`Grid::rgb`], [`Grid::luma`]: what JSON frames and the accuracy
     /// report read, not the terminal encoders): with the half blitter
     /// without anti-aliasing they stay zero, and a covered cell costs
-    /// about a third less to blit (other blitters still fill them).
+    /// about a third less to blit (other blitters still fill them). Nor
+    /// does it count fragments per sample ([`Target::frags`]) unless its
+    /// blitter is the overdraw blitter, the one that reads them.
     #[must_use]
     pub fn without_cell_values(mut self) -> Self {
         self.cell_values = false;
+        if self.blit != Blit::Overdraw {
+            self.target.stop_counting_fragments();
+        }
         self
     }
 

@@ -34,8 +34,14 @@ pub struct Target {
     pub depth: Vec<f32>,
     /// Whether any fragment passed the depth test here.
     pub covered: Vec<bool>,
-    /// Fragments generated here before any depth test (overdraw).
+    /// Fragments generated here before any depth test (overdraw), while
+    /// [`Target::counts_fragments`]; zero otherwise.
     pub frags: Vec<u32>,
+    /// Whether the pipeline counts fragments into `frags` (only the
+    /// overdraw blitter reads them: a renderer for a terminal turns this
+    /// off otherwise, saving a read-modify-write per sample and the
+    /// counts' clear).
+    counts_fragments: bool,
     /// The samples written through [`Target::mark`] since the last clear.
     dirty: Rect,
 }
@@ -130,8 +136,22 @@ impl Target {
             depth: vec![f32::INFINITY; n],
             covered: vec![false; n],
             frags: vec![0; n],
+            counts_fragments: true,
             dirty: Rect::EMPTY,
         })
+    }
+
+    /// Whether fragments are counted into [`Target::frags`].
+    #[must_use]
+    #[inline]
+    pub fn counts_fragments(&self) -> bool {
+        self.counts_fragments
+    }
+
+    /// Stop counting fragments: `frags` stays zero from now on.
+    pub fn stop_counting_fragments(&mut self) {
+        self.counts_fragments = false;
+        self.frags.fill(0);
     }
 
     /// Width in samples.
@@ -161,7 +181,9 @@ impl Target {
             let row = y * w + r.x0 as usize..y * w + r.x1 as usize;
             self.depth[row.clone()].fill(f32::INFINITY);
             self.covered[row.clone()].fill(false);
-            self.frags[row].fill(0);
+            if self.counts_fragments {
+                self.frags[row].fill(0);
+            }
         }
         r
     }
@@ -219,7 +241,9 @@ impl Target {
         self.mark(x as u32, 1, y as u32);
         self.color[i] = color;
         self.covered[i] = true;
-        self.frags[i] += 1;
+        if self.counts_fragments {
+            self.frags[i] += 1;
+        }
     }
 }
 

@@ -218,7 +218,9 @@ pub fn write_one<S: SampleShader, const DEPTH: bool>(
     let tri = TriSetup::new(corners, s.dbary, shader);
     let i = t.index(s.x0, s.y);
     t.mark(s.x0, 1, s.y);
-    t.frags[i] += 1;
+    if t.counts_fragments() {
+        t.frags[i] += 1;
+    }
     let mut n = SpanCounts {
         fragments: 1,
         shaded: 0,
@@ -258,19 +260,19 @@ fn write_span_in<S: SampleShader, const DEPTH: bool>(
     let span = shader.span(&tri.shader, q0);
     let start = t.index(s.x0, s.y);
     let end = start + s.len as usize;
+    if t.counts_fragments() {
+        for f in &mut t.frags[start..end] {
+            *f += 1;
+        }
+    }
     // Slices of the span's length: no bounds checks inside the loop.
-    let (frags, depths) = (&mut t.frags[start..end], &mut t.depth[start..end]);
+    let depths = &mut t.depth[start..end];
     let (colors, covered) = (&mut t.color[start..end], &mut t.covered[start..end]);
     let mut shaded = 0u64;
     let mut k = 0f32;
-    for ((f, d), (c, cov)) in frags
-        .iter_mut()
-        .zip(depths.iter_mut())
-        .zip(colors.iter_mut().zip(covered.iter_mut()))
-    {
+    for (d, (c, cov)) in depths.iter_mut().zip(colors.iter_mut().zip(covered.iter_mut())) {
         let (kf, depth) = (k, (b0 + db * k).dot(tri.z));
         k += 1.0;
-        *f += 1;
         if DEPTH && depth >= *d {
             continue;
         }

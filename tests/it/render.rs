@@ -320,11 +320,16 @@ fn a_reused_renderer_draws_each_frame_as_a_fresh_one_would() {
     };
     // The mesh is the same in every frame.
     let meshes = scene(0.0).load_meshes().unwrap();
-    for (blit, aa) in [(Blit::Half, 1), (Blit::Ramp, 2), (Blit::Braille, 1)] {
+    for (blit, aa) in [
+        (Blit::Half, 1),
+        (Blit::Ramp, 2),
+        (Blit::Braille, 1),
+        (Blit::Overdraw, 1),
+    ] {
         let mut reused = None;
         // Cells only (as the terminal takes them): the same cells.
         let mut cells_only = None;
-        let mut drawn = 0;
+        let (mut drawn, mut counted) = (0, 0);
         for i in 0..12 {
             let t = i as f32 * 0.25;
             let s = scene(t);
@@ -357,11 +362,24 @@ fn a_reused_renderer_draws_each_frame_as_a_fresh_one_would() {
                 assert!(g.rgb.iter().all(|&v| v == [0; 3]) && g.luma.iter().all(|&y| y == 0.0));
                 assert!(fresh.grid().luma.iter().any(|&y| y > 0.0), "frame {i}");
             }
+            // Fragments are counted for the overdraw blitter only (its
+            // cells above read them).
+            match blit {
+                Blit::Overdraw => assert_eq!(c.target().frags, fresh.target().frags, "frame {i}"),
+                _ => assert!(c.target().frags.iter().all(|&n| n == 0), "{blit:?}, frame {i}"),
+            }
+            counted += usize::from(fresh.target().frags.iter().any(|&n| n > 0));
             assert_eq!(r.target().covered, fresh.target().covered, "frame {i}");
             assert_eq!(r.target().frags, fresh.target().frags, "frame {i}");
             drawn += usize::from(r.grid().cells.iter().any(|c| c.ch != ' '));
         }
-        assert_eq!(drawn, 12, "every frame shows the torus");
+        // Every frame shows the torus (the overdraw blitter, only where
+        // it covers a sample) and most count fragments.
+        assert!(
+            drawn == 12 || (blit == Blit::Overdraw && drawn >= 9),
+            "{blit:?} {drawn}"
+        );
+        assert!(counted >= 9, "{counted}");
     }
 }
 
