@@ -13,9 +13,12 @@
 //! Per row, each edge bounds the span by one exact integer division (the
 //! first and last sample with `E ≥ 0`) rather than by testing every sample
 //! of the bounding box; in a box under 8 samples wide, where a division
-//! costs more than a few tests, the row is scanned from both ends with
-//! edge values stepped from one evaluation at the box's corner. Steps are
-//! integer additions, exact, so nothing drifts along a tall triangle.
+//! costs more than a few tests, a row's samples are tested four at a time
+//! in exact `f32` lanes (`exact/lanes.rs`: no branch per sample), or,
+//! where the edge values are too large for `f32`, the row is scanned from
+//! both ends with edge values stepped from one evaluation at the box's
+//! corner. Steps are exact (integers, or integers below 2²⁴ in `f32`), so
+//! nothing drifts along a tall triangle.
 //! Cost: setup plus three divisions (or a few additions and tests) per
 //! row, then one callback per row. [`candidates`] settles triangles with
 //! at most one candidate sample before any of that.

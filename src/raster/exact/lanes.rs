@@ -14,9 +14,10 @@
 //! walks in from both ends with a data-dependent branch per sample, which
 //! a branch predictor misses about once per row. Lanes past the box's
 //! last column are masked off: their values may round, they decide
-//! nothing. Cost: ~30 instructions of setup per triangle (the bound, the
-//! lanes) and ~10 per row and lane set; the weights of a span are taken
-//! from its exact `i64` edge values, as the scalar scan does.
+//! nothing. Cost: about 180 instructions per triangle of the sphere at
+//! 640×480, rows and spans included (callgrind), a third of them the
+//! span weights, which come from the exact `i64` edge values in `f64`,
+//! as the scalar scan computes them.
 
 use glam::{Vec3A, Vec4};
 
