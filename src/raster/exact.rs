@@ -253,6 +253,21 @@ impl Setup {
         self.in_caller_order(d)
     }
 
+    /// The span of `len` samples from column `x0` of row `y` whose first
+    /// sample has edge values `e` (bias included, as the scans step them),
+    /// weighed as [`Setup::weights`] would weigh that sample.
+    #[inline(always)]
+    fn span_from(&self, e: [i64; 3], (y, x0, len): (i64, i64, i64), (inv_area, dbary): (f64, Vec3A)) -> Span {
+        let w = [0, 1, 2].map(|i| ((e[i] - self.edges[i].bias) as f64 * inv_area) as f32);
+        Span {
+            y: y as u32,
+            x0: x0 as u32,
+            len: len as u32,
+            bary: self.in_caller_order(w),
+            dbary,
+        }
+    }
+
     /// Internal vertex order → the caller's, built in registers.
     #[inline]
     fn in_caller_order(&self, w: [f32; 3]) -> Vec3A {
@@ -370,16 +385,7 @@ fn narrow_rows(
             }
             back = step3(back, dx, -1);
         }
-        // The weights at the first covered sample: its edge values
-        // without the bias, as `Setup::weights` evaluates them.
-        let w = [0, 1, 2].map(|i| ((e[i] - edges[i].bias) as f64 * inv_area) as f32);
-        span(&Span {
-            y: y as u32,
-            x0: (x_lo + first) as u32,
-            len: (last - first + 1) as u32,
-            bary: t.in_caller_order(w),
-            dbary,
-        });
+        span(&t.span_from(e, (y, x_lo + first, last - first + 1), (inv_area, dbary)));
     }
 }
 

@@ -82,16 +82,9 @@ fn rows_in<const G: usize>(
         }
         let first = i64::from(mask.trailing_zeros());
         let last = i64::from(31 - mask.leading_zeros());
-        // The weights at the first covered sample: its exact edge values
-        // without the bias, as `Setup::weights` evaluates them.
-        let w = [0, 1, 2].map(|i| ((e0[i] + dx[i] * first - edges[i].bias) as f64 * inv_area) as f32);
-        span(&Span {
-            y: y as u32,
-            x0: (x_lo + first) as u32,
-            len: (last - first + 1) as u32,
-            bary: t.in_caller_order(w),
-            dbary,
-        });
+        // Weighed from the first covered sample's exact edge values.
+        let e = [0, 1, 2].map(|i| e0[i] + dx[i] * first);
+        span(&t.span_from(e, (y, x_lo + first, last - first + 1), (inv_area, dbary)));
     }
     true
 }
