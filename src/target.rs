@@ -34,8 +34,8 @@ pub struct Target {
     pub depth: Vec<f32>,
     /// Whether any fragment passed the depth test here.
     pub covered: Vec<bool>,
-    /// Fragments generated here before any depth test (overdraw), while
-    /// [`Target::counts_fragments`]; zero otherwise.
+    /// Fragments generated here before any depth test (overdraw); zero
+    /// after [`Target::stop_counting_fragments`].
     pub frags: Vec<u32>,
     /// Whether the pipeline counts fragments into `frags` (only the
     /// overdraw blitter reads them: a renderer for a terminal turns this
@@ -141,11 +141,15 @@ impl Target {
         })
     }
 
-    /// Whether fragments are counted into [`Target::frags`].
-    #[must_use]
-    #[inline]
-    pub fn counts_fragments(&self) -> bool {
-        self.counts_fragments
+    /// Count one fragment at each of samples `at` (indices), if fragments
+    /// are counted.
+    #[inline(always)]
+    pub fn count_fragments(&mut self, at: std::ops::Range<usize>) {
+        if self.counts_fragments {
+            for f in &mut self.frags[at] {
+                *f += 1;
+            }
+        }
     }
 
     /// Stop counting fragments: `frags` stays zero from now on.
@@ -241,9 +245,7 @@ impl Target {
         self.mark(x as u32, 1, y as u32);
         self.color[i] = color;
         self.covered[i] = true;
-        if self.counts_fragments {
-            self.frags[i] += 1;
-        }
+        self.count_fragments(i..i + 1);
     }
 }
 

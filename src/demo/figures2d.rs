@@ -50,7 +50,7 @@ fn write_span(t: &mut Target, s: &Span, color: Vec3) {
         let i = t.index(x, s.y);
         t.color[i] = color;
         t.covered[i] = true;
-        t.frags[i] += 1;
+        t.count_fragments(i..i + 1);
     }
 }
 

@@ -218,9 +218,7 @@ pub fn write_one<S: SampleShader, const DEPTH: bool>(
     let tri = TriSetup::new(corners, s.dbary, shader);
     let i = t.index(s.x0, s.y);
     t.mark(s.x0, 1, s.y);
-    if t.counts_fragments() {
-        t.frags[i] += 1;
-    }
+    t.count_fragments(i..i + 1);
     let mut n = SpanCounts {
         fragments: 1,
         shaded: 0,
@@ -260,11 +258,7 @@ fn write_span_in<S: SampleShader, const DEPTH: bool>(
     let span = shader.span(&tri.shader, q0);
     let start = t.index(s.x0, s.y);
     let end = start + s.len as usize;
-    if t.counts_fragments() {
-        for f in &mut t.frags[start..end] {
-            *f += 1;
-        }
-    }
+    t.count_fragments(start..end);
     // Slices of the span's length: no bounds checks inside the loop.
     let depths = &mut t.depth[start..end];
     let (colors, covered) = (&mut t.color[start..end], &mut t.covered[start..end]);
@@ -546,10 +540,11 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> SampleShader
         } else {
             self.face
         };
-        // `VIEW` reads the position only through V, a direction: `e − p/Σq`
-        // points where `e·Σq − p` does, with no division by `Σq`.
+        // `Σ qᵢ·pᵢ`. `VIEW` reads the position only through V, a direction:
+        // `e − p/Σq` points where `e·Σq − p` does, with no division by `Σq`.
+        let num_p = s.p + d.p * k;
         let p = if self.needs_world() && G != geometry::VIEW {
-            (s.p + d.p * k) * recip_sum(sum)
+            num_p * recip_sum(sum)
         } else {
             Vec3A::ZERO
         };
@@ -562,7 +557,7 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> SampleShader
         let v = if self.v_per_sample() {
             // `VIEW` has an eye point (`view_dir` is `None`).
             let to_eye = match G {
-                geometry::VIEW if sum > 0.0 => self.c.eye_pos * sum - (s.p + d.p * k),
+                geometry::VIEW if sum > 0.0 => self.c.eye_pos * sum - num_p,
                 geometry::VIEW => self.c.eye_pos,
                 _ => self.c.view_dir.unwrap_or(self.c.eye_pos - p),
             };

@@ -21,7 +21,7 @@
 
 use glam::{Vec3A, Vec4};
 
-use super::{HALF, ONE, SampleBox, Setup, Span};
+use super::{HALF, ONE, SampleBox, Setup, Span, step3};
 
 /// Edge values must stay below this in magnitude to be exact in `f32`;
 /// three terms each under a third of it keep every sum there.
@@ -71,7 +71,7 @@ fn rows_in<const G: usize>(
         }
         let mask = mask & in_box;
         let e0 = row;
-        row = [0, 1, 2].map(|i| row[i] + dy[i]);
+        row = step3(row, dy, 1);
         for (l, s) in lanes.iter_mut().zip(&step) {
             for v in l.iter_mut() {
                 *v += *s;
@@ -83,8 +83,11 @@ fn rows_in<const G: usize>(
         let first = i64::from(mask.trailing_zeros());
         let last = i64::from(31 - mask.leading_zeros());
         // Weighed from the first covered sample's exact edge values.
-        let e = [0, 1, 2].map(|i| e0[i] + dx[i] * first);
-        span(&t.span_from(e, (y, x_lo + first, last - first + 1), (inv_area, dbary)));
+        span(&t.span_from(
+            step3(e0, dx, first),
+            (y, x_lo + first, last - first + 1),
+            (inv_area, dbary),
+        ));
     }
     true
 }
