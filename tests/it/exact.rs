@@ -128,9 +128,15 @@ proptest! {
         // Order the points around their centroid so the quad is simple.
         let m = q.iter().copied().sum::<Vec2>() / 4.0;
         q.sort_by(|a, b| (*a - m).to_angle().total_cmp(&(*b - m).to_angle()));
+        // Convex as the rasterizer sees it: on the snapped corners, in
+        // exact integers. (Tested on the floats, a corner turning by 0.015
+        // there became concave once snapped — (3.7324245, 37.944183),
+        // (2, 2), (30.033278, 30.61176), (17.609125, 34.07608) — and the
+        // two diagonals then overlap by design.)
+        let s = q.iter().map(|&v| snap(v).unwrap()).collect::<Vec<I64Vec2>>();
         let convex = (0..4).all(|k| {
-            let (a, b, c) = (q[k], q[(k + 1) % 4], q[(k + 2) % 4]);
-            (b - a).perp_dot(c - b) > 1e-3
+            let (d, e) = (s[(k + 1) % 4] - s[k], s[(k + 2) % 4] - s[(k + 1) % 4]);
+            d.x * e.y - d.y * e.x > 0
         });
         prop_assume!(convex);
         let a = coverage(&[[q[0], q[1], q[2]], [q[0], q[2], q[3]]], W, H);
