@@ -250,13 +250,13 @@ impl Facing {
 /// them in registers.
 #[derive(Clone, Copy, Debug)]
 pub struct LightingSimd {
-    ambient: Vec3A,
-    diffuse: Vec3A,
-    specular: Vec3A,
-    color: Vec3A,
-    shininess: f32,
-    specular_cut: f32,
-    shininess_int: u32,
+    pub(crate) ambient: Vec3A,
+    pub(crate) diffuse: Vec3A,
+    pub(crate) specular: Vec3A,
+    pub(crate) color: Vec3A,
+    pub(crate) shininess: f32,
+    pub(crate) specular_cut: f32,
+    pub(crate) shininess_int: u32,
 }
 
 impl From<&Lighting> for LightingSimd {
@@ -308,12 +308,20 @@ fn power(rv: f32, alpha: f32, int: u32) -> f32 {
     if int == 0 {
         return rv.powf(alpha);
     }
-    let (mut e, mut base, mut acc) = (int, rv, 1.0f32);
+    squaring(rv, 1.0, int)
+}
+
+/// `base^e` by squaring, `one` the unit of `T`: the same multiplications
+/// in the same order for a float and for lanes of floats, so the two
+/// agree bit for bit.
+#[inline(always)]
+pub(crate) fn squaring<T: Copy + std::ops::Mul<Output = T>>(base: T, one: T, e: u32) -> T {
+    let (mut e, mut base, mut acc) = (e, base, one);
     while e > 0 {
         if e & 1 == 1 {
-            acc *= base;
+            acc = acc * base;
         }
-        base *= base;
+        base = base * base;
         e >>= 1;
     }
     acc

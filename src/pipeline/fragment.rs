@@ -15,7 +15,10 @@
 //! compare (when planned), a division, the shader; per span a few
 //! multiply-adds; the counters and the dirty rectangle once per triangle.
 
-use glam::{Vec2, Vec3, Vec3A};
+mod quad;
+
+use glam::{Vec2, Vec3, Vec3A, Vec4};
+pub use quad::Lanes3;
 
 use crate::raster::Span;
 use crate::shade::{Facing, Lighting, LightingSimd, illuminate_facing};
@@ -86,6 +89,15 @@ pub trait SampleShader {
     /// divides by it only where it needs the weights themselves
     /// ([`recip_sum`]): a renormalised direction does not.
     fn shade(&self, tri: &Self::Tri, span: &Self::Span, k: f32, sum: f32) -> Vec3A;
+    /// Whether [`SampleShader::shade4`] computes in lanes of its own: the
+    /// span writer then shades four samples at a time ([`quad`]).
+    const LANES: bool = false;
+    /// [`SampleShader::shade`] for four samples at once, at steps `k` where
+    /// `Σq` is `sum`: each lane bit for bit what `shade` gives.
+    #[inline(always)]
+    fn shade4(&self, tri: &Self::Tri, span: &Self::Span, k: Vec4, sum: Vec4) -> Lanes3 {
+        quad::shade_each(self, tri, span, k, sum)
+    }
     /// Record in `c` what shading `n` samples cost.
     fn count(&self, c: &mut Counters, n: u64);
 }
@@ -169,6 +181,9 @@ pub fn write_span<S: SampleShader, const DEPTH: bool>(
     n.record(shader, DEPTH, counters);
 }
 
+/// The width in samples from which a triangle is shaded in lanes.
+const LANES_FROM: f32 = 6.0;
+
 /// All spans of one triangle → samples, with or without a depth test;
 /// marks the target's dirty rectangle and returns the counts (the caller
 /// records them). One call per triangle: the shader's constants are loaded
@@ -190,9 +205,21 @@ pub fn write_spans<S: SampleShader, const DEPTH: bool>(
     // the last's, and only the columns are gathered span by span.
     let last = spans[spans.len() - 1];
     let (mut x0, mut x1) = (u32::MAX, 0);
-    for s in spans {
-        (x0, x1) = (x0.min(s.x0), x1.max(s.x0 + s.len));
-        write_span_in::<S, DEPTH>(t, s, &tri, shader, &mut n);
+    // A triangle wide enough for spans of four or more samples goes in
+    // lanes, span by span; a narrow one sample by sample. Chosen once per
+    // triangle, so that each loop is compiled on its own.
+    let (lo, hi) = (corners.map(|c| c.screen.x), corners.map(|c| c.screen.x));
+    let wide = hi.into_iter().fold(f32::MIN, f32::max) - lo.into_iter().fold(f32::MAX, f32::min);
+    if S::LANES && wide >= LANES_FROM {
+        for s in spans {
+            (x0, x1) = (x0.min(s.x0), x1.max(s.x0 + s.len));
+            quad::write_span::<S, DEPTH>(t, s, &tri, shader, &mut n);
+        }
+    } else {
+        for s in spans {
+            (x0, x1) = (x0.min(s.x0), x1.max(s.x0 + s.len));
+            write_span_in::<S, DEPTH>(t, s, &tri, shader, &mut n);
+        }
     }
     debug_assert!(spans.windows(2).all(|w| w[0].y < w[1].y));
     t.mark_rect(Rect {
@@ -532,6 +559,17 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> SampleShader
         self.linear(q0)
     }
 
+    /// In lanes unless the light's direction is per sample too.
+    const LANES: bool = G != geometry::ANY;
+
+    #[inline(always)]
+    fn shade4(&self, d: &PhongLinear, s: &PhongLinear, k: Vec4, sum: Vec4) -> Lanes3 {
+        match G {
+            geometry::ANY => quad::shade_each(self, d, s, k, sum),
+            _ => self.shade_lanes(d, s, k, sum),
+        }
+    }
+
     #[inline(always)]
     fn shade(&self, d: &PhongLinear, s: &PhongLinear, k: f32, sum: f32) -> Vec3A {
         // The normal is renormalised, so its numerator needs no 1/Σq.
@@ -658,7 +696,7 @@ mod tests {
         assert!(some > 1000 && none > 1000, "{some} {none}");
     }
 
-    fn lighting() -> Lighting {
+    pub(super) fn lighting() -> Lighting {
         Lighting {
             color: Vec3::ONE,
             ambient: Vec3::splat(0.1),
@@ -672,7 +710,7 @@ mod tests {
     }
 
     /// A parallel light `l` seen in perspective from (0, 0, 5).
-    fn view_const(lighting: &Lighting, l: Vec3A) -> PhongConst<'_> {
+    pub(super) fn view_const(lighting: &Lighting, l: Vec3A) -> PhongConst<'_> {
         PhongConst {
             lighting,
             k: LightingSimd::from(lighting),
