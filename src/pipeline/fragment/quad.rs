@@ -90,6 +90,19 @@ impl Lanes3 {
         }
     }
 
+    /// [`Lanes3::select`] with the uniform masks — all lanes or none, most
+    /// groups of four — taken by a branch instead of three ops per
+    /// coordinate (SSE2 has no blend).
+    #[must_use]
+    #[inline(always)]
+    pub fn pick(self, m: BVec4A, o: Self) -> Self {
+        match m.bitmask() {
+            0b1111 => self,
+            0 => o,
+            _ => self.select(m, o),
+        }
+    }
+
     /// Each lane clamped to [0, 1] as `Vec3A::clamp` does (NaN → 0).
     #[must_use]
     #[inline(always)]
@@ -260,11 +273,11 @@ fn illuminate<const D: bool, const S: bool>(
                     0 => rv.to_array().map(|x| x.powf(k.shininess)).into(),
                     e => squaring(rv, Vec4::ONE, e),
                 };
-                direct = (direct + Lanes3::splat(k.specular).scale(p)).select(on, direct);
+                direct = (direct + Lanes3::splat(k.specular).scale(p)).pick(on, direct);
             }
         }
         let lit = ndl.cmpgt(Vec4::ZERO);
-        sum = (ambient + direct.scale(Vec4::splat(f_att))).select(lit, ambient);
+        sum = (ambient + direct.scale(Vec4::splat(f_att))).pick(lit, ambient);
     }
     let color = Lanes3::splat(k.color);
     Lanes3 {
@@ -296,9 +309,9 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'_, D,
                 // `e·Σq − Σqᵢpᵢ`, or `e` where `Σq ≤ 0` (as the scalar path).
                 let num_p = Lanes3::step(s.p, d.p, k);
                 let eye = Lanes3::splat(self.c.eye_pos);
-                let to_eye = (eye.scale(sum) - num_p).select(sum.cmpgt(Vec4::ZERO), eye);
+                let to_eye = (eye.scale(sum) - num_p).pick(sum.cmpgt(Vec4::ZERO), eye);
                 let (v, ok) = to_eye.unit();
-                v.select(ok, n)
+                v.pick(ok, n)
             }
             _ => Lanes3::splat(self.c.v),
         };
