@@ -73,6 +73,9 @@ const FRAMES: u32 = 100;
 const RUNS: usize = 3;
 /// The target: cellrast's time per frame at most this fraction of euc's.
 const TARGET_RATIO: f64 = 0.2;
+/// The cube at 160×96 has a target of its own as well: at most this many
+/// ms per frame.
+const CUBE_160_MS: f64 = 0.02;
 
 const EYE: [f32; 3] = [0.0, 0.0, 3.0];
 const FOV_Y_DEG: f32 = 60.0;
@@ -530,7 +533,7 @@ fn table(cases: &mut [Case]) {
     println!();
     println!(
         "vs_euc: median of {RUNS} runs of {FRAMES} frames, ms per frame (single thread); \
-         target cellrast/euc ≤ {TARGET_RATIO}"
+         target cellrast/euc ≤ {TARGET_RATIO} (and the cube at 160x96 ≤ {CUBE_160_MS} ms)"
     );
     println!(
         "  {:<7} {:>8} {:>10} {:>10} {:>11} {:>13} {:>13}  target",
@@ -538,6 +541,11 @@ fn table(cases: &mut [Case]) {
     );
     for (scene, (w, h), tris, e, k) in rows {
         let ratio = k / e;
+        let met = match (scene, w, h) {
+            ("cube", 160, 96) if k > CUBE_160_MS => "missed (ms)",
+            _ if ratio <= TARGET_RATIO => "met",
+            _ => "missed",
+        };
         println!(
             "  {:<7} {:>8} {:>10} {:>10.3} {:>11.3} {:>13.3} {:>12.2}×  {}",
             scene,
@@ -547,7 +555,7 @@ fn table(cases: &mut [Case]) {
             k,
             ratio,
             e / k,
-            if ratio <= TARGET_RATIO { "met" } else { "missed" }
+            met
         );
     }
 }

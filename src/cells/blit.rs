@@ -150,11 +150,18 @@ fn half_rows<const VALUES: bool>(t: &Target, grid: &mut Grid, xs: Range<u32>, ys
         let (cu, cl) = (&t.covered[up + x0..up + x1], &t.covered[lo + x0..lo + x1]);
         let (pu, pl) = (&t.color[up + x0..up + x1], &t.color[lo + x0..lo + x1]);
         for k in 0..cells.len() {
-            let (up, lo) = (cu[k].then(|| pu[k]), cl[k].then(|| pl[k]));
             if VALUES {
+                let (up, lo) = (cu[k].then(|| pu[k]), cl[k].then(|| pl[k]));
                 (cells[k], rgb[k], luma[k]) = half_of(up, lo);
             } else {
-                cells[k] = half_glyph(up, lo);
+                // Only the covered halves are converted: a cell is most
+                // often all covered or all empty, so the branch predicts.
+                cells[k] = match (cu[k], cl[k]) {
+                    (false, false) => Cell::BLANK,
+                    (true, false) => half_cell_in('▀', pu[k], None),
+                    (false, true) => half_cell_in('▄', pl[k], None),
+                    (true, true) => half_cell_in('▀', pu[k], Some(pl[k])),
+                };
             }
         }
     }
@@ -218,13 +225,15 @@ fn half_split(up: Option<Vec3>, lo: Option<Vec3>) -> (Cell, [Vec3A; 2], [Vec3A; 
     (Cell { ch, fg: Some(fg), bg }, [u, l], [lu, ll])
 }
 
-/// [`half_of`]'s cell alone.
-#[inline]
-fn half_glyph(up: Option<Vec3>, lo: Option<Vec3>) -> Cell {
-    if up.is_none() && lo.is_none() {
-        return Cell::BLANK;
+/// A half-block cell: glyph `ch` in `fg`, on `bg` or the default (what
+/// [`half_split`] gives for those halves, converting only these).
+#[inline(always)]
+fn half_cell_in(ch: char, fg: Vec3, bg: Option<Vec3>) -> Cell {
+    Cell {
+        ch,
+        fg: Some(to_rgb(fg)),
+        bg: bg.map(to_rgb),
     }
-    half_split(up, lo).0
 }
 
 /// A half-block cell from its upper and lower colours.
