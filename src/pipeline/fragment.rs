@@ -90,7 +90,7 @@ pub trait SampleShader {
     /// ([`recip_sum`]): a renormalised direction does not.
     fn shade(&self, tri: &Self::Tri, span: &Self::Span, k: f32, sum: f32) -> Vec3A;
     /// Whether [`SampleShader::shade4`] computes in lanes of its own: the
-    /// span writer then shades four samples at a time ([`quad`]).
+    /// span writer then shades four samples at a time (`fragment::quad`).
     const LANES: bool = false;
     /// [`SampleShader::shade`] for four samples at once, at steps `k` where
     /// `Σq` is `sum`: each lane bit for bit what `shade` gives.
@@ -181,8 +181,10 @@ pub fn write_span<S: SampleShader, const DEPTH: bool>(
     n.record(shader, DEPTH, counters);
 }
 
-/// The width in samples from which a triangle is shaded in lanes.
-const LANES_FROM: f32 = 6.0;
+/// The width in samples from which a triangle is shaded in lanes
+/// ([`quad`]; narrower ones have spans of one to three samples, where a
+/// group of four costs more than its samples one at a time).
+pub(crate) const LANES_FROM: f32 = 6.0;
 
 /// All spans of one triangle → samples, with or without a depth test;
 /// marks the target's dirty rectangle and returns the counts (the caller
@@ -205,11 +207,12 @@ pub fn write_spans<S: SampleShader, const DEPTH: bool>(
     // the last's, and only the columns are gathered span by span.
     let last = spans[spans.len() - 1];
     let (mut x0, mut x1) = (u32::MAX, 0);
-    // A triangle wide enough for spans of four or more samples goes in
-    // lanes, span by span; a narrow one sample by sample. Chosen once per
-    // triangle, so that each loop is compiled on its own.
-    let (lo, hi) = (corners.map(|c| c.screen.x), corners.map(|c| c.screen.x));
-    let wide = hi.into_iter().fold(f32::MIN, f32::max) - lo.into_iter().fold(f32::MAX, f32::min);
+    // A triangle at least `LANES_FROM` samples wide goes in lanes, span
+    // by span; a narrow one sample by sample. Chosen once per triangle, so
+    // that each loop is compiled on its own (NaN corners are ignored by the
+    // folds, and all NaN is narrow).
+    let xs = corners.map(|c| c.screen.x);
+    let wide = xs.into_iter().fold(f32::MIN, f32::max) - xs.into_iter().fold(f32::MAX, f32::min);
     if S::LANES && wide >= LANES_FROM {
         for s in spans {
             (x0, x1) = (x0.min(s.x0), x1.max(s.x0 + s.len));
@@ -559,7 +562,7 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> SampleShader
         self.linear(q0)
     }
 
-    /// In lanes unless the light's direction is per sample too.
+    /// In lanes for the geometries `NONE` and `VIEW` (not `ANY`).
     const LANES: bool = G != geometry::ANY;
 
     #[inline(always)]

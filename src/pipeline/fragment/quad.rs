@@ -9,13 +9,16 @@
 //! product. Here each lane is a sample instead ([`Lanes3`]: x, y and z of
 //! four samples), so a dot product is three multiplies and two adds for
 //! four samples. Every lane performs the scalar path's IEEE operations in
-//! the scalar path's order — `(x·x + y·y) + z·z`, `1/√`, the same power by
-//! squaring, `f32::clamp`'s NaN behaviour — so the frames do not change.
-//! Cost: the lanes past a span's end and those that fail the depth test
-//! are computed and thrown away; a span of one sample costs about what two
-//! scalar samples would. Long spans (a cube's faces: ~90 → ~30
-//! instructions per sample at 640×480) gain most; a dense mesh's spans of
-//! one or two samples barely change.
+//! the scalar path's order — `(x·x + y·y) + z·z` as glam's SSE2 `dot`
+//! sums, `1/√`, the same power by squaring, `f32::clamp`'s NaN behaviour —
+//! so on x86-64 the frames do not change (glam's other back ends sum a dot
+//! product in another order, so there a zero's sign could differ).
+//! Cost: the lanes past a span's end, and those that fail the depth test
+//! in a group where another passes, are computed and thrown away, so a
+//! span of one sample costs about what three one-sample passes do; the
+//! writer takes only triangles at least [`LANES_FROM`](super::LANES_FROM)
+//! samples wide. On the cube at 640×480 the sample stage's own
+//! instructions fell from ~94 to ~53 per sample.
 
 use glam::{BVec4A, Vec3, Vec3A, Vec4};
 
@@ -354,7 +357,7 @@ mod tests {
     fn lanes_shade_as_the_sample_path_bit_for_bit() {
         fn check<const D: bool, const S: bool, const M: bool, const G: u8>(
             k: &Lighting,
-            seen: &mut [u32; 3],
+            seen: &mut [u32; 4],
         ) {
             let l = Vec3A::new(0.2, 0.3, 1.0).normalize();
             let mut c = view_const(k, l);
@@ -381,6 +384,11 @@ mod tests {
                     0 => Vec3A::new(0.5, 0.5, 0.0) - dq * 2.0,
                     _ => Vec3A::new(f(), f(), f()),
                 };
+                // Every fifth: Σq exactly 0 at k = 2, the edge of V's fallback.
+                let (q0, dq) = match case % 5 {
+                    4 => (Vec3A::new(-0.5, 0.0, 0.0), Vec3A::new(0.25, 0.0, 0.0)),
+                    _ => (q0, dq),
+                };
                 let tri = shader.triangle(dq);
                 let span = shader.span(&tri, q0);
                 let k = Vec4::splat((f().abs() * 8.0).floor()) + LANE;
@@ -391,6 +399,7 @@ mod tests {
                 seen[0] += sum.cmple(Vec4::ZERO).bitmask().count_ones();
                 seen[1] += got.x.cmpgt(Vec4::splat(0.75)).bitmask().count_ones();
                 seen[2] += 1;
+                seen[3] += sum.cmpeq(Vec4::ZERO).bitmask().count_ones();
             }
         }
         fn face_of(world: &[Vec3A; 3]) -> Vec3A {
@@ -405,11 +414,14 @@ mod tests {
         for alpha in [8.0, 7.5] {
             let mut k = lighting();
             (k.shininess, k.specular_cut, k.shininess_int) = (alpha, specular_cut(alpha), whole_power(alpha));
-            let mut seen = [0; 3];
+            let mut seen = [0; 4];
             all!(&k, &mut seen, true true true, true true false, true false true, false true true,
                  false true false, false false false);
             // Some lanes had Σq ≤ 0, some a highlight.
-            assert!(seen[0] > 1_000 && seen[1] > 1_000, "{alpha}: {seen:?}");
+            assert!(
+                seen[0] > 1_000 && seen[1] > 1_000 && seen[3] > 100,
+                "{alpha}: {seen:?}"
+            );
             assert_eq!(seen[2], 12 * 3_000);
         }
     }
@@ -452,54 +464,73 @@ mod tests {
     }
 
     /// Spans written in lanes leave the target as the one-sample loop
-    /// does: colours, depths, coverage and counts, over spans of 1 to 20
-    /// samples on a depth buffer that some of them pass and some not.
+    /// does — colours, depths, coverage and counts — with and without a
+    /// depth test, over spans of 1 to 20 samples on a depth buffer that
+    /// some of them pass and some not; among them NaN depths (which pass,
+    /// as `!(depth >= d)` has it) and spans drawn a second time (all ties,
+    /// which fail).
     #[test]
     fn a_span_in_lanes_writes_what_the_sample_loop_writes() {
-        let k = lighting();
-        let c = view_const(&k, Vec3A::new(0.2, 0.3, 1.0).normalize());
-        let world = [Vec3A::ZERO, Vec3A::new(1.0, 0.0, 0.5), Vec3A::Y];
-        let normals = [Vec3A::Z, Vec3A::new(0.6, 0.0, 0.8), Vec3A::new(0.0, 0.6, 0.8)];
-        let shader = Phong::<true, true, true, { geometry::VIEW }>::new(&c, normals, Vec3A::ZERO, world);
-        let mut f = uniform(0x2545_f491_4f6c_dd1d);
-        let (mut shaded, mut refused) = (0, 0);
-        for case in 0..2_000 {
-            let corners = [(); 3].map(|_| Projected {
-                screen: glam::Vec2::ZERO,
-                z: f().abs(),
-                inv_w: 0.2 + f().abs(),
-            });
-            let mut a = Target::new(24, 2).expect("a small target");
-            for (i, d) in a.depth.iter_mut().enumerate() {
-                *d = if i % 5 == 0 { f32::INFINITY } else { f().abs() };
+        fn check<const DEPTH: bool>() -> [u64; 3] {
+            let k = lighting();
+            let c = view_const(&k, Vec3A::new(0.2, 0.3, 1.0).normalize());
+            let world = [Vec3A::ZERO, Vec3A::new(1.0, 0.0, 0.5), Vec3A::Y];
+            let normals = [Vec3A::Z, Vec3A::new(0.6, 0.0, 0.8), Vec3A::new(0.0, 0.6, 0.8)];
+            let shader = Phong::<true, true, true, { geometry::VIEW }>::new(&c, normals, Vec3A::ZERO, world);
+            let mut f = uniform(0x2545_f491_4f6c_dd1d);
+            let mut seen = [0; 3];
+            for case in 0..2_000 {
+                let mut corners = [(); 3].map(|_| Projected {
+                    screen: glam::Vec2::ZERO,
+                    z: f().abs(),
+                    inv_w: 0.2 + f().abs(),
+                });
+                if case % 7 == 0 {
+                    corners[1].z = f32::NAN;
+                }
+                let mut a = Target::new(24, 2).expect("a small target");
+                for (i, d) in a.depth.iter_mut().enumerate() {
+                    *d = if i % 5 == 0 { f32::INFINITY } else { f().abs() };
+                }
+                let len = 1 + case % 20;
+                let bary = Vec3A::new(f(), f(), f()).abs();
+                let s = Span {
+                    y: 1,
+                    x0: (f().abs() * (24 - len) as f32) as u32,
+                    len,
+                    bary: bary / bary.element_sum(),
+                    dbary: Vec3A::new(f(), f(), f()) * 0.02,
+                };
+                let tri = TriSetup::new(&corners, s.dbary, &shader);
+                if case % 4 == 1 {
+                    write_span_in::<_, DEPTH>(&mut a, &s, &tri, &shader, &mut SpanCounts::default());
+                }
+                let mut b = a.clone();
+                let (mut na, mut nb) = (SpanCounts::default(), SpanCounts::default());
+                write_span::<_, DEPTH>(&mut a, &s, &tri, &shader, &mut na);
+                write_span_in::<_, DEPTH>(&mut b, &s, &tri, &shader, &mut nb);
+                let px = |t: &Target| {
+                    let c: Vec<_> = t.color.iter().map(|c| c.to_array().map(f32::to_bits)).collect();
+                    (
+                        c,
+                        t.depth.iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
+                        t.covered.clone(),
+                    )
+                };
+                assert_eq!(px(&a), px(&b), "{case}: {s:?}");
+                assert_eq!((na.fragments, na.shaded), (nb.fragments, nb.shaded));
+                seen[0] += na.shaded;
+                seen[1] += na.fragments - na.shaded;
+                seen[2] += u64::from(case % 7 == 0) * na.shaded;
             }
-            let mut b = a.clone();
-            let len = 1 + case % 20;
-            let bary = Vec3A::new(f(), f(), f()).abs();
-            let s = Span {
-                y: 1,
-                x0: (f().abs() * (24 - len) as f32) as u32,
-                len,
-                bary: bary / bary.element_sum(),
-                dbary: Vec3A::new(f(), f(), f()) * 0.02,
-            };
-            let tri = TriSetup::new(&corners, s.dbary, &shader);
-            let (mut na, mut nb) = (SpanCounts::default(), SpanCounts::default());
-            write_span::<_, true>(&mut a, &s, &tri, &shader, &mut na);
-            write_span_in::<_, true>(&mut b, &s, &tri, &shader, &mut nb);
-            let px = |t: &Target| {
-                let c: Vec<_> = t.color.iter().map(|c| c.to_array().map(f32::to_bits)).collect();
-                (
-                    c,
-                    t.depth.iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
-                    t.covered.clone(),
-                )
-            };
-            assert_eq!(px(&a), px(&b), "{case}: {s:?}");
-            assert_eq!((na.fragments, na.shaded), (nb.fragments, nb.shaded));
-            shaded += na.shaded;
-            refused += na.fragments - na.shaded;
+            seen
         }
-        assert!(shaded > 5_000 && refused > 5_000, "{shaded} {refused}");
+        let [shaded, refused, nan] = check::<true>();
+        assert!(
+            shaded > 5_000 && refused > 5_000 && nan > 1_000,
+            "{shaded} {refused} {nan}"
+        );
+        let [shaded, refused, _] = check::<false>();
+        assert!(shaded == 21_000 && refused == 0, "{shaded} {refused}");
     }
 }
