@@ -12,7 +12,7 @@ pub mod blit;
 pub mod palette;
 pub mod ramp;
 
-use glam::{Vec3, Vec3A};
+use glam::{Vec3, Vec3A, Vec4};
 
 /// An 8-bit sRGB-style colour as sent to the terminal.
 pub type Rgb = [u8; 3];
@@ -43,6 +43,30 @@ pub(crate) fn rgb_lanes(c: Vec3A) -> Vec3A {
     let r = (y + Vec3A::splat(MAGIC)) - Vec3A::splat(MAGIC);
     let floor = r - Vec3A::select(r.cmpgt(y), Vec3A::ONE, Vec3A::ZERO);
     floor + Vec3A::splat(MAGIC)
+}
+
+/// [`to_rgb`] for four colours at once: their twelve channels read as
+/// three `Vec4` straight from memory (the conversion is the same for every
+/// channel, so how the colours interleave in the lanes does not matter),
+/// and the bytes taken off in the same order — the same bytes as four
+/// [`to_rgb`], in about half the instructions (no `Vec3` → `Vec3A` load
+/// per colour, four lanes used of four).
+#[must_use]
+#[inline]
+pub(crate) fn to_rgb4(c: &[Vec3; 4]) -> [Rgb; 4] {
+    let f: &[f32; 12] = bytemuck::cast_ref(c);
+    let lanes = [0, 4, 8].map(|i| rgb_lanes4(Vec4::from_slice(&f[i..i + 4])).to_array());
+    let b: [f32; 12] = bytemuck::cast(lanes);
+    std::array::from_fn(|j| [0, 1, 2].map(|ch| b[3 * j + ch].to_bits() as u8))
+}
+
+/// [`rgb_lanes`] on four lanes.
+#[inline(always)]
+fn rgb_lanes4(c: Vec4) -> Vec4 {
+    let y = c.max(Vec4::ZERO).min(Vec4::ONE) * 255.0 + Vec4::splat(0.5);
+    let r = (y + Vec4::splat(MAGIC)) - Vec4::splat(MAGIC);
+    let floor = r - Vec4::select(r.cmpgt(y), Vec4::ONE, Vec4::ZERO);
+    floor + Vec4::splat(MAGIC)
 }
 
 /// The mean of two [`rgb_lanes`] values, rounding up, in the same form:
@@ -228,6 +252,12 @@ mod tests {
             assert_eq!(to_rgb(c), [q(c.x), q(c.y), q(c.z)], "{c}");
         }
         assert_eq!(to_rgb(Vec3::NAN), [0; 3]);
+        // Four at a time: each colour's bytes where its channels fall in
+        // any lane of the three vectors.
+        for (i, w) in vals.windows(7).enumerate().step_by(3) {
+            let c: [Vec3; 4] = std::array::from_fn(|j| Vec3::new(w[j], w[j + 1], w[(j + 2 + i) % 7]));
+            assert_eq!(to_rgb4(&c), c.map(to_rgb), "{c:?}");
+        }
     }
 
     #[test]

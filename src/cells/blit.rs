@@ -19,7 +19,7 @@
 use glam::{Vec3, Vec3A};
 
 use super::ramp::Ramp;
-use super::{Cell, Grid, Rgb, lane_bytes, luma, mean_lanes, rgb_lanes, to_rgb};
+use super::{Cell, Grid, Rgb, lane_bytes, luma, mean_lanes, rgb_lanes, to_rgb, to_rgb4};
 use std::ops::Range;
 
 use crate::target::{Rect, Target};
@@ -149,7 +149,28 @@ fn half_rows<const VALUES: bool>(t: &Target, grid: &mut Grid, xs: Range<u32>, ys
         let luma = &mut grid.luma[cy * w + x0..cy * w + x1];
         let (cu, cl) = (&t.covered[up + x0..up + x1], &t.covered[lo + x0..lo + x1]);
         let (pu, pl) = (&t.color[up + x0..up + x1], &t.color[lo + x0..lo + x1]);
-        for k in 0..cells.len() {
+        // Cells only: four at a time, unless all eight halves are empty.
+        let mut start = 0;
+        while !VALUES && start + 4 <= cells.len() {
+            let k = start..start + 4;
+            let (u4, l4) = (&cu[k.clone()], &cl[k.clone()]);
+            start += 4;
+            if u4 == [false; 4] && l4 == [false; 4] {
+                cells[k].fill(Cell::BLANK);
+                continue;
+            }
+            let four = |p: &[Vec3]| to_rgb4(p.try_into().expect("four colours"));
+            let (ru, rl) = (four(&pu[k.clone()]), four(&pl[k.clone()]));
+            for (j, cell) in cells[k].iter_mut().enumerate() {
+                *cell = match (u4[j], l4[j]) {
+                    (false, false) => Cell::BLANK,
+                    (true, false) => half_in('▀', ru[j], None),
+                    (false, true) => half_in('▄', rl[j], None),
+                    (true, true) => half_in('▀', ru[j], Some(rl[j])),
+                };
+            }
+        }
+        for k in start..cells.len() {
             if VALUES {
                 let (up, lo) = (cu[k].then(|| pu[k]), cl[k].then(|| pl[k]));
                 (cells[k], rgb[k], luma[k]) = half_of(up, lo);
@@ -225,15 +246,17 @@ fn half_split(up: Option<Vec3>, lo: Option<Vec3>) -> (Cell, [Vec3A; 2], [Vec3A; 
     (Cell { ch, fg: Some(fg), bg }, [u, l], [lu, ll])
 }
 
+/// A half-block cell of 8-bit colours.
+#[inline(always)]
+fn half_in(ch: char, fg: Rgb, bg: Option<Rgb>) -> Cell {
+    Cell { ch, fg: Some(fg), bg }
+}
+
 /// A half-block cell: glyph `ch` in `fg`, on `bg` or the default (what
 /// [`half_split`] gives for those halves, converting only these).
 #[inline(always)]
 fn half_cell_in(ch: char, fg: Vec3, bg: Option<Vec3>) -> Cell {
-    Cell {
-        ch,
-        fg: Some(to_rgb(fg)),
-        bg: bg.map(to_rgb),
-    }
+    half_in(ch, to_rgb(fg), bg.map(to_rgb))
 }
 
 /// A half-block cell from its upper and lower colours.
