@@ -162,11 +162,18 @@ fn half_rows<const VALUES: bool>(t: &Target, grid: &mut Grid, xs: Range<u32>, ys
             let four = |p: &[Vec3]| to_rgb4(p.try_into().expect("four colours"));
             let (ru, rl) = (four(&pu[k.clone()]), four(&pl[k.clone()]));
             for (j, cell) in cells[k].iter_mut().enumerate() {
-                *cell = match (u4[j], l4[j]) {
-                    (false, false) => Cell::BLANK,
-                    (true, false) => half_in('▀', ru[j], None),
-                    (false, true) => half_in('▄', rl[j], None),
-                    (true, true) => half_in('▀', ru[j], Some(rl[j])),
+                // The four cases as selects (an empty cell is `BLANK`).
+                let (u, l) = (u4[j], l4[j]);
+                *cell = Cell {
+                    ch: if u {
+                        '▀'
+                    } else if l {
+                        '▄'
+                    } else {
+                        ' '
+                    },
+                    fg: (u || l).then_some(if u { ru[j] } else { rl[j] }),
+                    bg: (u && l).then_some(rl[j]),
                 };
             }
         }
