@@ -135,7 +135,9 @@ pub fn blit_rect(
 /// The half blitter without anti-aliasing, row by row over slices (the
 /// interactive default, and the benchmarks'): no per-cell index maths or
 /// bounds checks; the same cells as [`half_cell`] (and, with `VALUES`,
-/// the same colours and luma).
+/// the same colours and luma). Without `VALUES`, four cells at a time:
+/// their eight colours converted in six `Vec4` ([`to_rgb4`]), each cell
+/// assembled by selects (~33 instructions a cell against ~40).
 fn half_rows<const VALUES: bool>(t: &Target, grid: &mut Grid, xs: Range<u32>, ys: Range<u32>) {
     if xs.is_empty() {
         return;
