@@ -335,7 +335,7 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'_, D,
 
 #[cfg(test)]
 mod tests {
-    use super::super::tests::{lighting, view_const};
+    use super::super::phong::tests::{lighting, view_const};
     use super::super::{Projected, write_span_in};
     use super::*;
     use crate::shade::{Lighting, specular_cut, whole_power};
