@@ -128,6 +128,18 @@ impl Lanes3 {
         (self.scale(rcp), ok)
     }
 
+    /// The four lanes as four vectors: twelve floats in a row in memory,
+    /// so three vector stores (`bytemuck` views the `Vec3`s as floats)
+    /// instead of twelve extracts and scalar stores.
+    #[inline(always)]
+    pub fn store(&self, out: &mut [Vec3]) {
+        let (x, y, z) = (self.x, self.y, self.z);
+        let f: &mut [f32] = bytemuck::cast_slice_mut(&mut out[..4]);
+        Vec4::new(x[0], y[0], z[0], x[1]).write_to_slice(&mut f[0..4]);
+        Vec4::new(y[1], z[1], x[2], y[2]).write_to_slice(&mut f[4..8]);
+        Vec4::new(z[2], x[3], y[3], z[3]).write_to_slice(&mut f[8..12]);
+    }
+
     /// Lane `j` as a vector.
     #[must_use]
     #[inline(always)]
@@ -223,12 +235,7 @@ pub(super) fn write_span<S: SampleShader, const DEPTH: bool>(
             let c = shader.shade4(&tri.shader, &span, k, sum0 + dsum * k);
             if bits == 0b1111 {
                 // All four: straight stores, no lane tests.
-                // Four colours are twelve floats in a row: three stores.
-                let (x, y, z) = (c.x, c.y, c.z);
-                let out: &mut [f32] = bytemuck::cast_slice_mut(&mut colors[i..i + 4]);
-                Vec4::new(x[0], y[0], z[0], x[1]).write_to_slice(&mut out[0..4]);
-                Vec4::new(y[1], z[1], x[2], y[2]).write_to_slice(&mut out[4..8]);
-                Vec4::new(z[2], x[3], y[3], z[3]).write_to_slice(&mut out[8..12]);
+                c.store(&mut colors[i..i + 4]);
                 covered[i..i + 4].fill(true);
                 if DEPTH {
                     depth.write_to_slice(&mut depths[i..i + 4]);
