@@ -137,7 +137,7 @@ pub fn blit_rect(
 /// bounds checks; the same cells as [`half_cell`] (and, with `VALUES`,
 /// the same colours and luma). Without `VALUES`, four cells at a time:
 /// their eight colours converted in six `Vec4` ([`to_rgb4`]), each cell
-/// assembled by selects (~33 instructions a cell against ~40).
+/// assembled by selects (~30 instructions a cell against ~40).
 fn half_rows<const VALUES: bool>(t: &Target, grid: &mut Grid, xs: Range<u32>, ys: Range<u32>) {
     if xs.is_empty() {
         return;
