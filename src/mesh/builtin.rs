@@ -99,7 +99,11 @@ pub fn sphere(slices: u32, stacks: u32) -> Result<Mesh, Error> {
     for i in 0..=t {
         let theta = std::f32::consts::PI * i as f32 / t as f32;
         for j in 0..=s {
-            let phi = std::f32::consts::TAU * j as f32 / s as f32;
+            // The seam's duplicates (j = s) take j = 0's angle, so that
+            // they are the same points bit for bit: TAU's sine in f32 is
+            // 1.7e-7, not 0, and the seam's triangles would then share an
+            // edge only nearly, which the exact rasterizer can count twice.
+            let phi = std::f32::consts::TAU * (j % s) as f32 / s as f32;
             let p = if i == 0 || i == t {
                 Vec3::new(0.0, theta.cos().signum(), 0.0)
             } else {
@@ -141,9 +145,10 @@ pub fn torus(major: u32, minor: u32) -> Result<Mesh, Error> {
     let mut positions = Vec::with_capacity((m + 1) * (n + 1));
     let mut normals = Vec::with_capacity((m + 1) * (n + 1));
     for i in 0..=m {
-        let u = std::f32::consts::TAU * i as f32 / m as f32;
+        // Both seams' duplicates take index 0's angle (as the sphere's).
+        let u = std::f32::consts::TAU * (i % m) as f32 / m as f32;
         for j in 0..=n {
-            let v = std::f32::consts::TAU * j as f32 / n as f32;
+            let v = std::f32::consts::TAU * (j % n) as f32 / n as f32;
             let normal = Vec3::new(v.cos() * u.cos(), v.cos() * u.sin(), v.sin());
             let centre = Vec3::new(u.cos(), u.sin(), 0.0) * TORUS_MAJOR;
             positions.push(centre + normal * TORUS_MINOR);
@@ -230,6 +235,38 @@ mod tests {
         assert_eq!(m.triangles.len(), 65_536);
         let m = torus(12, 6).unwrap();
         outward(&m, |c| Vec3::new(c.x, c.y, 0.0).normalize() * TORUS_MAJOR);
+    }
+
+    /// The seams' duplicated vertices are the points they duplicate, bit
+    /// for bit (and so are their normals): a seam's two sides share their
+    /// edges exactly, as the exact rasterizer needs them to.
+    #[test]
+    fn seam_duplicates_are_the_same_points() {
+        let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+        for (s, t) in [(7, 3), (12, 6), (200, 100)] {
+            let m = sphere(s, t).unwrap();
+            let at = |i: u32, j: u32| (i * (s + 1) + j) as usize;
+            for i in 0..=t {
+                assert_eq!(
+                    bits(m.positions[at(i, s)]),
+                    bits(m.positions[at(i, 0)]),
+                    "{s}x{t} row {i}"
+                );
+                assert_eq!(bits(m.normals[at(i, s)]), bits(m.normals[at(i, 0)]));
+            }
+        }
+        for (a, b) in [(12, 6), (256, 128)] {
+            let m = torus(a, b).unwrap();
+            let at = |i: u32, j: u32| (i * (b + 1) + j) as usize;
+            for i in 0..=a {
+                assert_eq!(bits(m.positions[at(i, b)]), bits(m.positions[at(i, 0)]));
+                assert_eq!(bits(m.normals[at(i, b)]), bits(m.normals[at(i, 0)]));
+            }
+            for j in 0..=b {
+                assert_eq!(bits(m.positions[at(a, j)]), bits(m.positions[at(0, j)]));
+                assert_eq!(bits(m.normals[at(a, j)]), bits(m.normals[at(0, j)]));
+            }
+        }
     }
 
     #[test]

@@ -505,8 +505,13 @@ proptest! {
             r.target().frags.clone()
         };
         let (front, back) = (frags(mesh.clone()), frags(flipped(&mesh)));
-        prop_assert!(front.iter().all(|&n| n <= 1), "a front sample covered twice");
-        prop_assert!(back.iter().all(|&n| n <= 1), "a back sample covered twice");
+        // Once per sample, except beside a front face seen so nearly
+        // edge-on that snapping can fold it over a neighbour
+        // (`an_edge_on_quad_folds_front_and_back_alike`).
+        let boxes = slivers(&mesh, &scene, &opts);
+        prop_assert!(twice_only_in(&front, &boxes), "a front sample covered twice");
+        let boxes = slivers(&flipped(&mesh), &scene, &opts);
+        prop_assert!(twice_only_in(&back, &boxes), "a back sample covered twice");
         prop_assert_eq!(front, back, "front and back faces cover the same silhouette");
     }
 
@@ -528,4 +533,99 @@ proptest! {
         ], 0..30)) {
         cellrast::fuzz::obj(lines.join("\n").as_bytes());
     }
+}
+
+/// The sample boxes (one sample of margin) of `mesh`'s front faces as
+/// projected for `opts` on a 30×12-cell renderer, in `f32` like the
+/// pipeline, whose area is within what snapping can change it by (its
+/// longest edge × 1/128 sample): the slivers snapping can fold over a
+/// neighbour.
+fn slivers(mesh: &Mesh, scene: &Scene, opts: &RenderOptions) -> Vec<(Vec2, Vec2)> {
+    let r = Renderer::new(30, 12, opts).unwrap();
+    let (w, h) = (r.target().width() as f32, r.target().height() as f32);
+    let vp = r.view(scene, opts).unwrap().view_proj
+        * cellrast::pipeline::model_matrix(&scene.objects[0], 0.0, opts.rotate);
+    let screen = |i: u32| {
+        let c = vp * mesh.positions()[i as usize].extend(1.0);
+        Vec2::new((c.x / c.w + 1.0) * 0.5 * w, (1.0 - c.y / c.w) * 0.5 * h)
+    };
+    mesh.triangles()
+        .iter()
+        .map(|t| t.map(screen))
+        // Front faces are negative in this y-down frame; thin where the
+        // area is within what snapping (1/256 sample) moves it by.
+        .filter(|[a, b, c]| {
+            let longest = (*b - *a).length().max((*c - *b).length()).max((*a - *c).length());
+            (-longest / 64.0..0.0).contains(&(*b - *a).perp_dot(*c - *a))
+        })
+        .map(|[a, b, c]| (a.min(b).min(c) - Vec2::ONE, a.max(b).max(c) + Vec2::ONE))
+        .collect()
+}
+
+/// Whether every sample of the 30×24 target counted more than once lies
+/// in one of the boxes.
+fn twice_only_in(frags: &[u32], boxes: &[(Vec2, Vec2)]) -> bool {
+    frags.iter().enumerate().filter(|(_, n)| **n > 1).all(|(i, _)| {
+        let p = Vec2::new((i % 30) as f32 + 0.5, (i / 30) as f32 + 0.5);
+        boxes
+            .iter()
+            .any(|(lo, hi)| p.cmpge(*lo).all() && p.cmple(*hi).all())
+    })
+}
+
+/// A quad seen exactly edge-on at the silhouette folds once its corners
+/// are snapped: its two halves are slivers of 0.002 samples² along one
+/// line, and a front face beyond them covers a sample they cover too.
+/// Watertightness is not at stake: the back faces fold the same way, so
+/// front and back coverage stay equal sample for sample (found by the long
+/// run of the property test below, which therefore checks "once" only
+/// where no triangle is that thin).
+#[test]
+fn an_edge_on_quad_folds_front_and_back_alike() {
+    let mesh = builtin::sphere(12, 6).unwrap();
+    let mut scene = scene_of(1);
+    scene.objects[0].position = [-0.3937953, -0.041551188, -1.0095272];
+    let opts = RenderOptions {
+        blit: Blit::Half,
+        rotate: [-113.165245, 170.45882, -37.02193],
+        ..RenderOptions::default()
+    };
+    let frags = |m: Mesh| {
+        let mut r = Renderer::new(30, 12, &opts).unwrap();
+        r.render(&scene, &[m], 0.0, &opts).unwrap();
+        r.target().frags.clone()
+    };
+    let (front, back) = (frags(mesh.clone()), frags(flipped(&mesh)));
+    let twice: Vec<usize> = (0..front.len()).filter(|&i| front[i] > 1).collect();
+    assert_eq!(twice, [280], "the fold covers one sample twice");
+    assert_eq!(front, back);
+    let boxes = slivers(&mesh, &scene, &opts);
+    assert!(!boxes.is_empty() && twice_only_in(&front, &boxes));
+    assert!(!twice_only_in(&front, &[]));
+}
+
+/// The UV sphere's seam: its duplicated vertices are the same points as
+/// the ones they duplicate, so the two triangles either side share their
+/// edge exactly. (Computed from the angle 2π, they were 1.7e-7 off, and
+/// this view counted the sample on that edge twice: found by the long run
+/// of the property test above.)
+#[test]
+fn the_seam_of_a_sphere_is_watertight() {
+    let mesh = builtin::sphere(7, 3).unwrap();
+    let mut scene = scene_of(1);
+    scene.objects[0].position = [0.9808563, -0.005292448, -1.9278647];
+    let opts = RenderOptions {
+        blit: Blit::Half,
+        rotate: [147.54437, -65.40628, 154.48096],
+        ..RenderOptions::default()
+    };
+    let frags = |m: Mesh| {
+        let mut r = Renderer::new(30, 12, &opts).unwrap();
+        r.render(&scene, &[m], 0.0, &opts).unwrap();
+        r.target().frags.clone()
+    };
+    let (front, back) = (frags(mesh.clone()), frags(flipped(&mesh)));
+    let covered = front.iter().filter(|&&n| n == 1).count();
+    assert!(front.iter().all(|&n| n <= 1) && covered > 20, "{covered}");
+    assert_eq!(front, back);
 }
