@@ -499,12 +499,7 @@ proptest! {
         let mut scene = scene_of(1);
         scene.objects[0].position = [x, y, z];
         let opts = RenderOptions { blit, rotate: [rx, ry, rz], ..RenderOptions::default() };
-        let frags = |m: Mesh| {
-            let mut r = Renderer::new(30, 12, &opts).unwrap();
-            r.render(&scene, &[m], 0.0, &opts).unwrap();
-            r.target().frags.clone()
-        };
-        let (front, back) = (frags(mesh.clone()), frags(flipped(&mesh)));
+        let (front, back) = front_and_back(&mesh, &scene, &opts);
         // Once per sample, except beside a front face seen so nearly
         // edge-on that snapping can fold it over a neighbour
         // (`an_edge_on_quad_folds_front_and_back_alike`).
@@ -573,6 +568,30 @@ fn twice_only_in(frags: &[u32], boxes: &[(Vec2, Vec2)]) -> bool {
     })
 }
 
+/// One object at `position`, turned by `rotate`, half blocks: the
+/// property test's view.
+fn view_of(position: [f32; 3], rotate: [f32; 3]) -> (Scene, RenderOptions) {
+    let mut scene = scene_of(1);
+    scene.objects[0].position = position;
+    let opts = RenderOptions {
+        blit: Blit::Half,
+        rotate,
+        ..RenderOptions::default()
+    };
+    (scene, opts)
+}
+
+/// Fragments per sample of `mesh` and of its back faces (the winding
+/// reversed) on a 30×12-cell renderer.
+fn front_and_back(mesh: &Mesh, scene: &Scene, opts: &RenderOptions) -> (Vec<u32>, Vec<u32>) {
+    let frags = |m: Mesh| {
+        let mut r = Renderer::new(30, 12, opts).unwrap();
+        r.render(scene, &[m], 0.0, opts).unwrap();
+        r.target().frags.clone()
+    };
+    (frags(mesh.clone()), frags(flipped(mesh)))
+}
+
 /// A quad seen exactly edge-on at the silhouette folds once its corners
 /// are snapped: its two halves are slivers of 0.002 samples² along one
 /// line, and a front face beyond them covers a sample they cover too.
@@ -583,19 +602,9 @@ fn twice_only_in(frags: &[u32], boxes: &[(Vec2, Vec2)]) -> bool {
 #[test]
 fn an_edge_on_quad_folds_front_and_back_alike() {
     let mesh = builtin::sphere(12, 6).unwrap();
-    let mut scene = scene_of(1);
-    scene.objects[0].position = [-0.3937953, -0.041551188, -1.0095272];
-    let opts = RenderOptions {
-        blit: Blit::Half,
-        rotate: [-113.165245, 170.45882, -37.02193],
-        ..RenderOptions::default()
-    };
-    let frags = |m: Mesh| {
-        let mut r = Renderer::new(30, 12, &opts).unwrap();
-        r.render(&scene, &[m], 0.0, &opts).unwrap();
-        r.target().frags.clone()
-    };
-    let (front, back) = (frags(mesh.clone()), frags(flipped(&mesh)));
+    let position = [-0.3937953, -0.041551188, -1.0095272];
+    let (scene, opts) = view_of(position, [-113.165245, 170.45882, -37.02193]);
+    let (front, back) = front_and_back(&mesh, &scene, &opts);
     let twice: Vec<usize> = (0..front.len()).filter(|&i| front[i] > 1).collect();
     assert_eq!(twice, [280], "the fold covers one sample twice");
     assert_eq!(front, back);
@@ -612,19 +621,9 @@ fn an_edge_on_quad_folds_front_and_back_alike() {
 #[test]
 fn the_seam_of_a_sphere_is_watertight() {
     let mesh = builtin::sphere(7, 3).unwrap();
-    let mut scene = scene_of(1);
-    scene.objects[0].position = [0.9808563, -0.005292448, -1.9278647];
-    let opts = RenderOptions {
-        blit: Blit::Half,
-        rotate: [147.54437, -65.40628, 154.48096],
-        ..RenderOptions::default()
-    };
-    let frags = |m: Mesh| {
-        let mut r = Renderer::new(30, 12, &opts).unwrap();
-        r.render(&scene, &[m], 0.0, &opts).unwrap();
-        r.target().frags.clone()
-    };
-    let (front, back) = (frags(mesh.clone()), frags(flipped(&mesh)));
+    let position = [0.9808563, -0.005292448, -1.9278647];
+    let (scene, opts) = view_of(position, [147.54437, -65.40628, 154.48096]);
+    let (front, back) = front_and_back(&mesh, &scene, &opts);
     let covered = front.iter().filter(|&&n| n == 1).count();
     assert!(front.iter().all(|&n| n <= 1) && covered > 20, "{covered}");
     assert_eq!(front, back);
