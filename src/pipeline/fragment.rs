@@ -135,6 +135,17 @@ struct TriSetup<T> {
 }
 
 impl<T> TriSetup<T> {
+    /// A span's start, as both span writers take it: the shader's span
+    /// state from `q` at its first sample, `Σq` there, and the span's first
+    /// index in `t` (its fragments counted).
+    #[inline(always)]
+    fn start<S: SampleShader<Tri = T>>(&self, t: &mut Target, s: &Span, shader: &S) -> (S::Span, f32, usize) {
+        let q0 = s.bary * self.inv_w;
+        let start = t.index(s.x0, s.y);
+        t.count_fragments(start..start + s.len as usize);
+        (shader.span(&self.shader, q0), q0.element_sum(), start)
+    }
+
     /// The setup for the triangle with these corners whose spans step
     /// their barycentrics by `dbary`.
     #[inline]
@@ -190,7 +201,7 @@ pub fn write_span<S: SampleShader, const DEPTH: bool>(
 /// The width in samples from which a triangle is shaded in lanes
 /// ([`quad`]; narrower ones have spans of one to three samples, where a
 /// group of four costs more than its samples one at a time).
-pub(crate) const LANES_FROM: f32 = 6.0;
+const LANES_FROM: f32 = 6.0;
 
 /// All spans of one triangle → samples, with or without a depth test;
 /// marks the target's dirty rectangle and returns the counts (the caller
@@ -289,12 +300,8 @@ fn write_span_in<S: SampleShader, const DEPTH: bool>(
     // as the rasterizer defines them, not stepped: the scanline
     // rasterizer draws shared edges twice, and a stepped depth would
     // round differently in the two triangles and move the tie.
-    let q0 = b0 * tri.inv_w;
-    let (sum0, dsum) = (q0.element_sum(), tri.dsum);
-    let span = shader.span(&tri.shader, q0);
-    let start = t.index(s.x0, s.y);
-    let end = start + s.len as usize;
-    t.count_fragments(start..end);
+    let (span, sum0, start) = tri.start(t, s, shader);
+    let (dsum, end) = (tri.dsum, start + s.len as usize);
     // Slices of the span's length: no bounds checks inside the loop.
     let depths = &mut t.depth[start..end];
     let (colors, covered) = (&mut t.color[start..end], &mut t.covered[start..end]);

@@ -203,12 +203,9 @@ pub(super) fn write_span<S: SampleShader, const DEPTH: bool>(
     n: &mut SpanCounts,
 ) {
     let (b0, db) = (s.bary, s.dbary);
-    let q0 = b0 * tri.inv_w;
-    let (sum0, dsum) = (Vec4::splat(q0.element_sum()), Vec4::splat(tri.dsum));
-    let span = shader.span(&tri.shader, q0);
-    let start = t.index(s.x0, s.y);
+    let (span, sum0, start) = tri.start(t, s, shader);
+    let (sum0, dsum) = (Vec4::splat(sum0), Vec4::splat(tri.dsum));
     let len = s.len as usize;
-    t.count_fragments(start..start + len);
     let z = Lanes3::splat(tri.z);
     let depths = &mut t.depth[start..start + len];
     let (colors, covered) = (
