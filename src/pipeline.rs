@@ -154,6 +154,9 @@ pub struct Renderer {
     overlay_drawn: bool,
     /// Whether the blit stores each cell's colour and luma too.
     cell_values: bool,
+    /// Whether one-sample triangles of smooth Phong objects are lit at the
+    /// end of their object (`fragment::defer`).
+    defers: bool,
 }
 
 /// Rotation by degrees about X, then Y, then Z.
@@ -213,6 +216,7 @@ impl Renderer {
             overlay: overlay::Overlay::default(),
             overlay_drawn: false,
             cell_values: true,
+            defers: true,
         })
     }
 
@@ -229,6 +233,16 @@ impl Renderer {
         if self.blit != Blit::Overdraw {
             self.target.stop_counting_fragments();
         }
+        self
+    }
+
+    /// Shade every sample when it is written, none deferred to the end of
+    /// its object (`fragment::defer`): the same frames bit for bit, more
+    /// instructions, and each hidden sample's lighting counted — for
+    /// tests and for measuring what deferring saves.
+    #[must_use]
+    pub fn without_deferral(mut self) -> Self {
+        self.defers = false;
         self
     }
 
@@ -304,6 +318,10 @@ impl Renderer {
             let world = PhongSpace::world(scene, &view, &lighting);
             let object = PhongSpace::object(&world, model);
             let object_const = object.map(|o| o.constants(&lighting, &plan));
+            let draw = object_const
+                .as_ref()
+                .filter(|_| opts.shading == Shading::Phong && opts.culled == CulledView::Hidden)
+                .map(|c| shading::phong_draw(&plan, mesh, c));
             let ctx = TriContext {
                 scene,
                 view: &view,
@@ -315,10 +333,8 @@ impl Renderer {
                 vp,
                 nmat,
                 world_const: world.constants(&lighting, &plan),
-                draw: object_const
-                    .as_ref()
-                    .filter(|_| opts.shading == Shading::Phong && opts.culled == CulledView::Hidden)
-                    .map(|c| shading::phong_draw(&plan, mesh, c)),
+                draw: draw.map(|d| d.0),
+                defer: draw.and_then(|d| d.1).filter(|_| self.defers),
                 object_const,
                 object,
                 world,
@@ -328,6 +344,10 @@ impl Renderer {
                 self.vcolor.resize(mesh.positions().len(), None);
             }
             stats.triangles += mesh.triangles().len() as u64;
+            if ctx.defer.is_some() {
+                let n = self.target.color.len();
+                self.target.gbuf.ensure(n);
+            }
             if fast {
                 self.filled_pass(&ctx, clusters, &mut stats, &mut counters);
             } else {
@@ -336,6 +356,9 @@ impl Renderer {
                         self.triangle(&ctx, tri, Found::Nothing, &mut stats, &mut counters);
                     }
                 }
+            }
+            if let Some(d) = ctx.defer {
+                (d.resolve)(self, &ctx, &mut counters);
             }
         }
         plan.set_near_clip(any_clip);

@@ -12,7 +12,11 @@
 //! is 21 bytes per sample; [`Target::new`] refuses grids that would not fit
 //! the limits in [`MAX_SIDE`] and [`MAX_SAMPLES`] instead of aborting.
 
+mod gbuffer;
+
 use glam::Vec3;
+
+pub use gbuffer::{Deferred, GBuffer};
 
 use crate::error::Error;
 
@@ -44,6 +48,8 @@ pub struct Target {
     counts_fragments: bool,
     /// The samples written through [`Target::mark`] since the last clear.
     dirty: Rect,
+    /// The deferred shader's inputs (empty until a frame defers).
+    pub gbuf: GBuffer,
 }
 
 /// A rectangle of samples or cells: columns `x0..x1`, rows `y0..y1`.
@@ -138,6 +144,7 @@ impl Target {
             frags: vec![0; n],
             counts_fragments: true,
             dirty: Rect::EMPTY,
+            gbuf: GBuffer::default(),
         })
     }
 
@@ -177,6 +184,9 @@ impl Target {
     /// [`Target::mark`] (the pipeline's do; [`Target::plot`] does).
     pub fn clear_dirty(&mut self) -> Rect {
         let r = std::mem::replace(&mut self.dirty, Rect::EMPTY);
+        // Empty after every resolve; cleared here too, so that nothing an
+        // interrupted frame deferred is ever resolved.
+        self.gbuf.queue.clear();
         if r.is_empty() {
             return r;
         }

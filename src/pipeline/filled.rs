@@ -20,7 +20,7 @@ use crate::cull::{self, cluster::ClusterCull};
 use crate::mesh::Mesh;
 use crate::mesh::cluster::Clusters;
 use crate::pipeline::fragment::Counters;
-use crate::raster::exact;
+use crate::raster::{Span, exact};
 
 impl Renderer {
     /// Test `mesh`'s clusters for this frame (when the filled pass draws
@@ -153,7 +153,7 @@ impl Renderer {
         }
         match exact::candidates(p, w, h) {
             exact::Candidates::None => *empty += 1,
-            exact::Candidates::One(span) => self.unclipped(ctx, tri, Found::One(span), stats, counters),
+            exact::Candidates::One(span) => self.unclipped_one(ctx, tri, span, stats, counters),
             exact::Candidates::Many(b) => self.several(ctx, tri, b, stats, counters),
         }
     }
@@ -176,14 +176,30 @@ impl Renderer {
         let spans = &mut self.spans;
         spans.clear();
         exact::fill_in_box(p, b, |s| spans.push(*s));
-        let found = match spans[..] {
-            [] => None,
-            [one] if one.len == 1 => Some(Found::One(one)),
-            _ => Some(Found::Spans),
-        };
-        match found {
-            None => stats.drawn += 1,
-            Some(found) => self.unclipped(ctx, tri, found, stats, counters),
+        match spans[..] {
+            [] => stats.drawn += 1,
+            [one] if one.len == 1 => self.unclipped_one(ctx, tri, one, stats, counters),
+            _ => self.unclipped(ctx, tri, Found::Spans, stats, counters),
+        }
+    }
+
+    /// [`Self::unclipped`] for a triangle whose one covered sample is
+    /// `span`: deferred, when the object defers such triangles.
+    #[inline(always)]
+    fn unclipped_one(
+        &mut self,
+        ctx: &TriContext,
+        tri: [u32; 3],
+        span: Span,
+        stats: &mut Stats,
+        counters: &mut Counters,
+    ) {
+        match (ctx.defer, ctx.object_draw()) {
+            (Some(d), Some((_, object, c))) => {
+                stats.drawn += 1;
+                (d.one)(self, ctx, object, c, tri, span, counters);
+            }
+            _ => self.unclipped(ctx, tri, Found::One(span), stats, counters),
         }
     }
 

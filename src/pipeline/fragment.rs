@@ -20,6 +20,7 @@
 //! without a per-sample light goes four samples at a time (`quad.rs`, the
 //! same writes bit for bit).
 
+pub mod defer;
 mod phong;
 mod quad;
 

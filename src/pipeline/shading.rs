@@ -11,8 +11,8 @@
 use glam::{I64Vec2, Mat3, Mat4, Vec3, Vec3A, Vec4};
 
 use super::fragment::{
-    Counters, Flat, Gouraud, Phong, PhongConst, Projected, SampleShader, face_normal, geometry, write_one,
-    write_spans,
+    Counters, Flat, Gouraud, Phong, PhongConst, Projected, SampleShader, defer, face_normal, geometry,
+    write_one, write_spans,
 };
 use super::{RenderOptions, Renderer};
 use crate::camera::{Eye, View};
@@ -167,6 +167,66 @@ impl Renderer {
         self.fill_as::<_, DEPTH>(proj, fixed, found, &shader, counters);
     }
 
+    /// [`Self::phong_object_as`] for a one-sample triangle (`sp`, its
+    /// sample) of an object that defers them (`fragment::defer`: a smooth
+    /// object under the geometries `NONE` and `VIEW`): the sample is
+    /// queued for [`Self::resolve_as`] at the end of the object. One with
+    /// a corner without a normal (the face normal stands in for it) is
+    /// shaded at once.
+    fn defer_one_as<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
+        &mut self,
+        ctx: &TriContext,
+        object: &PhongSpace,
+        c: &PhongConst,
+        tri: [u32; 3],
+        sp: Span,
+        counters: &mut Counters,
+    ) {
+        let normals = tri.map(|i| Vec3A::from(ctx.mesh_normal(i)));
+        if normals.contains(&Vec3A::ZERO) {
+            let found = Found::One(sp);
+            return self.phong_object_as::<D, S, true, G, DEPTH>(ctx, object, c, tri, found, counters);
+        }
+        let proj = tri.map(|i| self.proj[i as usize]);
+        let corners = self.corners::<G>(ctx, object, c, tri, normals);
+        let n = defer::defer_one::<G, DEPTH>(&mut self.target, &sp, &proj, &corners, tri);
+        defer::record_deferred(n, DEPTH, counters);
+    }
+
+    /// A deferred triangle's corners in its object's rigid frame.
+    #[inline(always)]
+    fn corners<const G: u8>(
+        &self,
+        ctx: &TriContext,
+        object: &PhongSpace,
+        c: &PhongConst,
+        tri: [u32; 3],
+        normals: [Vec3A; 3],
+    ) -> defer::Corners {
+        defer::Corners {
+            normals: normals.map(|n| n * object.normal_sign),
+            world: match G {
+                geometry::VIEW => tri.map(|i| Vec3A::from(ctx.mesh.positions()[i as usize] * object.scale)),
+                _ => [Vec3A::ZERO; 3],
+            },
+            eye: c.eye_pos,
+        }
+    }
+
+    /// Light what the object's [`Self::defer_one_as`] queued.
+    fn resolve_as<const D: bool, const S: bool, const G: u8>(
+        &mut self,
+        ctx: &TriContext,
+        counters: &mut Counters,
+    ) {
+        let (Some(object), Some(c)) = (ctx.object.as_ref(), ctx.object_const.as_ref()) else {
+            return;
+        };
+        let (mesh, s) = (ctx.mesh, object.scale);
+        let face = |tri: [u32; 3]| face_normal(&tri.map(|i| Vec3A::from(mesh.positions()[i as usize] * s)));
+        defer::resolve::<D, S, G>(&mut self.target, c, face, counters);
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn phong_in(
         &mut self,
@@ -213,23 +273,51 @@ pub(super) type PhongDraw =
 /// The [`PhongDraw`] for an object under this plan: its terms, whether
 /// normals are interpolated on this mesh, its per-sample geometry and
 /// depth test.
-pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh, c: &PhongConst) -> PhongDraw {
+pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh, c: &PhongConst) -> (PhongDraw, Option<Deferral>) {
     let geom = c.geometry();
     let depth = plan.depth_test;
     macro_rules! pick {
         ($d:literal, $s:literal, $m:literal) => {
             match (geom, depth) {
-                (geometry::NONE, true) => Renderer::phong_object_as::<$d, $s, $m, { geometry::NONE }, true>,
-                (geometry::NONE, false) => Renderer::phong_object_as::<$d, $s, $m, { geometry::NONE }, false>,
-                (geometry::VIEW, true) => Renderer::phong_object_as::<$d, $s, $m, { geometry::VIEW }, true>,
-                (geometry::VIEW, false) => Renderer::phong_object_as::<$d, $s, $m, { geometry::VIEW }, false>,
-                (_, true) => Renderer::phong_object_as::<$d, $s, $m, { geometry::ANY }, true>,
-                (_, false) => Renderer::phong_object_as::<$d, $s, $m, { geometry::ANY }, false>,
+                (geometry::NONE, true) => pick!($d, $s, $m, { geometry::NONE }, true),
+                (geometry::NONE, false) => pick!($d, $s, $m, { geometry::NONE }, false),
+                (geometry::VIEW, true) => pick!($d, $s, $m, { geometry::VIEW }, true),
+                (geometry::VIEW, false) => pick!($d, $s, $m, { geometry::VIEW }, false),
+                (_, true) => pick!($d, $s, $m, { geometry::ANY }, true),
+                (_, false) => pick!($d, $s, $m, { geometry::ANY }, false),
             }
+        };
+        ($d:literal, $s:literal, $m:literal, $g:block, $depth:literal) => {
+            (
+                Renderer::phong_object_as::<$d, $s, $m, $g, $depth> as PhongDraw,
+                // Smooth, with no per-sample light: one-sample triangles
+                // are deferred.
+                ($m && $g != geometry::ANY).then_some(Deferral {
+                    one: Renderer::defer_one_as::<$d, $s, $g, $depth>,
+                    resolve: Renderer::resolve_as::<$d, $s, $g>,
+                }),
+            )
         };
     }
     by_terms!(plan.terms, plan.interpolate_normals && mesh.smooth, pick)
 }
+
+/// How an object defers the samples of its one-sample triangles
+/// (`fragment::defer`).
+#[derive(Clone, Copy)]
+pub(super) struct Deferral {
+    /// Draws a one-sample triangle: its sample queued.
+    pub(super) one: DrawOne,
+    /// Lights the queue, at the end of the object.
+    pub(super) resolve: Resolve,
+}
+
+/// [`PhongDraw`] for a triangle whose one covered sample is known.
+pub(super) type DrawOne =
+    fn(&mut Renderer, &TriContext, &PhongSpace, &PhongConst, [u32; 3], Span, &mut Counters);
+
+/// Lights what an object's [`DrawOne`] queued, at the end of the object.
+pub(super) type Resolve = fn(&mut Renderer, &TriContext, &mut Counters);
 
 /// What Phong interpolates over one triangle, in the coordinates of its
 /// [`PhongSpace`].
@@ -394,6 +482,8 @@ pub(super) struct TriContext<'a> {
     /// How an unclipped triangle is drawn in the object's frame, when it
     /// is (Phong shading, an object frame, no overlay).
     pub(super) draw: Option<PhongDraw>,
+    /// How the object's one-sample triangles are deferred, when they are.
+    pub(super) defer: Option<Deferral>,
 }
 
 impl<'a> TriContext<'a> {

@@ -3,6 +3,7 @@
 
 use cellrast::cells::blit::Blit;
 use cellrast::mesh::Mesh;
+use cellrast::pipeline::fragment::Counters;
 use cellrast::pipeline::{CulledView, FrameInfo, RenderOptions, Renderer};
 use cellrast::plan::Force;
 use cellrast::scene::{Camera, LightKind, Object, Projection, Scene};
@@ -455,8 +456,39 @@ fn object_frame_matches_world(s: &Scene, object: &RenderOptions, what: &str) -> 
         lit += usize::from(x.max_element() > 0.1);
     }
     assert_eq!(fa.stats.samples_shaded, fb.stats.samples_shaded, "{what}");
-    assert_eq!(fa.counters, fb.counters, "{what}");
+    same_work_fewer_evaluations(&fa.counters, &fb.counters, what);
     lit
+}
+
+/// `a` (the object frame, whose one-sample triangles light their sample
+/// at the end of the object) did the work `b` did, but lit each hidden
+/// sample of theirs not at all: every count equal, except that each
+/// evaluation count `b` made is less in `a` by the same number.
+fn same_work_fewer_evaluations(a: &Counters, b: &Counters, what: &str) {
+    let work = |c: &Counters| {
+        (
+            c.fragments,
+            c.depth_tests,
+            c.samples_shaded,
+            c.colors_interpolated,
+        )
+    };
+    assert_eq!(work(a), work(b), "{what}");
+    let saved = b.illuminations - a.illuminations;
+    let evals = |c: &Counters| {
+        [
+            c.diffuse,
+            c.specular,
+            c.attenuation,
+            c.light_dirs,
+            c.view_dirs,
+            c.normals_interpolated,
+            c.world_interpolated,
+        ]
+    };
+    for (x, y) in evals(a).into_iter().zip(evals(b)) {
+        assert!(y == x + saved || (x, y) == (0, 0), "{what}: {a:?} vs {b:?}");
+    }
 }
 
 #[test]

@@ -442,3 +442,87 @@ fn the_filled_pass_counts_and_draws_as_the_general_path() {
         }
     }
 }
+
+#[test]
+fn deferred_one_sample_triangles_change_no_sample() {
+    // A smooth Phong object's one-sample triangles light their sample at
+    // the end of the object (`fragment::defer`), four at a time; without
+    // deferral each is lit when written. Same samples bit for bit, same
+    // counts of work, and fewer evaluations where a queued sample was
+    // hidden later (the torus overlaps itself).
+    use cellrast::pipeline::{RenderOptions, Renderer};
+    use cellrast::plan::Force;
+    use cellrast::scene::{Camera, Light, LightKind, Object, Scene};
+    let mut hidden = 0;
+    for (mesh, size, distance, rotation, force) in [
+        ("sphere:200x100", (160, 48), 3.0, [30.0, 20.0, 0.0], true),
+        ("torus:256x128", (160, 48), 3.0, [30.0, 20.0, 0.0], true),
+        // Tilted away: the far side of the ring is drawn first.
+        ("torus:256x128", (160, 48), 3.0, [255.0, 0.0, 0.0], true),
+        ("torus:256x128", (80, 24), 2.0, [250.0, 10.0, 0.0], true),
+        ("sphere:120x60", (100, 30), 1.5, [30.0, 20.0, 0.0], false),
+        ("torus:64x32", (200, 60), 2.5, [30.0, 20.0, 0.0], true),
+    ] {
+        let scene = Scene {
+            camera: Camera {
+                position: [0.0, 0.5, distance],
+                ..Camera::default()
+            },
+            objects: vec![Object {
+                mesh: mesh.into(),
+                rotation,
+                scale: 0.7,
+                ..Object::default()
+            }],
+            // A point light's L is per sample: nothing would be deferred.
+            light: Light {
+                kind: LightKind::Directional,
+                ..Light::default()
+            },
+            ..Scene::default()
+        };
+        let meshes = scene.load_meshes().unwrap();
+        let opts = RenderOptions {
+            force: Force {
+                depth_test: force,
+                ..Force::default()
+            },
+            ..RenderOptions::default()
+        };
+        let render = |r: Renderer| {
+            let mut r = r;
+            let infos: Vec<_> = [0.0, 0.4, 0.9]
+                .map(|t| {
+                    let info = r.render(&scene, &meshes, t, &opts).unwrap();
+                    let target = r.target().clone();
+                    let bits: Vec<u32> = target
+                        .color
+                        .iter()
+                        .flat_map(|c| c.to_array().map(f32::to_bits))
+                        .collect();
+                    let depth: Vec<u32> = target.depth.iter().map(|d| d.to_bits()).collect();
+                    (info, bits, depth, target.covered)
+                })
+                .into();
+            infos
+        };
+        let deferred = render(Renderer::new(size.0, size.1, &opts).unwrap());
+        let at_once = render(Renderer::new(size.0, size.1, &opts).unwrap().without_deferral());
+        for ((a, ca, da, va), (b, cb, db, vb)) in deferred.iter().zip(&at_once) {
+            assert_eq!(a.stats, b.stats, "{mesh}");
+            assert!(ca == cb && da == db && va == vb, "{mesh}: samples differ");
+            let (x, y) = (&a.counters, &b.counters);
+            assert_eq!(
+                (x.fragments, x.depth_tests, x.samples_shaded),
+                (y.fragments, y.depth_tests, y.samples_shaded),
+                "{mesh}"
+            );
+            assert!(
+                x.illuminations <= y.illuminations && x.illuminations > 0,
+                "{mesh}"
+            );
+            hidden += y.illuminations - x.illuminations;
+        }
+    }
+    assert!(hidden > 0, "no queued sample was hidden");
+}

@@ -22,7 +22,7 @@
 
 use glam::{BVec4A, Vec3, Vec3A, Vec4};
 
-use super::{Phong, PhongLinear, SampleShader, SpanCounts, TriSetup, geometry};
+use super::{Phong, PhongConst, PhongLinear, SampleShader, SpanCounts, TriSetup, geometry};
 use crate::raster::Span;
 use crate::shade::{LightingSimd, squaring};
 use crate::target::Target;
@@ -314,27 +314,56 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'_, D,
             }
             false => Lanes3::splat(self.face),
         };
+        if SMOOTH {
+            let to_eye = match G {
+                geometry::VIEW => self.to_eye(d, s, k, sum),
+                _ => Lanes3::splat(Vec3A::ZERO),
+            };
+            return smooth_lanes::<D, S, G>(self.c, &self.k, n, to_eye);
+        }
         let v = match G {
             geometry::VIEW => {
-                // `e·Σq − Σqᵢpᵢ`, or `e` where `Σq ≤ 0` (as the scalar path).
-                let num_p = Lanes3::step(s.p, d.p, k);
-                let eye = Lanes3::splat(self.c.eye_pos);
-                let to_eye = (eye.scale(sum) - num_p).pick(sum.cmpgt(Vec4::ZERO), eye);
-                let (v, ok) = to_eye.unit();
+                let (v, ok) = self.to_eye(d, s, k, sum).unit();
                 v.pick(ok, n)
             }
             _ => Lanes3::splat(self.c.v),
         };
-        let l = Lanes3::splat(self.c.l);
-        let (ndl, r) = match SMOOTH {
-            true => {
-                let ndl = n.dot(l);
-                (ndl, n.scale(Vec4::splat(2.0) * ndl) - l)
-            }
-            false => (Vec4::splat(self.flat.ndl), Lanes3::splat(self.flat.r)),
-        };
+        let (ndl, r) = (Vec4::splat(self.flat.ndl), Lanes3::splat(self.flat.r));
         illuminate::<D, S>(&self.k, ndl, r, v, self.c.f_att)
     }
+
+    /// `e·Σq − Σqᵢpᵢ` in lanes, or `e` where `Σq ≤ 0` (as the scalar path).
+    #[inline(always)]
+    fn to_eye(&self, d: &PhongLinear, s: &PhongLinear, k: Vec4, sum: Vec4) -> Lanes3 {
+        let num_p = Lanes3::step(s.p, d.p, k);
+        let eye = Lanes3::splat(self.c.eye_pos);
+        (eye.scale(sum) - num_p).pick(sum.cmpgt(Vec4::ZERO), eye)
+    }
+}
+
+/// The colour of four samples with unit normals `n` (an interpolated
+/// normal's lanes) under `c`, `to_eye` their vectors to the eye under
+/// `geometry::VIEW` (else unused): the smooth shader's lighting, shared
+/// by the immediate lanes and the deferred resolve.
+#[must_use]
+#[inline(always)]
+pub(super) fn smooth_lanes<const D: bool, const S: bool, const G: u8>(
+    c: &PhongConst,
+    k: &LightingSimd,
+    n: Lanes3,
+    to_eye: Lanes3,
+) -> Lanes3 {
+    let v = match G {
+        geometry::VIEW => {
+            let (v, ok) = to_eye.unit();
+            v.pick(ok, n)
+        }
+        _ => Lanes3::splat(c.v),
+    };
+    let l = Lanes3::splat(c.l);
+    let ndl = n.dot(l);
+    let r = n.scale(Vec4::splat(2.0) * ndl) - l;
+    illuminate::<D, S>(k, ndl, r, v, c.f_att)
 }
 
 #[cfg(test)]

@@ -1,0 +1,319 @@
+//! Deferred Phong for one-sample triangles: queue the sample, light the
+//! queue four at a time at the end of the object.
+//!
+//! Input: a triangle of a smooth object lit in its rigid frame under the
+//! geometries `NONE` and `VIEW` (no per-sample light) whose one covered
+//! sample the pretest found, its [`Projected`] and mesh corners
+//! ([`Corners`]). Output: the sample's depth, and a [`Deferred`] entry in
+//! the target's queue — the normal's numerator and the vector to the eye,
+//! computed exactly as `write_one` computes them for the Phong shader;
+//! then [`resolve`] lights every entry still live (no later write at its
+//! sample) with the lanes of `quad.rs`, which give the one-sample
+//! shader's colour bit for bit, so the frames do not change.
+//!
+//! Why. On a dense mesh at terminal sizes most drawn triangles cover one
+//! sample, and shading that sample on its own — a shader set up for the
+//! triangle, its lighting three lanes wide — cost about 420 instructions
+//! (the sphere at 160×96). Queued, the triangle costs its interpolation
+//! and a 48-byte push, and the lighting runs in full lanes, four queued
+//! samples at a time; a sample a later triangle hides is never lit.
+//! Wider triangles are shaded at once (`write_spans`): their spans
+//! already amortise the setup, and queueing each of their samples costs
+//! more than shading it (tried: ARCHITECTURE.md). Counters count the
+//! evaluations as they happen, once per live entry.
+
+use glam::{Vec3A, Vec4};
+
+use super::{Counters, Lanes3, Phong, PhongConst, Projected, SampleShader, SpanCounts, geometry, lin, quad};
+use crate::raster::Span;
+use crate::target::{Deferred, Target};
+
+/// A triangle's corners as the deferred writer interpolates them, in the
+/// frame its object is lit in.
+#[derive(Clone, Copy, Debug)]
+pub struct Corners {
+    /// Unit normals.
+    pub normals: [Vec3A; 3],
+    /// Positions (read under `geometry::VIEW`).
+    pub world: [Vec3A; 3],
+    /// The eye's position.
+    pub eye: Vec3A,
+}
+
+/// The one covered sample `s` of a triangle (vertex indices `tri`),
+/// depth-tested and queued: as `write_one`, with the colour left to
+/// [`resolve`].
+#[inline(always)]
+pub fn defer_one<const G: u8, const DEPTH: bool>(
+    t: &mut Target,
+    s: &Span,
+    proj: &[Projected; 3],
+    c: &Corners,
+    tri: [u32; 3],
+) -> SpanCounts {
+    debug_assert_eq!(s.len, 1);
+    let i = t.index(s.x0, s.y);
+    t.mark(s.x0, 1, s.y);
+    t.count_fragments(i..i + 1);
+    let mut n = SpanCounts {
+        fragments: 1,
+        shaded: 0,
+    };
+    let depth = s.bary.dot(Vec3A::new(proj[0].z, proj[1].z, proj[2].z));
+    if DEPTH && depth >= t.depth[i] {
+        return n;
+    }
+    // The Phong shader's span state at q0 (`write_one` adds its steps
+    // times 0, which can change only the sign of a zero, never a colour).
+    let inv_w = Vec3A::new(proj[0].inv_w, proj[1].inv_w, proj[2].inv_w);
+    let q0 = s.bary * inv_w;
+    let num_n = lin(&c.normals, q0);
+    let e = match G {
+        geometry::VIEW => {
+            let num_p = lin(&c.world, q0);
+            let sum = q0.element_sum();
+            if sum > 0.0 { c.eye * sum - num_p } else { c.eye }
+        }
+        _ => Vec3A::ZERO,
+    };
+    let g = &mut t.gbuf;
+    g.slot[i] = g.queue.len() as u32;
+    g.queue.push(Deferred {
+        n: num_n,
+        e,
+        tri,
+        at: i as u32,
+    });
+    t.covered[i] = false;
+    if DEPTH {
+        t.depth[i] = depth;
+    }
+    n.shaded = 1;
+    n
+}
+
+/// Add to the counters what a deferred write did (the fragment, its
+/// depth test, the sample written; the lighting is counted by
+/// [`resolve`]).
+pub fn record_deferred(n: SpanCounts, depth: bool, c: &mut Counters) {
+    c.fragments += n.fragments;
+    if depth {
+        c.depth_tests += n.fragments;
+    }
+    c.samples_shaded += n.shaded;
+}
+
+/// Light every queued entry that is still live — the last deferred write
+/// at its sample, and no immediate write since (which sets `covered` and
+/// keeps its colour) — under the object's constants `c`, and empty the
+/// queue. `face` gives a triangle's unit face normal, read only where an
+/// interpolated normal has no direction (the immediate shader's
+/// fallback).
+pub fn resolve<const D: bool, const S: bool, const G: u8>(
+    t: &mut Target,
+    c: &PhongConst,
+    face: impl Fn([u32; 3]) -> Vec3A,
+    counters: &mut Counters,
+) {
+    let queue = std::mem::take(&mut t.gbuf.queue);
+    let mut done = 0u64;
+    for (k, four) in queue.chunks(4).enumerate() {
+        let mut live = 0u32;
+        for (j, d) in four.iter().enumerate() {
+            let at = d.at as usize;
+            let last = t.gbuf.slot[at] as usize == 4 * k + j;
+            live |= u32::from(last && !t.covered[at]) << j;
+        }
+        if live == 0 {
+            continue;
+        }
+        // A last chunk of fewer than four repeats its first entry (dead).
+        let d: [&Deferred; 4] = std::array::from_fn(|j| four.get(j).unwrap_or(&four[0]));
+        let (unit, ok) = lanes_of([d[0].n, d[1].n, d[2].n, d[3].n]).unit();
+        let normal = match ok.bitmask() & live == live {
+            true => unit,
+            false => {
+                let f = std::array::from_fn(|j| match live >> j & 1 {
+                    1 => face(d[j].tri),
+                    _ => Vec3A::ZERO,
+                });
+                unit.select(ok, lanes_of(f))
+            }
+        };
+        let col = quad::smooth_lanes::<D, S, G>(c, &c.k, normal, lanes_of([d[0].e, d[1].e, d[2].e, d[3].e]));
+        for (j, d) in d.iter().enumerate().filter(|(j, _)| live >> j & 1 == 1) {
+            t.color[d.at as usize] = col.lane(j);
+            t.covered[d.at as usize] = true;
+        }
+        done += u64::from(live.count_ones());
+    }
+    // The allocation is kept for the next object.
+    t.gbuf.queue = queue;
+    t.gbuf.queue.clear();
+    let counts = Phong::<D, S, true, G>::new(c, [Vec3A::ZERO; 3], Vec3A::ZERO, [Vec3A::ZERO; 3]);
+    counts.count(counters, done);
+}
+
+/// Four vectors as lanes.
+#[inline(always)]
+fn lanes_of(v: [Vec3A; 4]) -> Lanes3 {
+    Lanes3 {
+        x: Vec4::new(v[0].x, v[1].x, v[2].x, v[3].x),
+        y: Vec4::new(v[0].y, v[1].y, v[2].y, v[3].y),
+        z: Vec4::new(v[0].z, v[1].z, v[2].z, v[3].z),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::phong::tests::{lighting, view_const};
+    use super::super::{face_normal, write_one};
+    use super::*;
+    use crate::shade::Lighting;
+
+    /// Random values in [−1, 1).
+    fn uniform(seed: u64) -> impl FnMut() -> f32 {
+        let mut next = crate::raster::exact::lcg(seed);
+        move || next(1 << 20) as f32 / (1 << 19) as f32 - 1.0
+    }
+
+    /// Every variant that defers, over random one-sample triangles — a
+    /// third with opposed corner normals, so that some interpolate to
+    /// zero (the face fallback), some with `Σq ≤ 0` (V from the eye) — at
+    /// each of four samples: queued and lit by [`resolve`], the colour,
+    /// depth and coverage `write_one` gives with the Phong shader, bit for
+    /// bit, and the same counts.
+    #[test]
+    fn a_queued_sample_gets_the_immediate_colour_bit_for_bit() {
+        fn check<const D: bool, const S: bool, const G: u8>(k: &Lighting, fallbacks: &mut usize) {
+            let l = Vec3A::new(0.2, 0.3, 1.0).normalize();
+            let mut c = view_const(k, l);
+            c.per_sample_v = G == geometry::VIEW;
+            c.v = Vec3A::new(0.1, -0.2, 1.0).normalize();
+            let world = [Vec3A::ZERO, Vec3A::new(1.0, 0.0, 0.5), Vec3A::Y];
+            let face = face_normal(&world);
+            let mut f = uniform(0x51_7cc1_b727_220a ^ u64::from(G) << 3 ^ u64::from(D) << 5);
+            for case in 0..2_000 {
+                let normals = match case % 3 {
+                    0 => [Vec3A::Z, -Vec3A::Z, Vec3A::X],
+                    _ => [(); 3].map(|_| Vec3A::new(f(), f(), f()).normalize_or(Vec3A::Z)),
+                };
+                // Equal 1/w for the opposed normals: they cancel exactly.
+                let w = f() * 0.5 + 0.6;
+                let proj = [(); 3].map(|_| Projected {
+                    screen: glam::Vec2::ZERO,
+                    z: f() * 0.5 + 0.5,
+                    inv_w: if case % 3 == 0 { w } else { f() * 0.5 + 0.6 },
+                });
+                let bary = match case % 3 {
+                    0 => Vec3A::new(0.5, 0.5, 0.0),
+                    _ => Vec3A::new(f(), f(), f()),
+                };
+                let span = Span {
+                    y: (case % 2) as u32,
+                    x0: (case % 4 / 2) as u32,
+                    len: 1,
+                    bary,
+                    dbary: Vec3A::new(f(), f(), f()) * 0.2,
+                };
+                let (mut a, mut b) = (Target::new(2, 2).unwrap(), Target::new(2, 2).unwrap());
+                b.gbuf.ensure(4);
+                let shader = Phong::<D, S, true, G>::new(&c, normals, Vec3A::ZERO, world);
+                let (mut ca, mut cb) = (Counters::default(), Counters::default());
+                write_one::<_, true>(&mut a, &span, &proj, &shader).record(&shader, true, &mut ca);
+                let corners = Corners {
+                    normals,
+                    world,
+                    eye: c.eye_pos,
+                };
+                record_deferred(
+                    defer_one::<G, true>(&mut b, &span, &proj, &corners, [0, 1, 2]),
+                    true,
+                    &mut cb,
+                );
+                resolve::<D, S, G>(&mut b, &c, |_| face, &mut cb);
+                let bits = |t: &Target| {
+                    let c = t.color.iter().flat_map(|c| c.to_array().map(f32::to_bits));
+                    (
+                        c.collect::<Vec<_>>(),
+                        t.depth.iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
+                    )
+                };
+                assert_eq!(bits(&a), bits(&b), "case {case}: {normals:?} {span:?}");
+                assert_eq!((a.covered, &ca), (b.covered, &cb), "case {case}");
+                let q = span.bary * Vec3A::new(proj[0].inv_w, proj[1].inv_w, proj[2].inv_w);
+                *fallbacks += usize::from(lin(&normals, q) == Vec3A::ZERO);
+            }
+        }
+        let mut k = lighting();
+        let mut fallbacks = 0;
+        for shininess in [8.0, 7.5] {
+            k.shininess = shininess;
+            k.specular_cut = crate::shade::specular_cut(shininess);
+            k.shininess_int = crate::shade::whole_power(shininess);
+            check::<true, true, { geometry::VIEW }>(&k, &mut fallbacks);
+            check::<true, false, { geometry::VIEW }>(&k, &mut fallbacks);
+            check::<false, true, { geometry::VIEW }>(&k, &mut fallbacks);
+            check::<true, true, { geometry::NONE }>(&k, &mut fallbacks);
+            check::<false, true, { geometry::NONE }>(&k, &mut fallbacks);
+        }
+        // The opposed normals' midpoint: the face normal stood in.
+        assert!(fallbacks >= 10 * 600, "{fallbacks}");
+    }
+
+    /// A sample written again after it was queued: by a nearer deferred
+    /// write, only that one is lit (once); by an immediate one, its
+    /// colour stays and the queued entry is not lit.
+    #[test]
+    fn only_the_last_write_of_a_sample_is_lit() {
+        let k = lighting();
+        let c = view_const(&k, Vec3A::Z);
+        let world = [Vec3A::ZERO, Vec3A::X, Vec3A::Y];
+        let at = |z: f32| {
+            [0.0, 1.0, 2.0].map(|_| Projected {
+                screen: glam::Vec2::ZERO,
+                z,
+                inv_w: 1.0,
+            })
+        };
+        let span = Span {
+            y: 0,
+            x0: 1,
+            len: 1,
+            bary: Vec3A::splat(1.0 / 3.0),
+            dbary: Vec3A::ZERO,
+        };
+        let (tilted, up) = (Vec3A::new(0.6, 0.0, 0.8), Vec3A::Z);
+        let corners = |n: Vec3A| Corners {
+            normals: [n; 3],
+            world,
+            eye: c.eye_pos,
+        };
+        let lit = |n: Vec3A| {
+            let mut t = Target::new(3, 1).unwrap();
+            let shader = Phong::<true, true, true, { geometry::VIEW }>::new(&c, [n; 3], Vec3A::ZERO, world);
+            write_one::<_, true>(&mut t, &span, &at(0.5), &shader);
+            t.color[1]
+        };
+        assert_ne!(lit(tilted), lit(up));
+        // Far, then near: the near one's colour, one evaluation.
+        let mut t = Target::new(3, 1).unwrap();
+        t.gbuf.ensure(3);
+        let mut n = Counters::default();
+        let _ = defer_one::<{ geometry::VIEW }, true>(&mut t, &span, &at(0.7), &corners(tilted), [0, 1, 2]);
+        let _ = defer_one::<{ geometry::VIEW }, true>(&mut t, &span, &at(0.5), &corners(up), [0, 1, 2]);
+        // Farther again: fails the depth test, queues nothing.
+        let _ = defer_one::<{ geometry::VIEW }, true>(&mut t, &span, &at(0.9), &corners(tilted), [0, 1, 2]);
+        assert_eq!(t.gbuf.queue.len(), 2);
+        resolve::<true, true, { geometry::VIEW }>(&mut t, &c, |_| Vec3A::Z, &mut n);
+        assert_eq!((t.color[1], t.covered[1], n.illuminations), (lit(up), true, 1));
+        assert!(!t.covered[0] && !t.covered[2] && t.gbuf.queue.is_empty());
+        // Queued, then written at once (nearer): the immediate colour.
+        let mut n = Counters::default();
+        let _ = defer_one::<{ geometry::VIEW }, true>(&mut t, &span, &at(0.4), &corners(tilted), [0, 1, 2]);
+        let shader = Phong::<true, true, true, { geometry::VIEW }>::new(&c, [up; 3], Vec3A::ZERO, world);
+        write_one::<_, true>(&mut t, &span, &at(0.3), &shader);
+        resolve::<true, true, { geometry::VIEW }>(&mut t, &c, |_| Vec3A::Z, &mut n);
+        assert_eq!((t.color[1], t.depth[1], n.illuminations), (lit(up), 0.3, 0));
+    }
+}
