@@ -1,0 +1,45 @@
+//! The deferred shader's queue: samples whose colour is due at the end
+//! of their object.
+//!
+//! Input: what a deferred write ([`crate::pipeline::fragment::defer`])
+//! leaves for a sample instead of a colour — the interpolated normal's
+//! numerator, the vector to the eye, the writing triangle — as one
+//! [`Deferred`] entry, and in `slot` which entry last wrote each sample.
+//! Output: the same, read once by the resolve at the end of the object.
+//! Memory: 48 bytes per deferred sample, and 4 per sample of the target
+//! (allocated only once a frame defers).
+
+use glam::Vec3A;
+
+/// One deferred sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Deferred {
+    /// The normal's numerator `Σ qᵢ·nᵢ`.
+    pub n: Vec3A,
+    /// The vector to the eye, `e·Σq − Σ qᵢ·pᵢ` (or `e` where `Σq ≤ 0`).
+    pub e: Vec3A,
+    /// The writing triangle's vertex indices (for its face normal, read
+    /// only where `n` has no direction).
+    pub tri: [u32; 3],
+    /// The sample's index in the target.
+    pub at: u32,
+}
+
+/// The queue of deferred samples.
+#[derive(Clone, Debug, Default)]
+pub struct GBuffer {
+    /// The samples deferred since the last resolve, in write order.
+    pub queue: Vec<Deferred>,
+    /// Per sample: the index in `queue` of its last deferred write (valid
+    /// only where that entry's `at` is the sample).
+    pub slot: Vec<u32>,
+}
+
+impl GBuffer {
+    /// Room for a target of `n` samples, allocated on first use.
+    pub fn ensure(&mut self, n: usize) {
+        if self.slot.len() < n {
+            self.slot.resize(n, u32::MAX);
+        }
+    }
+}
