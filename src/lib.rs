@@ -9,6 +9,7 @@
 //!  vertices ──pipeline (vertex stage)──▶ clip space ──cull──▶ visible triangles
 //!  ──clip (near, far, guard band)──▶ ──raster::{exact, scanline}──▶ Span
 //!  Span ──pipeline::fragment (interpolate, depth test, shade::illuminate)──▶ target::Target
+//!       (one-sample triangles of smooth objects: depth test, queue ──end of object: light──▶)
 //!  Target ──cells::blit (ramp | half | braille | overdraw)──▶ cells::Grid
 //!  Grid ──encode::{text, ansi, json} | encode::diff──▶ bytes (headless | term)
 //! ```

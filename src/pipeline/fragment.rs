@@ -18,7 +18,9 @@
 //! The shaders: [`Flat`] and [`Gouraud`] here, [`Phong`] in `phong.rs`;
 //! a triangle at least six samples wide (`LANES_FROM`) under a Phong shader
 //! without a per-sample light goes four samples at a time (`quad.rs`, the
-//! same writes bit for bit).
+//! same writes bit for bit); a one-sample triangle of a smooth object under
+//! such a shader is queued and lit at the end of its object (`defer.rs`,
+//! the same colours bit for bit).
 
 pub mod defer;
 mod phong;
@@ -262,15 +264,8 @@ pub fn write_one<S: SampleShader, const DEPTH: bool>(
     corners: &[Projected; 3],
     shader: &S,
 ) -> SpanCounts {
-    debug_assert_eq!(s.len, 1);
     let tri = TriSetup::new(corners, s.dbary, shader);
-    let i = t.index(s.x0, s.y);
-    t.mark(s.x0, 1, s.y);
-    t.count_fragments(i..i + 1);
-    let mut n = SpanCounts {
-        fragments: 1,
-        shaded: 0,
-    };
+    let (i, mut n) = one_fragment(t, s);
     let depth = s.bary.dot(tri.z);
     if DEPTH && depth >= t.depth[i] {
         return n;
@@ -284,6 +279,21 @@ pub fn write_one<S: SampleShader, const DEPTH: bool>(
     }
     n.shaded = 1;
     n
+}
+
+/// The sample of a one-sample span: its index, marked dirty, its
+/// fragment counted (`write_one`'s and `defer::defer_one`'s start).
+#[inline(always)]
+fn one_fragment(t: &mut Target, s: &Span) -> (usize, SpanCounts) {
+    debug_assert_eq!(s.len, 1);
+    let i = t.index(s.x0, s.y);
+    t.mark(s.x0, 1, s.y);
+    t.count_fragments(i..i + 1);
+    let n = SpanCounts {
+        fragments: 1,
+        shaded: 0,
+    };
+    (i, n)
 }
 
 /// One span of a set-up triangle → samples.

@@ -24,7 +24,10 @@
 
 use glam::{Vec3A, Vec4};
 
-use super::{Counters, Lanes3, Phong, PhongConst, Projected, SampleShader, SpanCounts, geometry, lin, quad};
+use super::{
+    Counters, Lanes3, Phong, PhongConst, Projected, SampleShader, SpanCounts, geometry, lin, one_fragment,
+    quad,
+};
 use crate::raster::Span;
 use crate::target::{Deferred, Target};
 
@@ -51,14 +54,7 @@ pub fn defer_one<const G: u8, const DEPTH: bool>(
     c: &Corners,
     tri: [u32; 3],
 ) -> SpanCounts {
-    debug_assert_eq!(s.len, 1);
-    let i = t.index(s.x0, s.y);
-    t.mark(s.x0, 1, s.y);
-    t.count_fragments(i..i + 1);
-    let mut n = SpanCounts {
-        fragments: 1,
-        shaded: 0,
-    };
+    let (i, mut n) = one_fragment(t, s);
     let depth = s.bary.dot(Vec3A::new(proj[0].z, proj[1].z, proj[2].z));
     if DEPTH && depth >= t.depth[i] {
         return n;
