@@ -179,12 +179,19 @@ pub struct SpanCounts {
 impl SpanCounts {
     /// Add to the counters what the triangle's spans did.
     pub fn record<S: SampleShader>(self, shader: &S, depth: bool, c: &mut Counters) {
+        self.record_work(depth, c);
+        shader.count(c, self.shaded);
+    }
+
+    /// [`SpanCounts::record`] without the shading: the fragments, their
+    /// depth tests and the samples written (a deferred write's, whose
+    /// lighting `defer::resolve` counts).
+    pub fn record_work(self, depth: bool, c: &mut Counters) {
         c.fragments += self.fragments;
         if depth {
             c.depth_tests += self.fragments;
         }
         c.samples_shaded += self.shaded;
-        shader.count(c, self.shaded);
     }
 }
 

@@ -147,9 +147,7 @@ impl Renderer {
         counters: &mut Counters,
     ) {
         let proj = tri.map(|i| self.proj[i as usize]);
-        let mesh = ctx.mesh;
-        let s = object.scale;
-        let world = tri.map(|i| Vec3A::from(mesh.positions()[i as usize] * s));
+        let world = object.world_of(ctx.mesh, tri);
         let normals = tri.map(|i| Vec3A::from(ctx.mesh_normal(i)));
         // A smooth triangle whose corners all have normals reads its face
         // normal only where they interpolate to zero: computed then.
@@ -188,29 +186,15 @@ impl Renderer {
             return self.phong_object_as::<D, S, true, G, DEPTH>(ctx, object, c, tri, found, counters);
         }
         let proj = tri.map(|i| self.proj[i as usize]);
-        let corners = self.corners::<G>(ctx, object, c, tri, normals);
-        let n = defer::defer_one::<G, DEPTH>(&mut self.target, &sp, &proj, &corners, tri);
-        defer::record_deferred(n, DEPTH, counters);
-    }
-
-    /// A deferred triangle's corners in its object's rigid frame.
-    #[inline(always)]
-    fn corners<const G: u8>(
-        &self,
-        ctx: &TriContext,
-        object: &PhongSpace,
-        c: &PhongConst,
-        tri: [u32; 3],
-        normals: [Vec3A; 3],
-    ) -> defer::Corners {
-        defer::Corners {
+        let corners = defer::Corners {
             normals: normals.map(|n| n * object.normal_sign),
             world: match G {
-                geometry::VIEW => tri.map(|i| Vec3A::from(ctx.mesh.positions()[i as usize] * object.scale)),
+                geometry::VIEW => object.world_of(ctx.mesh, tri),
                 _ => [Vec3A::ZERO; 3],
             },
-            eye: c.eye_pos,
-        }
+        };
+        let n = defer::defer_one::<G, DEPTH>(&mut self.target, &sp, &proj, &corners, c.eye_pos, tri);
+        n.record_work(DEPTH, counters);
     }
 
     /// Light what the object's [`Self::defer_one_as`] queued.
@@ -222,8 +206,7 @@ impl Renderer {
         let (Some(object), Some(c)) = (ctx.object.as_ref(), ctx.object_const.as_ref()) else {
             return;
         };
-        let (mesh, s) = (ctx.mesh, object.scale);
-        let face = |tri: [u32; 3]| face_normal(&tri.map(|i| Vec3A::from(mesh.positions()[i as usize] * s)));
+        let face = |tri| face_normal(&object.world_of(ctx.mesh, tri));
         defer::resolve::<D, S, G>(&mut self.target, c, face, counters);
     }
 
@@ -352,6 +335,13 @@ pub(super) struct PhongSpace {
 }
 
 impl PhongSpace {
+    /// The corners of mesh triangle `tri` in this frame: `s·p` (an
+    /// object's rigid frame keeps its uniform scale).
+    #[inline(always)]
+    pub(super) fn world_of(&self, mesh: &Mesh, tri: [u32; 3]) -> [Vec3A; 3] {
+        tri.map(|i| Vec3A::from(mesh.positions()[i as usize] * self.scale))
+    }
+
     /// The constants in world space.
     pub(super) fn world(scene: &Scene, view: &View, lighting: &Lighting) -> Self {
         let light = &scene.light;

@@ -22,7 +22,7 @@
 //! more than shading it (tried: ARCHITECTURE.md). Counters count the
 //! evaluations as they happen, once per live entry.
 
-use glam::{Vec3A, Vec4};
+use glam::Vec3A;
 
 use super::{
     Counters, Lanes3, Phong, PhongConst, Projected, SampleShader, SpanCounts, geometry, lin, one_fragment,
@@ -39,19 +39,18 @@ pub struct Corners {
     pub normals: [Vec3A; 3],
     /// Positions (read under `geometry::VIEW`).
     pub world: [Vec3A; 3],
-    /// The eye's position.
-    pub eye: Vec3A,
 }
 
 /// The one covered sample `s` of a triangle (vertex indices `tri`),
-/// depth-tested and queued: as `write_one`, with the colour left to
-/// [`resolve`].
+/// depth-tested and queued, `eye` the eye's position in the corners'
+/// frame: as `write_one`, with the colour left to [`resolve`].
 #[inline(always)]
 pub fn defer_one<const G: u8, const DEPTH: bool>(
     t: &mut Target,
     s: &Span,
     proj: &[Projected; 3],
     c: &Corners,
+    eye: Vec3A,
     tri: [u32; 3],
 ) -> SpanCounts {
     let (i, mut n) = one_fragment(t, s);
@@ -68,7 +67,7 @@ pub fn defer_one<const G: u8, const DEPTH: bool>(
         geometry::VIEW => {
             let num_p = lin(&c.world, q0);
             let sum = q0.element_sum();
-            if sum > 0.0 { c.eye * sum - num_p } else { c.eye }
+            if sum > 0.0 { eye * sum - num_p } else { eye }
         }
         _ => Vec3A::ZERO,
     };
@@ -86,17 +85,6 @@ pub fn defer_one<const G: u8, const DEPTH: bool>(
     }
     n.shaded = 1;
     n
-}
-
-/// Add to the counters what a deferred write did (the fragment, its
-/// depth test, the sample written; the lighting is counted by
-/// [`resolve`]).
-pub fn record_deferred(n: SpanCounts, depth: bool, c: &mut Counters) {
-    c.fragments += n.fragments;
-    if depth {
-        c.depth_tests += n.fragments;
-    }
-    c.samples_shaded += n.shaded;
 }
 
 /// Light every queued entry that is still live — the last deferred write
@@ -125,7 +113,7 @@ pub fn resolve<const D: bool, const S: bool, const G: u8>(
         }
         // A last chunk of fewer than four repeats its first entry (dead).
         let d: [&Deferred; 4] = std::array::from_fn(|j| four.get(j).unwrap_or(&four[0]));
-        let (unit, ok) = lanes_of([d[0].n, d[1].n, d[2].n, d[3].n]).unit();
+        let (unit, ok) = Lanes3::from_vectors([d[0].n, d[1].n, d[2].n, d[3].n]).unit();
         let normal = match ok.bitmask() & live == live {
             true => unit,
             false => {
@@ -133,10 +121,15 @@ pub fn resolve<const D: bool, const S: bool, const G: u8>(
                     1 => face(d[j].tri),
                     _ => Vec3A::ZERO,
                 });
-                unit.select(ok, lanes_of(f))
+                unit.select(ok, Lanes3::from_vectors(f))
             }
         };
-        let col = quad::smooth_lanes::<D, S, G>(c, &c.k, normal, lanes_of([d[0].e, d[1].e, d[2].e, d[3].e]));
+        let col = quad::smooth_lanes::<D, S, G>(
+            c,
+            &c.k,
+            normal,
+            Lanes3::from_vectors([d[0].e, d[1].e, d[2].e, d[3].e]),
+        );
         for (j, d) in d.iter().enumerate().filter(|(j, _)| live >> j & 1 == 1) {
             t.color[d.at as usize] = col.lane(j);
             t.covered[d.at as usize] = true;
@@ -148,16 +141,6 @@ pub fn resolve<const D: bool, const S: bool, const G: u8>(
     t.gbuf.queue.clear();
     let counts = Phong::<D, S, true, G>::new(c, [Vec3A::ZERO; 3], Vec3A::ZERO, [Vec3A::ZERO; 3]);
     counts.count(counters, done);
-}
-
-/// Four vectors as lanes.
-#[inline(always)]
-fn lanes_of(v: [Vec3A; 4]) -> Lanes3 {
-    Lanes3 {
-        x: Vec4::new(v[0].x, v[1].x, v[2].x, v[3].x),
-        y: Vec4::new(v[0].y, v[1].y, v[2].y, v[3].y),
-        z: Vec4::new(v[0].z, v[1].z, v[2].z, v[3].z),
-    }
 }
 
 #[cfg(test)]
@@ -217,16 +200,9 @@ mod tests {
                 let shader = Phong::<D, S, true, G>::new(&c, normals, Vec3A::ZERO, world);
                 let (mut ca, mut cb) = (Counters::default(), Counters::default());
                 write_one::<_, true>(&mut a, &span, &proj, &shader).record(&shader, true, &mut ca);
-                let corners = Corners {
-                    normals,
-                    world,
-                    eye: c.eye_pos,
-                };
-                record_deferred(
-                    defer_one::<G, true>(&mut b, &span, &proj, &corners, [0, 1, 2]),
-                    true,
-                    &mut cb,
-                );
+                let corners = Corners { normals, world };
+                defer_one::<G, true>(&mut b, &span, &proj, &corners, c.eye_pos, [0, 1, 2])
+                    .record_work(true, &mut cb);
                 resolve::<D, S, G>(&mut b, &c, |_| face, &mut cb);
                 let bits = |t: &Target| {
                     let c = t.color.iter().flat_map(|c| c.to_array().map(f32::to_bits));
@@ -283,7 +259,6 @@ mod tests {
         let corners = |n: Vec3A| Corners {
             normals: [n; 3],
             world,
-            eye: c.eye_pos,
         };
         let lit = |n: Vec3A| {
             let mut t = Target::new(3, 1).unwrap();
@@ -292,21 +267,25 @@ mod tests {
             t.color[1]
         };
         assert_ne!(lit(tilted), lit(up));
+        let queue = |t: &mut Target, z: f32, n: Vec3A| {
+            let _ =
+                defer_one::<{ geometry::VIEW }, true>(t, &span, &at(z), &corners(n), c.eye_pos, [0, 1, 2]);
+        };
         // Far, then near: the near one's colour, one evaluation.
         let mut t = Target::new(3, 1).unwrap();
         t.gbuf.ensure(3);
         let mut n = Counters::default();
-        let _ = defer_one::<{ geometry::VIEW }, true>(&mut t, &span, &at(0.7), &corners(tilted), [0, 1, 2]);
-        let _ = defer_one::<{ geometry::VIEW }, true>(&mut t, &span, &at(0.5), &corners(up), [0, 1, 2]);
+        queue(&mut t, 0.7, tilted);
+        queue(&mut t, 0.5, up);
         // Farther again: fails the depth test, queues nothing.
-        let _ = defer_one::<{ geometry::VIEW }, true>(&mut t, &span, &at(0.9), &corners(tilted), [0, 1, 2]);
+        queue(&mut t, 0.9, tilted);
         assert_eq!(t.gbuf.queue.len(), 2);
         resolve::<true, true, { geometry::VIEW }>(&mut t, &c, |_| Vec3A::Z, &mut n);
         assert_eq!((t.color[1], t.covered[1], n.illuminations), (lit(up), true, 1));
         assert!(!t.covered[0] && !t.covered[2] && t.gbuf.queue.is_empty());
         // Queued, then written at once (nearer): the immediate colour.
         let mut n = Counters::default();
-        let _ = defer_one::<{ geometry::VIEW }, true>(&mut t, &span, &at(0.4), &corners(tilted), [0, 1, 2]);
+        queue(&mut t, 0.4, tilted);
         let shader = Phong::<true, true, true, { geometry::VIEW }>::new(&c, [up; 3], Vec3A::ZERO, world);
         write_one::<_, true>(&mut t, &span, &at(0.3), &shader);
         resolve::<true, true, { geometry::VIEW }>(&mut t, &c, |_| Vec3A::Z, &mut n);

@@ -53,6 +53,17 @@ impl Lanes3 {
         }
     }
 
+    /// Four vectors, one a lane.
+    #[must_use]
+    #[inline(always)]
+    pub fn from_vectors(v: [Vec3A; 4]) -> Self {
+        Lanes3 {
+            x: Vec4::new(v[0].x, v[1].x, v[2].x, v[3].x),
+            y: Vec4::new(v[0].y, v[1].y, v[2].y, v[3].y),
+            z: Vec4::new(v[0].z, v[1].z, v[2].z, v[3].z),
+        }
+    }
+
     /// `a + b·k` for each lane's `k` (a linear attribute along a span).
     #[must_use]
     #[inline(always)]
@@ -184,12 +195,7 @@ pub fn shade_each<S: SampleShader + ?Sized>(
     k: Vec4,
     sum: Vec4,
 ) -> Lanes3 {
-    let c: [Vec3A; 4] = std::array::from_fn(|j| s.shade(tri, span, k[j], sum[j]));
-    Lanes3 {
-        x: Vec4::new(c[0].x, c[1].x, c[2].x, c[3].x),
-        y: Vec4::new(c[0].y, c[1].y, c[2].y, c[3].y),
-        z: Vec4::new(c[0].z, c[1].z, c[2].z, c[3].z),
-    }
+    Lanes3::from_vectors(std::array::from_fn(|j| s.shade(tri, span, k[j], sum[j])))
 }
 
 /// One span of a set-up triangle → samples, four at a time; the same
