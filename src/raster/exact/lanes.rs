@@ -6,8 +6,11 @@
 //! when this box cannot be tested in lanes.
 //!
 //! The edge values at the samples of the box are integers; when every
-//! one of them is below 2²⁴ in magnitude, `f32` holds them exactly, and
-//! so do the lanes' sums (each is such a value). A row then costs one
+//! one of them is at most 2²⁴ in magnitude, `f32` holds them exactly, and
+//! so do the lanes' sums (each is such a value). The triangle's extents
+//! alone bound them (an edge value is twice the area of a triangle inside
+//! the bounding box, so at most the box's area: [`exact`]), which costs
+//! one product per triangle and refuses only tall slivers. A row then costs one
 //! addition per edge and lane set, two minimums and a compare — the
 //! covered columns as a bit mask, whose lowest and highest bits are the
 //! span's ends (coverage in a row is contiguous) — where the scalar scan
@@ -23,9 +26,9 @@ use glam::{Vec3A, Vec4};
 
 use super::{HALF, ONE, SampleBox, Setup, Span, step3};
 
-/// Edge values must stay below this in magnitude to be exact in `f32`;
-/// three terms each under a third of it keep every sum there.
-const TERM: i64 = 1 << 22;
+/// The triangle's box area in fixed-point units must stay below this for
+/// its edge values to be exact in `f32` ([`exact`]).
+const TERM: i64 = 1 << 24;
 
 /// The rows of box `b` (at most 8 columns) in lanes, calling `span` as
 /// `narrow_rows` would; `false`, before any span, when a value in the box
@@ -54,12 +57,12 @@ fn rows_in<const G: usize>(
 ) -> bool {
     let edges = &t.edges;
     let (dx, dy) = (edges.map(|e| e.ax * ONE), edges.map(|e| e.by * ONE));
-    let (n, m) = (x_hi - x_lo, y_hi - y_lo);
+    let n = x_hi - x_lo;
     let (x0c, y0c) = (x_lo * ONE + HALF, y_lo * ONE + HALF);
-    let mut row = edges.map(|e| e.value(x0c, y0c) + e.bias);
-    if !exact(row, dx, dy, (n, m)) {
+    if !exact(t) {
         return false;
     }
+    let mut row = edges.map(|e| e.value(x0c, y0c) + e.bias);
     let mut lanes: [[Vec4; G]; 3] = [0, 1, 2].map(|i| columns(row[i], dx[i]));
     let step: [Vec4; 3] = dy.map(|d| Vec4::splat(d as f32));
     let in_box = (1u32 << (n + 1)) - 1;
@@ -92,13 +95,23 @@ fn rows_in<const G: usize>(
     true
 }
 
-/// Whether `f32` holds every edge value of an `(n + 1) × (m + 1)` box
-/// exactly: each is `row[i] + dx[i]·k + dy[i]·j` with `k ≤ n`, `j ≤ m`,
-/// bounded by the sum of the three terms' magnitudes.
+/// Whether `f32` holds every edge value at the box's sample centres
+/// exactly, bound from the triangle's extents `W × H` (fixed-point
+/// units) alone. Those centres lie in the triangle's bounding box, and so
+/// do both ends of each edge; a triangle inside a `W × H` rectangle has
+/// at most half its area, so an edge value `E = (b − a) × (c − a)`, twice
+/// the area of `(a, b, c)`, has `|E| ≤ W·H`. Below 2²⁴, then, every value
+/// a lane of the box takes is an integer of at most 2²⁴ with its bias:
+/// an `f32`. Steps are multiples of 256 (`d·256`, `|d|` < 2²⁴), also
+/// exact, and a sum of exact terms whose result is an `f32` is exact.
+/// `W` is the largest `|d.x|` of the three edges (the two corners
+/// farthest apart in x share an edge), `H` the largest `|d.y|`: six
+/// magnitudes and one product per triangle, where bounding each edge's
+/// terms took nine products.
 #[inline(always)]
-fn exact(row: [i64; 3], dx: [i64; 3], dy: [i64; 3], (n, m): (i64, i64)) -> bool {
-    let terms = [0, 1, 2].map(|i| row[i].abs() | (dx[i] * n).abs() | (dy[i] * m).abs());
-    terms[0] | terms[1] | terms[2] < TERM
+fn exact(t: &Setup) -> bool {
+    let [w, h] = [t.edges.map(|e| e.by.abs()), t.edges.map(|e| e.ax.abs())].map(|v| v[0].max(v[1]).max(v[2]));
+    w * h < TERM
 }
 
 /// One edge's values at columns `0..4·G` of a row whose first value is `e`.
@@ -167,32 +180,58 @@ mod tests {
     #[test]
     fn every_value_the_bound_admits_is_exact_in_the_lanes() {
         let mut next = lcg(0x5be0_cd19_137e_2179u64);
-        // Magnitudes spread over every power of two up to 2²⁶, either sign.
-        let value = |next: &mut dyn FnMut(i64) -> i64| {
-            let bits = next(27);
-            let v = next(1 << bits) | 1;
-            if next(2) == 0 { v } else { -v }
-        };
-        let mut admitted = 0;
-        for _ in 0..20_000 {
-            let (e, dx, dy) = (value(&mut next), value(&mut next) & !255, value(&mut next) & !255);
-            let (n, m) = (next(8), next(40));
-            if !exact([e, 0, 0], [dx, 0, 0], [dy, 0, 0], (n, m)) {
+        let (mut admitted, mut clipped, mut near) = (0, 0, 0);
+        for round in 0..20_000 {
+            // Boxes up to 8 columns whose area comes near the bound, and
+            // long triangles cut to a few columns by the grid's left edge
+            // (large W, small H), where the box says little of the values.
+            // Also boxes up to eight times the bound, which it must refuse.
+            let (w, h) = match round % 4 {
+                0 => (2300, 1 << 12),
+                1 => (1 << 13, 256 << next(2)),
+                2 => (2300, 1 << 15),
+                _ => (1 << 9, 1 << 14),
+            };
+            let base = I64Vec2::new(next(3 * 256), next(1 << 20));
+            let mut p = [0, 1, 2].map(|_| base + I64Vec2::new(next(w) - w / 2, next(h)));
+            if round % 4 == 1 {
+                // One corner on the grid, the others far to its left.
+                p[0].x = next(8 * 256);
+                p[1].x = -next(w);
+            }
+            let (Some(t), Some(b)) = (Setup::new(p), sample_box(p, 8, 1 << 21)) else {
+                continue;
+            };
+            if b.1 - b.0 > 7 || !exact(&t) {
                 continue;
             }
             admitted += 1;
-            let mut lanes = columns::<2>(e, dx);
-            for j in 0..=m {
-                for k in 0..=n {
-                    let want = e + dx * k + dy * j;
-                    let got = lanes[k as usize / 4].to_array()[k as usize % 4];
-                    assert_eq!(got as i64, want, "{e} {dx} {dy} {k} {j}");
-                }
-                for v in &mut lanes {
-                    *v += Vec4::splat(dy as f32);
+            let extent =
+                |f: fn(I64Vec2) -> i64| p.map(f).iter().max().unwrap() - p.map(f).iter().min().unwrap();
+            clipped += usize::from(extent(|v| v.x) > 8 * 256);
+            near += usize::from(extent(|v| v.x) * extent(|v| v.y) > 1 << 23);
+            // The lanes as `rows_in` forms them, against i64 at every
+            // sample centre of the box.
+            let (x0c, y0c) = (b.0 * ONE + HALF, b.2 * ONE + HALF);
+            for e in &t.edges {
+                let (dx, dy) = (e.ax * ONE, e.by * ONE);
+                let mut lanes = columns::<2>(e.value(x0c, y0c) + e.bias, dx);
+                for j in 0..=b.3 - b.2 {
+                    for k in 0..=b.1 - b.0 {
+                        let want = e.value(x0c + k * ONE, y0c + j * ONE) + e.bias;
+                        let got = lanes[k as usize / 4].to_array()[k as usize % 4];
+                        assert_eq!(got as i64, want, "{p:?} {k} {j}");
+                        assert_eq!(got, want as f32, "{p:?} {k} {j}");
+                    }
+                    for v in &mut lanes {
+                        *v += Vec4::splat(dy as f32);
+                    }
                 }
             }
         }
-        assert!(admitted > 5_000, "{admitted}");
+        assert!(
+            admitted > 5_000 && clipped > 1_000 && near > 500,
+            "{admitted} admitted, {clipped} cut by the grid, {near} near the bound"
+        );
     }
 }
