@@ -365,11 +365,12 @@ fn narrow_rows(
     let mut row = edges.map(|e| e.value(x0c, y0c) + e.bias);
     // All three edge values ≥ 0 ⟺ their OR has no sign bit.
     let inside = |e: [i64; 3]| (e[0] | e[1] | e[2]) >= 0;
-    for y in y_lo..=y_hi {
+    // Half-open ranges, as in `lanes::rows_in` (cheaper to iterate).
+    for y in y_lo..y_hi + 1 {
         let e0 = row;
         row = step3(row, dy, 1);
         let (mut e, mut first) = (e0, None);
-        for k in 0..=n {
+        for k in 0..n + 1 {
             if inside(e) {
                 first = Some(k);
                 break;
@@ -378,7 +379,7 @@ fn narrow_rows(
         }
         let Some(first) = first else { continue };
         let (mut back, mut last) = (step3(e0, dx, n), first);
-        for k in (first..=n).rev() {
+        for k in (first..n + 1).rev() {
             if inside(back) {
                 last = k;
                 break;
@@ -397,7 +398,7 @@ fn divided_rows(
     (inv_area, dbary): (f64, Vec3A),
     span: &mut impl FnMut(&Span),
 ) {
-    for y in y_lo..=y_hi {
+    for y in y_lo..y_hi + 1 {
         let yc = y * ONE + HALF;
         let (mut lo, mut hi) = (x_lo, x_hi);
         for e in &t.edges {
