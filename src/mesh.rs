@@ -12,6 +12,8 @@ pub mod obj;
 
 use glam::Vec3;
 
+use crate::pipeline::vertex::PositionLanes;
+
 /// The most triangles one mesh may have (bounded memory; see `builtin`).
 pub const MAX_TRIANGLES: usize = 1 << 23;
 
@@ -39,6 +41,8 @@ pub struct Mesh {
     pub convex: bool,
     /// Runs of triangles culled as a whole when back-facing.
     clusters: cluster::Clusters,
+    /// The positions four at a time, for the vertex stage.
+    lanes: PositionLanes,
 }
 
 impl Mesh {
@@ -57,6 +61,7 @@ impl Mesh {
             ..Mesh::default()
         };
         m.clusters = cluster::Clusters::build(&m);
+        m.lanes = PositionLanes::new(&m.positions);
         m
     }
 
@@ -74,6 +79,12 @@ impl Mesh {
     #[must_use]
     pub fn positions(&self) -> &[Vec3] {
         &self.positions
+    }
+
+    /// The positions as the vertex stage reads them.
+    #[must_use]
+    pub fn position_lanes(&self) -> &PositionLanes {
+        &self.lanes
     }
 
     /// Triangles as indices into [`Mesh::positions`].

@@ -397,7 +397,7 @@ impl Renderer {
         let needed = masked.then_some(&self.needed[..]);
         vertex::transform(
             vp,
-            mesh.positions(),
+            mesh.position_lanes(),
             size,
             &mut self.snapped,
             &mut self.proj,

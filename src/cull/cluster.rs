@@ -319,7 +319,7 @@ mod tests {
             let (mut s, mut q, mut xy) = (Vec::new(), Vec::new(), vertex::Lanes::default());
             vertex::transform(
                 &m,
-                mesh.positions(),
+                mesh.position_lanes(),
                 (w as f32, h as f32),
                 &mut s,
                 &mut q,

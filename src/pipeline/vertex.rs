@@ -1,8 +1,9 @@
 //! The vertex stage: every mesh vertex transformed once per frame.
 //!
-//! Input: object-space positions and the object's model-view-projection
-//! matrix. Output, per vertex, a [`Snapped`]: its outcode and, inside the
-//! clip volume, its position in the exact rasterizer's fixed point; and a
+//! Input: object-space positions ([`PositionLanes`]) and the object's
+//! model-view-projection matrix. Output, per vertex, a [`Snapped`]: its
+//! outcode and, inside the clip volume, its position in the exact
+//! rasterizer's fixed point; and a
 //! [`Projected`]: sample coordinates, depth and 1/w (meaningful only where
 //! the outcode is 0). Clip coordinates are not kept: the rare triangles
 //! that need them (clipping, culled outlines) recompute them with
@@ -17,8 +18,10 @@
 //! [`clip_of`], [`clip::outcode`], [`project`] and `exact::snap` (tested
 //! bit for bit), so a vertex lands on the same fixed-point position
 //! whether it came through here or through the clipper — the mesh stays
-//! watertight across clipped and unclipped triangles. Cost: about 60
-//! instructions per vertex (the scalar stage takes 112).
+//! watertight across clipped and unclipped triangles. The positions come
+//! four at a time ([`PositionLanes`], built once per mesh), so a lane
+//! set's coordinates are three loads. Cost: about 59 instructions per
+//! vertex (the scalar stage takes 112).
 
 use glam::{I64Vec2, Mat4, Vec2, Vec3, Vec4};
 
@@ -149,6 +152,47 @@ pub const TRIAGE_RANGE: f32 = 4_194_304.0;
 /// integer, which the sum's low mantissa bits then hold.
 pub const ROUND_MAGIC: f32 = 12_582_912.0;
 
+/// Object-space positions four at a time, structure of arrays (x, y and z
+/// of four vertices, a `Vec4` each; the last four padded with copies of
+/// their first): built once per mesh, so that the vertex stage loads a
+/// coordinate of four vertices in one instruction rather than gathering
+/// it from four (12 bytes more per vertex in the mesh).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PositionLanes {
+    quads: Vec<[Vec4; 3]>,
+    len: usize,
+}
+
+impl PositionLanes {
+    /// The lanes of `positions`.
+    #[must_use]
+    pub fn new(positions: &[Vec3]) -> Self {
+        let quads = positions
+            .chunks(4)
+            .map(|c| {
+                let p: [Vec3; 4] = std::array::from_fn(|k| c.get(k).copied().unwrap_or(c[0]));
+                [0, 1, 2].map(|a| Vec4::new(p[0][a], p[1][a], p[2][a], p[3][a]))
+            })
+            .collect();
+        PositionLanes {
+            quads,
+            len: positions.len(),
+        }
+    }
+
+    /// How many positions.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether there are none.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+}
+
 /// Transform, classify, project and snap `positions` for a `w × h` sample
 /// grid into `snapped`, `proj` and `xy` (resized to match, `xy` to a power
 /// of two; `xy` holds the fixed-point position as `f32`, NaN where the
@@ -159,7 +203,7 @@ pub const ROUND_MAGIC: f32 = 12_582_912.0;
 /// `cull::cluster`).
 pub fn transform(
     m: &Mat4,
-    positions: &[Vec3],
+    positions: &PositionLanes,
     (w, h): (f32, f32),
     snapped: &mut Vec<Snapped>,
     proj: &mut Vec<Projected>,
@@ -176,7 +220,8 @@ pub fn transform(
     let xy4 = xy.x[..body]
         .chunks_exact_mut(4)
         .zip(xy.y[..body].chunks_exact_mut(4));
-    let lanes = positions[..body].chunks_exact(4).zip(
+    let quads = &positions.quads;
+    let lanes = quads[..body / 4].iter().zip(
         snapped[..body]
             .chunks_exact_mut(4)
             .zip(proj[..body].chunks_exact_mut(4))
@@ -185,21 +230,20 @@ pub fn transform(
     match needed {
         None => {
             for (p, ((s, q), xy)) in lanes {
-                any |= four(m, [p[0], p[1], p[2], p[3]], (w, h), (s, q, xy));
+                any |= four(m, p, (w, h), (s, q, xy));
             }
         }
         Some(needed) => {
             for ((p, ((s, q), xy)), n) in lanes.zip(needed.chunks_exact(4)) {
                 if n[0] | n[1] | n[2] | n[3] {
-                    any |= four(m, [p[0], p[1], p[2], p[3]], (w, h), (s, q, xy));
+                    any |= four(m, p, (w, h), (s, q, xy));
                 }
             }
         }
     }
     if tail > 0 {
-        // The last one to three vertices: padded with copies of the first.
-        let mut p = [positions[body]; 4];
-        p[..tail].copy_from_slice(&positions[body..]);
+        // The last one to three vertices (padded with copies of the first).
+        let p = &quads[body / 4];
         let (mut s, mut q) = ([Snapped::default(); 4], [Projected::default(); 4]);
         let (mut gx, mut gy) = ([0.0; 4], [0.0; 4]);
         any |= four(m, p, (w, h), (&mut s, &mut q, (&mut gx, &mut gy)));
@@ -213,10 +257,7 @@ pub fn transform(
 
 /// Four vertices, one per lane. Returns the OR of their outcodes.
 #[inline(always)]
-fn four(m: &Mat4, p: [Vec3; 4], (w, h): (f32, f32), (s, q, xy): Out4) -> u8 {
-    let x = Vec4::new(p[0].x, p[1].x, p[2].x, p[3].x);
-    let y = Vec4::new(p[0].y, p[1].y, p[2].y, p[3].y);
-    let z = Vec4::new(p[0].z, p[1].z, p[2].z, p[3].z);
+fn four(m: &Mat4, &[x, y, z]: &[Vec4; 3], (w, h): (f32, f32), (s, q, xy): Out4) -> u8 {
     // Row r of the clip position: ((m0r·x + m1r·y) + m2r·z) + m3r·1, the
     // order of glam's matrix × vector.
     let row = |r: usize| {
@@ -380,7 +421,8 @@ mod tests {
             Vec3::splat(1e30),
         ]);
         let (mut s, mut q, mut xy) = (Vec::new(), Vec::new(), Lanes::default());
-        let any = transform(&m, &pts, (160.0, 96.0), &mut s, &mut q, &mut xy, None);
+        let lanes = PositionLanes::new(&pts);
+        let any = transform(&m, &lanes, (160.0, 96.0), &mut s, &mut q, &mut xy, None);
         assert!(any);
         let (mut inside, mut outside) = (0, 0);
         for (k, &p) in pts.iter().enumerate() {
