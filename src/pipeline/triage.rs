@@ -25,10 +25,12 @@
 //! makes the area NaN, which passes such a triangle on too. Triage thus
 //! decides nothing the exact tests (`cull::visible_fixed`,
 //! `exact::any_candidate`) would decide differently: it only decides less.
-//! Cost: about 38 instructions per triangle (measured with callgrind on
-//! the sphere at 160×96), against 50 (culled) to 100 (visible) for the
-//! exact tests one triangle at a time; the passed-on ones pay both, which
-//! is why only clusters of tiny triangles are triaged ([`Tiny`]).
+//! Cost: about 35 instructions per triangle (callgrind, the sphere at
+//! 160×96; a corner's `[x, y]` is one 8-byte load, two of them a vector
+//! split into its even and odd lanes, 3.4 a triangle fewer than
+//! gathering x and y apart), against 50 (culled) to 100 (visible) for
+//! the exact tests one triangle at a time; the passed-on ones pay both,
+//! which is why only clusters of tiny triangles are triaged ([`Tiny`]).
 
 use glam::Vec4;
 
@@ -59,12 +61,12 @@ pub fn triage(xy: &Lanes, tris: &[[u32; 3]], width: u32, height: u32, rest: &mut
     // Indices are below the vertex count, which the lanes' power-of-two
     // length covers: masked, they need no bounds check.
     let mask = xy.mask();
-    let (xs, ys) = (&xy.x[..=mask], &xy.y[..=mask]);
+    let pts = &xy.xy[..=mask];
     let (mut culled, mut empty) = (0u64, 0u64);
     let quads = tris.chunks_exact(4);
     let tail = quads.remainder().len();
     for (four, out) in quads.zip(rest.iter_mut()) {
-        let corner = |c| gather(four, c, (xs, ys), mask);
+        let corner = |c| gather(four, c, pts, mask);
         let (m_culled, m_empty) = classify([corner(0), corner(1), corner(2)], grid);
         culled += u64::from(m_culled.count_ones());
         empty += u64::from(m_empty.count_ones());
@@ -136,12 +138,11 @@ fn passed_on(masks: &[u8], len: usize) -> impl Iterator<Item = usize> + '_ {
 
 /// Corner `c` of four triangles, as x and y lanes.
 #[inline(always)]
-fn gather(four: &[[u32; 3]], c: usize, (xs, ys): (&[f32], &[f32]), mask: usize) -> (Vec4, Vec4) {
-    let i = [0, 1, 2, 3].map(|t| four[t][c] as usize & mask);
-    (
-        Vec4::new(xs[i[0]], xs[i[1]], xs[i[2]], xs[i[3]]),
-        Vec4::new(ys[i[0]], ys[i[1]], ys[i[2]], ys[i[3]]),
-    )
+fn gather(four: &[[u32; 3]], c: usize, pts: &[[f32; 2]], mask: usize) -> (Vec4, Vec4) {
+    let p = [0, 1, 2, 3].map(|t| pts[four[t][c] as usize & mask]);
+    // Two pairs a vector (two 8-byte loads), then the even and odd lanes.
+    let (a, b): (Vec4, Vec4) = (bytemuck::cast([p[0], p[1]]), bytemuck::cast([p[2], p[3]]));
+    (Vec4::new(a.x, a.z, b.x, b.z), Vec4::new(a.y, a.w, b.y, b.w))
 }
 
 /// Four triangles' corners `(x, y)` → bit masks of the lanes certainly
@@ -203,12 +204,9 @@ mod tests {
             false => f32::NAN,
         };
         let mut xy = Lanes {
-            x: pts.iter().map(|&p| f(p.x, p)).collect(),
-            y: pts.iter().map(|&p| f(p.y, p)).collect(),
+            xy: pts.iter().map(|&p| [f(p.x, p), f(p.y, p)]).collect(),
         };
-        let len = pts.len().next_power_of_two();
-        xy.x.resize(len, f32::NAN);
-        xy.y.resize(len, f32::NAN);
+        xy.xy.resize(pts.len().next_power_of_two(), [f32::NAN; 2]);
         xy
     }
 
@@ -244,7 +242,7 @@ mod tests {
                 } else {
                     // Decided by triage: the exact tests agree.
                     assert!(c || e, "{p:?} was decided but is neither culled nor empty");
-                    assert!(tri.iter().all(|&i| xy.x[i as usize].is_finite()));
+                    assert!(tri.iter().all(|&i| xy.xy[i as usize][0].is_finite()));
                     culled += u64::from(c);
                     empty += u64::from(e);
                     decided += 1;

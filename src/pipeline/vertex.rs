@@ -108,37 +108,30 @@ pub fn project(clip: Vec4, w: f32, h: f32) -> Projected {
 
 /// One lane set's outputs: four [`Snapped`], [`Projected`] and triage
 /// positions.
-type Out4<'a> = (
-    &'a mut [Snapped],
-    &'a mut [Projected],
-    (&'a mut [f32], &'a mut [f32]),
-);
+type Out4<'a> = (&'a mut [Snapped], &'a mut [Projected], &'a mut [[f32; 2]]);
 
-/// The triage's copy of the snapped positions, structure of arrays: `x[i]`
-/// and `y[i]` are vertex i's fixed-point coordinates as `f32`, or NaN.
-/// Both are a power of two long, at least the vertex count, so an index
-/// masked by [`Lanes::mask`] needs no bounds check (entries beyond the
-/// mesh are never read).
+/// The triage's copy of the snapped positions: `xy[i]` is vertex i's
+/// fixed-point `[x, y]` as `f32`, or NaN. The pair is one 8-byte load,
+/// where two arrays took two (triage gathers three corners of four
+/// triangles at a time). A power of two long, at least the vertex count,
+/// so an index masked by [`Lanes::mask`] needs no bounds check (entries
+/// beyond the mesh are never read).
 #[derive(Clone, Debug, Default)]
 pub struct Lanes {
-    /// x per vertex.
-    pub x: Vec<f32>,
-    /// y per vertex.
-    pub y: Vec<f32>,
+    /// `[x, y]` per vertex.
+    pub xy: Vec<[f32; 2]>,
 }
 
 impl Lanes {
     /// Room for `n` vertices, rounded up to a power of two.
     fn resize(&mut self, n: usize) {
-        let len = n.next_power_of_two();
-        self.x.resize(len, f32::NAN);
-        self.y.resize(len, f32::NAN);
+        self.xy.resize(n.next_power_of_two(), [f32::NAN; 2]);
     }
 
     /// `len − 1`: what a vertex index is masked with.
     #[must_use]
     pub fn mask(&self) -> usize {
-        self.x.len().saturating_sub(1)
+        self.xy.len().saturating_sub(1)
     }
 }
 
@@ -217,9 +210,7 @@ pub fn transform(
     xy.resize(n);
     let mut any = 0u8;
     let (body, tail) = (n / 4 * 4, n % 4);
-    let xy4 = xy.x[..body]
-        .chunks_exact_mut(4)
-        .zip(xy.y[..body].chunks_exact_mut(4));
+    let xy4 = xy.xy[..body].chunks_exact_mut(4);
     let quads = &positions.quads;
     let lanes = quads[..body / 4].iter().zip(
         snapped[..body]
@@ -245,12 +236,11 @@ pub fn transform(
         // The last one to three vertices (padded with copies of the first).
         let p = &quads[body / 4];
         let (mut s, mut q) = ([Snapped::default(); 4], [Projected::default(); 4]);
-        let (mut gx, mut gy) = ([0.0; 4], [0.0; 4]);
-        any |= four(m, p, (w, h), (&mut s, &mut q, (&mut gx, &mut gy)));
+        let mut g = [[0.0; 2]; 4];
+        any |= four(m, p, (w, h), (&mut s, &mut q, &mut g));
         snapped[body..].copy_from_slice(&s[..tail]);
         proj[body..].copy_from_slice(&q[..tail]);
-        xy.x[body..n].copy_from_slice(&gx[..tail]);
-        xy.y[body..n].copy_from_slice(&gy[..tail]);
+        xy.xy[body..n].copy_from_slice(&g[..tail]);
     }
     any != 0
 }
@@ -304,8 +294,10 @@ fn four(m: &Mat4, &[x, y, z]: &[Vec4; 3], (w, h): (f32, f32), (s, q, xy): Out4) 
         Vec4::select(exact, fx, Vec4::NAN),
         Vec4::select(exact, fy, Vec4::NAN),
     );
-    gx.write_to_slice(&mut xy.0[..4]);
-    gy.write_to_slice(&mut xy.1[..4]);
+    // Interleaved: two stores of two pairs each.
+    let f: &mut [f32] = bytemuck::cast_slice_mut(&mut xy[..4]);
+    Vec4::new(gx.x, gy.x, gx.y, gy.y).write_to_slice(&mut f[0..4]);
+    Vec4::new(gx.z, gy.z, gx.w, gy.w).write_to_slice(&mut f[4..8]);
     for k in 0..4 {
         s[k] = Snapped {
             x: ix[k],
@@ -431,8 +423,8 @@ mod tests {
             // The triage's copy: the same integers, or NaN.
             let near = |c: i32| rs.code == 0 && (c.abs() as f32) < TRIAGE_RANGE;
             match near(rs.x) && near(rs.y) {
-                true => assert_eq!([xy.x[k], xy.y[k]], [rs.x as f32, rs.y as f32], "{p}"),
-                false => assert!(xy.x[k].is_nan() && xy.y[k].is_nan(), "{p}"),
+                true => assert_eq!(xy.xy[k], [rs.x as f32, rs.y as f32], "{p}"),
+                false => assert!(xy.xy[k][0].is_nan() && xy.xy[k][1].is_nan(), "{p}"),
             }
             if let Some(rq) = rq {
                 assert_eq!(
