@@ -311,7 +311,7 @@ fn fill_with(
     let Some(b) = sample_box(p, width, height) else {
         return true;
     };
-    rows(p, &t, b, narrow_below, &mut span);
+    rows(&t, b, narrow_below, &mut span);
     true
 }
 
@@ -319,23 +319,19 @@ fn fill_with(
 /// [`Candidates::Many`] in box `b`: the same spans, without finding the
 /// box again.
 pub fn fill_in_box(p: [I64Vec2; 3], b: SampleBox, mut span: impl FnMut(&Span)) {
-    // A narrow box in lanes needs no `i64` setup.
-    if b.1 - b.0 < NARROW && lanes::fill(p, b, &mut span) {
-        return;
-    }
     if let Some(t) = Setup::new(p) {
-        rows(p, &t, b, NARROW, &mut span);
+        rows(&t, b, NARROW, &mut span);
     }
 }
 
 /// The rows of box `b`, by the strategy its width calls for.
 #[inline(always)]
-fn rows(p: [I64Vec2; 3], t: &Setup, b: SampleBox, narrow_below: i64, span: &mut impl FnMut(&Span)) {
+fn rows(t: &Setup, b: SampleBox, narrow_below: i64, span: &mut impl FnMut(&Span)) {
     let inv_area = t.inv_area();
     let dbary = t.dweights(inv_area);
     match b.1 - b.0 < narrow_below {
         true => {
-            if !lanes::fill(p, b, span) {
+            if !lanes::rows(t, b, (inv_area, dbary), span) {
                 narrow_rows(t, b, (inv_area, dbary), span);
             }
         }

@@ -1,87 +1,70 @@
 //! The rows of a narrow box, four columns per `f32` lane set.
 //!
-//! Input: a triangle's fixed-point corners and its box of candidate
-//! samples, at most 8 columns wide. Output: the same [`Span`]s as the
-//! `i64` setup and scalar scan (`Setup`, `narrow_rows`), weights bit for
-//! bit, or `false` (nothing emitted) when this box cannot be done in
-//! lanes.
+//! Input: a set-up triangle and its box of candidate samples, at most 8
+//! columns wide. Output: the same [`Span`]s as the scalar scan
+//! (`narrow_rows`), weights bit for bit, or `false` (nothing emitted)
+//! when this box cannot be tested in lanes.
 //!
 //! The edge values at the samples of the box are integers; when every
 //! one of them is at most 2²⁴ in magnitude, `f32` holds them exactly, and
 //! so do the lanes' sums (each is such a value). The triangle's extents
 //! alone bound them (an edge value is twice the area of a triangle inside
 //! the bounding box, so at most the box's area: [`exact`]), which costs
-//! one product per triangle and refuses only tall slivers. Under that
-//! bound the whole setup is exact in `f32` too ([`Small`]: corners
-//! relative to a centre of the box, area, edges, biases), so a narrow
-//! triangle needs no `i64` setup at all. A row then costs one
+//! one product per triangle and refuses only tall slivers. A row then costs one
 //! addition per edge and lane set, two minimums and a compare — the
 //! covered columns as a bit mask, whose lowest and highest bits are the
 //! span's ends (coverage in a row is contiguous) — where the scalar scan
 //! walks in from both ends with a data-dependent branch per sample, which
 //! a branch predictor misses about once per row. Lanes past the box's
 //! last column are masked off: their values may round, they decide
-//! nothing. Cost (callgrind, the sphere at 640×480): ~275 instructions
-//! per triangle before its rows, the call from the triangle loop
-//! included; ~45 a row; ~50 a span, whose weights are formed in `f64`
-//! from the exact values, as the `i64` scan forms them.
+//! nothing. Cost: about 180 instructions per triangle of the sphere at
+//! 640×480, rows and spans included (callgrind), a third of them the
+//! span weights, which come from the exact `i64` edge values in `f64`,
+//! as the scalar scan computes them.
 
-use glam::{I64Vec2, Vec2, Vec3A, Vec4};
+use glam::{Vec3A, Vec4};
 
-use super::{HALF, ONE, SampleBox, Span};
+use super::{HALF, ONE, SampleBox, Setup, Span, step3};
 
 /// The triangle's box area in fixed-point units must stay below this for
 /// its edge values to be exact in `f32` ([`exact`]).
 const TERM: i64 = 1 << 24;
 
-/// The rows of box `b` (at most 8 columns) of triangle `p`, calling
-/// `span` as `narrow_rows` would (the same spans, weights bit for bit);
-/// `false`, before any span, when a value in the box might not be exact
-/// in `f32` or the box is wider. A zero-area triangle draws nothing.
+/// The rows of box `b` (at most 8 columns) in lanes, calling `span` as
+/// `narrow_rows` would; `false`, before any span, when a value in the box
+/// might not be exact in `f32` or the box is wider.
 #[inline(always)]
-pub(super) fn fill(p: [I64Vec2; 3], b: SampleBox, span: &mut impl FnMut(&Span)) -> bool {
+pub(super) fn rows(
+    t: &Setup,
+    b: SampleBox,
+    (inv_area, dbary): (f64, Vec3A),
+    span: &mut impl FnMut(&Span),
+) -> bool {
     match b.1 - b.0 {
-        0..=3 => fill_in::<1>(p, b, span),
-        4..=7 => fill_in::<2>(p, b, span),
+        0..=3 => rows_in::<1>(t, b, (inv_area, dbary), span),
+        4..=7 => rows_in::<2>(t, b, (inv_area, dbary), span),
         _ => false,
     }
 }
 
-/// [`fill`] with `G` lane sets (4·`G` columns) per row. The setup is
-/// `exact::Setup`'s in `f32`: corners relative to the box's first sample
-/// centre (each within the box's extents of it, so exact), twice the
-/// area, the three edges opposite the corners of the counter-clockwise
-/// order and their top-left biases — every value an integer the bound
-/// keeps exact, so each equals its `i64` counterpart and the weights,
-/// formed in `f64` from them, are the same bits.
+/// [`rows`] with `G` lane sets (4·`G` columns) per row.
 #[inline(always)]
-fn fill_in<const G: usize>(
-    p: [I64Vec2; 3],
+fn rows_in<const G: usize>(
+    t: &Setup,
     (x_lo, x_hi, y_lo, y_hi): SampleBox,
+    (inv_area, dbary): (f64, Vec3A),
     span: &mut impl FnMut(&Span),
 ) -> bool {
-    if !exact(p[0].max(p[1]).max(p[2]) - p[0].min(p[1]).min(p[2])) {
+    let edges = &t.edges;
+    let (dx, dy) = (edges.map(|e| e.ax * ONE), edges.map(|e| e.by * ONE));
+    let n = x_hi - x_lo;
+    let (x0c, y0c) = (x_lo * ONE + HALF, y_lo * ONE + HALF);
+    if !exact(t) {
         return false;
     }
-    let Some(t) = Small::new(p, I64Vec2::new(x_lo * ONE + HALF, y_lo * ONE + HALF)) else {
-        return true;
-    };
-    let Small {
-        mut row,
-        dx,
-        dy,
-        bias,
-        inv_area,
-        swapped,
-    } = t;
-    let caller = |w: [f32; 3]| match swapped {
-        false => Vec3A::new(w[0], w[1], w[2]),
-        true => Vec3A::new(w[0], w[2], w[1]),
-    };
-    let dbary = caller(dx.map(|d| (f64::from(d) * inv_area) as f32));
-    let n = x_hi - x_lo;
+    let mut row = edges.map(|e| e.value(x0c, y0c) + e.bias);
     let mut lanes: [[Vec4; G]; 3] = [0, 1, 2].map(|i| columns(row[i], dx[i]));
-    let step: [Vec4; 3] = dy.map(Vec4::splat);
+    let step: [Vec4; 3] = dy.map(|d| Vec4::splat(d as f32));
     let in_box = (1u32 << (n + 1)) - 1;
     // Half-open (the box is within the grid, so `y_hi + 1` cannot
     // overflow): an inclusive range's iterator keeps an exhausted flag,
@@ -94,9 +77,7 @@ fn fill_in<const G: usize>(
         }
         let mask = mask & in_box;
         let e0 = row;
-        for k in 0..3 {
-            row[k] += dy[k];
-        }
+        row = step3(row, dy, 1);
         for (l, s) in lanes.iter_mut().zip(&step) {
             for v in l.iter_mut() {
                 *v += *s;
@@ -105,83 +86,16 @@ fn fill_in<const G: usize>(
         if mask == 0 {
             continue;
         }
-        let first = mask.trailing_zeros();
-        let last = 31 - mask.leading_zeros();
-        // Weighed from the first covered sample's edge values, less
-        // their biases, as `Setup::span_from` weighs the `i64` ones.
-        let w: [f32; 3] = std::array::from_fn(|k| {
-            let e = e0[k] + dx[k] * first as f32 - bias[k];
-            (f64::from(e) * inv_area) as f32
-        });
-        span(&Span {
-            y: y as u32,
-            x0: (x_lo + i64::from(first)) as u32,
-            len: last - first + 1,
-            bary: caller(w),
-            dbary,
-        });
+        let first = i64::from(mask.trailing_zeros());
+        let last = i64::from(31 - mask.leading_zeros());
+        // Weighed from the first covered sample's exact edge values.
+        span(&t.span_from(
+            step3(e0, dx, first),
+            (y, x_lo + first, last - first + 1),
+            (inv_area, dbary),
+        ));
     }
     true
-}
-
-/// `exact::Setup` in `f32`, for a triangle [`exact`] admits: its three
-/// edges (opposite the corners of the counter-clockwise order) at a
-/// sample centre `c0` of its box, their steps per column and row, their
-/// top-left biases, `1/area` and whether the corners were reordered.
-/// Every value is an integer the bound keeps exact, so each equals its
-/// `i64` counterpart.
-struct Small {
-    /// Edge values at `c0`, biases included.
-    row: [f32; 3],
-    /// Their change per column (`ax·256`).
-    dx: [f32; 3],
-    /// Per row (`by·256`).
-    dy: [f32; 3],
-    /// 0 on a top or left edge, −1 elsewhere.
-    bias: [f32; 3],
-    inv_area: f64,
-    /// Corners 1 and 2 swapped (the triangle was clockwise).
-    swapped: bool,
-}
-
-impl Small {
-    /// `None` for a zero-area triangle. Corners are taken relative to
-    /// `c0`, within the box's extents of it, so exact in `f32`.
-    #[inline(always)]
-    fn new(p: [I64Vec2; 3], c0: I64Vec2) -> Option<Small> {
-        let r = p.map(|v| (v - c0).as_vec2());
-        let cross = |a: Vec2, b: Vec2| a.x * b.y - a.y * b.x;
-        let area = cross(r[1] - r[0], r[2] - r[0]);
-        if area == 0.0 {
-            return None;
-        }
-        let (q, swapped) = match area < 0.0 {
-            true => ([r[0], r[2], r[1]], true),
-            false => (r, false),
-        };
-        // Edge k runs from `from[k]` to `to[k]`, opposite corner k.
-        let (from, to) = ([q[1], q[2], q[0]], [q[2], q[0], q[1]]);
-        let d: [Vec2; 3] = std::array::from_fn(|k| to[k] - from[k]);
-        let bias = d.map(|d| {
-            if d.y < 0.0 || (d.y == 0.0 && d.x > 0.0) {
-                0.0
-            } else {
-                -1.0
-            }
-        });
-        Some(Small {
-            // `E = d.x·(c.y − a.y) − d.y·(c.x − a.x)` at the origin.
-            row: std::array::from_fn(|k| d[k].y * from[k].x - d[k].x * from[k].y + bias[k]),
-            // `from − to` rather than `−d`: +0, not −0, where the edge is
-            // level (as the integer 0 converts), so the weights' steps
-            // keep their bits.
-            dx: std::array::from_fn(|k| (from[k].y - to[k].y) * ONE as f32),
-            dy: d.map(|d| d.x * ONE as f32),
-            bias,
-            inv_area: 1.0 / f64::from(area.abs()),
-            swapped,
-        })
-    }
 }
 
 /// Whether `f32` holds every edge value at the box's sample centres
@@ -191,35 +105,36 @@ impl Small {
 /// at most half its area, so an edge value `E = (b − a) × (c − a)`, twice
 /// the area of `(a, b, c)`, has `|E| ≤ W·H`. Below 2²⁴, then, every value
 /// a lane of the box takes is an integer of at most 2²⁴ with its bias:
-/// an `f32`. So are the setup's (the corners relative to a centre of the
-/// box, the area and the products of edge vectors and corners are each
-/// at most `W`, `H` or `W·H`). Steps are multiples of 256 (`d·256`, `|d|`
-/// < 2²⁴), also exact, and a sum of exact terms whose result is an `f32`
-/// is exact. One product per triangle.
+/// an `f32`. Steps are multiples of 256 (`d·256`, `|d|` < 2²⁴), also
+/// exact, and a sum of exact terms whose result is an `f32` is exact.
+/// `W` is the largest `|d.x|` of the three edges (the two corners
+/// farthest apart in x share an edge), `H` the largest `|d.y|`: six
+/// magnitudes and one product per triangle, where bounding each edge's
+/// terms took nine products.
 #[inline(always)]
-fn exact(extent: I64Vec2) -> bool {
-    extent.x * extent.y < TERM
+fn exact(t: &Setup) -> bool {
+    let [w, h] = [t.edges.map(|e| e.by.abs()), t.edges.map(|e| e.ax.abs())].map(|v| v[0].max(v[1]).max(v[2]));
+    w * h < TERM
 }
 
 /// One edge's values at columns `0..4·G` of a row whose first value is `e`.
 #[inline(always)]
-fn columns<const G: usize>(e: f32, dx: f32) -> [Vec4; G] {
+fn columns<const G: usize>(e: i64, dx: i64) -> [Vec4; G] {
     let k = |g: usize| Vec4::new(0.0, 1.0, 2.0, 3.0) + Vec4::splat(4.0 * g as f32);
-    std::array::from_fn(|g| Vec4::splat(e) + Vec4::splat(dx) * k(g))
+    std::array::from_fn(|g| Vec4::splat(e as f32) + Vec4::splat(dx as f32) * k(g))
 }
 
 #[cfg(test)]
 mod tests {
     use glam::I64Vec2;
 
-    use super::super::{NARROW, Setup, cross, lcg, narrow_rows, sample_box};
+    use super::super::{NARROW, cross, lcg, narrow_rows, sample_box};
     use super::*;
 
     /// The spans of `p` in a 2²¹-sample grid, with their weights' bits, by
-    /// lanes (`None` if they refused) and by the `i64` setup and scalar
-    /// scan.
+    /// lanes (`None` if they refused) and by the scalar scan.
     #[allow(clippy::type_complexity)]
-    fn both(p: [I64Vec2; 3]) -> Option<(Vec<(Span, [u32; 6])>, Vec<(Span, [u32; 6])>)> {
+    fn both(p: [I64Vec2; 3]) -> Option<(Vec<(Span, [u32; 3])>, Vec<(Span, [u32; 3])>)> {
         let t = Setup::new(p)?;
         let b = sample_box(p, 1 << 21, 1 << 21)?;
         if b.1 - b.0 >= NARROW {
@@ -228,12 +143,8 @@ mod tests {
         let inv_area = t.inv_area();
         let w = (inv_area, t.dweights(inv_area));
         let (mut lanes, mut scalar) = (Vec::new(), Vec::new());
-        let bits = |s: &Span| {
-            let [a, b, c] = s.bary.to_array().map(f32::to_bits);
-            let [d, e, f] = s.dbary.to_array().map(f32::to_bits);
-            [a, b, c, d, e, f]
-        };
-        if !fill(p, b, &mut |s| lanes.push((*s, bits(s)))) {
+        let bits = |s: &Span| s.bary.to_array().map(f32::to_bits);
+        if !rows(&t, b, w, &mut |s| lanes.push((*s, bits(s)))) {
             assert!(lanes.is_empty(), "{p:?}");
             return None;
         }
@@ -294,33 +205,29 @@ mod tests {
             let (Some(t), Some(b)) = (Setup::new(p), sample_box(p, 8, 1 << 21)) else {
                 continue;
             };
-            let extent = p[0].max(p[1]).max(p[2]) - p[0].min(p[1]).min(p[2]);
-            if b.1 - b.0 > 7 || !exact(extent) {
+            if b.1 - b.0 > 7 || !exact(&t) {
                 continue;
             }
             admitted += 1;
-            clipped += usize::from(extent.x > 8 * 256);
-            near += usize::from(extent.x * extent.y > 1 << 23);
-            // The `f32` setup equals the `i64` one, and the lanes as
-            // `fill_in` steps them hold every sample centre's exact value.
-            let c0 = I64Vec2::new(b.0 * ONE + HALF, b.2 * ONE + HALF);
-            let s = Small::new(p, c0).expect("a non-zero area");
-            assert_eq!(s.inv_area.to_bits(), t.inv_area().to_bits(), "{p:?}");
-            assert_eq!(s.swapped, t.order != [0, 1, 2], "{p:?}");
-            for (i, e) in t.edges.iter().enumerate() {
+            let extent =
+                |f: fn(I64Vec2) -> i64| p.map(f).iter().max().unwrap() - p.map(f).iter().min().unwrap();
+            clipped += usize::from(extent(|v| v.x) > 8 * 256);
+            near += usize::from(extent(|v| v.x) * extent(|v| v.y) > 1 << 23);
+            // The lanes as `rows_in` forms them, against i64 at every
+            // sample centre of the box.
+            let (x0c, y0c) = (b.0 * ONE + HALF, b.2 * ONE + HALF);
+            for e in &t.edges {
                 let (dx, dy) = (e.ax * ONE, e.by * ONE);
-                let ints = [s.row[i], s.dx[i], s.dy[i], s.bias[i]].map(|v| v as i64);
-                assert_eq!(ints, [e.value(c0.x, c0.y) + e.bias, dx, dy, e.bias], "{p:?}");
-                let mut lanes = columns::<2>(s.row[i], s.dx[i]);
+                let mut lanes = columns::<2>(e.value(x0c, y0c) + e.bias, dx);
                 for j in 0..=b.3 - b.2 {
                     for k in 0..=b.1 - b.0 {
-                        let want = e.value(c0.x + k * ONE, c0.y + j * ONE) + e.bias;
+                        let want = e.value(x0c + k * ONE, y0c + j * ONE) + e.bias;
                         let got = lanes[k as usize / 4].to_array()[k as usize % 4];
                         assert_eq!(got as i64, want, "{p:?} {k} {j}");
                         assert_eq!(got, want as f32, "{p:?} {k} {j}");
                     }
                     for v in &mut lanes {
-                        *v += Vec4::splat(s.dy[i]);
+                        *v += Vec4::splat(dy as f32);
                     }
                 }
             }
