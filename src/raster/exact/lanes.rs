@@ -134,7 +134,7 @@ mod tests {
     /// The spans of `p` in a 2²¹-sample grid, with their weights' bits, by
     /// lanes (`None` if they refused) and by the scalar scan.
     #[allow(clippy::type_complexity)]
-    fn both(p: [I64Vec2; 3]) -> Option<(Vec<(Span, [u32; 3])>, Vec<(Span, [u32; 3])>)> {
+    fn both(p: [I64Vec2; 3]) -> Option<(Vec<(Span, [u32; 6])>, Vec<(Span, [u32; 6])>)> {
         let t = Setup::new(p)?;
         let b = sample_box(p, 1 << 21, 1 << 21)?;
         if b.1 - b.0 >= NARROW {
@@ -143,7 +143,12 @@ mod tests {
         let inv_area = t.inv_area();
         let w = (inv_area, t.dweights(inv_area));
         let (mut lanes, mut scalar) = (Vec::new(), Vec::new());
-        let bits = |s: &Span| s.bary.to_array().map(f32::to_bits);
+        // The weights' and their steps' bits.
+        let bits = |s: &Span| {
+            let [a, b, c] = s.bary.to_array().map(f32::to_bits);
+            let [d, e, f] = s.dbary.to_array().map(f32::to_bits);
+            [a, b, c, d, e, f]
+        };
         if !rows(&t, b, w, &mut |s| lanes.push((*s, bits(s)))) {
             assert!(lanes.is_empty(), "{p:?}");
             return None;
