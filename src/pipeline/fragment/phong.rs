@@ -92,9 +92,8 @@ impl PhongConst<'_> {
 pub struct Phong<'a, const DIFFUSE: bool, const SPECULAR: bool, const SMOOTH: bool, const GEOM: u8> {
     /// The object's constants.
     pub c: &'a PhongConst<'a>,
-    /// Their material and light, held by value: the sample loop reads
-    /// them for every sample.
-    pub k: LightingSimd,
+    /// Their material and light.
+    pub k: &'a LightingSimd,
     /// `N·L` and `R` of the face normal and the constant L: what a flat
     /// normal under a constant L needs, computed once per triangle.
     pub flat: Facing,
@@ -130,7 +129,7 @@ impl<'a, const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'a
     pub fn new(c: &'a PhongConst<'a>, normals: [Vec3A; 3], face: Vec3A, world: [Vec3A; 3]) -> Self {
         Phong {
             c,
-            k: c.k,
+            k: &c.k,
             // Read only for a flat normal (under a constant L).
             flat: match SMOOTH {
                 true => Facing {
@@ -270,7 +269,7 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> SampleShader
         } else {
             Facing::new(n, l)
         };
-        illuminate_facing::<D, S>(&self.k, facing, v, f_att)
+        illuminate_facing::<D, S>(self.k, facing, v, f_att)
     }
 
     fn count(&self, c: &mut Counters, n: u64) {
@@ -408,7 +407,7 @@ pub(super) mod tests {
         assert!((face - Vec3A::new(-0.4472136, 0.0, 0.8944272)).length() < 1e-6);
         let shader = |face| Phong::<true, true, true, { geometry::VIEW }> {
             c: &c,
-            k: c.k,
+            k: &c.k,
             flat: Facing::new(face, l),
             normals: [Vec3A::X, -Vec3A::X, Vec3A::Y],
             face,
