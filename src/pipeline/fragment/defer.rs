@@ -26,7 +26,7 @@ use glam::Vec3A;
 
 use super::{
     Counters, Lanes3, Phong, PhongConst, Projected, SampleShader, SpanCounts, geometry, lin, one_fragment,
-    quad,
+    phong, quad,
 };
 use crate::raster::Span;
 use crate::target::{Deferred, Target};
@@ -66,8 +66,7 @@ pub fn defer_one<const G: u8, const DEPTH: bool>(
     let e = match G {
         geometry::VIEW => {
             let num_p = lin(&c.world, q0);
-            let sum = q0.element_sum();
-            if sum > 0.0 { eye * sum - num_p } else { eye }
+            phong::to_eye(eye, q0.element_sum(), num_p)
         }
         _ => Vec3A::ZERO,
     };
@@ -124,12 +123,8 @@ pub fn resolve<const D: bool, const S: bool, const G: u8>(
                 unit.select(ok, Lanes3::from_vectors(f))
             }
         };
-        let col = quad::smooth_lanes::<D, S, G>(
-            c,
-            &c.k,
-            normal,
-            Lanes3::from_vectors([d[0].e, d[1].e, d[2].e, d[3].e]),
-        );
+        let col =
+            quad::smooth_lanes::<D, S, G>(c, normal, Lanes3::from_vectors([d[0].e, d[1].e, d[2].e, d[3].e]));
         for (j, d) in d.iter().enumerate().filter(|(j, _)| live >> j & 1 == 1) {
             t.color[d.at as usize] = col.lane(j);
             t.covered[d.at as usize] = true;

@@ -92,8 +92,6 @@ impl PhongConst<'_> {
 pub struct Phong<'a, const DIFFUSE: bool, const SPECULAR: bool, const SMOOTH: bool, const GEOM: u8> {
     /// The object's constants.
     pub c: &'a PhongConst<'a>,
-    /// Their material and light.
-    pub k: &'a LightingSimd,
     /// `N·L` and `R` of the face normal and the constant L: what a flat
     /// normal under a constant L needs, computed once per triangle.
     pub flat: Facing,
@@ -121,6 +119,16 @@ pub fn face_normal(p: &[Vec3A; 3]) -> Vec3A {
         .unwrap_or(Vec3A::Z)
 }
 
+/// The vector to the eye under `geometry::VIEW`, from the numerators:
+/// `e·Σq − Σqᵢpᵢ` (it points where `e − p` does, with no division by
+/// `Σq`), or `e` where `Σq ≤ 0`. One formula for the sample loop and the
+/// deferred writer, whose colours must agree bit for bit.
+#[must_use]
+#[inline(always)]
+pub(super) fn to_eye(eye: Vec3A, sum: f32, num_p: Vec3A) -> Vec3A {
+    if sum > 0.0 { eye * sum - num_p } else { eye }
+}
+
 impl<'a, const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'a, D, S, SMOOTH, G> {
     /// A triangle's shader under `c`: its corners' normals (unit or zero),
     /// face normal (see [`Phong::face`]) and positions.
@@ -129,7 +137,6 @@ impl<'a, const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'a
     pub fn new(c: &'a PhongConst<'a>, normals: [Vec3A; 3], face: Vec3A, world: [Vec3A; 3]) -> Self {
         Phong {
             c,
-            k: &c.k,
             // Read only for a flat normal (under a constant L).
             flat: match SMOOTH {
                 true => Facing {
@@ -251,8 +258,7 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> SampleShader
         let v = if self.v_per_sample() {
             // `VIEW` has an eye point (`view_dir` is `None`).
             let to_eye = match G {
-                geometry::VIEW if sum > 0.0 => self.c.eye_pos * sum - num_p,
-                geometry::VIEW => self.c.eye_pos,
+                geometry::VIEW => to_eye(self.c.eye_pos, sum, num_p),
                 _ => self.c.view_dir.unwrap_or(self.c.eye_pos - p),
             };
             unit(to_eye).unwrap_or(n)
@@ -269,7 +275,7 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> SampleShader
         } else {
             Facing::new(n, l)
         };
-        illuminate_facing::<D, S>(self.k, facing, v, f_att)
+        illuminate_facing::<D, S>(&self.c.k, facing, v, f_att)
     }
 
     fn count(&self, c: &mut Counters, n: u64) {
@@ -407,7 +413,6 @@ pub(super) mod tests {
         assert!((face - Vec3A::new(-0.4472136, 0.0, 0.8944272)).length() < 1e-6);
         let shader = |face| Phong::<true, true, true, { geometry::VIEW }> {
             c: &c,
-            k: &c.k,
             flat: Facing::new(face, l),
             normals: [Vec3A::X, -Vec3A::X, Vec3A::Y],
             face,

@@ -325,7 +325,7 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'_, D,
                 geometry::VIEW => self.to_eye(d, s, k, sum),
                 _ => Lanes3::splat(Vec3A::ZERO),
             };
-            return smooth_lanes::<D, S, G>(self.c, self.k, n, to_eye);
+            return smooth_lanes::<D, S, G>(self.c, n, to_eye);
         }
         let v = match G {
             geometry::VIEW => {
@@ -335,7 +335,7 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'_, D,
             _ => Lanes3::splat(self.c.v),
         };
         let (ndl, r) = (Vec4::splat(self.flat.ndl), Lanes3::splat(self.flat.r));
-        illuminate::<D, S>(self.k, ndl, r, v, self.c.f_att)
+        illuminate::<D, S>(&self.c.k, ndl, r, v, self.c.f_att)
     }
 
     /// `e·Σq − Σqᵢpᵢ` in lanes, or `e` where `Σq ≤ 0` (as the scalar path).
@@ -355,7 +355,6 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'_, D,
 #[inline(always)]
 pub(super) fn smooth_lanes<const D: bool, const S: bool, const G: u8>(
     c: &PhongConst,
-    k: &LightingSimd,
     n: Lanes3,
     to_eye: Lanes3,
 ) -> Lanes3 {
@@ -369,7 +368,7 @@ pub(super) fn smooth_lanes<const D: bool, const S: bool, const G: u8>(
     let l = Lanes3::splat(c.l);
     let ndl = n.dot(l);
     let r = n.scale(Vec4::splat(2.0) * ndl) - l;
-    illuminate::<D, S>(k, ndl, r, v, c.f_att)
+    illuminate::<D, S>(&c.k, ndl, r, v, c.f_att)
 }
 
 #[cfg(test)]

@@ -55,13 +55,13 @@ fn rows_in<const G: usize>(
     (inv_area, dbary): (f64, Vec3A),
     span: &mut impl FnMut(&Span),
 ) -> bool {
+    if !exact(t) {
+        return false;
+    }
     let edges = &t.edges;
     let (dx, dy) = (edges.map(|e| e.ax * ONE), edges.map(|e| e.by * ONE));
     let n = x_hi - x_lo;
     let (x0c, y0c) = (x_lo * ONE + HALF, y_lo * ONE + HALF);
-    if !exact(t) {
-        return false;
-    }
     let mut row = edges.map(|e| e.value(x0c, y0c) + e.bias);
     let mut lanes: [[Vec4; G]; 3] = [0, 1, 2].map(|i| columns(row[i], dx[i]));
     let step: [Vec4; 3] = dy.map(|d| Vec4::splat(d as f32));
