@@ -10,8 +10,11 @@
 //! separately), for comparisons with other renderers.
 
 pub mod report;
+mod savings;
 mod single;
 
+pub use savings::{SAVINGS_SIZE, Saving};
+use savings::{plan_savings, saving_opts};
 pub use single::{Single, run_single};
 
 use std::io::{IsTerminal, Write};
@@ -21,7 +24,6 @@ use crate::cells::blit::Blit;
 use crate::error::Error;
 use crate::mesh::Mesh;
 use crate::pipeline::{RenderOptions, Renderer};
-use crate::plan::Force;
 use crate::raster::RasterMode;
 use crate::reference::{self, CellError};
 use crate::scene::{Camera, Material, Object, Scene};
@@ -127,19 +129,6 @@ pub struct Row {
     /// No other setting of this scene is both faster and closer (by glyph
     /// mismatch, then luma error).
     pub pareto: bool,
-}
-
-/// What a skipped effect would cost if computed anyway.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct Saving {
-    /// Scene name.
-    pub scene: String,
-    /// The effect forced on.
-    pub effect: String,
-    /// Median ms per frame as planned.
-    pub planned_ms: f64,
-    /// Median ms per frame with the effect forced on.
-    pub forced_ms: f64,
 }
 
 /// The whole grid.
@@ -318,113 +307,6 @@ pub fn run_grid(
         rows,
         savings,
     })
-}
-
-/// The grid the plan savings are measured on: the interactive mode's
-/// 200×60 half blocks, where per-sample work dominates.
-pub const SAVINGS_SIZE: (u32, u32) = (200, 60);
-
-fn saving_opts(base: &RenderOptions) -> RenderOptions {
-    RenderOptions {
-        blit: Blit::Half,
-        ..base.clone()
-    }
-}
-
-/// Median ms per frame of two settings, rendered at the same animation
-/// times in alternating order, so drift in the machine's speed and the
-/// scene's own variation hit both alike.
-fn time_pair(
-    s: &BenchScene,
-    a: &RenderOptions,
-    b: &RenderOptions,
-    size: (u32, u32),
-    effort: &Effort,
-) -> Result<(f64, f64), Error> {
-    let mut ra = Renderer::new(size.0, size.1, a)?;
-    let mut rb = Renderer::new(size.0, size.1, b)?;
-    for i in 0..effort.warmup {
-        ra.render(&s.scene, &s.meshes, i as f32 / FPS, a)?;
-        rb.render(&s.scene, &s.meshes, i as f32 / FPS, b)?;
-    }
-    let (mut ta, mut tb) = (Vec::new(), Vec::new());
-    // Both at the same animation times, in alternating order.
-    for i in 0..effort.frames {
-        let t = i as f32 / FPS;
-        for first in [i % 2 == 0, i % 2 != 0] {
-            let (r, o, v) = if first {
-                (&mut ra, a, &mut ta)
-            } else {
-                (&mut rb, b, &mut tb)
-            };
-            let t0 = Instant::now();
-            r.render(&s.scene, &s.meshes, t, o)?;
-            v.push(t0.elapsed().as_secs_f64() * 1e3);
-        }
-    }
-    Ok((median(ta), median(tb)))
-}
-
-/// Time the scene's own setting as planned and with each skippable effect
-/// forced on.
-fn plan_savings(
-    s: &BenchScene,
-    base: &RenderOptions,
-    size: (u32, u32),
-    effort: &Effort,
-) -> Result<Vec<Saving>, Error> {
-    let forces = [
-        (
-            "depth test",
-            Force {
-                depth_test: true,
-                ..Force::default()
-            },
-        ),
-        (
-            "per-sample L and V",
-            Force {
-                per_sample_geometry: true,
-                ..Force::default()
-            },
-        ),
-        (
-            "attenuation",
-            Force {
-                attenuation: true,
-                ..Force::default()
-            },
-        ),
-        (
-            "zero-coefficient terms",
-            Force {
-                zero_terms: true,
-                ..Force::default()
-            },
-        ),
-    ];
-    let meshes = &s.meshes;
-    let mut out = Vec::new();
-    for (name, force) in forces {
-        let opts = RenderOptions {
-            force,
-            ..base.clone()
-        };
-        // Only effects the plan actually skips for this scene.
-        let skipped = crate::plan::Plan::new(&s.scene, meshes, base.shading, base.terms, Force::default());
-        let forced_plan = crate::plan::Plan::new(&s.scene, meshes, base.shading, base.terms, force);
-        if skipped == forced_plan {
-            continue;
-        }
-        let (planned_ms, forced_ms) = time_pair(s, base, &opts, size, effort)?;
-        out.push(Saving {
-            scene: s.name.clone(),
-            effect: name.into(),
-            planned_ms,
-            forced_ms,
-        });
-    }
-    Ok(out)
 }
 
 /// Mark, per scene, the settings no other setting beats on both time and

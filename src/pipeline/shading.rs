@@ -8,20 +8,23 @@
 //! its edges. Cost: a per-triangle setup; the per-sample work is the
 //! shader's.
 
-use glam::{I64Vec2, Mat3, Mat4, Vec3, Vec3A, Vec4};
+mod context;
+mod space;
 
+pub(super) use context::{Drawn, Found, TriContext};
+pub(super) use space::PhongSpace;
+
+use glam::{I64Vec2, Vec3, Vec3A};
+
+use super::Renderer;
 use super::fragment::{
     Counters, Flat, Gouraud, Phong, PhongConst, Projected, SampleShader, defer, face_normal, geometry,
     write_one, write_spans,
 };
-use super::{RenderOptions, Renderer};
-use crate::camera::{Eye, View};
-use crate::clip::ClipVertex;
 use crate::mesh::Mesh;
 use crate::plan::Plan;
 use crate::raster::Span;
-use crate::scene::{LightKind, Scene};
-use crate::shade::{Lighting, LightingSimd, Shading, illuminate_dyn};
+use crate::shade::Shading;
 
 /// `$go!(DIFFUSE, SPECULAR, SMOOTH)` for the plan's terms and whether
 /// normals are interpolated: the seven Phong variants (with neither term
@@ -308,229 +311,4 @@ struct Corners {
     normals: [Vec3; 3],
     face: Vec3,
     world: [Vec3; 3],
-}
-
-/// The per-object constants of Phong shading in one coordinate frame:
-/// world space (clipped triangles), or the object's rigid frame `q =
-/// Rᵀ(p − t)`, which undoes the object's rotation R and translation t but
-/// keeps its uniform scale s. Dot products and distances are the same in
-/// both (a rigid motion preserves them), so both give the same colours up
-/// to rounding; in the rigid frame a corner is `s·p` and its normal
-/// `sign(s)·n` straight from the mesh — no matrix per corner, which on a
-/// dense mesh is most of the cost of a triangle that reaches shading.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct PhongSpace {
-    /// The uniform scale s (1 in world space).
-    pub(super) scale: f32,
-    /// sign(s): normals transform by the inverse transpose, R/s.
-    pub(super) normal_sign: f32,
-    light_pos: Vec3,
-    eye_pos: Vec3,
-    /// Constant L and V (the per-sample flags override them).
-    l: Vec3,
-    v: Vec3,
-    light_dir: Option<Vec3>,
-    view_dir: Option<Vec3>,
-    f_att: f32,
-}
-
-impl PhongSpace {
-    /// The corners of mesh triangle `tri` in this frame: `s·p` (an
-    /// object's rigid frame keeps its uniform scale).
-    #[inline(always)]
-    pub(super) fn world_of(&self, mesh: &Mesh, tri: [u32; 3]) -> [Vec3A; 3] {
-        tri.map(|i| Vec3A::from(mesh.positions()[i as usize] * self.scale))
-    }
-
-    /// The constants in world space.
-    pub(super) fn world(scene: &Scene, view: &View, lighting: &Lighting) -> Self {
-        let light = &scene.light;
-        let light_dir = match light.kind {
-            LightKind::Directional => Some(-Vec3::from(light.direction)),
-            LightKind::Point => None,
-        };
-        let f_att = match light.kind {
-            LightKind::Directional => 1.0,
-            LightKind::Point => lighting.attenuation_at(0.0),
-        };
-        let (eye_pos, view_dir) = match view.eye {
-            Eye::At(e) => (e, None),
-            Eye::Along(d) => (Vec3::ZERO, Some(-d)),
-        };
-        PhongSpace {
-            scale: 1.0,
-            normal_sign: 1.0,
-            light_pos: Vec3::from(light.position),
-            eye_pos,
-            l: light_dir.map_or(Vec3::Z, Vec3::normalize_or_zero),
-            v: view_dir.unwrap_or(Vec3::Z),
-            light_dir,
-            view_dir,
-            f_att,
-        }
-    }
-
-    /// What the Phong shaders of an object lit in this frame read.
-    pub(super) fn constants<'a>(&self, lighting: &'a Lighting, plan: &Plan) -> PhongConst<'a> {
-        PhongConst {
-            lighting,
-            k: LightingSimd::from(lighting),
-            light_pos: self.light_pos.into(),
-            eye_pos: self.eye_pos.into(),
-            l: self.l.into(),
-            v: self.v.into(),
-            light_dir: self.light_dir.map(Vec3A::from),
-            view_dir: self.view_dir.map(Vec3A::from),
-            f_att: self.f_att,
-            per_sample_l: plan.per_sample_light_dir,
-            per_sample_v: plan.per_sample_view_dir,
-            per_sample_att: plan.attenuation,
-        }
-    }
-
-    /// The constants in the rigid frame of an object with this model
-    /// matrix, or `None` unless the model is a similarity (rotation,
-    /// uniform scale, translation — all a scene can express), where
-    /// lighting in that frame would not equal lighting in world space.
-    pub(super) fn object(world: &PhongSpace, model: Mat4) -> Option<Self> {
-        let lin = Mat3::from_mat4(model);
-        let det = lin.determinant();
-        if !(det.is_finite() && det != 0.0) {
-            return None;
-        }
-        let s = det.cbrt();
-        let r = lin * (1.0 / s);
-        let off = (r.transpose() * r - Mat3::IDENTITY).to_cols_array();
-        if !off.iter().all(|e| e.abs() < 1e-4) {
-            return None;
-        }
-        let (rt, t) = (r.transpose(), model.w_axis.truncate());
-        let point = |p: Vec3| rt * (p - t);
-        let (light_dir, view_dir) = (world.light_dir.map(|d| rt * d), world.view_dir.map(|d| rt * d));
-        // Constant L and V normalised after rotating, exactly as a forced
-        // per-sample L or V is, so forcing changes no pixel.
-        let unit = |d: Option<Vec3>, or: Vec3| d.map_or(or, Vec3::normalize_or_zero);
-        Some(PhongSpace {
-            scale: s,
-            normal_sign: s.signum(),
-            light_pos: point(world.light_pos),
-            eye_pos: point(world.eye_pos),
-            l: unit(light_dir, rt * world.l),
-            v: unit(view_dir, rt * world.v),
-            light_dir,
-            view_dir,
-            f_att: world.f_att,
-        })
-    }
-}
-
-/// A triangle ready to shade: corners, their projections (and snapped
-/// positions when no clipping happened), face normal, flat colour.
-#[derive(Clone, Copy)]
-pub(super) struct Drawn {
-    pub(super) c: [ClipVertex; 3],
-    pub(super) proj: [Projected; 3],
-    pub(super) fixed: Option<[I64Vec2; 3]>,
-    /// What the triangle loop already rasterized.
-    pub(super) found: Found,
-    pub(super) face: Vec3,
-    pub(super) flat: Vec3,
-}
-
-/// What the triangle loop has already rasterized of a triangle it hands
-/// on to be shaded.
-#[derive(Clone, Copy, Debug)]
-pub(super) enum Found {
-    /// Nothing yet: rasterize it.
-    Nothing,
-    /// Its only covered sample.
-    One(Span),
-    /// Its spans, in the renderer's span buffer.
-    Spans,
-}
-
-/// Per-object constants shared by its triangles.
-pub(super) struct TriContext<'a> {
-    pub(super) scene: &'a Scene,
-    pub(super) view: &'a View,
-    pub(super) plan: &'a Plan,
-    pub(super) lighting: &'a Lighting,
-    pub(super) opts: &'a RenderOptions,
-    pub(super) mesh: &'a Mesh,
-    pub(super) model: Mat4,
-    /// Object → clip space.
-    pub(super) vp: Mat4,
-    pub(super) nmat: Mat3,
-    /// Phong constants in world space.
-    pub(super) world: PhongSpace,
-    /// Phong constants in the object's rigid frame, when it has one.
-    pub(super) object: Option<PhongSpace>,
-    /// What the shaders read of `world`, built once per object.
-    pub(super) world_const: PhongConst<'a>,
-    /// What they read of `object`.
-    pub(super) object_const: Option<PhongConst<'a>>,
-    /// How an unclipped triangle is drawn in the object's frame, when it
-    /// is (Phong shading, an object frame, no overlay).
-    pub(super) draw: Option<PhongDraw>,
-    /// How the object's one-sample triangles are deferred, when they are.
-    pub(super) defer: Option<Deferral>,
-}
-
-impl<'a> TriContext<'a> {
-    /// The object's [`PhongDraw`] with the frame and constants it draws
-    /// in, when it has one.
-    #[inline(always)]
-    pub(super) fn object_draw(&self) -> Option<(PhongDraw, &PhongSpace, &PhongConst<'a>)> {
-        Some((self.draw?, self.object.as_ref()?, self.object_const.as_ref()?))
-    }
-
-    /// The object-space normal of mesh vertex `i`: zero where the mesh is
-    /// not smooth or has none.
-    #[inline]
-    pub(super) fn mesh_normal(&self, i: u32) -> Vec3 {
-        match self.mesh.smooth {
-            true => self.mesh.normals.get(i as usize).copied().unwrap_or(Vec3::ZERO),
-            false => Vec3::ZERO,
-        }
-    }
-
-    /// The world-space unit normal of mesh vertex `i` (zero where the mesh
-    /// has none, or the model is singular), computed when a corner needs it.
-    #[inline]
-    pub(super) fn normal(&self, i: u32) -> Vec3 {
-        let n = self.mesh_normal(i);
-        if n == Vec3::ZERO {
-            return Vec3::ZERO;
-        }
-        (self.nmat * n).try_normalize().unwrap_or(Vec3::ZERO)
-    }
-
-    /// The clip-space corners of mesh triangle `tri`.
-    pub(super) fn clips(&self, tri: [u32; 3]) -> [Vec4; 3] {
-        tri.map(|i| super::vertex::clip_of(&self.vp, self.mesh.positions()[i as usize]))
-    }
-
-    /// The model evaluated at one point with normal `n` (flat, Gouraud).
-    pub(super) fn light_at(&self, p: Vec3, n: Vec3) -> Vec3 {
-        // The world-space constants Phong uses, evaluated at `p` where the
-        // light or the eye is a point.
-        let w = &self.world;
-        let (l, f_att) = match self.scene.light.kind {
-            LightKind::Directional => (w.l, w.f_att),
-            LightKind::Point => {
-                let d = w.light_pos - p;
-                let f = if self.plan.attenuation {
-                    self.lighting.attenuation_at(d.length())
-                } else {
-                    w.f_att
-                };
-                (d.try_normalize().unwrap_or(n), f)
-            }
-        };
-        let v = match self.view.eye {
-            Eye::At(e) => (e - p).try_normalize().unwrap_or(n),
-            Eye::Along(_) => w.v,
-        };
-        illuminate_dyn(self.lighting, self.plan.terms, n, l, v, f_att)
-    }
 }

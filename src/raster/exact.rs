@@ -33,7 +33,10 @@ use glam::{I64Vec2, Vec2, Vec3A};
 
 use super::Span;
 
+mod edge;
 mod lanes;
+
+use edge::Setup;
 
 /// Fractional bits of the fixed-point vertex coordinates.
 pub const SUBPIXEL_BITS: u32 = 8;
@@ -65,53 +68,6 @@ pub fn to_fixed(c: f32) -> i64 {
     // without its libm call on targets lacking SSE4.1.
     let t = f64::from(c) * ONE as f64;
     (t + 0.5f64.copysign(t)) as i64
-}
-
-#[derive(Clone, Copy, Debug)]
-struct Edge {
-    /// `E(x, y) = ax·x + by·y + c` in fixed-point units.
-    ax: i64,
-    by: i64,
-    c: i64,
-    /// 0 on top and left edges (a sample exactly on them is inside), −1
-    /// elsewhere (the sample must be strictly inside).
-    bias: i64,
-}
-
-impl Edge {
-    fn new(a: I64Vec2, b: I64Vec2) -> Self {
-        let d = b - a;
-        let top_left = d.y < 0 || (d.y == 0 && d.x > 0);
-        Edge {
-            ax: -d.y,
-            by: d.x,
-            c: d.y * a.x - d.x * a.y,
-            bias: if top_left { 0 } else { -1 },
-        }
-    }
-
-    /// Sample columns `lo..=hi` of row centre `yc` where this edge admits
-    /// the sample; `None` when it admits none.
-    fn columns(&self, yc: i64) -> Option<(i64, i64)> {
-        // E(i) = ax·256·i + k, with the sample centre at 256·i + 128.
-        let k = self.ax * HALF + self.by * yc + self.c + self.bias;
-        let step = self.ax * ONE;
-        match step.signum() {
-            0 => (k >= 0).then_some((i64::MIN, i64::MAX)),
-            // i ≥ −k / step, rounded up.
-            1 => Some((ceil_div(-k, step), i64::MAX)),
-            // i ≤ k / −step, rounded down.
-            _ => Some((i64::MIN, k.div_euclid(-step))),
-        }
-    }
-
-    fn value(&self, xc: i64, yc: i64) -> i64 {
-        self.ax * xc + self.by * yc + self.c
-    }
-}
-
-fn ceil_div(a: i64, b: i64) -> i64 {
-    -((-a).div_euclid(b))
 }
 
 /// Rasterize one triangle into `width × height` samples, calling `span`
@@ -194,88 +150,6 @@ fn sample_box(p: [I64Vec2; 3], width: u32, height: u32) -> Option<SampleBox> {
     let y_lo = (-((HALF - min.y) >> SUBPIXEL_BITS)).max(0);
     let y_hi = ((max.y - HALF) >> SUBPIXEL_BITS).min(i64::from(height) - 1);
     (x_lo <= x_hi && y_lo <= y_hi).then_some((x_lo, x_hi, y_lo, y_hi))
-}
-
-/// A triangle set up for edge tests: counter-clockwise (in y-down sample
-/// space) edge functions, and the map back to the caller's vertex order.
-struct Setup {
-    /// Edge k is opposite vertex k, so `E_k / area` is vertex k's weight.
-    edges: [Edge; 3],
-    /// `order[k]` = the caller's index of internal vertex k.
-    order: [usize; 3],
-    /// Twice the area, in fixed-point units squared (> 0).
-    area: i64,
-}
-
-impl Setup {
-    /// `None` for a zero-area triangle; either winding is accepted.
-    #[inline]
-    fn new(mut p: [I64Vec2; 3]) -> Option<Setup> {
-        let mut order = [0usize, 1, 2];
-        let mut area = cross(p[1] - p[0], p[2] - p[0]);
-        if area == 0 {
-            return None;
-        }
-        if area < 0 {
-            p.swap(1, 2);
-            order.swap(1, 2);
-            area = -area;
-        }
-        Some(Setup {
-            edges: [
-                Edge::new(p[1], p[2]),
-                Edge::new(p[2], p[0]),
-                Edge::new(p[0], p[1]),
-            ],
-            order,
-            area,
-        })
-    }
-
-    /// `1 / area`, computed only once a sample is known to be covered
-    /// (a division most rejected triangles never pay for).
-    #[inline]
-    fn inv_area(&self) -> f64 {
-        1.0 / self.area as f64
-    }
-
-    /// The caller's vertex weights at sample centre (xc, yc).
-    #[inline]
-    fn weights(&self, xc: i64, yc: i64, inv_area: f64) -> Vec3A {
-        let w = self.edges.map(|e| (e.value(xc, yc) as f64 * inv_area) as f32);
-        self.in_caller_order(w)
-    }
-
-    /// Their change per column.
-    #[inline]
-    fn dweights(&self, inv_area: f64) -> Vec3A {
-        let d = self.edges.map(|e| (e.ax as f64 * ONE as f64 * inv_area) as f32);
-        self.in_caller_order(d)
-    }
-
-    /// The span of `len` samples from column `x0` of row `y` whose first
-    /// sample has edge values `e` (bias included, as the scans step them),
-    /// weighed as [`Setup::weights`] would weigh that sample.
-    #[inline(always)]
-    fn span_from(&self, e: [i64; 3], (y, x0, len): (i64, i64, i64), (inv_area, dbary): (f64, Vec3A)) -> Span {
-        let w = [0, 1, 2].map(|i| ((e[i] - self.edges[i].bias) as f64 * inv_area) as f32);
-        Span {
-            y: y as u32,
-            x0: x0 as u32,
-            len: len as u32,
-            bary: self.in_caller_order(w),
-            dbary,
-        }
-    }
-
-    /// Internal vertex order → the caller's, built in registers.
-    #[inline]
-    fn in_caller_order(&self, w: [f32; 3]) -> Vec3A {
-        match self.order {
-            [0, 1, 2] => Vec3A::new(w[0], w[1], w[2]),
-            _ => Vec3A::new(w[0], w[2], w[1]),
-        }
-    }
 }
 
 /// Whether any sample centre of the grid is covered or may be (see
