@@ -1,12 +1,13 @@
 //! What the shading stage is handed: an object's context, and each
 //! triangle with what the triangle loop already found of it.
 //!
-//! Input: an object of the scene, its mesh and matrices, set up once per
-//! object by the pipeline ([`TriContext`]), and a projected triangle
-//! ([`Drawn`], [`Found`]). Output: nothing computed here but the helpers
-//! the general path evaluates per corner (a normal, a clip position, the
-//! lighting at a point). Cost: per object, the constants; per corner, a
-//! matrix product where the general path needs one.
+//! Input: an object of the scene, its mesh, matrices and Phong constants,
+//! gathered once per object by the pipeline ([`TriContext`]), and a
+//! projected triangle ([`Drawn`], [`Found`]). Output: nothing computed
+//! here but the helpers the shading paths call per corner — a mesh
+//! normal (both paths), a world-space normal or clip position (one matrix
+//! product each, the general path), the model evaluated at a point (flat
+//! and Gouraud: its normalisations, attenuation and terms).
 
 use glam::{I64Vec2, Mat3, Mat4, Vec3, Vec4};
 

@@ -29,14 +29,14 @@ pub(in crate::pipeline) struct PhongSpace {
     pub(in crate::pipeline) scale: f32,
     /// sign(s): normals transform by the inverse transpose, R/s.
     pub(in crate::pipeline) normal_sign: f32,
-    pub(in crate::pipeline) light_pos: Vec3,
-    pub(in crate::pipeline) eye_pos: Vec3,
+    pub(super) light_pos: Vec3,
+    pub(super) eye_pos: Vec3,
     /// Constant L and V (the per-sample flags override them).
-    pub(in crate::pipeline) l: Vec3,
-    pub(in crate::pipeline) v: Vec3,
+    pub(super) l: Vec3,
+    pub(super) v: Vec3,
     light_dir: Option<Vec3>,
     view_dir: Option<Vec3>,
-    pub(in crate::pipeline) f_att: f32,
+    pub(super) f_att: f32,
 }
 
 impl PhongSpace {

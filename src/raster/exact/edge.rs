@@ -5,9 +5,13 @@
 //! its top-left bias, twice the area, and the map back to the caller's
 //! vertex order — from which the row scans find spans and weigh their
 //! samples. Cost: a cross product, three edges (two multiplies each) and a
-//! comparison per triangle; `1/area` (one `f64` division) only once a
-//! sample is known to be covered. Exact: every value is an `i64` integer
-//! with no overflow in the rasterizer's coordinate range.
+//! comparison per triangle; `1/area`, one `f64` division, when its weights
+//! are first needed (at once for a box of several candidates, only once
+//! the sample is found covered for a box of one); for the wide boxes'
+//! rows, one integer division per edge and row ([`Edge::columns`]).
+//! Exact: edge values and the area are `i64` integers, with no overflow
+//! in the rasterizer's coordinate range; a sample's weights are those
+//! integers times `1/area` in `f64`, rounded once to `f32`.
 
 use glam::{I64Vec2, Vec3A};
 
@@ -97,8 +101,9 @@ impl Setup {
         })
     }
 
-    /// `1 / area`, computed only once a sample is known to be covered
-    /// (a division most rejected triangles never pay for).
+    /// `1 / area`, computed where the weights are first needed: a box of
+    /// one candidate asks for it only once its sample is covered (a
+    /// division most of those triangles never pay for).
     #[inline]
     pub(super) fn inv_area(&self) -> f64 {
         1.0 / self.area as f64
