@@ -13,8 +13,8 @@ pub mod report;
 mod savings;
 mod single;
 
+use savings::plan_savings;
 pub use savings::{SAVINGS_SIZE, Saving};
-use savings::{plan_savings, saving_opts};
 pub use single::{Single, run_single};
 
 use std::io::{IsTerminal, Write};
@@ -287,15 +287,10 @@ pub fn run_grid(
                 pareto: false,
             });
         }
-        savings.extend(plan_savings(s, &saving_opts(base), SAVINGS_SIZE, effort)?);
+        savings.extend(plan_savings(s, base, effort)?);
     }
     if scenes.len() > 1 {
-        savings.extend(plan_savings(
-            &plan_scene()?,
-            &saving_opts(base),
-            SAVINGS_SIZE,
-            effort,
-        )?);
+        savings.extend(plan_savings(&plan_scene()?, base, effort)?);
     }
     if progress {
         eprint!("\r\x1b[K");

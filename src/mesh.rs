@@ -8,11 +8,12 @@
 
 pub mod builtin;
 pub mod cluster;
+pub mod lanes;
 pub mod obj;
 
 use glam::Vec3;
 
-use crate::pipeline::vertex::PositionLanes;
+use lanes::PositionLanes;
 
 /// The most triangles one mesh may have (bounded memory; see `builtin`).
 pub const MAX_TRIANGLES: usize = 1 << 23;

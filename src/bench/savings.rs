@@ -33,13 +33,6 @@ pub struct Saving {
 /// 200×60 half blocks, where per-sample work dominates.
 pub const SAVINGS_SIZE: (u32, u32) = (200, 60);
 
-pub(super) fn saving_opts(base: &RenderOptions) -> RenderOptions {
-    RenderOptions {
-        blit: Blit::Half,
-        ..base.clone()
-    }
-}
-
 /// Median ms per frame of two settings, rendered at the same animation
 /// times in alternating order, so drift in the machine's speed and the
 /// scene's own variation hit both alike.
@@ -74,14 +67,17 @@ fn time_pair(
     Ok((median(ta), median(tb)))
 }
 
-/// Time the scene's own setting as planned and with each skippable effect
-/// forced on.
+/// Time the scene under `base` as planned and with each skippable effect
+/// forced on, on [`SAVINGS_SIZE`] in half blocks.
 pub(super) fn plan_savings(
     s: &BenchScene,
     base: &RenderOptions,
-    size: (u32, u32),
     effort: &Effort,
 ) -> Result<Vec<Saving>, Error> {
+    let base = &RenderOptions {
+        blit: Blit::Half,
+        ..base.clone()
+    };
     let forces = [
         (
             "depth test",
@@ -112,20 +108,19 @@ pub(super) fn plan_savings(
             },
         ),
     ];
-    let meshes = &s.meshes;
+    let plan = |force| crate::plan::Plan::new(&s.scene, &s.meshes, base.shading, base.terms, force);
+    let planned = plan(Force::default());
     let mut out = Vec::new();
     for (name, force) in forces {
+        // Only effects the plan actually skips for this scene.
+        if plan(force) == planned {
+            continue;
+        }
         let opts = RenderOptions {
             force,
             ..base.clone()
         };
-        // Only effects the plan actually skips for this scene.
-        let skipped = crate::plan::Plan::new(&s.scene, meshes, base.shading, base.terms, Force::default());
-        let forced_plan = crate::plan::Plan::new(&s.scene, meshes, base.shading, base.terms, force);
-        if skipped == forced_plan {
-            continue;
-        }
-        let (planned_ms, forced_ms) = time_pair(s, base, &opts, size, effort)?;
+        let (planned_ms, forced_ms) = time_pair(s, base, &opts, SAVINGS_SIZE, effort)?;
         out.push(Saving {
             scene: s.name.clone(),
             effect: name.into(),

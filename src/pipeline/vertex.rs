@@ -27,6 +27,7 @@ use glam::{I64Vec2, Mat4, Vec2, Vec3, Vec4};
 
 use super::fragment::Projected;
 use crate::clip::{self, GUARD};
+use crate::mesh::lanes::PositionLanes;
 #[cfg(test)]
 use crate::raster::exact;
 
@@ -145,47 +146,6 @@ pub const TRIAGE_RANGE: f32 = 4_194_304.0;
 /// integer, which the sum's low mantissa bits then hold.
 pub const ROUND_MAGIC: f32 = 12_582_912.0;
 
-/// Object-space positions four at a time, structure of arrays (x, y and z
-/// of four vertices, a `Vec4` each; the last four padded with copies of
-/// their first): built once per mesh, so that the vertex stage loads a
-/// coordinate of four vertices in one instruction rather than gathering
-/// it from four (12 bytes more per vertex in the mesh).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct PositionLanes {
-    quads: Vec<[Vec4; 3]>,
-    len: usize,
-}
-
-impl PositionLanes {
-    /// The lanes of `positions`.
-    #[must_use]
-    pub fn new(positions: &[Vec3]) -> Self {
-        let quads = positions
-            .chunks(4)
-            .map(|c| {
-                let p: [Vec3; 4] = std::array::from_fn(|k| c.get(k).copied().unwrap_or(c[0]));
-                [0, 1, 2].map(|a| Vec4::new(p[0][a], p[1][a], p[2][a], p[3][a]))
-            })
-            .collect();
-        PositionLanes {
-            quads,
-            len: positions.len(),
-        }
-    }
-
-    /// How many positions.
-    #[must_use]
-    pub fn len(&self) -> usize {
-        self.len
-    }
-
-    /// Whether there are none.
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.len == 0
-    }
-}
-
 /// Transform, classify, project and snap `positions` for a `w × h` sample
 /// grid into `snapped`, `proj` and `xy` (resized to match, `xy` to a power
 /// of two; `xy` holds the fixed-point position as `f32`, NaN where the
@@ -211,7 +171,7 @@ pub fn transform(
     let mut any = 0u8;
     let (body, tail) = (n / 4 * 4, n % 4);
     let xy4 = xy.xy[..body].chunks_exact_mut(4);
-    let quads = &positions.quads;
+    let quads = positions.quads();
     let lanes = quads[..body / 4].iter().zip(
         snapped[..body]
             .chunks_exact_mut(4)
