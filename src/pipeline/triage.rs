@@ -4,15 +4,21 @@
 //! Input: the frame's triage positions ([`Lanes`]: the vertex stage's
 //! fixed-point positions as `f32`, NaN outside the clip volume or beyond
 //! 2²²) and a run of mesh triangles. Output ([`Triaged`]): how many are
-//! certainly culled, how many are certainly visible with no sample centre
-//! in their bounding box, and a bit mask per four of the rest, which the
-//! caller takes in order through the exact per-triangle tests.
+//! certainly culled, how many are certainly visible and cover no sample
+//! centre (none in their bounding box, or one which they miss), and a bit
+//! mask per four of the rest, which the caller takes in order through the
+//! exact per-triangle tests.
 //!
 //! On a dense mesh at terminal sizes most triangles stop here: a sphere of
 //! 40,000 triangles at 160×96 samples covers 2,700 samples, so nine in ten
 //! triangles that reach this stage are culled or cover nothing. Four
 //! triangles share one set of SIMD lanes (glam's `Vec4`): their corners are
 //! gathered, and the facing test and the box test run once for all four.
+//! Where a visible lane's box holds exactly one sample centre — most of
+//! those that reach a sample at all — the fill's own test of that centre
+//! (its three edges and the top-left rule) runs in the lanes too: a
+//! triangle missing it is settled here, as the exact path would settle it
+//! after a second facing test, an `i64` box and an edge setup.
 //!
 //! Exactness. The positions are integers under 2²² in magnitude, so edge
 //! vectors and `(c − 128)/256` are exact in `f32`, and so is the box
@@ -22,15 +28,19 @@
 //! difference. So a positive computed area means a positive exact one,
 //! a negative one a negative one; zero (the products rounded to the same
 //! float) decides nothing, and the triangle is passed on. A NaN corner
-//! makes the area NaN, which passes such a triangle on too. Triage thus
-//! decides nothing the exact tests (`cull::visible_fixed`,
-//! `exact::any_candidate`) would decide differently: it only decides less.
-//! Cost: about 35 instructions per triangle (callgrind, the sphere at
-//! 160×96; a corner's `[x, y]` is one 8-byte load, two of them a vector
-//! split into its even and odd lanes, 3.4 a triangle fewer than
-//! gathering x and y apart), against 50 (culled) to 100 (visible) for
-//! the exact tests one triangle at a time; the passed-on ones pay both,
-//! which is why only clusters of tiny triangles are triaged ([`Tiny`]).
+//! makes the area NaN, which passes such a triangle on too. The test of
+//! the one centre runs only on boxes at most [`SMALL`] wide and tall,
+//! where every edge value is an integer under 2²², and so exact. Triage
+//! thus decides nothing the exact tests (`cull::visible_fixed`,
+//! `exact::candidates`) would decide differently: it only decides less.
+//! Cost (callgrind, the torus at 160×96): about 37 instructions per
+//! triangle (a corner's `[x, y]` is one 8-byte load, two of them a vector
+//! split into its even and odd lanes, 3.4 a triangle fewer than gathering
+//! x and y apart), and 95 more for the third of the fours with a visible
+//! lane that may cover a sample (the one-centre test); against 50
+//! (culled) to 150 (visible) for the exact tests one triangle at a time.
+//! The passed-on ones pay both, which is why only clusters of tiny
+//! triangles are triaged ([`Tiny`]).
 
 use glam::Vec4;
 
@@ -41,7 +51,7 @@ use super::vertex::Lanes;
 pub struct Triaged {
     /// Culled (back-facing or edge-on on the snapped area).
     pub culled: u64,
-    /// Visible, inside the clip volume, and no sample centre in the box.
+    /// Visible, inside the clip volume, and no sample centre covered.
     pub empty: u64,
     /// How many masks (one per four triangles) were written.
     pub groups: usize,
@@ -67,7 +77,11 @@ pub fn triage(xy: &Lanes, tris: &[[u32; 3]], width: u32, height: u32, rest: &mut
     let tail = quads.remainder().len();
     for (four, out) in quads.zip(rest.iter_mut()) {
         let corner = |c| gather(four, c, pts, mask);
-        let (m_culled, m_empty) = classify([corner(0), corner(1), corner(2)], grid);
+        let p = [corner(0), corner(1), corner(2)];
+        let (m_culled, mut m_empty, open) = classify(&p, grid);
+        if open != 0 {
+            m_empty |= one_centre_missed(&p, grid) & open;
+        }
         culled += u64::from(m_culled.count_ones());
         empty += u64::from(m_empty.count_ones());
         *out = !(m_culled | m_empty) as u8 & 0b1111;
@@ -146,11 +160,12 @@ fn gather(four: &[[u32; 3]], c: usize, pts: &[[f32; 2]], mask: usize) -> (Vec4, 
 }
 
 /// Four triangles' corners `(x, y)` → bit masks of the lanes certainly
-/// culled and certainly visible with no sample centre in their box, on a
-/// grid whose last column and row are `grid`.
+/// culled, certainly visible with no sample centre in their box, and
+/// visible with some (`open`, for [`one_centre_missed`]), on a grid
+/// whose last column and row are `grid`.
 #[inline(always)]
-fn classify(p: [(Vec4, Vec4); 3], (last_x, last_y): (Vec4, Vec4)) -> (u32, u32) {
-    let [(x0, y0), (x1, y1), (x2, y2)] = p;
+fn classify(p: &[(Vec4, Vec4); 3], (last_x, last_y): (Vec4, Vec4)) -> (u32, u32, u32) {
+    let [(x0, y0), (x1, y1), (x2, y2)] = *p;
     let (e1x, e1y, e2x, e2y) = (x1 - x0, y1 - y0, x2 - x0, y2 - y0);
     let (a, b) = (e1x * e2y, e1y * e2x);
     // Its sign is exact (see the module docs); `cull::visible_fixed`:
@@ -158,21 +173,91 @@ fn classify(p: [(Vec4, Vec4); 3], (last_x, last_y): (Vec4, Vec4)) -> (u32, u32) 
     let area = a - b;
     let culled = area.cmpgt(Vec4::ZERO);
     let visible = area.cmplt(Vec4::ZERO);
-    let some_x = any_centre(x0.min(x1).min(x2), x0.max(x1).max(x2), last_x);
-    let some_y = any_centre(y0.min(y1).min(y2), y0.max(y1).max(y2), last_y);
-    let empty = visible & !(some_x & some_y);
-    (culled.bitmask(), empty.bitmask())
+    let cols = centres(x0.min(x1).min(x2), x0.max(x1).max(x2), last_x);
+    let rows = centres(y0.min(y1).min(y2), y0.max(y1).max(y2), last_y);
+    let some = cols.some & rows.some;
+    let (empty, open) = (visible & !some, visible & some);
+    (culled.bitmask(), empty.bitmask(), open.bitmask())
 }
 
-/// Lanes where a sample centre `256·k + 128`, `k` in `0..=last`, lies in
-/// `[lo, hi]` (fixed-point integers under 2²²): an integer in
-/// `[max((lo − 128)/256, 0), min((hi − 128)/256, last)]`, every step exact.
+/// Lanes of four triangles (corners `p`, on a grid whose last column and
+/// row are `grid`) whose box holds exactly one sample centre, within
+/// [`SMALL`], and which miss it; read only for visible lanes. (Its values
+/// are those of [`classify`], which the compiler shares; out of line, it
+/// cost more: every vector register is the caller's to save.)
 #[inline(always)]
-fn any_centre(lo: Vec4, hi: Vec4, last: Vec4) -> glam::BVec4A {
+fn one_centre_missed(p: &[(Vec4, Vec4); 3], (last_x, last_y): (Vec4, Vec4)) -> u32 {
+    let [(x0, y0), (x1, y1), (x2, y2)] = *p;
+    let (lo, hi) = (
+        (x0.min(x1).min(x2), y0.min(y1).min(y2)),
+        (x0.max(x1).max(x2), y0.max(y1).max(y2)),
+    );
+    let (cols, rows) = (centres(lo.0, hi.0, last_x), centres(lo.1, hi.1, last_y));
+    let small = (hi.0 - lo.0).cmple(Vec4::splat(SMALL)) & (hi.1 - lo.1).cmple(Vec4::splat(SMALL));
+    let one = cols.one & rows.one & small;
+    let centre = (cols.last * 256.0 + 128.0, rows.last * 256.0 + 128.0);
+    (one & !covers(p, centre)).bitmask()
+}
+
+/// Boxes at most this many fixed-point units (four samples) wide and tall
+/// have their one sample centre tested here: every edge value is then an
+/// integer under 2²² in magnitude, exact in `f32`.
+const SMALL: f32 = 1024.0;
+
+/// The sample centres `256·k + 128` (`k` in `0..=last`) in `[lo, hi]` of
+/// four lanes.
+struct Centres {
+    /// Some `k`.
+    some: glam::BVec4A,
+    /// Exactly one `k` (read where `some`).
+    one: glam::BVec4A,
+    /// The largest `k` (read where `some`).
+    last: Vec4,
+}
+
+/// The `k` of [`Centres`] for fixed-point integers `lo ≤ hi` under 2²²:
+/// integers in `[max((lo − 128)/256, 0), min((hi − 128)/256, last)]`,
+/// every step exact.
+#[inline(always)]
+fn centres(lo: Vec4, hi: Vec4, last: Vec4) -> Centres {
     let (half, inv) = (Vec4::splat(128.0), Vec4::splat(1.0 / 256.0));
     let a = ((lo - half) * inv).max(Vec4::ZERO);
-    let b = ((hi - half) * inv).min(last);
-    floor(b).cmpge(a)
+    let top = floor(((hi - half) * inv).min(last));
+    Centres {
+        some: top.cmpge(a),
+        // No integer in [a, top − 1].
+        one: (top - Vec4::ONE).cmplt(a),
+        last: top,
+    }
+}
+
+/// Lanes of visible triangles (corners `p`) that cover the sample centre
+/// `c`: `exact::candidates`' test of its one candidate —
+/// the fill's edges in its counter-clockwise order (corners 0, 2, 1) and
+/// its top-left rule — in `f32`, exact for boxes within [`SMALL`].
+#[inline(always)]
+fn covers(p: &[(Vec4, Vec4); 3], c: (Vec4, Vec4)) -> glam::BVec4A {
+    let [(x0, y0), (x1, y1), (x2, y2)] = *p;
+    let (e1x, e1y, e2x, e2y) = (x1 - x0, y1 - y0, x2 - x0, y2 - y0);
+    let area = e1x * e2y - e1y * e2x;
+    let (rx, ry) = (c.0 - x0, c.1 - y0);
+    // E(c) = d × (c − a) for the edge a → a + d.
+    let to_2 = e2x * ry - e2y * rx; // 0 → 2
+    let to_0 = e1y * rx - e1x * ry; // 1 → 0
+    // The three sum to twice the area (positive in the fill's order).
+    let to_1 = (-area - to_2) - to_0; // 2 → 1
+    // `exact::Edge`'s bias: a centre on an edge is inside when the edge
+    // is a top or a left one, `d.y < 0 || (d.y == 0 && d.x > 0)`, that
+    // is when `(d.y, −d.x)` is below zero in lexicographic order — when
+    // `key(d) = 2048·d.y − d.x < 0`, as `|d.x| ≤` [`SMALL`]. Then `E` is
+    // admitted when `(E, −key)` is above zero in that order, which is the
+    // sign of `2²²·E − key` (`|key| < 2²²`; when `E ≠ 0` the first term
+    // decides it, and rounding keeps its sign).
+    let key = |dx: Vec4, dy: Vec4| dy * 2048.0 - dx;
+    let (k1, k2) = (key(e1x, e1y), key(e2x, e2y));
+    let s = Vec4::splat(4_194_304.0);
+    let order = (to_2 * s - k2).min(to_0 * s + k1).min(to_1 * s - (k1 - k2));
+    order.cmpgt(Vec4::ZERO)
 }
 
 /// `⌊v⌋` for lanes under 2²² in magnitude: adding 1.5·2²³ rounds to an
@@ -191,10 +276,12 @@ mod tests {
     use crate::raster::exact::{self, lcg};
     use glam::I64Vec2;
 
-    /// The exact per-triangle tests' verdict: culled, empty, or neither.
+    /// The exact per-triangle tests' verdict: culled, empty (no sample
+    /// centre covered), or neither.
     fn exact_verdict(p: [I64Vec2; 3], w: u32, h: u32) -> (bool, bool) {
         let visible = cull::visible_fixed(p[0], p[1], p[2]);
-        (!visible, visible && !exact::any_candidate(p, w, h))
+        let none = exact::candidates(p, w, h) == exact::Candidates::None;
+        (!visible, visible && none)
     }
 
     /// Triage lanes for fixed-point points (NaN at or beyond 2²²).
@@ -254,6 +341,64 @@ mod tests {
             decided > 8000 && passed > 2000,
             "{decided} decided, {passed} passed on"
         );
+    }
+
+    #[test]
+    fn a_centre_on_an_edge_is_decided_by_the_top_left_rule() {
+        // Corners on a lattice of quarter samples around the centres
+        // (256·k + 128), so that edges often pass exactly through the one
+        // candidate centre: the ties the top-left rule settles. Triage
+        // must settle every one-candidate triangle exactly as the fill's
+        // edges do, and it must settle many (its test of the one centre).
+        let mut next = lcg(0x9e37_79b9_7f4a_7c15);
+        let (w, h) = (12u32, 10u32);
+        let (mut ties, mut one_box_decided) = (0, 0);
+        for _ in 0..6000 {
+            let base = I64Vec2::new(next(10), next(8)) * 256 + 128;
+            let pts: Vec<I64Vec2> = (0..12)
+                .map(|_| base + I64Vec2::new(next(9) - 4, next(9) - 4) * 64)
+                .collect();
+            let xy = lanes(&pts);
+            let tris: Vec<[u32; 3]> = (0..4).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+            let mut rest = Vec::new();
+            let got = triage(&xy, &tris, w, h, &mut rest);
+            let passed: Vec<usize> = passed_on(&rest[..got.groups], 4).collect();
+            let mut empty = 0;
+            for (t, tri) in tris.iter().enumerate() {
+                let p = tri.map(|i| pts[i as usize]);
+                let (culled, is_empty) = exact_verdict(p, w, h);
+                empty += u64::from(is_empty);
+                let Some(c) = one_centre(p, w, h).filter(|_| !culled) else {
+                    continue;
+                };
+                let on_edge = (0..3).any(|k| exact::cross(p[(k + 1) % 3] - p[k], c - p[k]) == 0);
+                ties += usize::from(on_edge);
+                // One candidate, and the triangle is visible: triage
+                // decides it (within its size limit, which these meet).
+                assert_eq!(passed.contains(&t), !is_empty, "{p:?} around {c:?}");
+                one_box_decided += usize::from(is_empty);
+            }
+            assert_eq!(got.empty, empty, "{pts:?}");
+        }
+        assert!(
+            ties > 500 && one_box_decided > 1500,
+            "{ties} ties, {one_box_decided} decided"
+        );
+    }
+
+    /// The centre of the one sample whose centre the triangle's box
+    /// holds on a `w × h` grid, if it holds exactly one.
+    fn one_centre(p: [I64Vec2; 3], w: u32, h: u32) -> Option<I64Vec2> {
+        let (lo, hi) = (p[0].min(p[1]).min(p[2]), p[0].max(p[1]).max(p[2]));
+        let ks = |lo: i64, hi: i64, n: u32| {
+            (0..i64::from(n))
+                .filter(|k| (lo..=hi).contains(&(256 * k + 128)))
+                .collect::<Vec<_>>()
+        };
+        match (&ks(lo.x, hi.x, w)[..], &ks(lo.y, hi.y, h)[..]) {
+            (&[x], &[y]) => Some(I64Vec2::new(256 * x + 128, 256 * y + 128)),
+            _ => None,
+        }
     }
 
     /// `(g, x, y)` with `p·x + q·y = g = gcd(p, q)`.

@@ -129,15 +129,6 @@ pub fn candidates(p: [I64Vec2; 3], width: u32, height: u32) -> Candidates {
     })
 }
 
-/// Whether the triangle's bounding box holds a sample centre of the grid
-/// (what [`candidates`] tests first; none, and it is [`Candidates::None`]):
-/// the definition the pipeline's triage is tested against.
-#[cfg(test)]
-#[must_use]
-pub(crate) fn any_candidate(p: [I64Vec2; 3], width: u32, height: u32) -> bool {
-    sample_box(p, width, height).is_some()
-}
-
 /// The sample columns and rows `(x_lo, x_hi, y_lo, y_hi)` whose centres
 /// lie in the triangle's bounding box, clipped to the grid; `None` when
 /// there are none. Floor and ceiling division by 256 are shifts.
