@@ -130,9 +130,10 @@ pub struct Renderer {
     grid: Grid,
     blit: Blit,
     aa: u32,
-    /// Per mesh vertex: outcode and fixed-point position (all culling
+    /// Per mesh vertex: fixed-point position and outcode (all culling
     /// reads), and the projection (read for triangles that are drawn).
     snapped: Vec<Snapped>,
+    codes: Vec<u8>,
     proj: Vec<Projected>,
     vcolor: Vec<Option<Vec3>>,
     poly: Vec<ClipVertex>,
@@ -203,6 +204,7 @@ impl Renderer {
             blit: opts.blit,
             aa: opts.aa,
             snapped: Vec::new(),
+            codes: Vec::new(),
             proj: Vec::new(),
             vcolor: Vec::new(),
             poly: Vec::new(),
@@ -399,7 +401,7 @@ impl Renderer {
             vp,
             mesh.position_lanes(),
             size,
-            &mut self.snapped,
+            (&mut self.snapped, &mut self.codes),
             &mut self.proj,
             &mut self.xy,
             needed,

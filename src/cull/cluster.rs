@@ -316,17 +316,18 @@ mod tests {
                     "{p:?}: a snap could make it visible"
                 );
             }
-            let (mut s, mut q, mut xy) = (Vec::new(), Vec::new(), vertex::Lanes::default());
+            let (mut s, mut codes, mut q) = (Vec::new(), Vec::new(), Vec::new());
+            let mut xy = vertex::Lanes::default();
             vertex::transform(
                 &m,
                 mesh.position_lanes(),
                 (w as f32, h as f32),
-                &mut s,
+                (&mut s, &mut codes),
                 &mut q,
                 &mut xy,
                 None,
             );
-            assert!(s.iter().all(|v| v.code == 0));
+            assert!(codes.iter().all(|&c| c == 0));
             let f = [s[0].fixed(), s[1].fixed(), s[2].fixed()];
             assert!(
                 !visible_fixed(f[0], f[1], f[2]),

@@ -143,7 +143,7 @@ impl Renderer {
     ) {
         let (w, h) = (self.target.width(), self.target.height());
         let [a, b, c] = tri.map(|i| self.snapped[i as usize]);
-        if a.code | b.code | c.code != 0 {
+        if tri.map(|i| self.codes[i as usize]) != [0; 3] {
             return self.triangle(ctx, tri, Found::Nothing, stats, counters);
         }
         let p = [a.fixed(), b.fixed(), c.fixed()];

@@ -27,7 +27,7 @@ impl Renderer {
     #[inline(always)]
     pub(super) fn pretest(&mut self, ctx: &TriContext, tri: [u32; 3], stats: &mut Stats) -> bool {
         let [a, b, c] = tri.map(|i| self.snapped[i as usize]);
-        if a.code | b.code | c.code != 0 {
+        if tri.map(|i| self.codes[i as usize]) != [0; 3] {
             return true;
         }
         if cull::visible_fixed(a.fixed(), b.fixed(), c.fixed()) {
@@ -59,7 +59,7 @@ impl Renderer {
         stats: &mut Stats,
         counters: &mut Counters,
     ) {
-        let codes = tri.map(|i| self.snapped[i as usize].code);
+        let codes = tri.map(|i| self.codes[i as usize]);
         let code = codes[0] | codes[1] | codes[2];
         if let (0, Some((draw, object, c))) = (code, ctx.object_draw()) {
             // Visible (the pretest culled on the snapped area) and inside

@@ -1,11 +1,10 @@
 //! The vertex stage: every mesh vertex transformed once per frame.
 //!
 //! Input: object-space positions ([`PositionLanes`]) and the object's
-//! model-view-projection matrix. Output, per vertex, a [`Snapped`]: its
-//! outcode and, inside the clip volume, its position in the exact
-//! rasterizer's fixed point; and a
-//! [`Projected`]: sample coordinates, depth and 1/w (meaningful only where
-//! the outcode is 0). Clip coordinates are not kept: the rare triangles
+//! model-view-projection matrix. Output, per vertex: its outcode (a byte);
+//! inside the clip volume, its position in the exact rasterizer's fixed
+//! point ([`Snapped`]); and a [`Projected`]: sample coordinates, depth and
+//! 1/w (both meaningful only where the outcode is 0). Clip coordinates are not kept: the rare triangles
 //! that need them (clipping, culled outlines) recompute them with
 //! [`clip_of`].
 //!
@@ -13,15 +12,18 @@
 //! SSE2 on x86-64): the transform, the six plane tests, the divide and the
 //! fixed-point rounding each run once per four vertices ([`snap_lanes`]
 //! rounds in `f32` lanes to the integers `exact::to_fixed` gives in
-//! `f64`); only the final integer conversion runs per lane. Every lane
+//! `f64`), and so does the conversion to `i32`, on the positions
+//! interleaved two vertices a vector ([`lane_ints`]). Every lane
 //! performs the very operations, in the same order, of the scalar
 //! [`clip_of`], [`clip::outcode`], [`project`] and `exact::snap` (tested
 //! bit for bit), so a vertex lands on the same fixed-point position
 //! whether it came through here or through the clipper — the mesh stays
 //! watertight across clipped and unclipped triangles. The positions come
 //! four at a time ([`PositionLanes`], built once per mesh), so a lane
-//! set's coordinates are three loads. Cost: about 59 instructions per
-//! vertex (the scalar stage takes 112).
+//! set's coordinates are three loads, and the outputs are stored a vector
+//! at a time: the outcodes as one 4-byte store, the positions two to a
+//! vector (the outcode is not in [`Snapped`], which would break that).
+//! Cost: about 47 instructions per vertex (the scalar stage takes 112).
 
 use glam::{I64Vec2, Mat4, Vec2, Vec3, Vec4};
 
@@ -31,15 +33,16 @@ use crate::mesh::lanes::PositionLanes;
 #[cfg(test)]
 use crate::raster::exact;
 
-/// A vertex's outcode and, when that is 0, its snapped position.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// A vertex's snapped position, meaningful where its outcode (kept
+/// beside it, one byte per vertex) is 0. Eight bytes, so that the stage
+/// stores two of them with one vector store.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
 pub struct Snapped {
     /// Fixed-point x (8 fractional bits).
     pub x: i32,
     /// Fixed-point y.
     pub y: i32,
-    /// One bit per clip plane the vertex is outside of ([`clip::outcode`]).
-    pub code: u8,
 }
 
 impl Snapped {
@@ -70,14 +73,15 @@ pub fn snap_lanes(c: Vec4) -> Vec4 {
 /// 16,384 samples, which on a grid under about 1,000 samples wide covers
 /// the whole guard band — adding
 /// 1.5·2²³ puts each in the binade where one unit is one ulp, so its bits
-/// less those of 1.5·2²³ are the integer: one add and one subtract for
-/// four lanes, where `as i32` costs six instructions per lane (saturation
-/// and NaN checks). Anything larger is converted lane by lane, exactly.
+/// less those of 1.5·2²³ are the integer: one add and one integer
+/// subtract for four lanes, where `as i32` costs six instructions per lane
+/// (saturation and NaN checks). Anything larger is converted lane by
+/// lane, exactly.
 #[must_use]
 #[inline]
 pub fn lane_ints(v: Vec4) -> [i32; 4] {
     if v.abs().cmplt(Vec4::splat(TRIAGE_RANGE)).all() {
-        let bits = (v + Vec4::splat(ROUND_MAGIC)).to_array().map(f32::to_bits);
+        let bits: [u32; 4] = bytemuck::cast(v + Vec4::splat(ROUND_MAGIC));
         bits.map(|b| b.wrapping_sub(ROUND_MAGIC.to_bits()) as i32)
     } else {
         v.to_array().map(|x| x as i32)
@@ -107,9 +111,14 @@ pub fn project(clip: Vec4, w: f32, h: f32) -> Projected {
     }
 }
 
-/// One lane set's outputs: four [`Snapped`], [`Projected`] and triage
-/// positions.
-type Out4<'a> = (&'a mut [Snapped], &'a mut [Projected], &'a mut [[f32; 2]]);
+/// One lane set's outputs: four [`Snapped`], outcodes, [`Projected`] and
+/// triage positions.
+type Out4<'a> = (
+    &'a mut [Snapped],
+    &'a mut [u8],
+    &'a mut [Projected],
+    &'a mut [[f32; 2]],
+);
 
 /// The triage's copy of the snapped positions: `xy[i]` is vertex i's
 /// fixed-point `[x, y]` as `f32`, or NaN. The pair is one 8-byte load,
@@ -147,9 +156,10 @@ pub const TRIAGE_RANGE: f32 = 4_194_304.0;
 pub const ROUND_MAGIC: f32 = 12_582_912.0;
 
 /// Transform, classify, project and snap `positions` for a `w × h` sample
-/// grid into `snapped`, `proj` and `xy` (resized to match, `xy` to a power
-/// of two; `xy` holds the fixed-point position as `f32`, NaN where the
-/// vertex is outside or at or beyond [`TRIAGE_RANGE`]). Returns whether any
+/// grid into `snapped`, `codes` (outcodes), `proj` and `xy` (resized to
+/// match, `xy` to a power of two; `xy` holds the fixed-point position as
+/// `f32`, NaN where the vertex is outside or at or beyond
+/// [`TRIAGE_RANGE`]). Returns whether any
 /// vertex is outside the clip volume. With `needed`, a run of four
 /// vertices none of which is needed is skipped, its entries left as they
 /// were (only triangles of culled clusters use them; see
@@ -158,7 +168,7 @@ pub fn transform(
     m: &Mat4,
     positions: &PositionLanes,
     (w, h): (f32, f32),
-    snapped: &mut Vec<Snapped>,
+    (snapped, codes): (&mut Vec<Snapped>, &mut Vec<u8>),
     proj: &mut Vec<Projected>,
     xy: &mut Lanes,
     needed: Option<&[bool]>,
@@ -166,6 +176,7 @@ pub fn transform(
     let n = positions.len();
     // Sized once per mesh size, then overwritten in place: no pushes.
     snapped.resize(n, Snapped::default());
+    codes.resize(n, 0);
     proj.resize(n, Projected::default());
     xy.resize(n);
     let mut any = 0u8;
@@ -175,19 +186,20 @@ pub fn transform(
     let lanes = quads[..body / 4].iter().zip(
         snapped[..body]
             .chunks_exact_mut(4)
+            .zip(codes[..body].chunks_exact_mut(4))
             .zip(proj[..body].chunks_exact_mut(4))
             .zip(xy4),
     );
     match needed {
         None => {
-            for (p, ((s, q), xy)) in lanes {
-                any |= four(m, p, (w, h), (s, q, xy));
+            for (p, (((s, c), q), xy)) in lanes {
+                any |= four(m, p, (w, h), (s, c, q, xy));
             }
         }
         Some(needed) => {
-            for ((p, ((s, q), xy)), n) in lanes.zip(needed.chunks_exact(4)) {
+            for ((p, (((s, c), q), xy)), n) in lanes.zip(needed.chunks_exact(4)) {
                 if n[0] | n[1] | n[2] | n[3] {
-                    any |= four(m, p, (w, h), (s, q, xy));
+                    any |= four(m, p, (w, h), (s, c, q, xy));
                 }
             }
         }
@@ -196,9 +208,10 @@ pub fn transform(
         // The last one to three vertices (padded with copies of the first).
         let p = &quads[body / 4];
         let (mut s, mut q) = ([Snapped::default(); 4], [Projected::default(); 4]);
-        let mut g = [[0.0; 2]; 4];
-        any |= four(m, p, (w, h), (&mut s, &mut q, &mut g));
+        let (mut c, mut g) = ([0u8; 4], [[0.0; 2]; 4]);
+        any |= four(m, p, (w, h), (&mut s, &mut c, &mut q, &mut g));
         snapped[body..].copy_from_slice(&s[..tail]);
+        codes[body..].copy_from_slice(&c[..tail]);
         proj[body..].copy_from_slice(&q[..tail]);
         xy.xy[body..n].copy_from_slice(&g[..tail]);
     }
@@ -207,7 +220,7 @@ pub fn transform(
 
 /// Four vertices, one per lane. Returns the OR of their outcodes.
 #[inline(always)]
-fn four(m: &Mat4, &[x, y, z]: &[Vec4; 3], (w, h): (f32, f32), (s, q, xy): Out4) -> u8 {
+fn four(m: &Mat4, &[x, y, z]: &[Vec4; 3], (w, h): (f32, f32), (s, out_codes, q, xy): Out4) -> u8 {
     // Row r of the clip position: ((m0r·x + m1r·y) + m2r·z) + m3r·1, the
     // order of glam's matrix × vector.
     let row = |r: usize| {
@@ -244,28 +257,30 @@ fn four(m: &Mat4, &[x, y, z]: &[Vec4; 3], (w, h): (f32, f32), (s, q, xy): Out4) 
             }
         }
     }
-    let cols = Mat4::from_cols(sx, sy, sz, inv_w).transpose();
-    let (ix, iy) = (lane_ints(fx), lane_ints(fy));
-    // The same positions as f32 for the four-lane triage, NaN where a
+    out_codes[..4].copy_from_slice(&codes);
+    // Positions interleaved, `[x, y]` per vertex: two vector stores for
+    // the four, as integers and (for the triage) as `f32`, NaN where a
     // lane is outside or too far out for f32 to step it exactly.
+    let (lo, hi) = (
+        Vec4::new(fx.x, fy.x, fx.y, fy.y),
+        Vec4::new(fx.z, fy.z, fx.w, fy.w),
+    );
+    let ints: &mut [i32] = bytemuck::cast_slice_mut(&mut s[..4]);
+    ints[0..4].copy_from_slice(&lane_ints(lo));
+    ints[4..8].copy_from_slice(&lane_ints(hi));
     let near = Vec4::splat(TRIAGE_RANGE);
     let exact = inside & fx.abs().cmplt(near) & fy.abs().cmplt(near);
     let (gx, gy) = (
         Vec4::select(exact, fx, Vec4::NAN),
         Vec4::select(exact, fy, Vec4::NAN),
     );
-    // Interleaved: two stores of two pairs each.
     let f: &mut [f32] = bytemuck::cast_slice_mut(&mut xy[..4]);
     Vec4::new(gx.x, gy.x, gx.y, gy.y).write_to_slice(&mut f[0..4]);
     Vec4::new(gx.z, gy.z, gx.w, gy.w).write_to_slice(&mut f[4..8]);
-    for k in 0..4 {
-        s[k] = Snapped {
-            x: ix[k],
-            y: iy[k],
-            code: codes[k],
-        };
+    let cols = Mat4::from_cols(sx, sy, sz, inv_w).transpose();
+    for (k, q) in q[..4].iter_mut().enumerate() {
         let c = cols.col(k);
-        q[k] = Projected {
+        *q = Projected {
             screen: Vec2::new(c.x, c.y),
             z: c.z,
             inv_w: c.w,
@@ -276,20 +291,19 @@ fn four(m: &Mat4, &[x, y, z]: &[Vec4; 3], (w, h): (f32, f32), (s, q, xy): Out4) 
 
 /// The scalar definition the lanes follow, for tests.
 #[cfg(test)]
-fn reference(m: &Mat4, p: Vec3, (w, h): (f32, f32)) -> (Snapped, Option<Projected>) {
+fn reference(m: &Mat4, p: Vec3, (w, h): (f32, f32)) -> (Snapped, u8, Option<Projected>) {
     let c = clip_of(m, p);
     let code = clip::outcode(c);
     if code != 0 {
-        return (Snapped { x: 0, y: 0, code }, None);
+        return (Snapped { x: 0, y: 0 }, code, None);
     }
     let q = project(c, w, h);
     let f = exact::snap(q.screen).expect("inside the guard band the snap succeeds");
     let s = Snapped {
         x: f.x as i32,
         y: f.y as i32,
-        code,
     };
-    (s, Some(q))
+    (s, code, Some(q))
 }
 
 #[cfg(test)]
@@ -372,16 +386,24 @@ mod tests {
             Vec3::new(0.0, 0.0, 6.0),
             Vec3::splat(1e30),
         ]);
-        let (mut s, mut q, mut xy) = (Vec::new(), Vec::new(), Lanes::default());
+        let (mut s, mut codes, mut q, mut xy) = (Vec::new(), Vec::new(), Vec::new(), Lanes::default());
         let lanes = PositionLanes::new(&pts);
-        let any = transform(&m, &lanes, (160.0, 96.0), &mut s, &mut q, &mut xy, None);
+        let any = transform(
+            &m,
+            &lanes,
+            (160.0, 96.0),
+            (&mut s, &mut codes),
+            &mut q,
+            &mut xy,
+            None,
+        );
         assert!(any);
         let (mut inside, mut outside) = (0, 0);
         for (k, &p) in pts.iter().enumerate() {
-            let (rs, rq) = reference(&m, p, (160.0, 96.0));
-            assert_eq!(s[k], rs, "{p}");
+            let (rs, rc, rq) = reference(&m, p, (160.0, 96.0));
+            assert_eq!((s[k], codes[k]), (rs, rc), "{p}");
             // The triage's copy: the same integers, or NaN.
-            let near = |c: i32| rs.code == 0 && (c.abs() as f32) < TRIAGE_RANGE;
+            let near = |c: i32| rc == 0 && (c.abs() as f32) < TRIAGE_RANGE;
             match near(rs.x) && near(rs.y) {
                 true => assert_eq!(xy.xy[k], [rs.x as f32, rs.y as f32], "{p}"),
                 false => assert!(xy.xy[k][0].is_nan() && xy.xy[k][1].is_nan(), "{p}"),
