@@ -14,7 +14,8 @@
 
 use glam::Mat4;
 
-use super::shading::{Found, TriContext};
+use super::shading::{Found, TriContext, corners};
+use super::vertex::Snapped;
 use super::{Renderer, Stats, triage};
 use crate::cull::{self, cluster::ClusterCull};
 use crate::mesh::Mesh;
@@ -142,11 +143,10 @@ impl Renderer {
         counters: &mut Counters,
     ) {
         let (w, h) = (self.target.width(), self.target.height());
-        let [a, b, c] = tri.map(|i| self.snapped[i as usize]);
-        if tri.map(|i| self.codes[i as usize]) != [0; 3] {
+        if corners(&self.codes, tri) != [0; 3] {
             return self.triangle(ctx, tri, Found::Nothing, stats, counters);
         }
-        let p = [a.fixed(), b.fixed(), c.fixed()];
+        let p = corners(&self.snapped, tri).map(Snapped::fixed);
         if !cull::visible_fixed(p[0], p[1], p[2]) {
             *culled += 1;
             return;
@@ -172,7 +172,7 @@ impl Renderer {
         counters: &mut Counters,
     ) {
         // Read again, not passed: the loop then keeps them in registers.
-        let p = tri.map(|i| self.snapped[i as usize].fixed());
+        let p = corners(&self.snapped, tri).map(Snapped::fixed);
         let spans = &mut self.spans;
         spans.clear();
         exact::fill_in_box(p, b, |s| spans.push(*s));

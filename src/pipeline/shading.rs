@@ -11,7 +11,7 @@
 mod context;
 mod space;
 
-pub(super) use context::{Drawn, Found, TriContext};
+pub(super) use context::{Drawn, Found, TriContext, corners};
 pub(super) use space::PhongSpace;
 
 use glam::{I64Vec2, Vec3, Vec3A};
@@ -149,7 +149,7 @@ impl Renderer {
         found: Found,
         counters: &mut Counters,
     ) {
-        let proj = tri.map(|i| self.proj[i as usize]);
+        let proj = corners(&self.proj, tri);
         let world = object.world_of(ctx.mesh, tri);
         let normals = tri.map(|i| Vec3A::from(ctx.mesh_normal(i)));
         // A smooth triangle whose corners all have normals reads its face
@@ -183,12 +183,13 @@ impl Renderer {
         sp: Span,
         counters: &mut Counters,
     ) {
-        let normals = tri.map(|i| Vec3A::from(ctx.mesh_normal(i)));
+        // Deferred objects are smooth: their normals are read directly.
+        let normals = corners(&ctx.mesh.normals, tri).map(Vec3A::from);
         if normals.contains(&Vec3A::ZERO) {
             let found = Found::One(sp);
             return self.phong_object_as::<D, S, true, G, DEPTH>(ctx, object, c, tri, found, counters);
         }
-        let proj = tri.map(|i| self.proj[i as usize]);
+        let proj = corners(&self.proj, tri);
         let corners = defer::Corners {
             normals: normals.map(|n| n * object.normal_sign),
             world: match G {
@@ -262,6 +263,7 @@ pub(super) type PhongDraw =
 pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh, c: &PhongConst) -> (PhongDraw, Option<Deferral>) {
     let geom = c.geometry();
     let depth = plan.depth_test;
+    let every_vertex_has_a_normal = mesh.normals.len() == mesh.positions().len();
     macro_rules! pick {
         ($d:literal, $s:literal, $m:literal) => {
             match (geom, depth) {
@@ -276,9 +278,10 @@ pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh, c: &PhongConst) -> (PhongDraw
         ($d:literal, $s:literal, $m:literal, $g:block, $depth:literal) => {
             (
                 Renderer::phong_object_as::<$d, $s, $m, $g, $depth> as PhongDraw,
-                // Smooth, with no per-sample light: one-sample triangles
-                // are deferred.
-                ($m && $g != geometry::ANY).then_some(Deferral {
+                // Smooth, with no per-sample light (and a normal for
+                // every vertex, which the deferred writer reads without a
+                // fallback): one-sample triangles are deferred.
+                ($m && $g != geometry::ANY && every_vertex_has_a_normal).then_some(Deferral {
                     one: Renderer::defer_one_as::<$d, $s, $g, $depth>,
                     resolve: Renderer::resolve_as::<$d, $s, $g>,
                 }),

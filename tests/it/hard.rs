@@ -6,7 +6,7 @@ use cellrast::cells::blit::Blit;
 use cellrast::mesh::{Mesh, builtin};
 use cellrast::pipeline::{FrameInfo, RenderOptions, Renderer};
 use cellrast::raster::RasterMode;
-use cellrast::scene::{Object, Scene};
+use cellrast::scene::{LightKind, Object, Scene};
 use cellrast::shade::Shading;
 use glam::{Vec2, Vec3};
 use proptest::prelude::*;
@@ -204,6 +204,28 @@ fn hard_huge_overflowing_nan_and_infinite_coordinates() {
     let out = run(&["render", "--mesh", obj.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("overflow.obj:2"));
+}
+
+#[test]
+fn hard_smooth_mesh_missing_normals_is_drawn_not_a_panic() {
+    // Marked smooth with fewer normals than vertices (the fields are
+    // public), in the light and camera under which one-sample triangles
+    // are deferred (parallel light, perspective eye), where the deferred
+    // Phong path reads every corner's normal: drawn as the immediate path
+    // draws it, a missing normal taken as zero.
+    let mut scene = scene_of(1);
+    scene.light.kind = LightKind::Directional;
+    let mut bare = builtin::sphere(64, 32).unwrap();
+    bare.normals.truncate(10);
+    let opts = RenderOptions {
+        shading: Shading::Phong,
+        ..RenderOptions::default()
+    };
+    let mut r = Renderer::new(40, 16, &opts).unwrap();
+    let info = r.render(&scene, std::slice::from_ref(&bare), 0.0, &opts).unwrap();
+    cellrast::fuzz::check_frame(&r);
+    assert!(info.stats.samples_shaded > 30, "{:?}", info.stats);
+    assert!(info.plan.per_sample_view_dir && !info.plan.per_sample_light_dir);
 }
 
 #[test]

@@ -132,3 +132,13 @@ impl<'a> TriContext<'a> {
         illuminate_dyn(self.lighting, self.plan.terms, n, l, v, f_att)
     }
 }
+
+/// The entries of `v` at a triangle's three indices, with one bounds check
+/// for the three (where indexing each cost one apiece). Panics as
+/// indexing would, if an index is out of range.
+#[inline(always)]
+pub(in crate::pipeline) fn corners<T: Copy>(v: &[T], tri: [u32; 3]) -> [T; 3] {
+    let top = tri[0].max(tri[1]).max(tri[2]) as usize;
+    let v = &v[..=top];
+    tri.map(|i| v[i as usize])
+}

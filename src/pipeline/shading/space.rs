@@ -44,7 +44,7 @@ impl PhongSpace {
     /// object's rigid frame keeps its uniform scale).
     #[inline(always)]
     pub(in crate::pipeline) fn world_of(&self, mesh: &Mesh, tri: [u32; 3]) -> [Vec3A; 3] {
-        tri.map(|i| Vec3A::from(mesh.positions()[i as usize] * self.scale))
+        super::corners(mesh.positions(), tri).map(|p| Vec3A::from(p * self.scale))
     }
 
     /// The constants in world space.
