@@ -42,7 +42,7 @@
 //! The passed-on ones pay both, which is why only clusters of tiny
 //! triangles are triaged ([`Tiny`]).
 
-use glam::Vec4;
+use glam::{BVec4A, Vec4};
 
 use super::vertex::Lanes;
 
@@ -72,26 +72,34 @@ pub fn triage(xy: &Lanes, tris: &[[u32; 3]], width: u32, height: u32, rest: &mut
     // length covers: masked, they need no bounds check.
     let mask = xy.mask();
     let pts = &xy.xy[..=mask];
-    let (mut culled, mut empty) = (0u64, 0u64);
+    // Counted in lanes (SSE2 has no population count): a lane's count
+    // stays below 2²⁴, exact in f32, for any run of fewer than 2²⁶
+    // triangles.
+    let (mut culled, mut empty) = (Vec4::ZERO, Vec4::ZERO);
+    let mut missed = 0u64;
     let quads = tris.chunks_exact(4);
     let tail = quads.remainder().len();
     for (four, out) in quads.zip(rest.iter_mut()) {
         let corner = |c| gather(four, c, pts, mask);
         let p = [corner(0), corner(1), corner(2)];
-        let (m_culled, mut m_empty, open) = classify(&p, grid);
+        let v = classify(&p, grid);
+        culled += Vec4::select(v.culled, Vec4::ONE, Vec4::ZERO);
+        empty += Vec4::select(v.empty, Vec4::ONE, Vec4::ZERO);
+        let mut passed = (!(v.culled | v.empty)).bitmask();
+        let open = v.open.bitmask();
         if open != 0 {
-            m_empty |= one_centre_missed(&p, grid) & open;
+            let m = one_centre_missed(&p, grid) & open;
+            missed += u64::from(m.count_ones());
+            passed &= !m;
         }
-        culled += u64::from(m_culled.count_ones());
-        empty += u64::from(m_empty.count_ones());
-        *out = !(m_culled | m_empty) as u8 & 0b1111;
+        *out = passed as u8;
     }
     if tail > 0 {
         rest[groups - 1] = (1u8 << tail) - 1;
     }
     Triaged {
-        culled,
-        empty,
+        culled: culled.element_sum() as u64,
+        empty: empty.element_sum() as u64 + missed,
         groups,
     }
 }
@@ -159,25 +167,35 @@ fn gather(four: &[[u32; 3]], c: usize, pts: &[[f32; 2]], mask: usize) -> (Vec4, 
     (Vec4::new(a.x, a.z, b.x, b.z), Vec4::new(a.y, a.w, b.y, b.w))
 }
 
-/// Four triangles' corners `(x, y)` → bit masks of the lanes certainly
-/// culled, certainly visible with no sample centre in their box, and
-/// visible with some (`open`, for [`one_centre_missed`]), on a grid
-/// whose last column and row are `grid`.
+/// What [`classify`] finds in four lanes.
+struct Verdict {
+    /// Certainly culled.
+    culled: BVec4A,
+    /// Certainly visible with no sample centre in the box.
+    empty: BVec4A,
+    /// Visible, with some (for [`one_centre_missed`]).
+    open: BVec4A,
+}
+
+/// Four triangles' corners `(x, y)` → their [`Verdict`], on a grid whose
+/// last column and row are `grid`.
 #[inline(always)]
-fn classify(p: &[(Vec4, Vec4); 3], (last_x, last_y): (Vec4, Vec4)) -> (u32, u32, u32) {
+fn classify(p: &[(Vec4, Vec4); 3], (last_x, last_y): (Vec4, Vec4)) -> Verdict {
     let [(x0, y0), (x1, y1), (x2, y2)] = *p;
     let (e1x, e1y, e2x, e2y) = (x1 - x0, y1 - y0, x2 - x0, y2 - y0);
     let (a, b) = (e1x * e2y, e1y * e2x);
     // Its sign is exact (see the module docs); `cull::visible_fixed`:
     // visible where it is negative.
     let area = a - b;
-    let culled = area.cmpgt(Vec4::ZERO);
     let visible = area.cmplt(Vec4::ZERO);
     let cols = centres(x0.min(x1).min(x2), x0.max(x1).max(x2), last_x);
     let rows = centres(y0.min(y1).min(y2), y0.max(y1).max(y2), last_y);
     let some = cols.some & rows.some;
-    let (empty, open) = (visible & !some, visible & some);
-    (culled.bitmask(), empty.bitmask(), open.bitmask())
+    Verdict {
+        culled: area.cmpgt(Vec4::ZERO),
+        empty: visible & !some,
+        open: visible & some,
+    }
 }
 
 /// Lanes of four triangles (corners `p`, on a grid whose last column and
@@ -208,21 +226,25 @@ const SMALL: f32 = 1024.0;
 /// four lanes.
 struct Centres {
     /// Some `k`.
-    some: glam::BVec4A,
+    some: BVec4A,
     /// Exactly one `k` (read where `some`).
-    one: glam::BVec4A,
+    one: BVec4A,
     /// The largest `k` (read where `some`).
     last: Vec4,
 }
 
 /// The `k` of [`Centres`] for fixed-point integers `lo ≤ hi` under 2²²:
-/// integers in `[max((lo − 128)/256, 0), min((hi − 128)/256, last)]`,
-/// every step exact.
+/// integers in `[max((lo − 128)/256, 0), min(⌊(hi − 128)/256⌋, last)]`,
+/// every step exact. The floor is a rounding to nearest: with
+/// `hi − 128 = 256·q + r` (`0 ≤ r < 256`), `(hi − 255.5)/256` is `q` plus
+/// at most 127.5/256 either way, exact in `f32` (24 bits), and adding
+/// 1.5·2²³ rounds it to `q` with no tie.
 #[inline(always)]
 fn centres(lo: Vec4, hi: Vec4, last: Vec4) -> Centres {
-    let (half, inv) = (Vec4::splat(128.0), Vec4::splat(1.0 / 256.0));
-    let a = ((lo - half) * inv).max(Vec4::ZERO);
-    let top = floor(((hi - half) * inv).min(last));
+    let inv = Vec4::splat(1.0 / 256.0);
+    let a = ((lo - Vec4::splat(128.0)) * inv).max(Vec4::ZERO);
+    let m = Vec4::splat(super::vertex::ROUND_MAGIC);
+    let top = ((((hi - Vec4::splat(255.5)) * inv) + m) - m).min(last);
     Centres {
         some: top.cmpge(a),
         // No integer in [a, top − 1].
@@ -236,7 +258,7 @@ fn centres(lo: Vec4, hi: Vec4, last: Vec4) -> Centres {
 /// the fill's edges in its counter-clockwise order (corners 0, 2, 1) and
 /// its top-left rule — in `f32`, exact for boxes within [`SMALL`].
 #[inline(always)]
-fn covers(p: &[(Vec4, Vec4); 3], c: (Vec4, Vec4)) -> glam::BVec4A {
+fn covers(p: &[(Vec4, Vec4); 3], c: (Vec4, Vec4)) -> BVec4A {
     let [(x0, y0), (x1, y1), (x2, y2)] = *p;
     let (e1x, e1y, e2x, e2y) = (x1 - x0, y1 - y0, x2 - x0, y2 - y0);
     let area = e1x * e2y - e1y * e2x;
@@ -258,15 +280,6 @@ fn covers(p: &[(Vec4, Vec4); 3], c: (Vec4, Vec4)) -> glam::BVec4A {
     let s = Vec4::splat(4_194_304.0);
     let order = (to_2 * s - k2).min(to_0 * s + k1).min(to_1 * s - (k1 - k2));
     order.cmpgt(Vec4::ZERO)
-}
-
-/// `⌊v⌋` for lanes under 2²² in magnitude: adding 1.5·2²³ rounds to an
-/// integer (to nearest), less one where that rounded up.
-#[inline(always)]
-fn floor(v: Vec4) -> Vec4 {
-    let m = Vec4::splat(super::vertex::ROUND_MAGIC);
-    let r = (v + m) - m;
-    r - Vec4::select(r.cmpgt(v), Vec4::ONE, Vec4::ZERO)
 }
 
 #[cfg(test)]
