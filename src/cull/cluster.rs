@@ -201,8 +201,8 @@ mod tests {
         Cluster {
             start: 0,
             end: 1,
-            v_start: 0,
-            v_end: 0,
+            q_start: 0,
+            q_end: 0,
             centre: DVec3::new(0.0, 0.0, -z),
             radius,
             axis: DVec3::NEG_Z,

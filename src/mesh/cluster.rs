@@ -32,10 +32,11 @@ pub struct Cluster {
     pub start: u32,
     /// One past the last.
     pub end: u32,
-    /// Its vertices: `Clusters::vertices[v_start..v_end]`.
-    pub v_start: u32,
+    /// The runs of four vertices (`v / 4`) its triangles use — what the
+    /// vertex stage transforms together: `Clusters::quads[q_start..q_end]`.
+    pub q_start: u32,
     /// One past the last.
-    pub v_end: u32,
+    pub q_end: u32,
     /// Bounding sphere centre (object space).
     pub centre: DVec3,
     /// Bounding sphere radius.
@@ -58,11 +59,11 @@ pub struct Cluster {
 pub struct Clusters {
     /// The runs, in triangle order, covering every triangle.
     pub list: Vec<Cluster>,
-    /// Each cluster's distinct vertex indices, concatenated.
-    pub vertices: Vec<u32>,
-    /// Vertices no triangle uses: always transformed (they are in no
-    /// cluster, and their outcodes still say whether anything is outside
-    /// the clip volume).
+    /// Each cluster's distinct runs of four vertices, concatenated.
+    pub quads: Vec<u32>,
+    /// Runs holding a vertex no triangle uses: always transformed (such a
+    /// vertex is in no cluster, and its outcode still says whether
+    /// anything is outside the clip volume).
     pub unused: Vec<u32>,
 }
 
@@ -103,21 +104,29 @@ impl Clusters {
             start = end;
         }
         let mut used = vec![false; mesh.positions.len()];
-        for &v in &out.vertices {
-            used[v as usize] = true;
+        for t in &mesh.triangles {
+            for &v in t {
+                used[v as usize] = true;
+            }
         }
-        out.unused = (0..used.len() as u32).filter(|&v| !used[v as usize]).collect();
+        out.unused = (0..used.len() as u32)
+            .filter(|&v| !used[v as usize])
+            .map(|v| v / 4)
+            .collect();
+        out.unused.dedup();
         out
     }
 
     /// Triangles `start..end` as one cluster; its vertices are appended.
     fn cluster(&mut self, mesh: &Mesh, start: usize, end: usize) -> Cluster {
         let tris = &mesh.triangles[start..end];
-        let v_start = self.vertices.len();
         let mut own: Vec<u32> = tris.iter().flatten().copied().collect();
         own.sort_unstable();
         own.dedup();
-        self.vertices.extend(&own);
+        let q_start = self.quads.len();
+        let mut quads: Vec<u32> = own.iter().map(|v| v / 4).collect();
+        quads.dedup();
+        self.quads.extend(quads);
         let verts = &own;
         let pos = |i: u32| mesh.positions[i as usize].as_dvec3();
         let (lo, hi) = verts
@@ -152,8 +161,8 @@ impl Clusters {
         Cluster {
             start: start as u32,
             end: end as u32,
-            v_start: v_start as u32,
-            v_end: self.vertices.len() as u32,
+            q_start: q_start as u32,
+            q_end: self.quads.len() as u32,
             centre: if finite { centre } else { DVec3::ZERO },
             radius: if finite { radius } else { 0.0 },
             axis,
@@ -182,10 +191,10 @@ mod tests {
                 assert_eq!(cl.start, next);
                 assert!(cl.end > cl.start && (cl.end - cl.start) as usize <= MAX_TRIANGLES);
                 next = cl.end;
-                let verts = &c.vertices[cl.v_start as usize..cl.v_end as usize];
+                let quads = &c.quads[cl.q_start as usize..cl.q_end as usize];
                 for t in &m.triangles[cl.start as usize..cl.end as usize] {
                     for &v in t {
-                        assert!(verts.binary_search(&v).is_ok(), "vertex {v} missing");
+                        assert!(quads.binary_search(&(v / 4)).is_ok(), "vertex {v} missing");
                         let d = m.positions[v as usize].as_dvec3().distance(cl.centre);
                         assert!(d <= cl.radius + 1e-12);
                     }
@@ -193,7 +202,7 @@ mod tests {
                     let n = (p[1] - p[0]).cross(p[2] - p[0]).normalize();
                     assert!(n.dot(cl.axis) >= cl.cos_cone - 1e-12);
                 }
-                assert!(verts.windows(2).all(|w| w[0] < w[1]));
+                assert!(quads.windows(2).all(|w| w[0] < w[1]));
             }
             assert_eq!(next as usize, m.triangles.len());
         }

@@ -26,8 +26,8 @@ use crate::raster::{Span, exact};
 impl Renderer {
     /// Test `mesh`'s clusters for this frame (when the filled pass draws
     /// it and it has clusters): which are culled whole
-    /// (`self.cluster_culled`) and which vertices the others use
-    /// (`self.needed`). `None` when every triangle is to be tested.
+    /// (`self.cluster_culled`) and which runs of four vertices the others
+    /// use (`self.needed`). `None` when every triangle is to be tested.
     pub(super) fn cull_clusters<'m>(
         &mut self,
         mesh: &'m Mesh,
@@ -39,20 +39,20 @@ impl Renderer {
         self.cluster_culled.clear();
         self.cluster_culled.extend(cl.list.iter().map(|c| cc.culls(c)));
         self.needed.clear();
-        self.needed.resize(mesh.positions().len(), false);
+        self.needed.resize(mesh.positions().len().div_ceil(4), false);
         for (c, _) in cl
             .list
             .iter()
             .zip(&self.cluster_culled)
             .filter(|(_, gone)| !**gone)
         {
-            for &v in &cl.vertices[c.v_start as usize..c.v_end as usize] {
-                self.needed[v as usize] = true;
+            for &q in &cl.quads[c.q_start as usize..c.q_end as usize] {
+                self.needed[q as usize] = true;
             }
         }
         // Used by no triangle, but their outcodes count (`any_clip`).
-        for &v in &cl.unused {
-            self.needed[v as usize] = true;
+        for &q in &cl.unused {
+            self.needed[q as usize] = true;
         }
         Some(cl)
     }

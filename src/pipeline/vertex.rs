@@ -160,8 +160,8 @@ pub const ROUND_MAGIC: f32 = 12_582_912.0;
 /// match, `xy` to a power of two; `xy` holds the fixed-point position as
 /// `f32`, NaN where the vertex is outside or at or beyond
 /// [`TRIAGE_RANGE`]). Returns whether any
-/// vertex is outside the clip volume. With `needed`, a run of four
-/// vertices none of which is needed is skipped, its entries left as they
+/// vertex is outside the clip volume. With `needed` (one flag per run of
+/// four vertices), a run not needed is skipped, its entries left as they
 /// were (only triangles of culled clusters use them; see
 /// `cull::cluster`).
 pub fn transform(
@@ -197,8 +197,8 @@ pub fn transform(
             }
         }
         Some(needed) => {
-            for ((p, (((s, c), q), xy)), n) in lanes.zip(needed.chunks_exact(4)) {
-                if n[0] | n[1] | n[2] | n[3] {
+            for ((p, (((s, c), q), xy)), &n) in lanes.zip(needed) {
+                if n {
                     any |= four(m, p, (w, h), (s, c, q, xy));
                 }
             }
