@@ -144,6 +144,8 @@ pub struct Renderer {
     spans: Vec<Span>,
     /// Per four triangles of a run: those triage passed on (bits).
     rest: Vec<u8>,
+    /// Runs of consecutive kept clusters, triaged (`true`) or not.
+    runs: Vec<(std::ops::Range<usize>, bool)>,
     /// Per cluster of the current mesh: culled whole this frame.
     cluster_culled: Vec<bool>,
     /// Per vertex: used by a cluster that is not culled whole.
@@ -212,6 +214,7 @@ impl Renderer {
             xy: vertex::Lanes::default(),
             spans: Vec::new(),
             rest: Vec::new(),
+            runs: Vec::new(),
             cluster_culled: Vec::new(),
             needed: Vec::new(),
             cluster_culled_tris: 0,

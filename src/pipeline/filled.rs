@@ -76,20 +76,29 @@ impl Renderer {
             Some(cl) => {
                 let tiny = triage::Tiny::new(&ctx.vp, (self.target.width(), self.target.height()));
                 let gone = std::mem::take(&mut self.cluster_culled);
+                // Consecutive tiny clusters are triaged as one run (their
+                // triangles are consecutive): one setup for the run.
+                let mut runs = std::mem::take(&mut self.runs);
+                runs.clear();
                 for (c, &g) in cl.list.iter().zip(&gone) {
-                    let tris = &all[c.start as usize..c.end as usize];
-                    match g {
+                    let (start, end) = (c.start as usize, c.end as usize);
+                    if g {
                         // Every one would be culled by the test below.
-                        true => {
-                            culled += tris.len() as u64;
-                            self.cluster_culled_tris += tris.len() as u64;
-                        }
-                        false => {
-                            let tiny = tiny.holds(c);
-                            self.filled_range(ctx, tris, tiny, (&mut culled, &mut empty), stats, counters)
-                        }
+                        culled += (end - start) as u64;
+                        self.cluster_culled_tris += (end - start) as u64;
+                        continue;
+                    }
+                    let tiny = tiny.holds(c);
+                    match runs.last_mut() {
+                        Some((r, true)) if tiny && r.end == start => r.end = end,
+                        _ => runs.push((start..end, tiny)),
                     }
                 }
+                for (r, tiny) in runs.drain(..) {
+                    let counts = (&mut culled, &mut empty);
+                    self.filled_range(ctx, &all[r], tiny, counts, stats, counters);
+                }
+                self.runs = runs;
                 self.cluster_culled = gone;
             }
         }
