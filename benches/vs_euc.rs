@@ -120,7 +120,7 @@ impl EucMesh {
         if m.smooth {
             return EucMesh {
                 positions: m.positions().to_vec(),
-                normals: m.normals.clone(),
+                normals: m.normals().to_vec(),
                 indices: m.triangles().iter().flatten().copied().collect(),
             };
         }

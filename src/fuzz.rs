@@ -46,8 +46,8 @@ pub fn obj(data: &[u8]) {
             m.triangles().iter().flatten().all(|&i| i < n),
             "index out of range"
         );
-        assert_eq!(m.normals.len(), m.positions().len());
-        assert!(m.normals.iter().all(|v| v.is_finite()));
+        assert_eq!(m.normals().len(), m.positions().len());
+        assert!(m.normals().iter().all(|v| v.is_finite()));
         assert!(m.positions().iter().all(|v| v.is_finite()));
     }
 }

@@ -11,7 +11,7 @@ pub mod cluster;
 pub mod lanes;
 pub mod obj;
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 use lanes::PositionLanes;
 
@@ -30,7 +30,7 @@ pub struct Mesh {
     positions: Vec<Vec3>,
     /// Unit vertex normals (or zero where none can be defined), one per
     /// position; read only when the mesh is smooth.
-    pub normals: Vec<Vec3>,
+    normals: Vec<Vec3>,
     /// Triangles as indices into `positions`, counter-clockwise from outside.
     triangles: Vec<[u32; 3]>,
     /// Whether vertex normals describe a smooth surface (sphere, torus, OBJ
@@ -44,6 +44,20 @@ pub struct Mesh {
     clusters: cluster::Clusters,
     /// The positions four at a time, for the vertex stage.
     lanes: PositionLanes,
+    /// Each vertex's position and normal side by side, for shading.
+    attribs: Vec<Attribs>,
+}
+
+/// A vertex's position and normal (zero where it has none) side by side:
+/// what shading reads at a triangle's corners. Two arrays cost two cache
+/// misses a corner on a mesh too large for the cache, where this costs
+/// one (a derived copy, 32 bytes per vertex, kept with the mesh).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Attribs {
+    /// Object-space position.
+    pub position: Vec3A,
+    /// Unit normal, or zero.
+    pub normal: Vec3A,
 }
 
 impl Mesh {
@@ -63,7 +77,38 @@ impl Mesh {
         };
         m.clusters = cluster::Clusters::build(&m);
         m.lanes = PositionLanes::new(&m.positions);
+        m.attribs = m.interleave();
         m
+    }
+
+    /// [`Attribs`] of every vertex, from the positions and normals.
+    fn interleave(&self) -> Vec<Attribs> {
+        let normal = |i: usize| self.normals.get(i).copied().unwrap_or(Vec3::ZERO);
+        let attribs = |(i, &p): (usize, &Vec3)| Attribs {
+            position: p.into(),
+            normal: normal(i).into(),
+        };
+        self.positions.iter().enumerate().map(attribs).collect()
+    }
+
+    /// Unit vertex normals (or zero where none can be defined), one per
+    /// position (or none); read only when the mesh is smooth.
+    #[must_use]
+    pub fn normals(&self) -> &[Vec3] {
+        &self.normals
+    }
+
+    /// Replace the vertex normals (one per position, or fewer: the rest
+    /// are zero).
+    pub fn set_normals(&mut self, normals: Vec<Vec3>) {
+        self.normals = normals;
+        self.attribs = self.interleave();
+    }
+
+    /// Position and normal per vertex, as shading reads them.
+    #[must_use]
+    pub fn attribs(&self) -> &[Attribs] {
+        &self.attribs
     }
 
     /// The same positions, normals and flags with other triangles.
@@ -130,10 +175,11 @@ impl Mesh {
                 sum[i as usize] += n;
             }
         }
-        self.normals = sum
-            .into_iter()
-            .map(|n| n.try_normalize().unwrap_or(Vec3::ZERO))
-            .collect();
+        self.set_normals(
+            sum.into_iter()
+                .map(|n| n.try_normalize().unwrap_or(Vec3::ZERO))
+                .collect(),
+        );
         self.smooth = true;
     }
 

@@ -139,7 +139,7 @@ pub fn render(
             };
             let vn = |i: u32| {
                 let v = mesh
-                    .normals
+                    .normals()
                     .get(i as usize)
                     .copied()
                     .unwrap_or(Vec3::ZERO)

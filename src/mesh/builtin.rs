@@ -252,7 +252,7 @@ mod tests {
                     bits(m.positions[at(i, 0)]),
                     "{s}x{t} row {i}"
                 );
-                assert_eq!(bits(m.normals[at(i, s)]), bits(m.normals[at(i, 0)]));
+                assert_eq!(bits(m.normals()[at(i, s)]), bits(m.normals()[at(i, 0)]));
             }
         }
         for (a, b) in [(12, 6), (256, 128)] {
@@ -260,11 +260,11 @@ mod tests {
             let at = |i: u32, j: u32| (i * (b + 1) + j) as usize;
             for i in 0..=a {
                 assert_eq!(bits(m.positions[at(i, b)]), bits(m.positions[at(i, 0)]));
-                assert_eq!(bits(m.normals[at(i, b)]), bits(m.normals[at(i, 0)]));
+                assert_eq!(bits(m.normals()[at(i, b)]), bits(m.normals()[at(i, 0)]));
             }
             for j in 0..=b {
                 assert_eq!(bits(m.positions[at(a, j)]), bits(m.positions[at(0, j)]));
-                assert_eq!(bits(m.normals[at(a, j)]), bits(m.normals[at(0, j)]));
+                assert_eq!(bits(m.normals()[at(a, j)]), bits(m.normals()[at(0, j)]));
             }
         }
     }

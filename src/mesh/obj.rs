@@ -271,15 +271,15 @@ mod tests {
         assert_eq!(m.triangles, vec![[0, 1, 2], [0, 2, 3], [4, 5, 6], [4, 6, 7]]);
         assert_eq!(m.positions.len(), 8);
         assert_eq!(m.positions[4], m.positions[1]);
-        assert_eq!(m.normals[0], Vec3::Z);
-        assert_eq!(m.normals[4], Vec3::X);
+        assert_eq!(m.normals()[0], Vec3::Z);
+        assert_eq!(m.normals()[4], Vec3::X);
         assert!(m.smooth && !m.convex);
         // The same corners without normals share vertices.
         let m = ok(&format!("{SQUARE}v 1 0 -1\nv 1 1 -1\nf 1 2 3 4\nf 2/1 5 6 3/7\n"));
         assert_eq!(m.positions.len(), 6);
         assert_eq!(m.triangles, vec![[0, 1, 2], [0, 2, 3], [1, 4, 5], [1, 5, 2]]);
         assert!(!m.smooth);
-        assert_eq!(m.normals, vec![Vec3::ZERO; 6]);
+        assert_eq!(m.normals(), vec![Vec3::ZERO; 6]);
     }
 
     #[test]
@@ -291,7 +291,7 @@ mod tests {
         assert_eq!(m.positions[3], Vec3::new(5.0, 5.0, 0.0));
         assert_eq!(m.positions[5], Vec3::new(1.0, 1.0, 0.0));
         // Corners without vn in a smooth mesh get the averaged face normal.
-        assert_eq!(m.normals[4], Vec3::Z);
+        assert_eq!(m.normals()[4], Vec3::Z);
     }
 
     #[test]
@@ -320,7 +320,7 @@ mod tests {
     #[test]
     fn zero_length_normal_is_zero() {
         let m = ok(&format!("{SQUARE}vn 0 0 0\nf 1//1 2//1 3//1\n"));
-        assert_eq!(m.normals, vec![Vec3::ZERO; 3]);
+        assert_eq!(m.normals(), vec![Vec3::ZERO; 3]);
         assert!(m.smooth);
     }
 

@@ -150,8 +150,12 @@ impl Renderer {
         counters: &mut Counters,
     ) {
         let proj = corners(&self.proj, tri);
-        let world = object.world_of(ctx.mesh, tri);
-        let normals = tri.map(|i| Vec3A::from(ctx.mesh_normal(i)));
+        let at = corners(ctx.mesh.attribs(), tri);
+        let world = object.scaled(at);
+        let normals = match ctx.mesh.smooth {
+            true => at.map(|a| a.normal),
+            false => [Vec3A::ZERO; 3],
+        };
         // A smooth triangle whose corners all have normals reads its face
         // normal only where they interpolate to zero: computed then.
         let face = match SMOOTH && !normals.contains(&Vec3A::ZERO) {
@@ -184,7 +188,8 @@ impl Renderer {
         counters: &mut Counters,
     ) {
         // Deferred objects are smooth: their normals are read directly.
-        let normals = corners(&ctx.mesh.normals, tri).map(Vec3A::from);
+        let at = corners(ctx.mesh.attribs(), tri);
+        let normals = at.map(|a| a.normal);
         if normals.contains(&Vec3A::ZERO) {
             let found = Found::One(sp);
             return self.phong_object_as::<D, S, true, G, DEPTH>(ctx, object, c, tri, found, counters);
@@ -193,7 +198,7 @@ impl Renderer {
         let corners = defer::Corners {
             normals: normals.map(|n| n * object.normal_sign),
             world: match G {
-                geometry::VIEW => object.world_of(ctx.mesh, tri),
+                geometry::VIEW => object.scaled(at),
                 _ => [Vec3A::ZERO; 3],
             },
         };
@@ -263,7 +268,7 @@ pub(super) type PhongDraw =
 pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh, c: &PhongConst) -> (PhongDraw, Option<Deferral>) {
     let geom = c.geometry();
     let depth = plan.depth_test;
-    let every_vertex_has_a_normal = mesh.normals.len() == mesh.positions().len();
+    let every_vertex_has_a_normal = mesh.normals().len() == mesh.positions().len();
     macro_rules! pick {
         ($d:literal, $s:literal, $m:literal) => {
             match (geom, depth) {

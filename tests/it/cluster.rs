@@ -134,7 +134,7 @@ fn vertices_no_triangle_uses_still_say_whether_anything_needs_clipping() {
     let mut positions = vec![glam::Vec3::new(0.0, 0.0, 50.0); 4];
     positions.extend_from_slice(s.positions());
     let mut normals = vec![glam::Vec3::Z; 4];
-    normals.extend_from_slice(&s.normals);
+    normals.extend_from_slice(s.normals());
     let tris = s.triangles().iter().map(|t| t.map(|i| i + 4)).collect();
     let mut m = Mesh::new(positions, normals, tris);
     m.smooth = true;

@@ -196,7 +196,7 @@ fn hard_huge_overflowing_nan_and_infinite_coordinates() {
         sane(m, [0.0; 3]);
     }
     let mut nan_normals = soup(&[[-1.0, -1.0, 0.0], [1.0, -1.0, 0.0], [0.0, 1.0, 0.0]]);
-    nan_normals.normals = vec![Vec3::NAN, Vec3::INFINITY, Vec3::ZERO];
+    nan_normals.set_normals(vec![Vec3::NAN, Vec3::INFINITY, Vec3::ZERO]);
     nan_normals.smooth = true;
     sane(nan_normals, [0.0; 3]);
     // 1e39 overflows f32 in an OBJ: refused with the line, not rendered.
@@ -216,7 +216,7 @@ fn hard_smooth_mesh_missing_normals_is_drawn_not_a_panic() {
     let mut scene = scene_of(1);
     scene.light.kind = LightKind::Directional;
     let mut bare = builtin::sphere(64, 32).unwrap();
-    bare.normals.truncate(10);
+    bare.set_normals(bare.normals()[..10].to_vec());
     let opts = RenderOptions {
         shading: Shading::Phong,
         ..RenderOptions::default()

@@ -301,7 +301,7 @@ fn zero_and_cancelling_normals_never_reach_a_sample_as_nan() {
     );
     m.average_normals();
     assert!(
-        m.normals.iter().all(|n| n.is_finite()),
+        m.normals().iter().all(|n| n.is_finite()),
         "opposite faces cancel to zero, not NaN"
     );
 }

@@ -87,7 +87,7 @@ impl<'a> TriContext<'a> {
     #[inline]
     pub(in crate::pipeline) fn mesh_normal(&self, i: u32) -> Vec3 {
         match self.mesh.smooth {
-            true => self.mesh.normals.get(i as usize).copied().unwrap_or(Vec3::ZERO),
+            true => self.mesh.normals().get(i as usize).copied().unwrap_or(Vec3::ZERO),
             false => Vec3::ZERO,
         }
     }

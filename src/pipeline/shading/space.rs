@@ -9,7 +9,7 @@
 use glam::{Mat3, Mat4, Vec3, Vec3A};
 
 use crate::camera::{Eye, View};
-use crate::mesh::Mesh;
+use crate::mesh::{Attribs, Mesh};
 use crate::pipeline::fragment::PhongConst;
 use crate::plan::Plan;
 use crate::scene::{LightKind, Scene};
@@ -44,7 +44,13 @@ impl PhongSpace {
     /// object's rigid frame keeps its uniform scale).
     #[inline(always)]
     pub(in crate::pipeline) fn world_of(&self, mesh: &Mesh, tri: [u32; 3]) -> [Vec3A; 3] {
-        super::corners(mesh.positions(), tri).map(|p| Vec3A::from(p * self.scale))
+        self.scaled(super::corners(mesh.attribs(), tri))
+    }
+
+    /// [`Self::world_of`] for corners already read.
+    #[inline(always)]
+    pub(in crate::pipeline) fn scaled(&self, at: [Attribs; 3]) -> [Vec3A; 3] {
+        at.map(|a| a.position * self.scale)
     }
 
     /// The constants in world space.
