@@ -46,6 +46,8 @@ pub struct Mesh {
     lanes: PositionLanes,
     /// Each vertex's position and normal side by side, for shading.
     attribs: Vec<Attribs>,
+    /// Whether every vertex has a normal, none of them zero.
+    normals_nonzero: bool,
 }
 
 /// A vertex's position and normal (zero where it has none) side by side:
@@ -78,6 +80,7 @@ impl Mesh {
         m.clusters = cluster::Clusters::build(&m);
         m.lanes = PositionLanes::new(&m.positions);
         m.attribs = m.interleave();
+        m.normals_nonzero = m.attribs.iter().all(|a| a.normal != Vec3A::ZERO);
         m
     }
 
@@ -103,6 +106,14 @@ impl Mesh {
     pub fn set_normals(&mut self, normals: Vec<Vec3>) {
         self.normals = normals;
         self.attribs = self.interleave();
+        self.normals_nonzero = self.attribs.iter().all(|a| a.normal != Vec3A::ZERO);
+    }
+
+    /// Whether every vertex has a normal and none is zero (where some
+    /// shading paths need no stand-in).
+    #[must_use]
+    pub fn every_normal_nonzero(&self) -> bool {
+        self.normals_nonzero
     }
 
     /// Position and normal per vertex, as shading reads them.

@@ -174,35 +174,19 @@ impl Renderer {
 
     /// [`Self::phong_object_as`] for a one-sample triangle (`sp`, its
     /// sample) of an object that defers them (`fragment::defer`: a smooth
-    /// object under the geometries `NONE` and `VIEW`): the sample is
-    /// queued for [`Self::resolve_as`] at the end of the object. One with
-    /// a corner without a normal (the face normal stands in for it) is
-    /// shaded at once.
+    /// object under the geometries `NONE` and `VIEW`, no normal zero): the
+    /// sample is queued for [`Self::resolve_as`] at the end of the object.
     fn defer_one_as<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
         &mut self,
-        ctx: &TriContext,
-        object: &PhongSpace,
-        c: &PhongConst,
+        _: &TriContext,
+        _: &PhongSpace,
+        _: &PhongConst,
         tri: [u32; 3],
         sp: Span,
         counters: &mut Counters,
     ) {
-        // Deferred objects are smooth: their normals are read directly.
-        let at = corners(ctx.mesh.attribs(), tri);
-        let normals = at.map(|a| a.normal);
-        if normals.contains(&Vec3A::ZERO) {
-            let found = Found::One(sp);
-            return self.phong_object_as::<D, S, true, G, DEPTH>(ctx, object, c, tri, found, counters);
-        }
         let proj = corners(&self.proj, tri);
-        let corners = defer::Corners {
-            normals: normals.map(|n| n * object.normal_sign),
-            world: match G {
-                geometry::VIEW => object.scaled(at),
-                _ => [Vec3A::ZERO; 3],
-            },
-        };
-        let n = defer::defer_one::<G, DEPTH>(&mut self.target, &sp, &proj, &corners, c.eye_pos, tri);
+        let n = defer::defer_one::<DEPTH>(&mut self.target, &sp, &proj, tri);
         n.record_work(DEPTH, counters);
     }
 
@@ -215,8 +199,15 @@ impl Renderer {
         let (Some(object), Some(c)) = (ctx.object.as_ref(), ctx.object_const.as_ref()) else {
             return;
         };
-        let face = |tri| face_normal(&object.world_of(ctx.mesh, tri));
-        defer::resolve::<D, S, G>(&mut self.target, c, face, counters);
+        let attribs = ctx.mesh.attribs();
+        let corners = |tri| {
+            let at = corners(attribs, tri);
+            defer::Corners {
+                normals: at.map(|a| a.normal * object.normal_sign),
+                world: object.scaled(at),
+            }
+        };
+        defer::resolve::<D, S, G>(&mut self.target, c, corners, counters);
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -268,7 +259,7 @@ pub(super) type PhongDraw =
 pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh, c: &PhongConst) -> (PhongDraw, Option<Deferral>) {
     let geom = c.geometry();
     let depth = plan.depth_test;
-    let every_vertex_has_a_normal = mesh.normals().len() == mesh.positions().len();
+    let no_zero_normal = mesh.every_normal_nonzero();
     macro_rules! pick {
         ($d:literal, $s:literal, $m:literal) => {
             match (geom, depth) {
@@ -283,10 +274,11 @@ pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh, c: &PhongConst) -> (PhongDraw
         ($d:literal, $s:literal, $m:literal, $g:block, $depth:literal) => {
             (
                 Renderer::phong_object_as::<$d, $s, $m, $g, $depth> as PhongDraw,
-                // Smooth, with no per-sample light (and a normal for
-                // every vertex, which the deferred writer reads without a
-                // fallback): one-sample triangles are deferred.
-                ($m && $g != geometry::ANY && every_vertex_has_a_normal).then_some(Deferral {
+                // Smooth, with no per-sample light, and every vertex with
+                // a non-zero normal (the resolve reads them without the
+                // immediate shader's stand-in for a zero one): one-sample
+                // triangles are deferred.
+                ($m && $g != geometry::ANY && no_zero_normal).then_some(Deferral {
                     one: Renderer::defer_one_as::<$d, $s, $g, $depth>,
                     resolve: Renderer::resolve_as::<$d, $s, $g>,
                 }),

@@ -14,12 +14,10 @@ use glam::Vec3A;
 /// One deferred sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Deferred {
-    /// The normal's numerator `Σ qᵢ·nᵢ`.
-    pub n: Vec3A,
-    /// The vector to the eye, `e·Σq − Σ qᵢ·pᵢ` (or `e` where `Σq ≤ 0`).
-    pub e: Vec3A,
-    /// The writing triangle's vertex indices (for its face normal, read
-    /// only where `n` has no direction).
+    /// The perspective weights `qᵢ = bᵢ/wᵢ` at the sample.
+    pub q: Vec3A,
+    /// The writing triangle's vertex indices (its corners are read at
+    /// the resolve).
     pub tri: [u32; 3],
     /// The sample's index in the target.
     pub at: u32,

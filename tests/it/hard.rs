@@ -207,25 +207,44 @@ fn hard_huge_overflowing_nan_and_infinite_coordinates() {
 }
 
 #[test]
-fn hard_smooth_mesh_missing_normals_is_drawn_not_a_panic() {
-    // Marked smooth with fewer normals than vertices (the fields are
-    // public), in the light and camera under which one-sample triangles
-    // are deferred (parallel light, perspective eye), where the deferred
-    // Phong path reads every corner's normal: drawn as the immediate path
-    // draws it, a missing normal taken as zero.
+fn hard_smooth_mesh_with_missing_or_zero_normals_draws_as_without_deferral() {
+    // Marked smooth with fewer normals than vertices, or with some zero,
+    // in the light and camera under which one-sample triangles are
+    // deferred (parallel light, perspective eye): the immediate shader
+    // lets the face normal stand in for a zero corner, which the deferred
+    // resolve does not, so such meshes must not defer. Drawn, and the
+    // same frame as with deferral off.
     let mut scene = scene_of(1);
     scene.light.kind = LightKind::Directional;
-    let mut bare = builtin::sphere(64, 32).unwrap();
-    bare.set_normals(bare.normals()[..10].to_vec());
     let opts = RenderOptions {
         shading: Shading::Phong,
         ..RenderOptions::default()
     };
-    let mut r = Renderer::new(40, 16, &opts).unwrap();
-    let info = r.render(&scene, std::slice::from_ref(&bare), 0.0, &opts).unwrap();
-    cellrast::fuzz::check_frame(&r);
-    assert!(info.stats.samples_shaded > 30, "{:?}", info.stats);
-    assert!(info.plan.per_sample_view_dir && !info.plan.per_sample_light_dir);
+    let mut missing = builtin::sphere(64, 32).unwrap();
+    missing.set_normals(missing.normals()[..10].to_vec());
+    let mut zeros = builtin::sphere(64, 32).unwrap();
+    zeros.set_normals(
+        zeros
+            .normals()
+            .iter()
+            .enumerate()
+            .map(|(i, &n)| if i % 7 == 0 { Vec3::ZERO } else { n })
+            .collect(),
+    );
+    for mesh in [missing, zeros] {
+        assert!(!mesh.every_normal_nonzero());
+        let frame = |r: Renderer| {
+            let mut r = r;
+            let info = r.render(&scene, std::slice::from_ref(&mesh), 0.0, &opts).unwrap();
+            cellrast::fuzz::check_frame(&r);
+            assert!(info.plan.per_sample_view_dir && !info.plan.per_sample_light_dir);
+            (info.stats.samples_shaded, r.target().color.clone())
+        };
+        let deferring = frame(Renderer::new(40, 16, &opts).unwrap());
+        let immediate = frame(Renderer::new(40, 16, &opts).unwrap().without_deferral());
+        assert!(deferring.0 > 30, "{}", deferring.0);
+        assert!(deferring == immediate, "the deferring frame differs");
+    }
 }
 
 #[test]

@@ -2,21 +2,26 @@
 //! queue four at a time at the end of the object.
 //!
 //! Input: a triangle of a smooth object lit in its rigid frame under the
-//! geometries `NONE` and `VIEW` (no per-sample light) whose one covered
-//! sample the pretest found, its [`Projected`] and mesh corners
-//! ([`Corners`]). Output: the sample's depth, and a [`Deferred`] entry in
-//! the target's queue — the normal's numerator and the vector to the eye,
-//! computed exactly as `write_one` computes them for the Phong shader;
-//! then [`resolve`] lights every entry still live (no later write at its
-//! sample) with the lanes of `quad.rs`, which give the one-sample
-//! shader's colour bit for bit, so the frames do not change.
+//! geometries `NONE` and `VIEW` (no per-sample light), every normal of
+//! its mesh non-zero, whose one covered sample the pretest found, and its
+//! corners' [`Projected`]. Output: the sample's depth, and a [`Deferred`]
+//! entry in the target's queue — its perspective weights and the
+//! triangle; then [`resolve`] reads the corners ([`Corners`]) of every
+//! entry still live (no later write at its sample), computes the normal
+//! and the vector to the eye exactly as `write_one` computes them for the
+//! Phong shader, and lights them with the lanes of `quad.rs`, which give
+//! the one-sample shader's colour bit for bit, so the frames do not
+//! change.
 //!
 //! Why. On a dense mesh at terminal sizes most drawn triangles cover one
 //! sample, and shading that sample on its own — a shader set up for the
 //! triangle, its lighting three lanes wide — cost about 420 instructions
-//! (the sphere at 160×96). Queued, the triangle costs its interpolation
-//! and a 48-byte push, and the lighting runs in full lanes, four queued
-//! samples at a time; a sample a later triangle hides is never lit.
+//! (the sphere at 160×96). Queued, the triangle costs its depth and a
+//! 32-byte push, and the lighting runs in full lanes, four queued samples
+//! at a time; a sample a later triangle hides is never lit, and its
+//! corners are never read. Reading them at the resolve, four entries at a
+//! time, lets their cache misses (the mesh's attributes are read nowhere
+//! else in the frame) overlap, where the writer waited for each.
 //! Wider triangles are shaded at once (`write_spans`): their spans
 //! already amortise the setup, and queueing each of their samples costs
 //! more than shading it (tried: ARCHITECTURE.md). Counters count the
@@ -25,32 +30,31 @@
 use glam::Vec3A;
 
 use super::{
-    Counters, Lanes3, Phong, PhongConst, Projected, SampleShader, SpanCounts, geometry, lin, one_fragment,
-    phong, quad,
+    Counters, Lanes3, Phong, PhongConst, Projected, SampleShader, SpanCounts, face_normal, geometry, lin,
+    one_fragment, phong, quad,
 };
 use crate::raster::Span;
 use crate::target::{Deferred, Target};
 
-/// A triangle's corners as the deferred writer interpolates them, in the
-/// frame its object is lit in.
+/// A triangle's corners as the resolve interpolates them, in the frame
+/// its object is lit in.
 #[derive(Clone, Copy, Debug)]
 pub struct Corners {
     /// Unit normals.
     pub normals: [Vec3A; 3],
-    /// Positions (read under `geometry::VIEW`).
+    /// Positions (read under `geometry::VIEW`, and for the face normal).
     pub world: [Vec3A; 3],
 }
 
 /// The one covered sample `s` of a triangle (vertex indices `tri`),
-/// depth-tested and queued, `eye` the eye's position in the corners'
-/// frame: as `write_one`, with the colour left to [`resolve`].
+/// depth-tested and queued: as `write_one`, with the normal, the vector
+/// to the eye and the colour left to [`resolve`]. Only the corners'
+/// projections are read here.
 #[inline(always)]
-pub fn defer_one<const G: u8, const DEPTH: bool>(
+pub fn defer_one<const DEPTH: bool>(
     t: &mut Target,
     s: &Span,
     proj: &[Projected; 3],
-    c: &Corners,
-    eye: Vec3A,
     tri: [u32; 3],
 ) -> SpanCounts {
     let (i, mut n) = one_fragment(t, s);
@@ -61,20 +65,10 @@ pub fn defer_one<const G: u8, const DEPTH: bool>(
     // The Phong shader's span state at q0 (`write_one` adds its steps
     // times 0, which can change only the sign of a zero, never a colour).
     let inv_w = Vec3A::new(proj[0].inv_w, proj[1].inv_w, proj[2].inv_w);
-    let q0 = s.bary * inv_w;
-    let num_n = lin(&c.normals, q0);
-    let e = match G {
-        geometry::VIEW => {
-            let num_p = lin(&c.world, q0);
-            phong::to_eye(eye, q0.element_sum(), num_p)
-        }
-        _ => Vec3A::ZERO,
-    };
     let g = &mut t.gbuf;
     g.slot[i] = g.queue.len() as u32;
     g.queue.push(Deferred {
-        n: num_n,
-        e,
+        q: s.bary * inv_w,
         tri,
         at: i as u32,
     });
@@ -89,13 +83,14 @@ pub fn defer_one<const G: u8, const DEPTH: bool>(
 /// Light every queued entry that is still live — the last deferred write
 /// at its sample, and no immediate write since (which sets `covered` and
 /// keeps its colour) — under the object's constants `c`, and empty the
-/// queue. `face` gives a triangle's unit face normal, read only where an
-/// interpolated normal has no direction (the immediate shader's
-/// fallback).
+/// queue. `corners` gives a triangle's [`Corners`]: read here, for the
+/// live entries only, four at a time (their cache misses overlap). The
+/// face normal stands in only where an interpolated normal has no
+/// direction (the immediate shader's fallback).
 pub fn resolve<const D: bool, const S: bool, const G: u8>(
     t: &mut Target,
     c: &PhongConst,
-    face: impl Fn([u32; 3]) -> Vec3A,
+    corners: impl Fn([u32; 3]) -> Corners,
     counters: &mut Counters,
 ) {
     let queue = std::mem::take(&mut t.gbuf.queue);
@@ -112,19 +107,26 @@ pub fn resolve<const D: bool, const S: bool, const G: u8>(
         }
         // A last chunk of fewer than four repeats its first entry (dead).
         let d: [&Deferred; 4] = std::array::from_fn(|j| four.get(j).unwrap_or(&four[0]));
-        let (unit, ok) = Lanes3::from_vectors([d[0].n, d[1].n, d[2].n, d[3].n]).unit();
+        let k: [Corners; 4] = std::array::from_fn(|j| corners(d[j].tri));
+        // The numerators as the sample loop has them: `Σ qᵢ·nᵢ`, and the
+        // vector to the eye `e·Σq − Σ qᵢ·pᵢ`.
+        let n: [Vec3A; 4] = std::array::from_fn(|j| lin(&k[j].normals, d[j].q));
+        let e: [Vec3A; 4] = std::array::from_fn(|j| match G {
+            geometry::VIEW => phong::to_eye(c.eye_pos, d[j].q.element_sum(), lin(&k[j].world, d[j].q)),
+            _ => Vec3A::ZERO,
+        });
+        let (unit, ok) = Lanes3::from_vectors(n).unit();
         let normal = match ok.bitmask() & live == live {
             true => unit,
             false => {
                 let f = std::array::from_fn(|j| match live >> j & 1 {
-                    1 => face(d[j].tri),
+                    1 => face_normal(&k[j].world),
                     _ => Vec3A::ZERO,
                 });
                 unit.select(ok, Lanes3::from_vectors(f))
             }
         };
-        let col =
-            quad::smooth_lanes::<D, S, G>(c, normal, Lanes3::from_vectors([d[0].e, d[1].e, d[2].e, d[3].e]));
+        let col = quad::smooth_lanes::<D, S, G>(c, normal, Lanes3::from_vectors(e));
         for (j, d) in d.iter().enumerate().filter(|(j, _)| live >> j & 1 == 1) {
             t.color[d.at as usize] = col.lane(j);
             t.covered[d.at as usize] = true;
@@ -141,7 +143,7 @@ pub fn resolve<const D: bool, const S: bool, const G: u8>(
 #[cfg(test)]
 mod tests {
     use super::super::phong::tests::{lighting, view_const};
-    use super::super::{face_normal, write_one};
+    use super::super::write_one;
     use super::*;
     use crate::shade::Lighting;
 
@@ -165,7 +167,6 @@ mod tests {
             c.per_sample_v = G == geometry::VIEW;
             c.v = Vec3A::new(0.1, -0.2, 1.0).normalize();
             let world = [Vec3A::ZERO, Vec3A::new(1.0, 0.0, 0.5), Vec3A::Y];
-            let face = face_normal(&world);
             let mut f = uniform(0x51_7cc1_b727_220a ^ u64::from(G) << 3 ^ u64::from(D) << 5);
             for case in 0..2_000 {
                 let normals = match case % 3 {
@@ -196,9 +197,8 @@ mod tests {
                 let (mut ca, mut cb) = (Counters::default(), Counters::default());
                 write_one::<_, true>(&mut a, &span, &proj, &shader).record(&shader, true, &mut ca);
                 let corners = Corners { normals, world };
-                defer_one::<G, true>(&mut b, &span, &proj, &corners, c.eye_pos, [0, 1, 2])
-                    .record_work(true, &mut cb);
-                resolve::<D, S, G>(&mut b, &c, |_| face, &mut cb);
+                defer_one::<true>(&mut b, &span, &proj, [0, 1, 2]).record_work(true, &mut cb);
+                resolve::<D, S, G>(&mut b, &c, |_| corners, &mut cb);
                 let bits = |t: &Target| {
                     let c = t.color.iter().flat_map(|c| c.to_array().map(f32::to_bits));
                     (
@@ -251,8 +251,9 @@ mod tests {
             dbary: Vec3A::ZERO,
         };
         let (tilted, up) = (Vec3A::new(0.6, 0.0, 0.8), Vec3A::Z);
-        let corners = |n: Vec3A| Corners {
-            normals: [n; 3],
+        // Triangle [0, 1, 2] has the tilted normals, [3, 4, 5] the upright.
+        let corners = |tri: [u32; 3]| Corners {
+            normals: [if tri[0] == 0 { tilted } else { up }; 3],
             world,
         };
         let lit = |n: Vec3A| {
@@ -263,8 +264,8 @@ mod tests {
         };
         assert_ne!(lit(tilted), lit(up));
         let queue = |t: &mut Target, z: f32, n: Vec3A| {
-            let _ =
-                defer_one::<{ geometry::VIEW }, true>(t, &span, &at(z), &corners(n), c.eye_pos, [0, 1, 2]);
+            let tri = if n == tilted { [0, 1, 2] } else { [3, 4, 5] };
+            let _ = defer_one::<true>(t, &span, &at(z), tri);
         };
         // Far, then near: the near one's colour, one evaluation.
         let mut t = Target::new(3, 1).unwrap();
@@ -275,7 +276,7 @@ mod tests {
         // Farther again: fails the depth test, queues nothing.
         queue(&mut t, 0.9, tilted);
         assert_eq!(t.gbuf.queue.len(), 2);
-        resolve::<true, true, { geometry::VIEW }>(&mut t, &c, |_| Vec3A::Z, &mut n);
+        resolve::<true, true, { geometry::VIEW }>(&mut t, &c, corners, &mut n);
         assert_eq!((t.color[1], t.covered[1], n.illuminations), (lit(up), true, 1));
         assert!(!t.covered[0] && !t.covered[2] && t.gbuf.queue.is_empty());
         // Queued, then written at once (nearer): the immediate colour.
@@ -283,7 +284,7 @@ mod tests {
         queue(&mut t, 0.4, tilted);
         let shader = Phong::<true, true, true, { geometry::VIEW }>::new(&c, [up; 3], Vec3A::ZERO, world);
         write_one::<_, true>(&mut t, &span, &at(0.3), &shader);
-        resolve::<true, true, { geometry::VIEW }>(&mut t, &c, |_| Vec3A::Z, &mut n);
+        resolve::<true, true, { geometry::VIEW }>(&mut t, &c, corners, &mut n);
         assert_eq!((t.color[1], t.depth[1], n.illuminations), (lit(up), 0.3, 0));
     }
 }

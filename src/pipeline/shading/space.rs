@@ -9,7 +9,7 @@
 use glam::{Mat3, Mat4, Vec3, Vec3A};
 
 use crate::camera::{Eye, View};
-use crate::mesh::{Attribs, Mesh};
+use crate::mesh::Attribs;
 use crate::pipeline::fragment::PhongConst;
 use crate::plan::Plan;
 use crate::scene::{LightKind, Scene};
@@ -40,14 +40,8 @@ pub(in crate::pipeline) struct PhongSpace {
 }
 
 impl PhongSpace {
-    /// The corners of mesh triangle `tri` in this frame: `s·p` (an
+    /// A triangle's corners (read from the mesh) in this frame: `s·p` (an
     /// object's rigid frame keeps its uniform scale).
-    #[inline(always)]
-    pub(in crate::pipeline) fn world_of(&self, mesh: &Mesh, tri: [u32; 3]) -> [Vec3A; 3] {
-        self.scaled(super::corners(mesh.attribs(), tri))
-    }
-
-    /// [`Self::world_of`] for corners already read.
     #[inline(always)]
     pub(in crate::pipeline) fn scaled(&self, at: [Attribs; 3]) -> [Vec3A; 3] {
         at.map(|a| a.position * self.scale)
