@@ -10,7 +10,7 @@
 //! a corner is outside the clip volume, to [`Renderer::triangle`]. The option checks of the general
 //! path are out of the loop, and its two most frequent counters stay in
 //! registers. Cost: per cluster ~100 flops (`cull::cluster`); per triangle
-//! ~37 instructions in a tiny cluster's triage, 50–150 one by one.
+//! ~34 instructions in a tiny cluster's triage, 50–150 one by one.
 
 use glam::Mat4;
 
