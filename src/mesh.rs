@@ -46,7 +46,8 @@ pub struct Mesh {
     lanes: PositionLanes,
     /// Each vertex's position and normal side by side, for shading.
     attribs: Vec<Attribs>,
-    /// Whether every vertex has a normal, none of them zero.
+    /// Whether every vertex a triangle uses has a normal, none of them
+    /// zero.
     normals_nonzero: bool,
 }
 
@@ -80,7 +81,7 @@ impl Mesh {
         m.clusters = cluster::Clusters::build(&m);
         m.lanes = PositionLanes::new(&m.positions);
         m.attribs = m.interleave();
-        m.normals_nonzero = m.attribs.iter().all(|a| a.normal != Vec3A::ZERO);
+        m.normals_nonzero = m.used_normals_nonzero();
         m
     }
 
@@ -106,14 +107,24 @@ impl Mesh {
     pub fn set_normals(&mut self, normals: Vec<Vec3>) {
         self.normals = normals;
         self.attribs = self.interleave();
-        self.normals_nonzero = self.attribs.iter().all(|a| a.normal != Vec3A::ZERO);
+        self.normals_nonzero = self.used_normals_nonzero();
     }
 
-    /// Whether every vertex has a normal and none is zero (where some
-    /// shading paths need no stand-in).
+    /// Whether every vertex a triangle uses has a normal and none is zero
+    /// (where some shading paths need no stand-in).
     #[must_use]
     pub fn every_normal_nonzero(&self) -> bool {
         self.normals_nonzero
+    }
+
+    /// [`Self::every_normal_nonzero`], computed.
+    fn used_normals_nonzero(&self) -> bool {
+        let nonzero = |i: &u32| {
+            self.attribs
+                .get(*i as usize)
+                .is_some_and(|a| a.normal != Vec3A::ZERO)
+        };
+        self.triangles.iter().flatten().all(nonzero)
     }
 
     /// Position and normal per vertex, as shading reads them.

@@ -130,7 +130,7 @@ pub struct Renderer {
     grid: Grid,
     blit: Blit,
     aa: u32,
-    /// Per mesh vertex: fixed-point position and outcode (all culling
+    /// Per mesh vertex: fixed-point position, outcode (all culling
     /// reads), and the projection (read for triangles that are drawn).
     snapped: Vec<Snapped>,
     codes: Vec<u8>,
@@ -144,11 +144,13 @@ pub struct Renderer {
     spans: Vec<Span>,
     /// Per four triangles of a run: those triage passed on (bits).
     rest: Vec<u8>,
-    /// Runs of consecutive kept clusters, triaged (`true`) or not.
+    /// The kept clusters' triangles: runs of consecutive tiny clusters,
+    /// triaged (`true`), and single clusters that are not tiny.
     runs: Vec<(std::ops::Range<usize>, bool)>,
     /// Per cluster of the current mesh: culled whole this frame.
     cluster_culled: Vec<bool>,
-    /// Per vertex: used by a cluster that is not culled whole.
+    /// Per run of four vertices: used by a cluster that is not culled
+    /// whole.
     needed: Vec<bool>,
     /// Triangles culled with their whole cluster in the last frame.
     cluster_culled_tris: u64,

@@ -3,8 +3,8 @@
 //!
 //! Input: an object's object → clip matrix, the sample grid, and its
 //! mesh's [`Cluster`]s. Output: for each cluster, whether every one of
-//! its triangles is certainly culled — then neither its triangles nor the
-//! vertices only it uses are touched this frame. The test must never
+//! its triangles is certainly culled — then its triangles are not touched
+//! this frame, nor the runs of four vertices only it uses. The test must never
 //! cull a triangle the per-triangle test ([`super::visible_fixed`] on the
 //! snapped vertices) would draw, so it is a bound, not an estimate:
 //!

@@ -5,11 +5,12 @@
 //! (the mesh's order is kept, so drawing order and every tie it decides
 //! stay as they were), each with a bounding sphere, a cone holding its unit
 //! face normals, two measures of how thin its thinnest triangle is, and the
-//! vertices only it and its neighbours use. A run grows while its normals
-//! stay within [`MAX_SPREAD`] of its first one, up to [`MAX_TRIANGLES`].
-//! Cost: one pass over the triangles and a sort of each run's vertex
-//! indices, once per mesh; about 5 bytes per triangle (a 104-byte record
-//! per run of up to 64, its vertex list, a flag per vertex when drawn).
+//! runs of four vertices (the vertex stage's unit) its triangles use. A
+//! run grows while its normals stay within [`MAX_SPREAD`] of its first
+//! one, up to [`MAX_TRIANGLES`]. Cost: one pass over the triangles and a
+//! sort of each run's vertex indices, once per mesh; about 4 bytes per
+//! triangle (a 104-byte record per run of up to 64, its list of runs of
+//! four, a flag per run of four when drawn).
 //!
 //! Clusters are derived from positions and triangles, which a [`Mesh`]
 //! keeps private for that reason: they cannot change under its clusters.
@@ -117,7 +118,8 @@ impl Clusters {
         out
     }
 
-    /// Triangles `start..end` as one cluster; its vertices are appended.
+    /// Triangles `start..end` as one cluster; its runs of four vertices
+    /// are appended.
     fn cluster(&mut self, mesh: &Mesh, start: usize, end: usize) -> Cluster {
         let tris = &mesh.triangles[start..end];
         let mut own: Vec<u32> = tris.iter().flatten().copied().collect();
@@ -177,6 +179,17 @@ impl Clusters {
 mod tests {
     use super::*;
     use crate::mesh::builtin;
+
+    #[test]
+    fn vertices_no_triangle_uses_are_listed_by_their_run_of_four() {
+        // Twelve vertices, 5 and 9 unused: runs 1 and 2 must be transformed
+        // for their outcodes even where no kept cluster needs them.
+        let p = |x: f32, y: f32| glam::Vec3::new(x, y, 0.0);
+        let positions: Vec<glam::Vec3> = (0..12).map(|i| p(i as f32, (i % 3) as f32)).collect();
+        let tris = vec![[0, 1, 2], [2, 3, 4], [4, 6, 7], [7, 8, 10], [10, 11, 0]];
+        let m = Mesh::new(positions, vec![glam::Vec3::Z; 12], tris);
+        assert_eq!(Clusters::build(&m).unused, [1, 2]);
+    }
 
     #[test]
     fn clusters_cover_the_mesh_in_order_and_bound_their_triangles() {

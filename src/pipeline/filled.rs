@@ -90,7 +90,9 @@ impl Renderer {
                     }
                     let tiny = tiny.holds(c);
                     match runs.last_mut() {
-                        Some((r, true)) if tiny && r.end == start => r.end = end,
+                        Some((r, true)) if tiny && r.end == start && end - r.start <= triage::MAX_RUN => {
+                            r.end = end
+                        }
                         _ => runs.push((start..end, tiny)),
                     }
                 }

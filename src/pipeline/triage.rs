@@ -33,10 +33,10 @@
 //! where every edge value is an integer under 2²², and so exact. Triage
 //! thus decides nothing the exact tests (`cull::visible_fixed`,
 //! `exact::candidates`) would decide differently: it only decides less.
-//! Cost (callgrind, the torus at 160×96): about 37 instructions per
+//! Cost (callgrind, the torus at 160×96): about 34 instructions per
 //! triangle (a corner's `[x, y]` is one 8-byte load, two of them a vector
 //! split into its even and odd lanes, 3.4 a triangle fewer than gathering
-//! x and y apart), and 95 more for the third of the fours with a visible
+//! x and y apart), and 67 more for the third of the fours with a visible
 //! lane that may cover a sample (the one-centre test); against 50
 //! (culled) to 150 (visible) for the exact tests one triangle at a time.
 //! The passed-on ones pay both, which is why only clusters of tiny
@@ -74,7 +74,8 @@ pub fn triage(xy: &Lanes, tris: &[[u32; 3]], width: u32, height: u32, rest: &mut
     let pts = &xy.xy[..=mask];
     // Counted in lanes (SSE2 has no population count): a lane's count
     // stays below 2²⁴, exact in f32, for any run of fewer than 2²⁶
-    // triangles.
+    // triangles ([`MAX_RUN`] keeps them under 2²⁴); the lanes are added
+    // as integers.
     let (mut culled, mut empty) = (Vec4::ZERO, Vec4::ZERO);
     let mut missed = 0u64;
     let quads = tris.chunks_exact(4);
@@ -97,12 +98,17 @@ pub fn triage(xy: &Lanes, tris: &[[u32; 3]], width: u32, height: u32, rest: &mut
     if tail > 0 {
         rest[groups - 1] = (1u8 << tail) - 1;
     }
+    let sum = |v: Vec4| v.to_array().iter().map(|&c| c as u64).sum::<u64>();
     Triaged {
-        culled: culled.element_sum() as u64,
-        empty: empty.element_sum() as u64 + missed,
+        culled: sum(culled),
+        empty: sum(empty) + missed,
         groups,
     }
 }
+
+/// The most triangles the pipeline triages in one call (its counts in
+/// lanes are exact below 2²⁶).
+pub const MAX_RUN: usize = 1 << 24;
 
 /// Which clusters are tiny enough on a `w × h` sample grid under one
 /// object's clip matrix for triage to pay: at most [`TINY`] samples per
@@ -423,6 +429,52 @@ mod tests {
                 (g, y, x - p.div_euclid(q) * y)
             }
         }
+    }
+
+    #[test]
+    fn a_large_box_with_one_centre_in_the_grid_is_left_to_the_exact_path() {
+        // Long slivers from far outside the grid's top-left corner to just
+        // inside it, one edge exactly through the centre (128, 128), the
+        // only one the clipped box holds: the edge values there are far
+        // beyond 2²⁴, where f32 would round the tie, so triage may decide
+        // such a triangle only as the exact tests do (it passes it on).
+        let mut next = lcg(0x3c6e_f372_fe94_f82b);
+        let centre = I64Vec2::splat(128);
+        let (mut visible, mut passed) = (0, 0);
+        for _ in 0..3000 {
+            let pts: Vec<I64Vec2> = (0..4)
+                .flat_map(|_| {
+                    let s = I64Vec2::new(next(64) + 1, next(64) + 1);
+                    let far = centre - s * (next(1 << 14) + 64);
+                    let third = far + I64Vec2::new(next(1024) - 512, next(1024) - 512);
+                    [far, centre + s, third]
+                })
+                .collect();
+            let xy = lanes(&pts);
+            // Both windings over the run: half of each four visible.
+            let tris: Vec<[u32; 3]> = (0..4)
+                .map(|t| match t % 2 {
+                    0 => [3 * t, 3 * t + 1, 3 * t + 2],
+                    _ => [3 * t, 3 * t + 2, 3 * t + 1],
+                })
+                .collect();
+            let mut rest = Vec::new();
+            let got = triage(&xy, &tris, 8, 8, &mut rest);
+            let kept: Vec<usize> = passed_on(&rest[..got.groups], 4).collect();
+            for (t, tri) in tris.iter().enumerate() {
+                let p = tri.map(|i| pts[i as usize]);
+                let (culled, empty) = exact_verdict(p, 8, 8);
+                visible += usize::from(!culled);
+                match kept.contains(&t) {
+                    true => passed += usize::from(!culled),
+                    false => assert!(culled || empty, "{p:?} decided, but it covers the centre"),
+                }
+            }
+        }
+        assert!(
+            visible > 5000 && passed > 2000,
+            "{visible} visible, {passed} passed on"
+        );
     }
 
     #[test]

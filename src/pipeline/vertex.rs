@@ -4,9 +4,9 @@
 //! model-view-projection matrix. Output, per vertex: its outcode (a byte);
 //! inside the clip volume, its position in the exact rasterizer's fixed
 //! point ([`Snapped`]); and a [`Projected`]: sample coordinates, depth and
-//! 1/w (both meaningful only where the outcode is 0). Clip coordinates are not kept: the rare triangles
-//! that need them (clipping, culled outlines) recompute them with
-//! [`clip_of`].
+//! 1/w. The position and the projection are meaningful only where the
+//! outcode is 0. Clip coordinates are not kept: the rare triangles that
+//! need them (clipping, culled outlines) recompute them with [`clip_of`].
 //!
 //! Four vertices go through together, one per SIMD lane (glam's `Vec4`,
 //! SSE2 on x86-64): the transform, the six plane tests, the divide and the

@@ -2,12 +2,12 @@
 //! of their object.
 //!
 //! Input: what a deferred write ([`crate::pipeline::fragment::defer`])
-//! leaves for a sample instead of a colour — the interpolated normal's
-//! numerator, the vector to the eye, the writing triangle — as one
-//! [`Deferred`] entry, and in `slot` which entry last wrote each sample.
-//! Output: the same, read once by the resolve at the end of the object.
-//! Memory: 48 bytes per deferred sample, and 4 per sample of the target
-//! (allocated only once a frame defers).
+//! leaves for a sample instead of a colour — its perspective weights and
+//! the writing triangle — as one [`Deferred`] entry, and in `slot` which
+//! entry last wrote each sample. Output: the same, read once by the
+//! resolve at the end of the object. Memory: 32 bytes per deferred
+//! sample, and 4 per sample of the target (allocated only once a frame
+//! defers).
 
 use glam::Vec3A;
 

@@ -19,9 +19,10 @@
 //! (the sphere at 160×96). Queued, the triangle costs its depth and a
 //! 32-byte push, and the lighting runs in full lanes, four queued samples
 //! at a time; a sample a later triangle hides is never lit, and its
-//! corners are never read. Reading them at the resolve, four entries at a
-//! time, lets their cache misses (the mesh's attributes are read nowhere
-//! else in the frame) overlap, where the writer waited for each.
+//! corners are read only when a live entry shares its four. Reading them
+//! at the resolve, four entries at a time, lets their cache misses (the
+//! mesh's attributes are read nowhere else in the frame) overlap, where
+//! the writer waited for each.
 //! Wider triangles are shaded at once (`write_spans`): their spans
 //! already amortise the setup, and queueing each of their samples costs
 //! more than shading it (tried: ARCHITECTURE.md). Counters count the
@@ -83,8 +84,9 @@ pub fn defer_one<const DEPTH: bool>(
 /// Light every queued entry that is still live — the last deferred write
 /// at its sample, and no immediate write since (which sets `covered` and
 /// keeps its colour) — under the object's constants `c`, and empty the
-/// queue. `corners` gives a triangle's [`Corners`]: read here, for the
-/// live entries only, four at a time (their cache misses overlap). The
+/// queue. `corners` gives a triangle's [`Corners`]: read here, for each
+/// four entries with one live, all four at once (their cache misses
+/// overlap; a dead entry's corners are read but unused). The
 /// face normal stands in only where an interpolated normal has no
 /// direction (the immediate shader's fallback).
 pub fn resolve<const D: bool, const S: bool, const G: u8>(
