@@ -131,11 +131,18 @@ impl Renderer {
         let mut rest = std::mem::take(&mut self.rest);
         let t = triage::triage(&self.xy, tris, w, h, &mut rest);
         (*culled, *empty) = (*culled + t.culled, *empty + t.empty);
-        for (k, &m) in rest[..t.groups].iter().enumerate() {
-            let mut m = u32::from(m);
+        // Eight fours' masks a word, so that the many fours with nothing
+        // passed on are skipped eight at a time.
+        let words = t.groups.div_ceil(8);
+        rest.resize(rest.len().max(8 * words), 0);
+        rest[t.groups..8 * words].fill(0);
+        for (j, eight) in rest[..8 * words].chunks_exact(8).enumerate() {
+            let mut m = u64::from_le_bytes(eight.try_into().expect("eight bytes"));
             while m != 0 {
-                let tri = tris[4 * k + m.trailing_zeros() as usize];
+                // Bit `8g + l`: lane l of four g of the eight.
+                let b = m.trailing_zeros() as usize;
                 m &= m - 1;
+                let tri = tris[32 * j + (b >> 3 << 2) + (b & 7)];
                 self.one_by_one(ctx, tri, (culled, empty), stats, counters);
             }
         }
