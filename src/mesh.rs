@@ -80,19 +80,25 @@ impl Mesh {
         };
         m.clusters = cluster::Clusters::build(&m);
         m.lanes = PositionLanes::new(&m.positions);
-        m.attribs = m.interleave();
-        m.normals_nonzero = m.used_normals_nonzero();
+        m.derive_attribs();
         m
     }
 
-    /// [`Attribs`] of every vertex, from the positions and normals.
-    fn interleave(&self) -> Vec<Attribs> {
+    /// The data derived from the positions and normals: every vertex's
+    /// [`Attribs`], and whether the used normals are all non-zero.
+    fn derive_attribs(&mut self) {
         let normal = |i: usize| self.normals.get(i).copied().unwrap_or(Vec3::ZERO);
         let attribs = |(i, &p): (usize, &Vec3)| Attribs {
             position: p.into(),
             normal: normal(i).into(),
         };
-        self.positions.iter().enumerate().map(attribs).collect()
+        self.attribs = self.positions.iter().enumerate().map(attribs).collect();
+        let nonzero = |i: &u32| {
+            self.attribs
+                .get(*i as usize)
+                .is_some_and(|a| a.normal != Vec3A::ZERO)
+        };
+        self.normals_nonzero = self.triangles.iter().flatten().all(nonzero);
     }
 
     /// Unit vertex normals (or zero where none can be defined), one per
@@ -106,8 +112,7 @@ impl Mesh {
     /// are zero).
     pub fn set_normals(&mut self, normals: Vec<Vec3>) {
         self.normals = normals;
-        self.attribs = self.interleave();
-        self.normals_nonzero = self.used_normals_nonzero();
+        self.derive_attribs();
     }
 
     /// Whether every vertex a triangle uses has a normal and none is zero
@@ -115,16 +120,6 @@ impl Mesh {
     #[must_use]
     pub fn every_normal_nonzero(&self) -> bool {
         self.normals_nonzero
-    }
-
-    /// [`Self::every_normal_nonzero`], computed.
-    fn used_normals_nonzero(&self) -> bool {
-        let nonzero = |i: &u32| {
-            self.attribs
-                .get(*i as usize)
-                .is_some_and(|a| a.normal != Vec3A::ZERO)
-        };
-        self.triangles.iter().flatten().all(nonzero)
     }
 
     /// Position and normal per vertex, as shading reads them.

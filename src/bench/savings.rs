@@ -78,35 +78,17 @@ pub(super) fn plan_savings(
         blit: Blit::Half,
         ..base.clone()
     };
+    // One effect forced at a time.
+    let only = |set: fn(&mut Force)| {
+        let mut f = Force::default();
+        set(&mut f);
+        f
+    };
     let forces = [
-        (
-            "depth test",
-            Force {
-                depth_test: true,
-                ..Force::default()
-            },
-        ),
-        (
-            "per-sample L and V",
-            Force {
-                per_sample_geometry: true,
-                ..Force::default()
-            },
-        ),
-        (
-            "attenuation",
-            Force {
-                attenuation: true,
-                ..Force::default()
-            },
-        ),
-        (
-            "zero-coefficient terms",
-            Force {
-                zero_terms: true,
-                ..Force::default()
-            },
-        ),
+        ("depth test", only(|f| f.depth_test = true)),
+        ("per-sample L and V", only(|f| f.per_sample_geometry = true)),
+        ("attenuation", only(|f| f.attenuation = true)),
+        ("zero-coefficient terms", only(|f| f.zero_terms = true)),
     ];
     let plan = |force| crate::plan::Plan::new(&s.scene, &s.meshes, base.shading, base.terms, force);
     let planned = plan(Force::default());

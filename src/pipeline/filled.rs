@@ -213,9 +213,9 @@ impl Renderer {
         counters: &mut Counters,
     ) {
         match (ctx.defer, ctx.object_draw()) {
-            (Some(d), Some((_, object, c))) => {
+            (Some(d), Some(_)) => {
                 stats.drawn += 1;
-                (d.one)(self, ctx, object, c, tri, span, counters);
+                (d.one)(self, tri, span, counters);
             }
             _ => self.unclipped(ctx, tri, Found::One(span), stats, counters),
         }

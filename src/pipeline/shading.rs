@@ -176,15 +176,9 @@ impl Renderer {
     /// sample) of an object that defers them (`fragment::defer`: a smooth
     /// object under the geometries `NONE` and `VIEW`, no normal zero): the
     /// sample is queued for [`Self::resolve_as`] at the end of the object.
-    fn defer_one_as<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
-        &mut self,
-        _: &TriContext,
-        _: &PhongSpace,
-        _: &PhongConst,
-        tri: [u32; 3],
-        sp: Span,
-        counters: &mut Counters,
-    ) {
+    /// Only the depth test varies: the terms and the geometry are the
+    /// resolve's.
+    fn defer_one_as<const DEPTH: bool>(&mut self, tri: [u32; 3], sp: Span, counters: &mut Counters) {
         let proj = corners(&self.proj, tri);
         let n = defer::defer_one::<DEPTH>(&mut self.target, &sp, &proj, tri);
         n.record_work(DEPTH, counters);
@@ -279,7 +273,7 @@ pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh, c: &PhongConst) -> (PhongDraw
                 // immediate shader's stand-in for a zero one): one-sample
                 // triangles are deferred.
                 ($m && $g != geometry::ANY && no_zero_normal).then_some(Deferral {
-                    one: Renderer::defer_one_as::<$d, $s, $g, $depth>,
+                    one: Renderer::defer_one_as::<$depth>,
                     resolve: Renderer::resolve_as::<$d, $s, $g>,
                 }),
             )
@@ -298,9 +292,8 @@ pub(super) struct Deferral {
     pub(super) resolve: Resolve,
 }
 
-/// [`PhongDraw`] for a triangle whose one covered sample is known.
-pub(super) type DrawOne =
-    fn(&mut Renderer, &TriContext, &PhongSpace, &PhongConst, [u32; 3], Span, &mut Counters);
+/// Queues the one covered sample of a triangle (vertex indices).
+pub(super) type DrawOne = fn(&mut Renderer, [u32; 3], Span, &mut Counters);
 
 /// Lights what an object's [`DrawOne`] queued, at the end of the object.
 pub(super) type Resolve = fn(&mut Renderer, &TriContext, &mut Counters);

@@ -316,6 +316,20 @@ mod tests {
         xy
     }
 
+    /// Four triangles, corners `3t, 3t + 1, 3t + 2`.
+    fn four() -> Vec<[u32; 3]> {
+        (0..4).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect()
+    }
+
+    /// Triage `tris` over points `pts` on a `w × h` grid: the counts, and
+    /// the triangles passed on.
+    fn run(pts: &[I64Vec2], tris: &[[u32; 3]], w: u32, h: u32) -> (Triaged, Vec<usize>) {
+        let mut rest = Vec::new();
+        let got = triage(&lanes(pts), tris, w, h, &mut rest);
+        let passed = passed_on(&rest[..got.groups], tris.len()).collect();
+        (got, passed)
+    }
+
     #[test]
     fn triage_decides_only_what_the_exact_tests_decide() {
         let mut next = lcg(0x5851_f42d_4c95_7f2d);
@@ -335,10 +349,8 @@ mod tests {
                 pts[2] = a + (b - a) * 3 + I64Vec2::new(next(3) - 1, next(3) - 1);
             }
             let xy = lanes(&pts);
-            let tris: Vec<[u32; 3]> = (0..4).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
-            let mut rest = Vec::new();
-            let got = triage(&xy, &tris, w, h, &mut rest);
-            let passed_on: Vec<usize> = passed_on(&rest[..got.groups], tris.len()).collect();
+            let tris = four();
+            let (got, passed_on) = run(&pts, &tris, w, h);
             let (mut culled, mut empty) = (0, 0);
             for (t, tri) in tris.iter().enumerate() {
                 let p = tri.map(|i| pts[i as usize]);
@@ -377,11 +389,8 @@ mod tests {
             let pts: Vec<I64Vec2> = (0..12)
                 .map(|_| base + I64Vec2::new(next(9) - 4, next(9) - 4) * 64)
                 .collect();
-            let xy = lanes(&pts);
-            let tris: Vec<[u32; 3]> = (0..4).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
-            let mut rest = Vec::new();
-            let got = triage(&xy, &tris, w, h, &mut rest);
-            let passed: Vec<usize> = passed_on(&rest[..got.groups], 4).collect();
+            let tris = four();
+            let (got, passed) = run(&pts, &tris, w, h);
             let mut empty = 0;
             for (t, tri) in tris.iter().enumerate() {
                 let p = tri.map(|i| pts[i as usize]);
@@ -450,7 +459,6 @@ mod tests {
                     [far, centre + s, third]
                 })
                 .collect();
-            let xy = lanes(&pts);
             // Both windings over the run: half of each four visible.
             let tris: Vec<[u32; 3]> = (0..4)
                 .map(|t| match t % 2 {
@@ -458,9 +466,7 @@ mod tests {
                     _ => [3 * t, 3 * t + 2, 3 * t + 1],
                 })
                 .collect();
-            let mut rest = Vec::new();
-            let got = triage(&xy, &tris, 8, 8, &mut rest);
-            let kept: Vec<usize> = passed_on(&rest[..got.groups], 4).collect();
+            let (_, kept) = run(&pts, &tris, 8, 8);
             for (t, tri) in tris.iter().enumerate() {
                 let p = tri.map(|i| pts[i as usize]);
                 let (culled, empty) = exact_verdict(p, 8, 8);
@@ -514,11 +520,8 @@ mod tests {
                 a + e1,
                 a,
             ];
-            let xy = lanes(&pts);
-            let tris: Vec<[u32; 3]> = (0..4).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
-            let mut rest = Vec::new();
-            let got = triage(&xy, &tris, 1 << 14, 1 << 14, &mut rest);
-            let kept: Vec<usize> = passed_on(&rest[..got.groups], 4).collect();
+            let tris = four();
+            let (got, kept) = run(&pts, &tris, 1 << 14, 1 << 14);
             let mut culled = 0;
             for (t, tri) in tris.iter().enumerate() {
                 let p = tri.map(|i| pts[i as usize]);
