@@ -150,7 +150,7 @@ impl Tiny {
 }
 
 /// Samples per triangle below which a cluster is triaged ([`Tiny`]).
-pub const TINY: f32 = 2.0;
+pub const TINY: f32 = 3.0;
 
 /// The indices of the triangles `masks` (from [`triage`], over a run of
 /// `len`) passed on, in order (the pipeline walks the bits itself).
