@@ -197,6 +197,29 @@ impl Renderer {
         match spans[..] {
             [] => stats.drawn += 1,
             [one] if one.len == 1 => self.unclipped_one(ctx, tri, one, stats, counters),
+            _ => self.unclipped_spans(ctx, tri, stats, counters),
+        }
+    }
+
+    /// [`Self::unclipped`] for a triangle of several covered samples in
+    /// `self.spans`: deferred when each is one a row (every sample the
+    /// first of its span, deferred as it is, bit for bit:
+    /// `fragment::defer`) and the object defers, else drawn at once.
+    #[inline(always)]
+    fn unclipped_spans(
+        &mut self,
+        ctx: &TriContext,
+        tri: [u32; 3],
+        stats: &mut Stats,
+        counters: &mut Counters,
+    ) {
+        match (ctx.defer, ctx.object_draw()) {
+            (Some(d), Some(_)) if self.spans.iter().all(|s| s.len == 1) => {
+                stats.drawn += 1;
+                let spans = std::mem::take(&mut self.spans);
+                (d.rows)(self, tri, &spans, counters);
+                self.spans = spans;
+            }
             _ => self.unclipped(ctx, tri, Found::Spans, stats, counters),
         }
     }

@@ -184,6 +184,18 @@ impl Renderer {
         n.record_work(DEPTH, counters);
     }
 
+    /// [`Self::defer_one_as`] for a triangle of several samples, each the
+    /// only one of its row (`spans`): each is the first of its span, where
+    /// the span writer's values are the sample's own, so it is queued as
+    /// it is.
+    fn defer_rows_as<const DEPTH: bool>(&mut self, tri: [u32; 3], spans: &[Span], counters: &mut Counters) {
+        let proj = corners(&self.proj, tri);
+        for sp in spans {
+            let n = defer::defer_one::<DEPTH>(&mut self.target, sp, &proj, tri);
+            n.record_work(DEPTH, counters);
+        }
+    }
+
     /// Light what the object's [`Self::defer_one_as`] queued.
     fn resolve_as<const D: bool, const S: bool, const G: u8>(
         &mut self,
@@ -274,6 +286,7 @@ pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh, c: &PhongConst) -> (PhongDraw
                 // triangles are deferred.
                 ($m && $g != geometry::ANY && no_zero_normal).then_some(Deferral {
                     one: Renderer::defer_one_as::<$depth>,
+                    rows: Renderer::defer_rows_as::<$depth>,
                     resolve: Renderer::resolve_as::<$d, $s, $g>,
                 }),
             )
@@ -288,12 +301,19 @@ pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh, c: &PhongConst) -> (PhongDraw
 pub(super) struct Deferral {
     /// Draws a one-sample triangle: its sample queued.
     pub(super) one: DrawOne,
+    /// Draws a triangle whose spans are one sample each: its samples
+    /// queued.
+    pub(super) rows: DrawRows,
     /// Lights the queue, at the end of the object.
     pub(super) resolve: Resolve,
 }
 
 /// Queues the one covered sample of a triangle (vertex indices).
 pub(super) type DrawOne = fn(&mut Renderer, [u32; 3], Span, &mut Counters);
+
+/// Queues the covered samples of a triangle whose spans are each one
+/// sample long.
+pub(super) type DrawRows = fn(&mut Renderer, [u32; 3], &[Span], &mut Counters);
 
 /// Lights what an object's [`DrawOne`] queued, at the end of the object.
 pub(super) type Resolve = fn(&mut Renderer, &TriContext, &mut Counters);

@@ -445,8 +445,8 @@ fn the_filled_pass_counts_and_draws_as_the_general_path() {
 
 #[test]
 fn deferred_one_sample_triangles_change_no_sample() {
-    // A smooth Phong object's one-sample triangles light their sample at
-    // the end of the object (`fragment::defer`), four at a time; without
+    // A smooth Phong object's one-sample triangles (and those of one
+    // sample a row) light their samples at the end of the object (`fragment::defer`), four at a time; without
     // deferral each is lit when written. Same samples bit for bit, same
     // counts of work, and fewer evaluations where a queued sample was
     // hidden later (the torus overlaps itself).
@@ -462,6 +462,8 @@ fn deferred_one_sample_triangles_change_no_sample() {
         ("torus:256x128", (80, 24), 2.0, [250.0, 10.0, 0.0], true),
         ("sphere:120x60", (100, 30), 1.5, [30.0, 20.0, 0.0], false),
         ("torus:64x32", (200, 60), 2.5, [30.0, 20.0, 0.0], true),
+        // Larger: many triangles of one sample a row, deferred too.
+        ("torus:256x128", (640, 240), 3.0, [255.0, 0.0, 0.0], true),
     ] {
         let scene = Scene {
             camera: Camera {
@@ -525,4 +527,84 @@ fn deferred_one_sample_triangles_change_no_sample() {
         }
     }
     assert!(hidden > 0, "no queued sample was hidden");
+}
+
+#[test]
+fn a_triangle_of_one_sample_a_row_is_deferred_and_its_hidden_sample_never_lit() {
+    // Triangle A covers samples (5, 5) and (5, 6) — two spans of one
+    // sample, each the first of its span, so it is queued like a
+    // one-sample triangle — and triangle B, nearer and drawn after it,
+    // covers (5, 6) alone. Deferred, A's sample there is never lit: two
+    // evaluations in all. Each lit when written: three. Same samples.
+    use cellrast::mesh::Mesh;
+    use cellrast::pipeline::{RenderOptions, Renderer};
+    use cellrast::scene::{Light, LightKind, Object, Scene};
+    use cellrast::shade::Shading;
+    use glam::{Vec3, Vec4};
+    let scene = Scene {
+        objects: vec![Object {
+            spin: [0.0; 3],
+            ..Object::default()
+        }],
+        light: Light {
+            kind: LightKind::Directional,
+            ..Light::default()
+        },
+        ..Scene::default()
+    };
+    let opts = RenderOptions {
+        shading: Shading::Phong,
+        ..RenderOptions::default()
+    };
+    let probe = Renderer::new(16, 16, &opts).unwrap();
+    let (w, h) = (probe.target().width() as f32, probe.target().height() as f32);
+    let inv = probe.view(&scene, &opts).unwrap().view_proj.inverse();
+    // The point of world plane z = `z` that lands on sample position (x, y).
+    let at = |x: f32, y: f32, z: f32| {
+        let ndc = |d: f32| {
+            let p = inv * Vec4::new(2.0 * x / w - 1.0, 1.0 - 2.0 * y / h, d, 1.0);
+            p.truncate() / p.w
+        };
+        let (a, b) = (ndc(0.2), ndc(0.6));
+        a + (b - a) * ((z - a.z) / (b.z - a.z))
+    };
+    let positions = vec![
+        at(5.2, 5.0, -0.5),
+        at(5.5, 7.2, -0.5),
+        at(5.8, 5.0, -0.5),
+        at(5.1, 6.1, 0.5),
+        at(5.5, 6.9, 0.5),
+        at(5.9, 6.1, 0.5),
+    ];
+    let mut mesh = Mesh::new(positions, vec![Vec3::Z; 6], vec![[0, 1, 2], [3, 4, 5]]);
+    mesh.smooth = true;
+    let frame = |r: Renderer| {
+        let mut r = r;
+        let info = r.render(&scene, std::slice::from_ref(&mesh), 0.0, &opts).unwrap();
+        let covered: Vec<usize> = (0..r.target().covered.len())
+            .filter(|&i| r.target().covered[i])
+            .collect();
+        let bits: Vec<u32> = r
+            .target()
+            .color
+            .iter()
+            .flat_map(|c| c.to_array().map(f32::to_bits))
+            .collect();
+        (info, covered, bits)
+    };
+    let (deferred, cov_d, bits_d) = frame(Renderer::new(16, 16, &opts).unwrap());
+    let (at_once, cov_i, bits_i) = frame(Renderer::new(16, 16, &opts).unwrap().without_deferral());
+    let row = w as usize;
+    assert_eq!(
+        cov_d,
+        [5 * row + 5, 6 * row + 5],
+        "the samples the triangles cover"
+    );
+    assert_eq!(deferred.stats.drawn, 2);
+    assert!(cov_d == cov_i && bits_d == bits_i, "the frames differ");
+    assert_eq!(deferred.counters.depth_tests, 3);
+    assert_eq!(
+        (deferred.counters.illuminations, at_once.counters.illuminations),
+        (2, 3)
+    );
 }

@@ -3,8 +3,10 @@
 //!
 //! Input: a triangle of a smooth object lit in its rigid frame under the
 //! geometries `NONE` and `VIEW` (no per-sample light), every normal of
-//! its mesh non-zero, whose one covered sample the pretest found, and its
-//! corners' [`Projected`]. Output: the sample's depth, and a [`Deferred`]
+//! its mesh non-zero, whose one covered sample the pretest found — or
+//! whose covered samples are each the only one of their row, each then
+//! the first of its span, where the span writer's values are the
+//! sample's own — and its corners' [`Projected`]. Output: the sample's depth, and a [`Deferred`]
 //! entry in the target's queue — its perspective weights and the
 //! triangle; then [`resolve`] reads the corners ([`Corners`]) of every
 //! entry still live (no later write at its sample), computes the normal
@@ -24,8 +26,10 @@
 //! mesh's attributes are read nowhere else in the frame) overlap, where
 //! the writer waited for each.
 //! Wider triangles are shaded at once (`write_spans`): their spans
-//! already amortise the setup, and queueing each of their samples costs
-//! more than shading it (tried: ARCHITECTURE.md). Counters count the
+//! already amortise the setup, a sample past a span's first is stepped
+//! from it (queued as it is, its colour would round differently), and
+//! queueing each of their samples costs more than shading it (tried:
+//! ARCHITECTURE.md). Counters count the
 //! evaluations as they happen, once per live entry.
 
 use glam::Vec3A;
