@@ -6,8 +6,10 @@
 //! (whole clusters, four at a time by `triage`, or one by one), counted as
 //! drawn with no sample, or handed with what was already rasterized of
 //! them ([`Found`]) to the object's
-//! [`PhongDraw`](super::shading::PhongDraw) — or, without one, or where
-//! a corner is outside the clip volume, to [`Renderer::triangle`]. The option checks of the general
+//! [`PhongDraw`](super::shading::PhongDraw), or their samples queued
+//! when they are one-sample or one sample a row and the object defers
+//! (`fragment::defer`) — or, without a `PhongDraw`, or where a corner is
+//! outside the clip volume, to [`Renderer::triangle`]. The option checks of the general
 //! path are out of the loop, and its two most frequent counters stay in
 //! registers. Cost: per cluster ~100 flops (`cull::cluster`); per triangle
 //! ~34 instructions in a tiny cluster's triage, 50–150 one by one.
@@ -178,8 +180,9 @@ impl Renderer {
 
     /// A triangle whose box holds several candidate samples: rasterized
     /// here, before any shading setup, so that one covering no sample
-    /// costs its fill only, and one covering one sample takes the
-    /// one-sample path.
+    /// costs its fill only, one covering one sample takes the one-sample
+    /// path, and one of one sample a row may be deferred
+    /// ([`Self::unclipped_spans`]).
     #[inline(never)]
     fn several(
         &mut self,

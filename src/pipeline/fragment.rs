@@ -19,8 +19,8 @@
 //! a triangle at least six samples wide (`LANES_FROM`) under a Phong shader
 //! without a per-sample light goes four samples at a time (`quad.rs`, the
 //! same writes bit for bit); a one-sample triangle of a smooth object under
-//! such a shader is queued and lit at the end of its object (`defer.rs`,
-//! the same colours bit for bit).
+//! such a shader, or one with one sample a row, is queued and lit at the
+//! end of its object (`defer.rs`, the same colours bit for bit).
 
 pub mod defer;
 mod phong;

@@ -196,7 +196,8 @@ impl Renderer {
         }
     }
 
-    /// Light what the object's [`Self::defer_one_as`] queued.
+    /// Light what the object's [`Self::defer_one_as`] and
+    /// [`Self::defer_rows_as`] queued.
     fn resolve_as<const D: bool, const S: bool, const G: u8>(
         &mut self,
         ctx: &TriContext,
@@ -283,7 +284,7 @@ pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh, c: &PhongConst) -> (PhongDraw
                 // Smooth, with no per-sample light, and every vertex with
                 // a non-zero normal (the resolve reads them without the
                 // immediate shader's stand-in for a zero one): one-sample
-                // triangles are deferred.
+                // triangles, and those of one sample a row, are deferred.
                 ($m && $g != geometry::ANY && no_zero_normal).then_some(Deferral {
                     one: Renderer::defer_one_as::<$depth>,
                     rows: Renderer::defer_rows_as::<$depth>,
@@ -295,8 +296,8 @@ pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh, c: &PhongConst) -> (PhongDraw
     by_terms!(plan.terms, plan.interpolate_normals && mesh.smooth, pick)
 }
 
-/// How an object defers the samples of its one-sample triangles
-/// (`fragment::defer`).
+/// How an object defers the samples of its one-sample triangles and of
+/// those with one sample a row (`fragment::defer`).
 #[derive(Clone, Copy)]
 pub(super) struct Deferral {
     /// Draws a one-sample triangle: its sample queued.
@@ -315,7 +316,8 @@ pub(super) type DrawOne = fn(&mut Renderer, [u32; 3], Span, &mut Counters);
 /// sample long.
 pub(super) type DrawRows = fn(&mut Renderer, [u32; 3], &[Span], &mut Counters);
 
-/// Lights what an object's [`DrawOne`] queued, at the end of the object.
+/// Lights what an object's [`DrawOne`] and [`DrawRows`] queued, at the
+/// end of the object.
 pub(super) type Resolve = fn(&mut Renderer, &TriContext, &mut Counters);
 
 /// What Phong interpolates over one triangle, in the coordinates of its

@@ -149,7 +149,7 @@ impl Tiny {
     }
 }
 
-/// Samples per triangle below which a cluster is triaged ([`Tiny`]).
+/// Samples per triangle up to which a cluster is triaged ([`Tiny`]).
 pub const TINY: f32 = 3.0;
 
 /// The indices of the triangles `masks` (from [`triage`], over a run of

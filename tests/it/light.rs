@@ -460,8 +460,8 @@ fn object_frame_matches_world(s: &Scene, object: &RenderOptions, what: &str) -> 
     lit
 }
 
-/// `a` (the object frame, whose one-sample triangles light their sample
-/// at the end of the object) did the work `b` did, but lit each hidden
+/// `a` (the object frame, whose one-sample triangles and those of one
+/// sample a row light their samples at the end of the object) did the work `b` did, but lit each hidden
 /// sample of theirs not at all: every count equal, except that each
 /// evaluation count `b` made is less in `a` by the same number.
 fn same_work_fewer_evaluations(a: &Counters, b: &Counters, what: &str) {

@@ -1,14 +1,15 @@
-//! Deferred Phong for one-sample triangles: queue the sample, light the
-//! queue four at a time at the end of the object.
+//! Deferred Phong for one-sample triangles (and those of one sample a
+//! row): queue the samples, light the queue four at a time at the end of
+//! the object.
 //!
 //! Input: a triangle of a smooth object lit in its rigid frame under the
 //! geometries `NONE` and `VIEW` (no per-sample light), every normal of
 //! its mesh non-zero, whose one covered sample the pretest found — or
 //! whose covered samples are each the only one of their row, each then
 //! the first of its span, where the span writer's values are the
-//! sample's own — and its corners' [`Projected`]. Output: the sample's depth, and a [`Deferred`]
-//! entry in the target's queue — its perspective weights and the
-//! triangle; then [`resolve`] reads the corners ([`Corners`]) of every
+//! sample's own — and its corners' [`Projected`]. Output: each sample's
+//! depth, and a [`Deferred`] entry in the target's queue — its
+//! perspective weights and the triangle; then [`resolve`] reads the corners ([`Corners`]) of every
 //! entry still live (no later write at its sample), computes the normal
 //! and the vector to the eye exactly as `write_one` computes them for the
 //! Phong shader, and lights them with the lanes of `quad.rs`, which give
@@ -25,11 +26,11 @@
 //! at the resolve, four entries at a time, lets their cache misses (the
 //! mesh's attributes are read nowhere else in the frame) overlap, where
 //! the writer waited for each.
-//! Wider triangles are shaded at once (`write_spans`): their spans
-//! already amortise the setup, a sample past a span's first is stepped
-//! from it (queued as it is, its colour would round differently), and
-//! queueing each of their samples costs more than shading it (tried:
-//! ARCHITECTURE.md). Counters count the
+//! Triangles with a span of two or more samples are shaded at once
+//! (`write_spans`): their spans already amortise the setup, a sample
+//! past a span's first is stepped from it (queued as it is, its colour
+//! would round differently), and queueing each of their samples costs
+//! more than shading it (tried: ARCHITECTURE.md). Counters count the
 //! evaluations as they happen, once per live entry.
 
 use glam::Vec3A;
@@ -51,10 +52,19 @@ pub struct Corners {
     pub world: [Vec3A; 3],
 }
 
-/// The one covered sample `s` of a triangle (vertex indices `tri`),
-/// depth-tested and queued: as `write_one`, with the normal, the vector
-/// to the eye and the colour left to [`resolve`]. Only the corners'
-/// projections are read here.
+/// A covered sample `s` of a triangle (vertex indices `tri`) that is the
+/// first of its span — the triangle's only one, or the only one of its
+/// row — depth-tested and queued: as `write_one` (or `write_spans` at
+/// step 0), with the normal, the vector to the eye and the colour left to
+/// [`resolve`]. Only the corners' projections are read here.
+///
+/// Why step 0 is the sample's own value: the span writers' depth is
+/// `(b₀ + δ·0)·z` and their `Σq` is `Σq₀ + Σδq·0`; the exact
+/// rasterizer's weights are never −0 (its area is made positive and a
+/// covered sample's edge values are ≥ 0) and `Σq > 0` at a covered
+/// sample, so adding `±0` changes neither. Their numerators `n₀ + δn·0`
+/// can differ from `Σ qᵢ·nᵢ` only in the sign of a zero, which no colour
+/// shows (the saturation turns −0 into +0).
 #[inline(always)]
 pub fn defer_one<const DEPTH: bool>(
     t: &mut Target,
@@ -67,8 +77,9 @@ pub fn defer_one<const DEPTH: bool>(
     if DEPTH && depth >= t.depth[i] {
         return n;
     }
-    // The Phong shader's span state at q0 (`write_one` adds its steps
-    // times 0, which can change only the sign of a zero, never a colour).
+    // The Phong shader's span state at q0 (the span writers add their
+    // steps times 0, which can change only the sign of a zero, never a
+    // colour: see above).
     let inv_w = Vec3A::new(proj[0].inv_w, proj[1].inv_w, proj[2].inv_w);
     let g = &mut t.gbuf;
     g.slot[i] = g.queue.len() as u32;
@@ -149,7 +160,7 @@ pub fn resolve<const D: bool, const S: bool, const G: u8>(
 #[cfg(test)]
 mod tests {
     use super::super::phong::tests::{lighting, view_const};
-    use super::super::write_one;
+    use super::super::{write_one, write_spans};
     use super::*;
     use crate::shade::Lighting;
 
@@ -232,6 +243,64 @@ mod tests {
         }
         // The opposed normals' midpoint: the face normal stood in.
         assert!(fallbacks >= 10 * 600, "{fallbacks}");
+    }
+
+    /// A triangle of one sample a row (`shading::DrawRows`): each sample
+    /// queued and lit by [`resolve`] gets what `write_spans` gives it —
+    /// colour, depth, coverage, counts — on narrow triangles (the span
+    /// loop one sample at a time) and on slivers six or more samples
+    /// wide (its four-sample lanes), over random weights (non-negative,
+    /// as the rasterizer's are) and steps of either sign, which the first
+    /// sample of a span multiplies by zero.
+    #[test]
+    fn one_sample_a_row_queued_gets_the_span_writers_colour_bit_for_bit() {
+        let k = lighting();
+        let l = Vec3A::new(0.2, 0.3, 1.0).normalize();
+        let mut c = view_const(&k, l);
+        c.per_sample_v = true;
+        let world = [Vec3A::ZERO, Vec3A::new(1.0, 0.0, 0.5), Vec3A::Y];
+        let mut f = uniform(0x2f1e_55a3_90bc_4d17);
+        let (mut wide, mut narrow) = (0, 0);
+        for case in 0..3_000 {
+            let normals = [(); 3].map(|_| Vec3A::new(f(), f(), f()).normalize_or(Vec3A::Z));
+            // Corner x spans 2 or 9 samples: below and above `LANES_FROM`.
+            let span_x = if case % 2 == 0 { 2.0 } else { 9.0 };
+            let proj = [0.0, 0.5, 1.0].map(|t: f32| Projected {
+                screen: glam::Vec2::new(t * span_x, t * 3.0),
+                z: f() * 0.5 + 0.5,
+                inv_w: f() * 0.5 + 0.6,
+            });
+            let rows = 2 + case % 3;
+            let spans: Vec<Span> = (0..rows)
+                .map(|y| Span {
+                    y: y as u32,
+                    x0: (f() * 4.0 + 4.0) as u32,
+                    len: 1,
+                    bary: Vec3A::new(f(), f(), f()).abs() * 0.5,
+                    dbary: Vec3A::new(f(), f(), f()) * 0.2,
+                })
+                .collect();
+            let shader = Phong::<true, true, true, { geometry::VIEW }>::new(&c, normals, Vec3A::ZERO, world);
+            let (mut a, mut b) = (Target::new(10, 4).unwrap(), Target::new(10, 4).unwrap());
+            b.gbuf.ensure(40);
+            let (mut ca, mut cb) = (Counters::default(), Counters::default());
+            write_spans::<_, true>(&mut a, &spans, &proj, &shader).record(&shader, true, &mut ca);
+            for s in &spans {
+                defer_one::<true>(&mut b, s, &proj, [0, 1, 2]).record_work(true, &mut cb);
+            }
+            let corners = Corners { normals, world };
+            resolve::<true, true, { geometry::VIEW }>(&mut b, &c, |_| corners, &mut cb);
+            let bits = |t: &Target| {
+                let c = t.color.iter().flat_map(|c| c.to_array().map(f32::to_bits));
+                let d = t.depth.iter().map(|d| d.to_bits());
+                (c.collect::<Vec<_>>(), d.collect::<Vec<_>>())
+            };
+            assert_eq!(bits(&a), bits(&b), "case {case}: {spans:?}");
+            assert_eq!((&a.covered, &ca), (&b.covered, &cb), "case {case}");
+            assert_eq!(a.dirty(), b.dirty(), "case {case}");
+            *if span_x > 6.0 { &mut wide } else { &mut narrow } += 1;
+        }
+        assert!(wide > 1000 && narrow > 1000);
     }
 
     /// A sample written again after it was queued: by a nearer deferred
