@@ -124,7 +124,7 @@ impl Renderer {
         let (w, h) = (self.target.width(), self.target.height());
         if !tiny {
             for &tri in tris {
-                self.one_by_one(ctx, tri, (culled, empty), stats, counters);
+                self.one_by_one::<false>(ctx, tri, (culled, empty), stats, counters);
             }
             return;
         }
@@ -145,16 +145,18 @@ impl Renderer {
                 let b = m.trailing_zeros() as usize;
                 m &= m - 1;
                 let tri = tris[32 * j + (b >> 3 << 2) + (b & 7)];
-                self.one_by_one(ctx, tri, (culled, empty), stats, counters);
+                self.one_by_one::<true>(ctx, tri, (culled, empty), stats, counters);
             }
         }
         self.rest = rest;
     }
 
     /// One triangle of [`Self::filled_range`]: clipped, culled on its
-    /// snapped area, settled by its candidate samples, or drawn.
+    /// snapped area, settled by its candidate samples, or drawn. `INLINE`
+    /// (the tiny clusters' walk): a deferred one-sample triangle's write is
+    /// inlined here (see [`Self::unclipped_one`]).
     #[inline(always)]
-    fn one_by_one(
+    fn one_by_one<const INLINE: bool>(
         &mut self,
         ctx: &TriContext,
         tri: [u32; 3],
@@ -173,7 +175,7 @@ impl Renderer {
         }
         match exact::candidates(p, w, h) {
             exact::Candidates::None => *empty += 1,
-            exact::Candidates::One(span) => self.unclipped_one(ctx, tri, span, stats, counters),
+            exact::Candidates::One(span) => self.unclipped_one::<INLINE>(ctx, tri, span, stats, counters),
             exact::Candidates::Many(b) => self.several(ctx, tri, b, stats, counters),
         }
     }
@@ -199,7 +201,7 @@ impl Renderer {
         exact::fill_in_box(p, b, |s| spans.push(*s));
         match spans[..] {
             [] => stats.drawn += 1,
-            [one] if one.len == 1 => self.unclipped_one(ctx, tri, one, stats, counters),
+            [one] if one.len == 1 => self.unclipped_one::<false>(ctx, tri, one, stats, counters),
             _ => self.unclipped_spans(ctx, tri, stats, counters),
         }
     }
@@ -228,9 +230,14 @@ impl Renderer {
     }
 
     /// [`Self::unclipped`] for a triangle whose one covered sample is
-    /// `span`: deferred, when the object defers such triangles.
+    /// `span`: deferred, when the object defers such triangles — with
+    /// `INLINE`, by the writer inlined (in the tiny clusters' walk, where
+    /// most deferred triangles are: the call and its reloads cost ~25
+    /// instructions), else through the object's
+    /// [`DrawOne`](super::shading::DrawOne) (inlined in every loop, it
+    /// cost the 640×480 frames +0.6%).
     #[inline(always)]
-    fn unclipped_one(
+    fn unclipped_one<const INLINE: bool>(
         &mut self,
         ctx: &TriContext,
         tri: [u32; 3],
@@ -241,7 +248,11 @@ impl Renderer {
         match (ctx.defer, ctx.object_draw()) {
             (Some(d), Some(_)) => {
                 stats.drawn += 1;
-                (d.one)(self, tri, span, counters);
+                match (INLINE, ctx.plan.depth_test) {
+                    (false, _) => (d.one)(self, tri, span, counters),
+                    (true, true) => self.defer_one_as::<true>(tri, span, counters),
+                    (true, false) => self.defer_one_as::<false>(tri, span, counters),
+                }
             }
             _ => self.unclipped(ctx, tri, Found::One(span), stats, counters),
         }

@@ -178,7 +178,13 @@ impl Renderer {
     /// sample is queued for [`Self::resolve_as`] at the end of the object.
     /// Only the depth test varies: the terms and the geometry are the
     /// resolve's.
-    fn defer_one_as<const DEPTH: bool>(&mut self, tri: [u32; 3], sp: Span, counters: &mut Counters) {
+    #[inline(always)]
+    pub(super) fn defer_one_as<const DEPTH: bool>(
+        &mut self,
+        tri: [u32; 3],
+        sp: Span,
+        counters: &mut Counters,
+    ) {
         let proj = corners(&self.proj, tri);
         let n = defer::defer_one::<DEPTH>(&mut self.target, &sp, &proj, tri);
         n.record_work(DEPTH, counters);
