@@ -1,7 +1,7 @@
 //! The filled pass: the triangle loop for the exact rasterizer without
 //! overlays, the common case.
 //!
-//! Input: a mesh's triangles, the frame's [`Snapped`](super::vertex::Snapped)
+//! Input: a mesh's triangles, the frame's [`Snapped`]
 //! vertices and triage lanes, and its clusters. Output: triangles culled
 //! (whole clusters, four at a time by `triage`, or one by one), counted as
 //! drawn with no sample, or handed with what was already rasterized of
