@@ -89,7 +89,7 @@ pub fn triage(xy: &Lanes, tris: &[[u32; 3]], width: u32, height: u32, rest: &mut
         let mut passed = (!(v.culled | v.empty)).bitmask();
         let open = v.open.bitmask();
         if open != 0 {
-            let m = one_centre_missed(&p, grid) & open;
+            let m = one_centre_missed(&p, &v) & open;
             missed += u64::from(m.count_ones());
             passed &= !m;
         }
@@ -181,6 +181,11 @@ struct Verdict {
     empty: BVec4A,
     /// Visible, with some (for [`one_centre_missed`]).
     open: BVec4A,
+    /// The box's sample columns and rows.
+    cols: Centres,
+    rows: Centres,
+    /// The box's width and height, in fixed-point units.
+    size: (Vec4, Vec4),
 }
 
 /// Four triangles' corners `(x, y)` → their [`Verdict`], on a grid whose
@@ -194,32 +199,31 @@ fn classify(p: &[(Vec4, Vec4); 3], (last_x, last_y): (Vec4, Vec4)) -> Verdict {
     // visible where it is negative.
     let area = a - b;
     let visible = area.cmplt(Vec4::ZERO);
-    let cols = centres(x0.min(x1).min(x2), x0.max(x1).max(x2), last_x);
-    let rows = centres(y0.min(y1).min(y2), y0.max(y1).max(y2), last_y);
-    let some = cols.some & rows.some;
-    Verdict {
-        culled: area.cmpgt(Vec4::ZERO),
-        empty: visible & !some,
-        open: visible & some,
-    }
-}
-
-/// Lanes of four triangles (corners `p`, on a grid whose last column and
-/// row are `grid`) whose box holds exactly one sample centre, within
-/// [`SMALL`], and which miss it; read only for visible lanes. (Its values
-/// are those of [`classify`], which the compiler shares; out of line, it
-/// cost more: every vector register is the caller's to save.)
-#[inline(always)]
-fn one_centre_missed(p: &[(Vec4, Vec4); 3], (last_x, last_y): (Vec4, Vec4)) -> u32 {
-    let [(x0, y0), (x1, y1), (x2, y2)] = *p;
     let (lo, hi) = (
         (x0.min(x1).min(x2), y0.min(y1).min(y2)),
         (x0.max(x1).max(x2), y0.max(y1).max(y2)),
     );
     let (cols, rows) = (centres(lo.0, hi.0, last_x), centres(lo.1, hi.1, last_y));
-    let small = (hi.0 - lo.0).cmple(Vec4::splat(SMALL)) & (hi.1 - lo.1).cmple(Vec4::splat(SMALL));
-    let one = cols.one & rows.one & small;
-    let centre = (cols.last * 256.0 + 128.0, rows.last * 256.0 + 128.0);
+    let some = cols.some & rows.some;
+    Verdict {
+        culled: area.cmpgt(Vec4::ZERO),
+        empty: visible & !some,
+        open: visible & some,
+        cols,
+        rows,
+        size: (hi.0 - lo.0, hi.1 - lo.1),
+    }
+}
+
+/// Lanes of four triangles (corners `p`, their [`classify`] verdict `v`)
+/// whose box holds exactly one sample centre, within [`SMALL`], and which
+/// miss it; read only for visible lanes. (Out of line it cost more: every
+/// vector register is the caller's to save.)
+#[inline(always)]
+fn one_centre_missed(p: &[(Vec4, Vec4); 3], v: &Verdict) -> u32 {
+    let small = v.size.0.cmple(Vec4::splat(SMALL)) & v.size.1.cmple(Vec4::splat(SMALL));
+    let one = v.cols.one & v.rows.one & small;
+    let centre = (v.cols.last * 256.0 + 128.0, v.rows.last * 256.0 + 128.0);
     (one & !covers(p, centre)).bitmask()
 }
 

@@ -12,7 +12,7 @@
 use glam::Vec3;
 use glam::Vec4;
 
-use super::shading::{Drawn, Found, TriContext};
+use super::shading::{Drawn, Found, TriContext, corners};
 use super::{CulledView, Renderer, Stats, vertex};
 use crate::clip::{self, ClipVertex};
 use crate::cull;
@@ -26,10 +26,10 @@ impl Renderer {
     /// culled outline if one is shown. Whether the triangle goes on.
     #[inline(always)]
     pub(super) fn pretest(&mut self, ctx: &TriContext, tri: [u32; 3], stats: &mut Stats) -> bool {
-        let [a, b, c] = tri.map(|i| self.snapped[i as usize]);
-        if tri.map(|i| self.codes[i as usize]) != [0; 3] {
+        if corners(&self.codes, tri) != [0; 3] {
             return true;
         }
+        let [a, b, c] = corners(&self.snapped, tri);
         if cull::visible_fixed(a.fixed(), b.fixed(), c.fixed()) {
             return true;
         }
@@ -59,7 +59,7 @@ impl Renderer {
         stats: &mut Stats,
         counters: &mut Counters,
     ) {
-        let codes = tri.map(|i| self.codes[i as usize]);
+        let codes = corners(&self.codes, tri);
         let code = codes[0] | codes[1] | codes[2];
         if let (0, Some((draw, object, c))) = (code, ctx.object_draw()) {
             // Visible (the pretest culled on the snapped area) and inside
