@@ -213,14 +213,19 @@ impl Renderer {
             return;
         };
         let attribs = ctx.mesh.attribs();
+        // The normals' sign is applied after interpolating (exact: a sign
+        // commutes with rounding), and a scale of 1 is not applied.
         let corners = |tri| {
             let at = corners(attribs, tri);
             defer::Corners {
-                normals: at.map(|a| a.normal * object.normal_sign),
-                world: object.scaled(at),
+                normals: at.map(|a| a.normal),
+                world: match object.scale == 1.0 {
+                    true => at.map(|a| a.position),
+                    false => object.scaled(at),
+                },
             }
         };
-        defer::resolve::<D, S, G>(&mut self.target, c, corners, counters);
+        defer::resolve::<D, S, G>(&mut self.target, c, object.normal_sign, corners, counters);
     }
 
     #[allow(clippy::too_many_arguments)]

@@ -99,7 +99,8 @@ pub fn defer_one<const DEPTH: bool>(
 /// Light every queued entry that is still live — the last deferred write
 /// at its sample, and no immediate write since (which sets `covered` and
 /// keeps its colour) — under the object's constants `c`, and empty the
-/// queue. `corners` gives a triangle's [`Corners`]: read here, for each
+/// queue. `corners` gives a triangle's [`Corners`] (its normals before
+/// the object's `sign`, applied to their interpolation): read here, for each
 /// four entries with one live, all four at once (their cache misses
 /// overlap; a dead entry's corners are read but unused). The
 /// face normal stands in only where an interpolated normal has no
@@ -107,6 +108,7 @@ pub fn defer_one<const DEPTH: bool>(
 pub fn resolve<const D: bool, const S: bool, const G: u8>(
     t: &mut Target,
     c: &PhongConst,
+    sign: f32,
     corners: impl Fn([u32; 3]) -> Corners,
     counters: &mut Counters,
 ) {
@@ -128,6 +130,10 @@ pub fn resolve<const D: bool, const S: bool, const G: u8>(
         // The numerators as the sample loop has them: `Σ qᵢ·nᵢ`, and the
         // vector to the eye `e·Σq − Σ qᵢ·pᵢ`.
         let n: [Vec3A; 4] = std::array::from_fn(|j| lin(&k[j].normals, d[j].q));
+        let n = match sign == 1.0 {
+            true => n,
+            false => n.map(|n| n * sign),
+        };
         let e: [Vec3A; 4] = std::array::from_fn(|j| match G {
             geometry::VIEW => phong::to_eye(c.eye_pos, d[j].q.element_sum(), lin(&k[j].world, d[j].q)),
             _ => Vec3A::ZERO,
@@ -210,12 +216,16 @@ mod tests {
                 };
                 let (mut a, mut b) = (Target::new(2, 2).unwrap(), Target::new(2, 2).unwrap());
                 b.gbuf.ensure(4);
-                let shader = Phong::<D, S, true, G>::new(&c, normals, Vec3A::ZERO, world);
+                // Every fourth case mirrored: the immediate shader gets the
+                // normals negated, the resolve the sign.
+                let sign = if case % 4 == 3 { -1.0 } else { 1.0 };
+                let signed = normals.map(|n| n * sign);
+                let shader = Phong::<D, S, true, G>::new(&c, signed, Vec3A::ZERO, world);
                 let (mut ca, mut cb) = (Counters::default(), Counters::default());
                 write_one::<_, true>(&mut a, &span, &proj, &shader).record(&shader, true, &mut ca);
                 let corners = Corners { normals, world };
                 defer_one::<true>(&mut b, &span, &proj, [0, 1, 2]).record_work(true, &mut cb);
-                resolve::<D, S, G>(&mut b, &c, |_| corners, &mut cb);
+                resolve::<D, S, G>(&mut b, &c, sign, |_| corners, &mut cb);
                 let bits = |t: &Target| {
                     let c = t.color.iter().flat_map(|c| c.to_array().map(f32::to_bits));
                     (
@@ -289,7 +299,7 @@ mod tests {
                 defer_one::<true>(&mut b, s, &proj, [0, 1, 2]).record_work(true, &mut cb);
             }
             let corners = Corners { normals, world };
-            resolve::<true, true, { geometry::VIEW }>(&mut b, &c, |_| corners, &mut cb);
+            resolve::<true, true, { geometry::VIEW }>(&mut b, &c, 1.0, |_| corners, &mut cb);
             let bits = |t: &Target| {
                 let c = t.color.iter().flat_map(|c| c.to_array().map(f32::to_bits));
                 let d = t.depth.iter().map(|d| d.to_bits());
@@ -351,7 +361,7 @@ mod tests {
         // Farther again: fails the depth test, queues nothing.
         queue(&mut t, 0.9, tilted);
         assert_eq!(t.gbuf.queue.len(), 2);
-        resolve::<true, true, { geometry::VIEW }>(&mut t, &c, corners, &mut n);
+        resolve::<true, true, { geometry::VIEW }>(&mut t, &c, 1.0, corners, &mut n);
         assert_eq!((t.color[1], t.covered[1], n.illuminations), (lit(up), true, 1));
         assert!(!t.covered[0] && !t.covered[2] && t.gbuf.queue.is_empty());
         // Queued, then written at once (nearer): the immediate colour.
@@ -359,7 +369,7 @@ mod tests {
         queue(&mut t, 0.4, tilted);
         let shader = Phong::<true, true, true, { geometry::VIEW }>::new(&c, [up; 3], Vec3A::ZERO, world);
         write_one::<_, true>(&mut t, &span, &at(0.3), &shader);
-        resolve::<true, true, { geometry::VIEW }>(&mut t, &c, corners, &mut n);
+        resolve::<true, true, { geometry::VIEW }>(&mut t, &c, 1.0, corners, &mut n);
         assert_eq!((t.color[1], t.depth[1], n.illuminations), (lit(up), 0.3, 0));
     }
 }
