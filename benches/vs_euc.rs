@@ -39,10 +39,12 @@
 //! per scene and grid (`sphere_160x96`, …) with the functions `euc` and
 //! `cellrast`, each iteration rendering all 100 frames (throughput: 100
 //! elements, so the reported rate is frames per second). At the end it
-//! prints a table of the median ms per frame of three timed runs of the 100
-//! frames (`std::time::Instant`, the two renderers alternating) with the
-//! ratio cellrast / euc. The target is cellrast ≤ 1/5 of euc's time per
-//! frame.
+//! prints a table of the median ms per frame of five timed pairs of runs
+//! of the 100 frames (`std::time::Instant`; `VS_EUC_RUNS=N` for another
+//! odd number), the two renderers back to back in each pair and taking
+//! turns to go first, with the ratio cellrast / euc as the median of the
+//! pairs' ratios and their range. The target is cellrast ≤ 1/5 of euc's
+//! time per frame.
 //!
 //! `cargo bench --bench vs_euc -- --quick` shortens the Criterion part,
 //! `cargo bench --bench vs_euc -- torus` runs only the matching groups (the
@@ -69,8 +71,9 @@ use cellrast::shade::Shading;
 
 /// Frames per iteration: one full turn.
 const FRAMES: u32 = 100;
-/// Timed runs of [`FRAMES`] frames for the table (the median is shown).
-const RUNS: usize = 3;
+/// Timed pairs of runs of [`FRAMES`] frames for the table, unless
+/// `VS_EUC_RUNS` says otherwise (the medians are shown).
+const RUNS: usize = 5;
 /// The target: cellrast's time per frame at most this fraction of euc's.
 const TARGET_RATIO: f64 = 0.2;
 /// The cube at 160×96 has a target of its own as well: at most this many
@@ -514,50 +517,84 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// Median of [`RUNS`] runs of the 100 frames, ms per frame, for each
-/// renderer (alternating, so drift in the machine's speed hits both).
+/// For each case, [`runs`] runs of the 100 frames by each renderer in
+/// pairs (which one goes first alternates, so that neither always runs
+/// after the other has filled the caches), ms per frame: the median of
+/// each renderer's times, and the median of the pairs' ratios with their
+/// range. A pair runs back to back, so a burst of load on a shared host
+/// slows both of its halves more often than one run of each.
 fn table(cases: &mut [Case]) {
+    let runs = runs();
     let mut rows = Vec::new();
     for c in cases.iter_mut() {
         let (mut te, mut tc) = (Vec::new(), Vec::new());
-        for _ in 0..RUNS {
+        let timed = |f: &mut dyn FnMut()| {
             let t0 = Instant::now();
-            run_euc(c);
-            te.push(t0.elapsed().as_secs_f64() * 1e3 / f64::from(FRAMES));
-            let t0 = Instant::now();
-            run_cellrast(c);
-            tc.push(t0.elapsed().as_secs_f64() * 1e3 / f64::from(FRAMES));
+            f();
+            t0.elapsed().as_secs_f64() * 1e3 / f64::from(FRAMES)
+        };
+        for r in 0..runs {
+            if r % 2 == 0 {
+                te.push(timed(&mut || run_euc(c)));
+                tc.push(timed(&mut || run_cellrast(c)));
+            } else {
+                tc.push(timed(&mut || run_cellrast(c)));
+                te.push(timed(&mut || run_euc(c)));
+            }
         }
-        rows.push((c.scene, c.grid, c.triangles, median(te), median(tc)));
+        let ratios: Vec<f64> = tc.iter().zip(&te).map(|(k, e)| k / e).collect();
+        let range = ratios
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(lo, hi), &r| (lo.min(r), hi.max(r)));
+        rows.push((
+            c.scene,
+            c.grid,
+            c.triangles,
+            median(te),
+            median(tc),
+            median(ratios),
+            range,
+        ));
     }
     println!();
     println!(
-        "vs_euc: median of {RUNS} runs of {FRAMES} frames, ms per frame (single thread); \
+        "vs_euc: {runs} paired runs of {FRAMES} frames, median ms per frame (single thread), \
+         cellrast/euc the median of the pairs' ratios (their range after it); \
          target cellrast/euc ≤ {TARGET_RATIO} (and the cube at 160x96 ≤ {CUBE_160_MS} ms)"
     );
     println!(
-        "  {:<7} {:>8} {:>10} {:>10} {:>11} {:>13} {:>13}  target",
-        "scene", "samples", "triangles", "euc ms", "cellrast ms", "cellrast/euc", "euc/cellrast"
+        "  {:<7} {:>8} {:>10} {:>10} {:>11} {:>13} {:>13} {:>13}  target",
+        "scene", "samples", "triangles", "euc ms", "cellrast ms", "cellrast/euc", "range", "euc/cellrast"
     );
-    for (scene, (w, h), tris, e, k) in rows {
-        let ratio = k / e;
+    for (scene, (w, h), tris, e, k, ratio, (lo, hi)) in rows {
         let met = match (scene, w, h) {
             ("cube", 160, 96) if k > CUBE_160_MS => "missed (ms)",
             _ if ratio <= TARGET_RATIO => "met",
             _ => "missed",
         };
         println!(
-            "  {:<7} {:>8} {:>10} {:>10.3} {:>11.3} {:>13.3} {:>12.2}×  {}",
+            "  {:<7} {:>8} {:>10} {:>10.3} {:>11.3} {:>13.3} {:>13} {:>12.2}×  {}",
             scene,
             format!("{w}x{h}"),
             tris,
             e,
             k,
             ratio,
-            e / k,
+            format!("{lo:.3}–{hi:.3}"),
+            1.0 / ratio,
             met
         );
     }
+}
+
+/// Timed pairs of runs for the table: `VS_EUC_RUNS` (odd, at least 1),
+/// else [`RUNS`].
+fn runs() -> usize {
+    std::env::var("VS_EUC_RUNS")
+        .ok()
+        .and_then(|v| v.parse::<usize>().ok())
+        .filter(|&n| n >= 1)
+        .map_or(RUNS, |n| n | 1)
 }
 
 fn main() {
