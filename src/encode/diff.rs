@@ -17,11 +17,9 @@
 //!
 //! Cost: one pass over the cells; the buffer is reused.
 
-use std::fmt::Write;
-
 use super::ansi::{Pen, pen, set_pen};
 use super::text::glyph;
-use crate::cells::palette::ColorMode;
+use crate::cells::palette::{ColorMode, push_decimal};
 use crate::cells::{Cell, Grid, Rgb};
 
 /// Begin synchronized update (DEC mode 2026).
@@ -71,7 +69,11 @@ impl DiffEncoder {
     }
 
     /// Whether the screen cell `s` (as displayed: glyph and quantized
-    /// pen) can stay as it is for the new cell `c`.
+    /// pen) can stay as it is for the new cell `c`. True when `c` is `s`:
+    /// the displayed glyph and pen are fixed points of [`glyph`] and
+    /// [`pen`] (a quantized colour quantizes to itself; with no colour the
+    /// pen is empty, so a `▀` on screen has no background to turn it into
+    /// `█`), and a reused pen is one within the tolerance.
     fn same(&self, s: &Cell, c: &Cell) -> bool {
         let pc = pen(self.mode, c);
         s.ch == glyph(c, self.mode) && self.close(s.fg, pc.fg) && self.close(s.bg, pc.bg)
@@ -99,8 +101,24 @@ impl DiffEncoder {
             .unwrap_or_else(|| Grid::new(grid.width(), grid.height()));
         let w = grid.width();
         for y in 0..grid.height() {
+            let row = (y * w) as usize..((y + 1) * w) as usize;
             let mut x = 0;
             while x < w {
+                if !full {
+                    // Most cells are what the screen shows, as it shows
+                    // them: skipped by a compare, before the pen's
+                    // quantization and the tolerance (`same` holds for
+                    // them: see there).
+                    let (g, s) = (&grid.cells[row.clone()], &screen.cells[row.clone()]);
+                    match g[x as usize..]
+                        .iter()
+                        .zip(&s[x as usize..])
+                        .position(|(c, s)| c != s)
+                    {
+                        Some(k) => x += k as u32,
+                        None => break,
+                    }
+                }
                 let i = (y * w + x) as usize;
                 let c = grid.cells[i];
                 if !full && self.same(&screen.cells[i], &c) {
@@ -162,12 +180,18 @@ impl DiffEncoder {
                         self.buf.push(screen.cells[(y * w + gx) as usize].ch);
                     }
                 } else {
-                    let _ = write!(self.buf, "\x1b[{gap}C");
+                    self.buf.push_str("\x1b[");
+                    push_decimal(&mut self.buf, gap);
+                    self.buf.push('C');
                 }
                 return;
             }
         }
-        let _ = write!(self.buf, "\x1b[{};{}H", y + 1, x + 1);
+        self.buf.push_str("\x1b[");
+        push_decimal(&mut self.buf, y + 1);
+        self.buf.push(';');
+        push_decimal(&mut self.buf, x + 1);
+        self.buf.push('H');
     }
 }
 
