@@ -229,6 +229,32 @@ pub fn push_decimal(out: &mut String, v: u32) {
 mod tests {
     use super::*;
 
+    /// A quantized colour quantizes to itself in every mode: the diff
+    /// encoder skips a cell equal to what the screen shows without
+    /// quantizing it again.
+    #[test]
+    fn quantizing_is_idempotent() {
+        let mut next = 0x2545_f491u32;
+        let mut colours: Vec<Rgb> = (0..=255u8).map(palette_256).collect();
+        colours.extend(ANSI16);
+        colours.extend((0..20_000).map(|_| {
+            next = next.wrapping_mul(747_796_405).wrapping_add(2_891_336_453);
+            let b = next.to_le_bytes();
+            [b[1], b[2], b[3]]
+        }));
+        for mode in [
+            ColorMode::Truecolor,
+            ColorMode::C256,
+            ColorMode::C16,
+            ColorMode::None,
+        ] {
+            for &c in &colours {
+                let q = quantize(mode, c);
+                assert_eq!(quantize(mode, q), q, "{mode:?} {c:?}");
+            }
+        }
+    }
+
     #[test]
     fn push_decimal_writes_what_display_writes() {
         let mut s = String::new();
