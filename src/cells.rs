@@ -39,10 +39,12 @@ pub(crate) fn rgb_lanes(c: Vec3A) -> Vec3A {
     // float lanes — adding 2^23 rounds y ∈ [½, 255½] to an integer r, and
     // r − (r > y) is ⌊y⌋ — because a float → int conversion of each lane
     // costs more than the rest of the function (saturation and NaN checks).
+    // The 1 is taken off `t = r + 2^23` itself (exact: `t` is an integer
+    // under 2²⁴), which is `⌊y⌋ + 2^23` without adding 2^23 back.
     let y = c.max(Vec3A::ZERO).min(Vec3A::ONE) * 255.0 + Vec3A::splat(0.5);
-    let r = (y + Vec3A::splat(MAGIC)) - Vec3A::splat(MAGIC);
-    let floor = r - Vec3A::select(r.cmpgt(y), Vec3A::ONE, Vec3A::ZERO);
-    floor + Vec3A::splat(MAGIC)
+    let t = y + Vec3A::splat(MAGIC);
+    let r = t - Vec3A::splat(MAGIC);
+    t - Vec3A::select(r.cmpgt(y), Vec3A::ONE, Vec3A::ZERO)
 }
 
 /// [`to_rgb`] for four colours at once: their twelve channels read as
@@ -64,9 +66,9 @@ pub(crate) fn to_rgb4(c: &[Vec3; 4]) -> [Rgb; 4] {
 #[inline(always)]
 fn rgb_lanes4(c: Vec4) -> Vec4 {
     let y = c.max(Vec4::ZERO).min(Vec4::ONE) * 255.0 + Vec4::splat(0.5);
-    let r = (y + Vec4::splat(MAGIC)) - Vec4::splat(MAGIC);
-    let floor = r - Vec4::select(r.cmpgt(y), Vec4::ONE, Vec4::ZERO);
-    floor + Vec4::splat(MAGIC)
+    let t = y + Vec4::splat(MAGIC);
+    let r = t - Vec4::splat(MAGIC);
+    t - Vec4::select(r.cmpgt(y), Vec4::ONE, Vec4::ZERO)
 }
 
 /// The mean of two [`rgb_lanes`] values, rounding up, in the same form:
