@@ -176,6 +176,8 @@ impl Renderer {
         match exact::candidates(p, w, h) {
             exact::Candidates::None => *empty += 1,
             exact::Candidates::One(span) => self.unclipped_one::<INLINE>(ctx, tri, span, stats, counters),
+            exact::Candidates::Row(span) => self.two(ctx, tri, &[span], stats, counters),
+            exact::Candidates::Column(a, b) => self.two(ctx, tri, &[a, b], stats, counters),
             exact::Candidates::Many(b) => self.several(ctx, tri, b, stats, counters),
         }
     }
@@ -204,6 +206,25 @@ impl Renderer {
             [one] if one.len == 1 => self.unclipped_one::<false>(ctx, tri, one, stats, counters),
             _ => self.unclipped_spans(ctx, tri, stats, counters),
         }
+    }
+
+    /// A triangle whose box of two candidates has both covered (`spans`,
+    /// as the fill gives them: [`exact::Candidates::Row`] and
+    /// [`exact::Candidates::Column`]): drawn as [`Self::several`] would
+    /// draw them, without the fill's setup for rows (~250 instructions).
+    /// Out of line: both covered is the rarer outcome.
+    #[inline(never)]
+    fn two(
+        &mut self,
+        ctx: &TriContext,
+        tri: [u32; 3],
+        spans: &[Span],
+        stats: &mut Stats,
+        counters: &mut Counters,
+    ) {
+        self.spans.clear();
+        self.spans.extend_from_slice(spans);
+        self.unclipped_spans(ctx, tri, stats, counters);
     }
 
     /// [`Self::unclipped`] for a triangle of several covered samples in

@@ -399,7 +399,9 @@ mod tests {
             for (t, tri) in tris.iter().enumerate() {
                 let p = tri.map(|i| pts[i as usize]);
                 let (culled, is_empty) = exact_verdict(p, w, h);
-                empty += u64::from(is_empty);
+                // Triage decides boxes of one candidate or none; the exact
+                // path also settles boxes of two, which triage passes on.
+                empty += u64::from(is_empty && centres(p, w, h) <= 1);
                 let Some(c) = one_centre(p, w, h).filter(|_| !culled) else {
                     continue;
                 };
@@ -418,17 +420,31 @@ mod tests {
         );
     }
 
-    /// The centre of the one sample whose centre the triangle's box
-    /// holds on a `w × h` grid, if it holds exactly one.
-    fn one_centre(p: [I64Vec2; 3], w: u32, h: u32) -> Option<I64Vec2> {
+    /// The columns and rows of the sample centres the triangle's box holds
+    /// on a `w × h` grid.
+    fn box_centres(p: [I64Vec2; 3], w: u32, h: u32) -> (Vec<i64>, Vec<i64>) {
         let (lo, hi) = (p[0].min(p[1]).min(p[2]), p[0].max(p[1]).max(p[2]));
         let ks = |lo: i64, hi: i64, n: u32| {
             (0..i64::from(n))
                 .filter(|k| (lo..=hi).contains(&(256 * k + 128)))
                 .collect::<Vec<_>>()
         };
-        match (&ks(lo.x, hi.x, w)[..], &ks(lo.y, hi.y, h)[..]) {
-            (&[x], &[y]) => Some(I64Vec2::new(256 * x + 128, 256 * y + 128)),
+        (ks(lo.x, hi.x, w), ks(lo.y, hi.y, h))
+    }
+
+    /// How many sample centres the triangle's box holds.
+    fn centres(p: [I64Vec2; 3], w: u32, h: u32) -> usize {
+        let (xs, ys) = box_centres(p, w, h);
+        xs.len() * ys.len()
+    }
+
+    /// The centre of the one sample whose centre the triangle's box
+    /// holds on a `w × h` grid, if it holds exactly one.
+    fn one_centre(p: [I64Vec2; 3], w: u32, h: u32) -> Option<I64Vec2> {
+        match box_centres(p, w, h) {
+            (xs, ys) if xs.len() == 1 && ys.len() == 1 => {
+                Some(I64Vec2::new(256 * xs[0] + 128, 256 * ys[0] + 128))
+            }
             _ => None,
         }
     }

@@ -85,10 +85,16 @@ pub fn fill(v: [Vec2; 3], width: u32, height: u32, span: impl FnMut(&Span)) -> b
 pub enum Candidates {
     /// No sample centre is covered.
     None,
-    /// Exactly one candidate sample, and it is covered: its span (what
-    /// [`fill_fixed`] would produce, bit for bit).
+    /// Exactly one sample covered, of a box of one candidate or two: its
+    /// span (what [`fill_fixed`] would produce, bit for bit, as for the
+    /// two below).
     One(Span),
-    /// Several candidates in this box (columns and rows `x_lo, x_hi,
+    /// Two candidates side by side, both covered: their span.
+    Row(Span),
+    /// Two candidates one above the other, both covered: the spans of the
+    /// two rows, top first.
+    Column(Span, Span),
+    /// Three candidates or more in this box (columns and rows `x_lo, x_hi,
     /// y_lo, y_hi`): let the fill decide ([`fill_in_box`]).
     Many(SampleBox),
 }
@@ -99,34 +105,53 @@ pub type SampleBox = (i64, i64, i64, i64);
 
 /// Classify a snapped, non-degenerate triangle by the sample centres its
 /// bounding box holds (a cheap test that settles most triangles of a dense
-/// mesh — one candidate or none — without the fill's setup).
+/// mesh — two candidates, one or none — without the fill's setup).
 #[must_use]
 #[inline(always)]
 pub fn candidates(p: [I64Vec2; 3], width: u32, height: u32) -> Candidates {
     let Some((x_lo, x_hi, y_lo, y_hi)) = sample_box(p, width, height) else {
         return Candidates::None;
     };
-    if x_lo < x_hi || y_lo < y_hi {
+    // Two candidates (side by side or one above the other) are settled
+    // here too: at 640×480, 41% of the torus's triangles with a box of
+    // several candidates cover one sample or none, most of them in such a
+    // box, and the fill's setup for rows cost them ~250 instructions.
+    let two = (x_hi - x_lo) + (y_hi - y_lo) == 1;
+    if !two && (x_lo < x_hi || y_lo < y_hi) {
         return Candidates::Many((x_lo, x_hi, y_lo, y_hi));
     }
-    // One candidate sample: test it with the fill's own edges and top-left
-    // rule, and weigh it exactly as the fill would. Most candidates fail
-    // the test, and then no division is paid.
+    // Test each candidate with the fill's own edges and top-left rule, and
+    // weigh a lone covered one exactly as the fill would. Most candidates
+    // fail the test, and then no division is paid.
     let Some(t) = Setup::new(p) else {
         return Candidates::None;
     };
-    let (xc, yc) = (x_lo * ONE + HALF, y_lo * ONE + HALF);
-    if !t.edges.iter().all(|e| e.value(xc, yc) + e.bias >= 0) {
-        return Candidates::None;
+    let centre = |x: i64, y: i64| (x * ONE + HALF, y * ONE + HALF);
+    let inside = |(xc, yc): (i64, i64)| t.edges.iter().all(|e| e.value(xc, yc) + e.bias >= 0);
+    let (first, second) = (inside(centre(x_lo, y_lo)), two && inside(centre(x_hi, y_hi)));
+    let span = |x: i64, y: i64, len: u32, inv_area: f64| {
+        let (xc, yc) = centre(x, y);
+        Span {
+            y: y as u32,
+            x0: x as u32,
+            len,
+            bary: t.weights(xc, yc, inv_area),
+            dbary: t.dweights(inv_area),
+        }
+    };
+    match (first, second) {
+        (false, false) => Candidates::None,
+        (true, false) => Candidates::One(span(x_lo, y_lo, 1, t.inv_area())),
+        (false, true) => Candidates::One(span(x_hi, y_hi, 1, t.inv_area())),
+        // Both: one span of two, or one sample in each of two rows.
+        (true, true) => {
+            let inv_area = t.inv_area();
+            match y_lo == y_hi {
+                true => Candidates::Row(span(x_lo, y_lo, 2, inv_area)),
+                false => Candidates::Column(span(x_lo, y_lo, 1, inv_area), span(x_lo, y_hi, 1, inv_area)),
+            }
+        }
     }
-    let inv_area = t.inv_area();
-    Candidates::One(Span {
-        y: y_lo as u32,
-        x0: x_lo as u32,
-        len: 1,
-        bary: t.weights(xc, yc, inv_area),
-        dbary: t.dweights(inv_area),
-    })
 }
 
 /// The sample columns and rows `(x_lo, x_hi, y_lo, y_hi)` whose centres
@@ -369,6 +394,35 @@ mod tests {
             }
         }
         assert!(ones > 1000);
+    }
+
+    #[test]
+    fn a_box_of_two_candidates_is_settled_as_the_fill_settles_it() {
+        let mut next = lcg(0x1f83_d9ab_fb41_bd6bu64);
+        let mut seen = [0usize; 4];
+        for _ in 0..200_000 {
+            let base = I64Vec2::new(next(20 * 256), next(20 * 256));
+            let p = [0, 1, 2].map(|_| base + I64Vec2::new(next(520), next(520)));
+            let Some((x_lo, x_hi, y_lo, y_hi)) = sample_box(p, 40, 30) else {
+                continue;
+            };
+            if (x_hi - x_lo) + (y_hi - y_lo) != 1 || cross(p[1] - p[0], p[2] - p[0]) == 0 {
+                continue;
+            }
+            let mut fill = Vec::new();
+            fill_fixed(p, 40, 30, |s| fill.push(*s));
+            // Every outcome settled here, the spans the fill's bit for bit.
+            let (k, got) = match candidates(p, 40, 30) {
+                Candidates::None => (0, vec![]),
+                Candidates::One(s) => (1, vec![s]),
+                Candidates::Row(s) => (2, vec![s]),
+                Candidates::Column(a, b) => (3, vec![a, b]),
+                Candidates::Many(b) => panic!("two candidates left to the fill: {p:?} {b:?}"),
+            };
+            assert_eq!(got, fill, "{p:?}");
+            seen[k] += 1;
+        }
+        assert!(seen.iter().all(|&n| n > 500), "{seen:?}");
     }
 
     #[test]
