@@ -173,7 +173,15 @@ impl Renderer {
             *culled += 1;
             return;
         }
-        match exact::candidates(p, w, h) {
+        // A box of two candidates is settled here out of the tiny
+        // clusters' walk only: there the test's code cost the torus at
+        // 160×96 2% (its boxes of one are triage's), where elsewhere it
+        // saves the fill's setup.
+        let candidates = match INLINE {
+            true => exact::candidates_of::<false>(p, w, h),
+            false => exact::candidates_of::<true>(p, w, h),
+        };
+        match candidates {
             exact::Candidates::None => *empty += 1,
             exact::Candidates::One(span) => self.unclipped_one::<INLINE>(ctx, tri, span, stats, counters),
             exact::Candidates::Row(span) => self.two(ctx, tri, &[span], stats, counters),

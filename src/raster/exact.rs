@@ -109,6 +109,16 @@ pub type SampleBox = (i64, i64, i64, i64);
 #[must_use]
 #[inline(always)]
 pub fn candidates(p: [I64Vec2; 3], width: u32, height: u32) -> Candidates {
+    candidates_of::<true>(p, width, height)
+}
+
+/// [`candidates`], with a box of two candidates settled (`TWO`) or left
+/// to the fill as [`Candidates::Many`] (where the test's code would cost
+/// more than it saves: the tiny clusters' walk, whose boxes of one triage
+/// has settled).
+#[must_use]
+#[inline(always)]
+pub fn candidates_of<const TWO: bool>(p: [I64Vec2; 3], width: u32, height: u32) -> Candidates {
     let Some((x_lo, x_hi, y_lo, y_hi)) = sample_box(p, width, height) else {
         return Candidates::None;
     };
@@ -116,7 +126,7 @@ pub fn candidates(p: [I64Vec2; 3], width: u32, height: u32) -> Candidates {
     // here too: at 640×480, 41% of the torus's triangles with a box of
     // several candidates cover one sample or none, most of them in such a
     // box, and the fill's setup for rows cost them ~250 instructions.
-    let two = (x_hi - x_lo) + (y_hi - y_lo) == 1;
+    let two = TWO && (x_hi - x_lo) + (y_hi - y_lo) == 1;
     if !two && (x_lo < x_hi || y_lo < y_hi) {
         return Candidates::Many((x_lo, x_hi, y_lo, y_hi));
     }
