@@ -220,7 +220,8 @@ impl Renderer {
     /// as the fill gives them: [`exact::Candidates::Row`] and
     /// [`exact::Candidates::Column`]): drawn as [`Self::several`] would
     /// draw them, without the fill's setup for rows (~250 instructions).
-    /// Out of line: both covered is the rarer outcome.
+    /// Out of line: inlined into the triangle loop it cost the 640×480
+    /// frames 0.4–0.5% more instructions.
     #[inline(never)]
     fn two(
         &mut self,

@@ -214,15 +214,12 @@ impl Renderer {
         };
         let attribs = ctx.mesh.attribs();
         // The normals' sign is applied after interpolating (exact: a sign
-        // commutes with rounding), and a scale of 1 is not applied.
+        // commutes with rounding).
         let corners = |tri| {
             let at = corners(attribs, tri);
             defer::Corners {
                 normals: at.map(|a| a.normal),
-                world: match object.scale == 1.0 {
-                    true => at.map(|a| a.position),
-                    false => object.scaled(at),
-                },
+                world: object.scaled(at),
             }
         };
         defer::resolve::<D, S, G>(&mut self.target, c, object.normal_sign, corners, counters);

@@ -41,10 +41,14 @@ pub(in crate::pipeline) struct PhongSpace {
 
 impl PhongSpace {
     /// A triangle's corners (read from the mesh) in this frame: `s·p` (an
-    /// object's rigid frame keeps its uniform scale).
+    /// object's rigid frame keeps its uniform scale), or `p` itself when
+    /// `s` is 1 (the same values: `1·p` is `p`).
     #[inline(always)]
     pub(in crate::pipeline) fn scaled(&self, at: [Attribs; 3]) -> [Vec3A; 3] {
-        at.map(|a| a.position * self.scale)
+        match self.scale == 1.0 {
+            true => at.map(|a| a.position),
+            false => at.map(|a| a.position * self.scale),
+        }
     }
 
     /// The constants in world space.
