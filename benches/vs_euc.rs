@@ -43,8 +43,10 @@
 //! of the 100 frames (`std::time::Instant`; `VS_EUC_RUNS=N` for another
 //! odd number), the two renderers back to back in each pair and taking
 //! turns to go first, with the ratio cellrast / euc as the median of the
-//! pairs' ratios and their range. The target is cellrast ≤ 1/5 of euc's
-//! time per frame.
+//! pairs' ratios and their range; the column `cpu` is the median of the
+//! same pairs' ratios by CPU time (`cellrast::bench::cpu`: the thread's
+//! run time, which leaves out the time the host of a virtual machine took
+//! away). The target is cellrast ≤ 1/5 of euc's time per frame.
 //!
 //! `cargo bench --bench vs_euc -- --quick` shortens the Criterion part,
 //! `cargo bench --bench vs_euc -- torus` runs only the matching groups (the
@@ -62,6 +64,7 @@ use euc::rasterizer::{BackfaceCullingEnabled, Triangles};
 use euc::{Interpolate, Pipeline, Target as _};
 use glam::{Mat3, Mat4, Vec3};
 
+use cellrast::bench::cpu;
 use cellrast::cells::blit::Blit;
 use cellrast::mesh::{Mesh, builtin};
 use cellrast::pipeline::{RenderOptions, Renderer};
@@ -528,10 +531,13 @@ fn table(cases: &mut [Case]) {
     let mut rows = Vec::new();
     for c in cases.iter_mut() {
         let (mut te, mut tc) = (Vec::new(), Vec::new());
+        // Per run: wall ms per frame, and CPU ms per frame (the thread's
+        // run time, which leaves out what the host of a VM took away).
         let timed = |f: &mut dyn FnMut()| {
-            let t0 = Instant::now();
+            let (c0, t0) = (cpu::thread_cpu(), Instant::now());
             f();
-            t0.elapsed().as_secs_f64() * 1e3 / f64::from(FRAMES)
+            let wall = t0.elapsed().as_secs_f64() * 1e3 / f64::from(FRAMES);
+            (wall, cpu::ms_per(c0, cpu::thread_cpu(), FRAMES))
         };
         for r in 0..runs {
             if r % 2 == 0 {
@@ -542,18 +548,21 @@ fn table(cases: &mut [Case]) {
                 te.push(timed(&mut || run_euc(c)));
             }
         }
-        let ratios: Vec<f64> = tc.iter().zip(&te).map(|(k, e)| k / e).collect();
+        let ratios: Vec<f64> = tc.iter().zip(&te).map(|(k, e)| k.0 / e.0).collect();
         let range = ratios
             .iter()
             .fold((f64::MAX, f64::MIN), |(lo, hi), &r| (lo.min(r), hi.max(r)));
+        // The same pairs by CPU time, where every run has it.
+        let cpu_ratios: Option<Vec<f64>> = tc.iter().zip(&te).map(|(k, e)| Some(k.1? / e.1?)).collect();
         rows.push((
             c.scene,
             c.grid,
             c.triangles,
-            median(te),
-            median(tc),
+            median(te.iter().map(|t| t.0).collect()),
+            median(tc.iter().map(|t| t.0).collect()),
             median(ratios),
             range,
+            cpu_ratios.map(median),
         ));
     }
     println!();
@@ -563,17 +572,29 @@ fn table(cases: &mut [Case]) {
          target cellrast/euc ≤ {TARGET_RATIO} (and the cube at 160x96 ≤ {CUBE_160_MS} ms)"
     );
     println!(
-        "  {:<7} {:>8} {:>10} {:>10} {:>11} {:>13} {:>13} {:>13}  target",
-        "scene", "samples", "triangles", "euc ms", "cellrast ms", "cellrast/euc", "range", "euc/cellrast"
+        "  (cpu: the median of the same pairs' ratios of CPU time, which leaves out time the host of a \
+         virtual machine took away)"
     );
-    for (scene, (w, h), tris, e, k, ratio, (lo, hi)) in rows {
+    println!(
+        "  {:<7} {:>8} {:>10} {:>10} {:>11} {:>13} {:>13} {:>13} {:>6}  target",
+        "scene",
+        "samples",
+        "triangles",
+        "euc ms",
+        "cellrast ms",
+        "cellrast/euc",
+        "range",
+        "euc/cellrast",
+        "cpu"
+    );
+    for (scene, (w, h), tris, e, k, ratio, (lo, hi), cpu_ratio) in rows {
         let met = match (scene, w, h) {
             ("cube", 160, 96) if k > CUBE_160_MS => "missed (ms)",
             _ if ratio <= TARGET_RATIO => "met",
             _ => "missed",
         };
         println!(
-            "  {:<7} {:>8} {:>10} {:>10.3} {:>11.3} {:>13.3} {:>13} {:>12.2}×  {}",
+            "  {:<7} {:>8} {:>10} {:>10.3} {:>11.3} {:>13.3} {:>13} {:>12.2}× {:>6}  {}",
             scene,
             format!("{w}x{h}"),
             tris,
@@ -582,6 +603,7 @@ fn table(cases: &mut [Case]) {
             ratio,
             format!("{lo:.3}–{hi:.3}"),
             1.0 / ratio,
+            cpu_ratio.map_or("–".to_string(), |r| format!("{r:.3}")),
             met
         );
     }

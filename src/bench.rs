@@ -7,8 +7,10 @@
 //! grid; plus what each effect the plan skips would cost if forced on.
 //! [`report`] formats the result as a table with a scatter plot, CSV or
 //! JSON. With `--frames N` it times one setup instead (render and encode
-//! separately), for comparisons with other renderers.
+//! separately, and the render's CPU time: [`cpu`]), for comparisons with
+//! other renderers.
 
+pub mod cpu;
 pub mod report;
 mod savings;
 mod single;

@@ -179,28 +179,33 @@ pub fn json(rep: &Report) -> String {
 /// One setup, for people or machines.
 #[must_use]
 pub fn single(r: &Single, format: BenchFormat) -> String {
+    let cpu = r.render_cpu_ms_per_frame;
     match format {
         BenchFormat::Json => serde_json::to_string(r).unwrap_or_default() + "\n",
         BenchFormat::Csv => format!(
-            "width,height,frames,triangles,ms_per_frame,encode_ms_per_frame,bytes_per_frame,cluster_culled\n\
-             {},{},{},{},{:.4},{:.4},{:.0},{:.0}\n",
+            "width,height,frames,triangles,ms_per_frame,render_cpu_ms_per_frame,encode_ms_per_frame,bytes_per_frame,cluster_culled\n\
+             {},{},{},{},{:.4},{},{:.4},{:.0},{:.0}\n",
             r.size.0,
             r.size.1,
             r.frames,
             r.triangles,
             r.ms_per_frame,
+            cpu.map_or(String::new(), |c| format!("{c:.4}")),
             r.encode_ms_per_frame,
             r.bytes_per_frame,
             r.cluster_culled
         ),
         BenchFormat::Table => format!(
-            "{}x{} cells, {} triangles, {} frames (median, single thread)\n  render {:.3} ms/frame\n  \
+            "{}x{} cells, {} triangles, {} frames (median, single thread)\n  render {:.3} ms/frame\n{}  \
              encode {:.3} ms/frame\n  {:.0} bytes/frame\n  {:.0} triangles/frame culled with their cluster\n",
             r.size.0,
             r.size.1,
             r.triangles,
             r.frames,
             r.ms_per_frame,
+            cpu.map_or(String::new(), |c| format!(
+                "  render {c:.3} ms/frame of CPU time (mean of a second pass, without the host's steal)\n"
+            )),
             r.encode_ms_per_frame,
             r.bytes_per_frame,
             r.cluster_culled

@@ -3,11 +3,13 @@
 //!
 //! Input: a resolved scene and options, a size, a frame count. Output: a
 //! [`Single`] with medians. Render time is transform … blit; encode time is
-//! the interactive diff encoder's.
+//! the interactive diff encoder's. The frames are then rendered once more
+//! between two readings of the thread's CPU time ([`super::cpu`]), whose
+//! mean leaves out the time a virtual machine's host took away.
 
 use std::time::Instant;
 
-use super::{FPS, median};
+use super::{FPS, cpu, median};
 use crate::config::Resolved;
 use crate::encode::diff::DiffEncoder;
 use crate::error::Error;
@@ -22,6 +24,10 @@ pub struct Single {
     pub frames: u32,
     /// Median render ms per frame (transform … blit).
     pub ms_per_frame: f64,
+    /// Mean render CPU ms per frame over a second pass of the frames (the
+    /// thread's run time, without the host's steal); `None` where the
+    /// kernel does not report it.
+    pub render_cpu_ms_per_frame: Option<f64>,
     /// Median encode ms per frame (the interactive diff encoder).
     pub encode_ms_per_frame: f64,
     /// Mean bytes per frame the interactive encoder would write.
@@ -55,10 +61,16 @@ pub fn run_single(r: &Resolved, size: (u32, u32), frames: u32) -> Result<Single,
         tris = info.stats.triangles;
         whole += renderer.cluster_culled();
     }
+    let cpu0 = cpu::thread_cpu();
+    for i in 0..frames {
+        renderer.render(&r.scene, &r.meshes, i as f32 / FPS, &r.opts)?;
+    }
+    let cpu1 = cpu::thread_cpu();
     Ok(Single {
         size,
         frames,
         ms_per_frame: median(render),
+        render_cpu_ms_per_frame: cpu::ms_per(cpu0, cpu1, frames),
         encode_ms_per_frame: median(encode),
         bytes_per_frame: bytes as f64 / f64::from(frames),
         triangles: tris,

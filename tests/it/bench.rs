@@ -76,6 +76,12 @@ fn one_setup_reports_render_and_encode_separately() {
     let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
     assert!(v["ms_per_frame"].as_f64().unwrap() > 0.0);
     assert!(v["encode_ms_per_frame"].as_f64().unwrap() > 0.0);
+    // The CPU-time pass: a positive mean on Linux, null where the kernel
+    // does not report a thread's run time.
+    match v["render_cpu_ms_per_frame"].as_f64() {
+        Some(ms) => assert!(ms > 0.0),
+        None => assert!(v["render_cpu_ms_per_frame"].is_null() && !cfg!(target_os = "linux")),
+    }
     assert_eq!(v["triangles"], 256);
     assert_eq!(run(&["bench", "--frames", "0"]).status.code(), Some(2));
 }
