@@ -112,20 +112,31 @@ pub fn resolve<const D: bool, const S: bool, const G: u8>(
     corners: impl Fn([u32; 3]) -> Corners,
     counters: &mut Counters,
 ) {
-    let queue = std::mem::take(&mut t.gbuf.queue);
+    let mut queue = std::mem::take(&mut t.gbuf.queue);
+    // Whole fours: the last one padded with copies of the first entry,
+    // dead at their positions (no sample's slot names an index past the
+    // queue's end).
+    if let Some(&first) = queue.first() {
+        while !queue.len().is_multiple_of(4) {
+            queue.push(first);
+        }
+    }
+    // The per-sample arrays cut to one length, so that an entry's index
+    // is checked against it once, not once per array.
+    let n = t.covered.len();
+    let (slot, covered, color) = (&t.gbuf.slot[..n], &mut t.covered[..n], &mut t.color[..n]);
     let mut done = 0u64;
-    for (k, four) in queue.chunks(4).enumerate() {
+    for (k, four) in queue.chunks_exact(4).enumerate() {
         let mut live = 0u32;
         for (j, d) in four.iter().enumerate() {
             let at = d.at as usize;
-            let last = t.gbuf.slot[at] as usize == 4 * k + j;
-            live |= u32::from(last && !t.covered[at]) << j;
+            let last = slot[at] as usize == 4 * k + j;
+            live |= u32::from(last && !covered[at]) << j;
         }
         if live == 0 {
             continue;
         }
-        // A last chunk of fewer than four repeats its first entry (dead).
-        let d: [&Deferred; 4] = std::array::from_fn(|j| four.get(j).unwrap_or(&four[0]));
+        let d: [&Deferred; 4] = std::array::from_fn(|j| &four[j]);
         let k: [Corners; 4] = std::array::from_fn(|j| corners(d[j].tri));
         // The numerators as the sample loop has them: `Σ qᵢ·nᵢ`, and the
         // vector to the eye `e·Σq − Σ qᵢ·pᵢ`.
@@ -151,8 +162,8 @@ pub fn resolve<const D: bool, const S: bool, const G: u8>(
         };
         let col = quad::smooth_lanes::<D, S, G>(c, normal, Lanes3::from_vectors(e));
         for (j, d) in d.iter().enumerate().filter(|(j, _)| live >> j & 1 == 1) {
-            t.color[d.at as usize] = col.lane(j);
-            t.covered[d.at as usize] = true;
+            color[d.at as usize] = col.lane(j);
+            covered[d.at as usize] = true;
         }
         done += u64::from(live.count_ones());
     }
@@ -371,5 +382,15 @@ mod tests {
         write_one::<_, true>(&mut t, &span, &at(0.3), &shader);
         resolve::<true, true, { geometry::VIEW }>(&mut t, &c, 1.0, corners, &mut n);
         assert_eq!((t.color[1], t.depth[1], n.illuminations), (lit(up), 0.3, 0));
+        // A queue of one live entry, padded to four with copies of it: lit
+        // once, the copies dead.
+        let (mut t, mut n) = (Target::new(3, 1).unwrap(), Counters::default());
+        t.gbuf.ensure(3);
+        queue(&mut t, 0.5, tilted);
+        resolve::<true, true, { geometry::VIEW }>(&mut t, &c, 1.0, corners, &mut n);
+        assert_eq!(
+            (t.color[1], t.covered[1], n.illuminations),
+            (lit(tilted), true, 1)
+        );
     }
 }
