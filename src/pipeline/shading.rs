@@ -152,18 +152,27 @@ impl Renderer {
         let proj = corners(&self.proj, tri);
         let at = corners(ctx.mesh.attribs(), tri);
         let world = object.scaled(at);
-        let normals = match ctx.mesh.smooth {
-            true => at.map(|a| a.normal),
-            false => [Vec3A::ZERO; 3],
-        };
-        // A smooth triangle whose corners all have normals reads its face
-        // normal only where they interpolate to zero: computed then.
-        let face = match SMOOTH && !normals.contains(&Vec3A::ZERO) {
-            true => Vec3A::ZERO,
-            false => face_normal(&world),
-        };
         let sign = object.normal_sign;
-        let normals = normals.map(|n| if n == Vec3A::ZERO { face } else { n * sign });
+        let (normals, face) = if SMOOTH && ctx.mesh.smooth && ctx.mesh.every_normal_nonzero() {
+            // No corner of the mesh lacks a normal (known per mesh, not
+            // tested per corner): the general case below, without its tests.
+            (at.map(|a| a.normal * sign), Vec3A::ZERO)
+        } else {
+            let normals = match ctx.mesh.smooth {
+                true => at.map(|a| a.normal),
+                false => [Vec3A::ZERO; 3],
+            };
+            // A smooth triangle whose corners all have normals reads its
+            // face normal only where they interpolate to zero: computed then.
+            let face = match SMOOTH && !normals.contains(&Vec3A::ZERO) {
+                true => Vec3A::ZERO,
+                false => face_normal(&world),
+            };
+            (
+                normals.map(|n| if n == Vec3A::ZERO { face } else { n * sign }),
+                face,
+            )
+        };
         let shader = Phong::<D, S, SMOOTH, G>::new(c, normals, face, world);
         let fixed = match found {
             Found::Nothing => Some(tri.map(|i| self.snapped[i as usize].fixed())),
