@@ -218,6 +218,20 @@ pub fn transform(
     any != 0
 }
 
+/// Where `clip::outcode` of the clip positions `(cx, cy, cz, cw)` is 0:
+/// its six plane tests, all lanes at once, each pair `g + c ≥ 0 ∧ g − c ≥
+/// 0` as `g − |c| ≥ 0`. That is the same test for every float: for c < 0
+/// it is `g + c` itself and the other member follows (g ≥ |c|), as it
+/// does for c ≥ 0; NaN fails both forms, and so does `g = c = ∞` (∞ − ∞).
+/// Four planes' instructions instead of six (tested against `outcode` on
+/// every combination of the special values).
+#[inline(always)]
+fn inside_lanes(cx: Vec4, cy: Vec4, cz: Vec4, cw: Vec4) -> glam::BVec4A {
+    let g = Vec4::splat(GUARD) * cw;
+    let zero = Vec4::ZERO;
+    cz.cmpge(zero) & (cw - cz).cmpge(zero) & (g - cx.abs()).cmpge(zero) & (g - cy.abs()).cmpge(zero)
+}
+
 /// Four vertices, one per lane. Returns the OR of their outcodes.
 #[inline(always)]
 fn four(m: &Mat4, &[x, y, z]: &[Vec4; 3], (w, h): (f32, f32), (s, out_codes, q, xy): Out4) -> u8 {
@@ -228,15 +242,8 @@ fn four(m: &Mat4, &[x, y, z]: &[Vec4; 3], (w, h): (f32, f32), (s, out_codes, q, 
         ((c(0) * x + c(1) * y) + c(2) * z) + c(3) * Vec4::ONE
     };
     let (cx, cy, cz, cw) = (row(0), row(1), row(2), row(3));
-    // The six plane tests of `clip::outcode`, all lanes at once.
-    let g = Vec4::splat(GUARD) * cw;
+    let inside = inside_lanes(cx, cy, cz, cw);
     let zero = Vec4::ZERO;
-    let inside = cz.cmpge(zero)
-        & (cw - cz).cmpge(zero)
-        & (g + cx).cmpge(zero)
-        & (g - cx).cmpge(zero)
-        & (g + cy).cmpge(zero)
-        & (g - cy).cmpge(zero);
     // `project`, four lanes.
     let inv_w = Vec4::ONE / cw;
     let sx = (cx * inv_w + Vec4::ONE) * Vec4::splat(0.5) * Vec4::splat(w);
@@ -364,6 +371,50 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The lanes' inside test is `outcode == 0` on every combination of
+    /// signed zeros, infinities, NaN, the guard band's edges and their
+    /// neighbours, and ordinary values.
+    #[test]
+    fn the_inside_lanes_are_outcode_zero_on_special_values() {
+        let up = |v: f32| f32::from_bits(v.to_bits() + 1);
+        // With cw = 1 and 2 the band's edges are ±GUARD and ±2·GUARD.
+        let vals = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            2.0,
+            GUARD,
+            -GUARD,
+            up(GUARD),
+            -up(GUARD),
+            2.0 * GUARD,
+            f32::MIN_POSITIVE,
+            f32::MAX,
+            -f32::MAX,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+        ];
+        let mut checked = 0;
+        for &cw in &vals {
+            for &cz in &vals {
+                for &cy in &vals {
+                    for cx in vals.chunks_exact(4).map(Vec4::from_slice) {
+                        let (y, z, w) = (Vec4::splat(cy), Vec4::splat(cz), Vec4::splat(cw));
+                        let got = inside_lanes(cx, y, z, w).bitmask();
+                        for k in 0..4 {
+                            let want = clip::outcode(Vec4::new(cx[k], cy, cz, cw)) == 0;
+                            assert_eq!(got >> k & 1 == 1, want, "({}, {cy}, {cz}, {cw})", cx[k]);
+                            checked += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 16usize.pow(4));
     }
 
     #[test]
