@@ -153,7 +153,8 @@ impl Renderer {
         let at = corners(ctx.mesh.attribs(), tri);
         let world = object.scaled(at);
         let sign = object.normal_sign;
-        let (normals, face) = if SMOOTH && ctx.mesh.smooth && ctx.mesh.every_normal_nonzero() {
+        // `SMOOTH` is chosen for smooth meshes only (`phong_draw`).
+        let (normals, face) = if SMOOTH && ctx.mesh.every_normal_nonzero() {
             // No corner of the mesh lacks a normal (known per mesh, not
             // tested per corner): the general case below, without its tests.
             (at.map(|a| a.normal * sign), Vec3A::ZERO)
