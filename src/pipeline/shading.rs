@@ -154,25 +154,21 @@ impl Renderer {
         let world = object.scaled(at);
         let sign = object.normal_sign;
         // `SMOOTH` is chosen for smooth meshes only (`phong_draw`).
-        let (normals, face) = if SMOOTH && ctx.mesh.every_normal_nonzero() {
-            // No corner of the mesh lacks a normal (known per mesh, not
-            // tested per corner): the general case below, without its tests.
-            (at.map(|a| a.normal * sign), Vec3A::ZERO)
-        } else {
-            let normals = match ctx.mesh.smooth {
-                true => at.map(|a| a.normal),
-                false => [Vec3A::ZERO; 3],
-            };
-            // A smooth triangle whose corners all have normals reads its
-            // face normal only where they interpolate to zero: computed then.
-            let face = match SMOOTH && !normals.contains(&Vec3A::ZERO) {
-                true => Vec3A::ZERO,
-                false => face_normal(&world),
-            };
-            (
-                normals.map(|n| if n == Vec3A::ZERO { face } else { n * sign }),
-                face,
-            )
+        let normals = match SMOOTH || ctx.mesh.smooth {
+            true => at.map(|a| a.normal),
+            false => [Vec3A::ZERO; 3],
+        };
+        // A smooth triangle whose corners all have normals (known per mesh
+        // where none of its normals is zero, else tested here) reads its
+        // face normal only where they interpolate to zero: computed then.
+        let all = SMOOTH && (ctx.mesh.every_normal_nonzero() || !normals.contains(&Vec3A::ZERO));
+        let face = match all {
+            true => Vec3A::ZERO,
+            false => face_normal(&world),
+        };
+        let normals = match all {
+            true => normals.map(|n| n * sign),
+            false => normals.map(|n| if n == Vec3A::ZERO { face } else { n * sign }),
         };
         let shader = Phong::<D, S, SMOOTH, G>::new(c, normals, face, world);
         let fixed = match found {

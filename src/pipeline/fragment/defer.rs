@@ -136,7 +136,7 @@ pub fn resolve<const D: bool, const S: bool, const G: u8>(
         if live == 0 {
             continue;
         }
-        let d: [&Deferred; 4] = std::array::from_fn(|j| &four[j]);
+        let d = four;
         let k: [Corners; 4] = std::array::from_fn(|j| corners(d[j].tri));
         // The numerators as the sample loop has them: `Σ qᵢ·nᵢ`, and the
         // vector to the eye `e·Σq − Σ qᵢ·pᵢ`.
