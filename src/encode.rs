@@ -1,8 +1,10 @@
 //! Encoders: cell grids → bytes.
 //!
-//! Input: one or more [`Grid`](crate::cells::Grid)s. Output: text for
-//! headless frames (this module), ANSI bytes, JSON lines and asciicast
-//! recordings as their formats are added.
+//! Input: one or more [`Grid`](crate::cells::Grid)s. Output: bytes, one
+//! format per submodule — plain text (`text`), ANSI SGR bytes (`ansi`),
+//! JSON lines (`json`), the interactive session's diffing encoder
+//! (`diff`) and asciicast recordings (`cast`). This module holds what they
+//! share: the [`Format`] names and the frame separator.
 //!
 //! Headless text is deterministic: a frame is H lines of W glyphs, and
 //! consecutive frames are separated by a line holding one form feed

@@ -14,7 +14,8 @@ pub enum Error {
     #[error("{what}: {why}")]
     Invalid { what: String, why: String },
 
-    /// An input file that could not be read or parsed.
+    /// An input file that could not be read or parsed, or a file named on
+    /// the command line that could not be created (`--record`).
     #[error("{}{}: {why}", path.display(), line.map(|l| format!(":{l}")).unwrap_or_default())]
     Input {
         path: PathBuf,

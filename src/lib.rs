@@ -6,10 +6,15 @@
 //! ```text
 //!  Scene + Mesh ──plan──▶ Plan
 //!  clusters ──cull::cluster──▶ back-facing runs skipped whole
-//!  vertices ──pipeline (vertex stage)──▶ clip space ──cull──▶ visible triangles
-//!  ──clip (near, far, guard band)──▶ ──raster::{exact, scanline}──▶ Span
+//!  vertices ──pipeline::vertex (once each)──▶ snapped fixed point + outcode + Projected
+//!  triangles of tiny clusters ──pipeline::triage (4 at a time)──▶ culled | no sample | passed on
+//!  passed on ──cull::visible_fixed (snapped area)──▶ visible triangles
+//!    (a corner outside: ──clip (near, far, guard band)──▶ fan)
+//!  ──raster::{exact, scanline}──▶ Span
 //!  Span ──pipeline::fragment (interpolate, depth test, shade::illuminate)──▶ target::Target
-//!       (one-sample triangles of smooth objects: depth test, queue ──end of object: light──▶)
+//!       (one-sample triangles of smooth objects, and those of one sample a row:
+//!        depth test, queue ──end of object: light──▶)
+//!  culled faces (when shown) ──pipeline::overlay──▶ outlines over the cells
 //!  Target ──cells::blit (ramp | half | braille | overdraw)──▶ cells::Grid
 //!  Grid ──encode::{text, ansi, json} | encode::diff──▶ bytes (headless | term)
 //! ```

@@ -9,7 +9,7 @@
 //! run grows while its normals stay within [`MAX_SPREAD`] of its first
 //! one, up to [`MAX_TRIANGLES`]. Cost: one pass over the triangles and a
 //! sort of each run's vertex indices, once per mesh; about 4 bytes per
-//! triangle (a 104-byte record per run of up to 64, its list of runs of
+//! triangle (a 96-byte record per run of up to 64, its list of runs of
 //! four, a flag per run of four when drawn).
 //!
 //! Clusters are derived from positions and triangles, which a [`Mesh`]

@@ -7,6 +7,13 @@
 //! plan's terms and whether normals are interpolated — or, for wireframe,
 //! its edges. Cost: a per-triangle setup; the per-sample work is the
 //! shader's.
+//!
+//! Once per object, [`phong_draw`] picks the Phong variant ([`PhongDraw`],
+//! by terms, geometry and depth test) and whether the object defers
+//! ([`Deferral`]): `defer_one_as` and `defer_rows_as` queue the samples of
+//! one-sample triangles and of those with one sample a row, and
+//! `resolve_as` lights the queue at the end of the object
+//! (`fragment::defer`).
 
 mod context;
 mod space;

@@ -1,11 +1,13 @@
 //! The vertex stage: every mesh vertex transformed once per frame.
 //!
-//! Input: object-space positions ([`PositionLanes`]) and the object's
-//! model-view-projection matrix. Output, per vertex: its outcode (a byte);
-//! inside the clip volume, its position in the exact rasterizer's fixed
-//! point ([`Snapped`]); and a [`Projected`]: sample coordinates, depth and
-//! 1/w. The position and the projection are meaningful only where the
-//! outcode is 0. Clip coordinates are not kept: the rare triangles that
+//! Input: object-space positions ([`PositionLanes`]), the object's
+//! model-view-projection matrix and, from cluster culling, which runs of
+//! four vertices are needed (the others are skipped). Output, per vertex:
+//! its outcode (a byte); inside the clip volume, its position in the exact
+//! rasterizer's fixed point ([`Snapped`]); a [`Projected`]: sample
+//! coordinates, depth and 1/w; and the triage's copy of the fixed-point
+//! position as `f32` ([`Lanes`], NaN where unusable). The position and the
+//! projection are meaningful only where the outcode is 0. Clip coordinates are not kept: the rare triangles that
 //! need them (clipping, culled outlines) recompute them with [`clip_of`].
 //!
 //! Four vertices go through together, one per SIMD lane (glam's `Vec4`,
