@@ -261,7 +261,9 @@ pub fn run_grid(
             .collect::<Result<Vec<_>, _>>()?;
         for (k, &(raster, shading, aa)) in settings.iter().enumerate() {
             if progress {
-                eprint!(
+                // Progress only: a stderr that cannot be written is ignored.
+                let _ = write!(
+                    std::io::stderr(),
                     "\r\x1b[K[{}/{total}] {} {} {} aa {aa}",
                     si * settings.len() + k + 1,
                     s.name,
@@ -295,7 +297,7 @@ pub fn run_grid(
         savings.extend(plan_savings(&plan_scene()?, base, effort)?);
     }
     if progress {
-        eprint!("\r\x1b[K");
+        let _ = write!(std::io::stderr(), "\r\x1b[K");
     }
     mark_pareto(&mut rows);
     Ok(Report {

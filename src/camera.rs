@@ -56,18 +56,38 @@ pub fn look_at(eye: Vec3, target: Vec3, up: Vec3) -> Result<Mat4, Error> {
 }
 
 /// The unit view direction from `eye` to `target`, or the error that
-/// names `camera.target` when they coincide.
+/// names `camera.target` when they coincide (or are so far apart that
+/// their difference overflows `f32`). Where its squared length overflows,
+/// it is scaled to its largest component, so a camera 10²⁰ away still has
+/// a direction.
 fn forward(eye: Vec3, target: Vec3) -> Result<Vec3, Error> {
-    (target - eye)
-        .try_normalize()
+    let d = target - eye;
+    if !d.is_finite() {
+        return Err(Error::invalid(
+            "camera.target",
+            "too far from camera.position: their difference overflows f32",
+        ));
+    }
+    // Scaled only where the plain form fails (its squared length overflows
+    // or underflows), so ordinary cameras keep their bits.
+    d.try_normalize()
+        .or_else(|| (d / d.abs().max_element()).try_normalize())
         .ok_or_else(|| Error::invalid("camera.target", "must differ from camera.position"))
 }
 
 /// Check the camera's numbers; each problem names its field.
 pub fn validate(c: &Camera) -> Result<(), Error> {
-    let finite3 = |v: [f32; 3]| v.iter().all(|x| x.is_finite());
-    if !(finite3(c.position) && finite3(c.target) && finite3(c.up)) {
-        return Err(Error::invalid("camera", "position, target and up must be finite"));
+    for (k, v) in [
+        ("camera.position", c.position),
+        ("camera.target", c.target),
+        ("camera.up", c.up),
+    ] {
+        if !v.iter().all(|x| x.is_finite()) {
+            return Err(Error::invalid(k, format!("must be finite, got {v:?}")));
+        }
+    }
+    if c.up == [0.0; 3] {
+        return Err(Error::invalid("camera.up", "must not be the zero vector"));
     }
     forward(Vec3::from(c.position), Vec3::from(c.target))?;
     if !(c.fov_y.is_finite() && c.fov_y > 0.0 && c.fov_y < 180.0) {
@@ -76,10 +96,16 @@ pub fn validate(c: &Camera) -> Result<(), Error> {
             format!("must be between 0 and 180 degrees (exclusive), got {}", c.fov_y),
         ));
     }
-    if !(c.near.is_finite() && c.far.is_finite() && c.near > 0.0 && c.far > c.near) {
+    if !(c.near.is_finite() && c.near > 0.0) {
         return Err(Error::invalid(
-            "camera.near/far",
-            format!("need 0 < near < far, got near {} and far {}", c.near, c.far),
+            "camera.near",
+            format!("must be a positive finite number, got {}", c.near),
+        ));
+    }
+    if !(c.far.is_finite() && c.far > c.near) {
+        return Err(Error::invalid(
+            "camera.far",
+            format!("must be finite and greater than near ({}), got {}", c.near, c.far),
         ));
     }
     if !(c.height.is_finite() && c.height > 0.0) {

@@ -91,7 +91,14 @@ pub struct Resolved {
     pub opts: RenderOptions,
     /// The colour depth of the output.
     pub color: ColorMode,
+    /// `TERM`, for an interactive recording's header (`xterm-256color`
+    /// where unset).
+    pub term: String,
 }
+
+/// The `TERM` a recording names when there is none (and the one a
+/// headless recording always names: its bytes are the same for any).
+pub const DEFAULT_TERM: &str = "xterm-256color";
 
 /// How far from the origin a `--view-dir` camera sits.
 const VIEW_DIR_DISTANCE: f32 = 10.0;
@@ -158,6 +165,11 @@ pub fn resolve(args: &SceneArgs, env: &Env, interactive: bool) -> Result<Resolve
         meshes,
         opts,
         color,
+        term: env
+            .vars
+            .get("TERM")
+            .filter(|t| !t.is_empty())
+            .map_or_else(|| DEFAULT_TERM.to_string(), Clone::clone),
     })
 }
 

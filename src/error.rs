@@ -43,3 +43,43 @@ impl Error {
         }
     }
 }
+
+/// The whole of an input file of at most `cap` bytes, for a loader that
+/// calls it `what` in errors. A device (`/dev/zero`, a terminal) is
+/// refused before reading, a regular file over the cap by its size, and a
+/// pipe by reading one byte past the cap — never an unbounded read.
+pub(crate) fn read_input(path: &std::path::Path, what: &str, cap: u64) -> Result<Vec<u8>, Error> {
+    use std::io::Read;
+    let fail = |why: String| Error::Input {
+        path: path.to_path_buf(),
+        line: None,
+        why,
+    };
+    let too_big = || fail(format!("{what} is larger than {} MiB", cap >> 20));
+    let file = std::fs::File::open(path).map_err(|e| fail(format!("cannot read {what}: {e}")))?;
+    let meta = file
+        .metadata()
+        .map_err(|e| fail(format!("cannot read {what}: {e}")))?;
+    let kind = meta.file_type();
+    if kind.is_dir() {
+        return Err(fail(format!("cannot read {what}: it is a directory")));
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if kind.is_char_device() || kind.is_block_device() || kind.is_socket() {
+            return Err(fail(format!("cannot read {what}: not a file or a pipe")));
+        }
+    }
+    if meta.len() > cap {
+        return Err(too_big());
+    }
+    let mut bytes = Vec::new();
+    file.take(cap + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| fail(format!("cannot read {what}: {e}")))?;
+    if bytes.len() as u64 > cap {
+        return Err(too_big());
+    }
+    Ok(bytes)
+}

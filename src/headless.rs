@@ -60,7 +60,10 @@ pub fn render(
     }
     let mut renderer = Renderer::new(width, height, &r.opts)?;
     let mut cast = match record {
-        Some(p) => Some((cast::create(p, width, height)?, DiffEncoder::new(r.color, 0))),
+        Some(p) => Some((
+            cast::create(p, width, height, crate::config::DEFAULT_TERM)?,
+            DiffEncoder::new(r.color, 0),
+        )),
         None => None,
     };
     let mut first = None;

@@ -41,7 +41,14 @@ fn report(e: &anyhow::Error) -> ExitCode {
     {
         return ExitCode::SUCCESS;
     }
-    eprintln!("cellrast: {e:#}");
+    // A library error's message already holds its cause; anything else
+    // shows its chain. A failure to write the message itself (stderr
+    // closed or full) changes nothing but what is seen.
+    let message = match e.downcast_ref::<cellrast::Error>() {
+        Some(ours) => format!("cellrast: {ours}\n"),
+        None => format!("cellrast: {e:#}\n"),
+    };
+    let _ = std::io::stderr().write_all(message.as_bytes());
     let input = e
         .downcast_ref::<cellrast::Error>()
         .is_some_and(cellrast::Error::is_input);
@@ -70,7 +77,9 @@ fn run_render(args: &RenderArgs, env: &Env) -> anyhow::Result<()> {
     if args.explain
         && let Some(plan) = plan
     {
-        eprint!("{}", plan.explain());
+        // --explain goes to stderr; if it cannot be written the frames
+        // still were.
+        let _ = std::io::stderr().write_all(plan.explain().as_bytes());
     }
     Ok(())
 }

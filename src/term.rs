@@ -89,7 +89,7 @@ pub fn run(r: &Resolved, fps: f32, record: Option<&Path>) -> Result<(), Error> {
     if !(fps.is_finite() && fps > 0.0 && fps <= 1000.0) {
         return Err(Error::invalid(
             "--fps",
-            format!("must be between 0 and 1000, got {fps}"),
+            format!("must be a positive number no larger than 1000, got {fps}"),
         ));
     }
     let size = crossterm::terminal::size()?;
@@ -98,6 +98,7 @@ pub fn run(r: &Resolved, fps: f32, record: Option<&Path>) -> Result<(), Error> {
             p,
             u32::from(size.0),
             u32::from(size.1),
+            &r.term,
         )?),
         None => None,
     };
@@ -129,12 +130,15 @@ fn frame_loop(
     let mut reader = Reader::default();
     // Test hook: prove the panic path restores the terminal (tests/it).
     let panic_after: Option<u64> = std::env::var(PANIC_HOOK_VAR).ok().and_then(|v| v.parse().ok());
+    // Whether this pass draws the frame the clock is due for (then the
+    // spin advances after it) or redraws at once for a key.
+    let mut timed = true;
     loop {
         if panic_after.is_some_and(|n| frame >= n) {
             panic!("{PANIC_HOOK_VAR} reached");
         }
         // Read what input is pending (one read), without blocking.
-        if !apply(reader.wait(Duration::ZERO)?, &mut state) {
+        if apply(reader.wait(Duration::ZERO)?, &mut state).is_none() {
             return Ok(()); // the terminal is gone
         }
         if state.quit || guard.signalled.load(Ordering::SeqCst) {
@@ -144,6 +148,13 @@ fn frame_loop(
             let size = crossterm::terminal::size()?;
             screen = Screen::new(size);
             encoder.invalidate();
+            if let Some(c) = cast.as_deref_mut() {
+                c.resize(
+                    frame as f64 / f64::from(fps),
+                    u32::from(size.0),
+                    u32::from(size.1),
+                )?;
+            }
         }
         let t0 = Instant::now();
         let info = screen.render(r, &state, fps)?;
@@ -172,37 +183,44 @@ fn frame_loop(
             timings.fps = f64::from(second.1) / second.0.elapsed().as_secs_f64();
             second = (Instant::now(), 0);
         }
-        state.tick();
-        frame += 1;
-        // Wait for the next deadline, waking for input at once.
-        deadline += interval;
-        let now = Instant::now();
-        if deadline < now {
-            deadline = now; // behind: do not try to catch up in a burst
+        if timed {
+            state.tick();
+            frame += 1;
+            deadline += interval;
+            let now = Instant::now();
+            if deadline < now {
+                deadline = now; // behind: do not try to catch up in a burst
+            }
         }
+        // Wait for the next deadline, waking for input at once: a key is
+        // drawn now (at a low --fps the next frame may be seconds away),
+        // without advancing the spin.
+        timed = true;
         while let Some(left) = deadline.checked_duration_since(Instant::now()) {
             if left.is_zero() {
                 break;
             }
-            if !apply(reader.wait(left)?, &mut state) {
+            let Some(keys) = apply(reader.wait(left)?, &mut state) else {
                 return Ok(());
-            }
-            if state.quit || guard.signalled.load(Ordering::SeqCst) || guard.resized.load(Ordering::SeqCst) {
+            };
+            if keys > 0 || guard.signalled.load(Ordering::SeqCst) || guard.resized.load(Ordering::SeqCst) {
+                timed = false;
                 break;
             }
         }
     }
 }
 
-/// Apply keys to the state; false when the terminal has gone away.
-fn apply(input: Input, state: &mut State) -> bool {
+/// Apply keys to the state: how many, or `None` when the terminal has
+/// gone away.
+fn apply(input: Input, state: &mut State) -> Option<usize> {
     match input {
-        Input::Closed => false,
+        Input::Closed => None,
         Input::Keys(keys) => {
-            for k in keys {
+            for &k in &keys {
                 *state = state.on_key(k);
             }
-            true
+            Some(keys.len())
         }
     }
 }

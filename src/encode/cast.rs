@@ -1,9 +1,10 @@
 //! asciicast v2 recordings (`--record FILE.cast`).
 //!
 //! Input: the exact bytes a terminal receives per frame, with the frame
-//! clock's time. Output: a header line (`version`, `width`, `height`) and
-//! one `[time, "o", data]` event per frame, as `asciinema cat` and
-//! `asciinema play` read them. Times come from the frame clock, never the
+//! clock's time. Output: a header line (`version`, `width`, `height`, the
+//! `TERM` it was made for) and one `[time, "o", data]` event per frame —
+//! with a `[time, "r", "COLSxROWS"]` event where the terminal was resized
+//! — as `asciinema cat` and `asciinema play` read them. Times come from the frame clock, never the
 //! wall clock, so a recording of `render` is reproducible.
 
 use std::io::Write;
@@ -15,13 +16,13 @@ pub struct CastWriter<W: Write> {
 }
 
 impl<W: Write> CastWriter<W> {
-    /// Start a recording of a `width × height` terminal.
-    pub fn new(mut out: W, width: u32, height: u32) -> std::io::Result<Self> {
+    /// Start a recording of a `width × height` terminal of type `term`.
+    pub fn new(mut out: W, width: u32, height: u32, term: &str) -> std::io::Result<Self> {
         let header = serde_json::json!({
             "version": 2,
             "width": width,
             "height": height,
-            "env": {"TERM": "xterm-256color"},
+            "env": {"TERM": term},
         });
         writeln!(out, "{header}")?;
         Ok(CastWriter { out })
@@ -30,6 +31,13 @@ impl<W: Write> CastWriter<W> {
     /// Record `data` as output at `time` seconds.
     pub fn frame(&mut self, time: f64, data: &str) -> std::io::Result<()> {
         let event = serde_json::json!([(time * 1e6).round() / 1e6, "o", data]);
+        writeln!(self.out, "{event}")
+    }
+
+    /// Record that the terminal became `width × height` at `time` seconds
+    /// (the frames after it are drawn for that size).
+    pub fn resize(&mut self, time: f64, width: u32, height: u32) -> std::io::Result<()> {
+        let event = serde_json::json!([(time * 1e6).round() / 1e6, "r", format!("{width}x{height}")]);
         writeln!(self.out, "{event}")
     }
 
@@ -43,15 +51,15 @@ impl<W: Write> CastWriter<W> {
 /// A recording file: `FILE.cast`, buffered.
 pub type CastFile = CastWriter<std::io::BufWriter<std::fs::File>>;
 
-/// Create `path` and start a recording of a `width × height` terminal; a
-/// file that cannot be created is an input error naming it.
-pub fn create(path: &std::path::Path, width: u32, height: u32) -> Result<CastFile, crate::Error> {
+/// Create `path` and start a recording of a `width × height` terminal of
+/// type `term`; a file that cannot be created is an input error naming it.
+pub fn create(path: &std::path::Path, width: u32, height: u32, term: &str) -> Result<CastFile, crate::Error> {
     let f = std::fs::File::create(path).map_err(|e| crate::Error::Input {
         path: path.to_path_buf(),
         line: None,
         why: format!("cannot create recording: {e}"),
     })?;
-    Ok(CastWriter::new(std::io::BufWriter::new(f), width, height)?)
+    Ok(CastWriter::new(std::io::BufWriter::new(f), width, height, term)?)
 }
 
 #[cfg(test)]
@@ -60,7 +68,7 @@ mod tests {
 
     #[test]
     fn header_and_events_are_json_lines() {
-        let mut w = CastWriter::new(Vec::new(), 80, 24).unwrap();
+        let mut w = CastWriter::new(Vec::new(), 80, 24, "xterm-256color").unwrap();
         w.frame(0.0, "\x1b[Hhi").unwrap();
         w.frame(1.0 / 60.0, "x\"y").unwrap();
         let s = String::from_utf8(w.finish().unwrap()).unwrap();
@@ -74,5 +82,20 @@ mod tests {
         assert_eq!(lines[1][2], "\x1b[Hhi");
         assert!((lines[2][0].as_f64().unwrap() - 0.016667).abs() < 1e-9);
         assert_eq!(lines[2][2], "x\"y");
+    }
+
+    /// A resize is an `r` event between the frames of the two sizes, and
+    /// the header names the terminal type it was given.
+    #[test]
+    fn a_resize_is_recorded_where_it_happened() {
+        let mut w = CastWriter::new(Vec::new(), 60, 20, "tmux-256color").unwrap();
+        w.frame(0.0, "a").unwrap();
+        w.resize(0.5, 150, 45).unwrap();
+        w.frame(0.5, "b").unwrap();
+        let s = String::from_utf8(w.finish().unwrap()).unwrap();
+        let lines: Vec<serde_json::Value> = s.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+        assert_eq!(lines[0]["env"]["TERM"], "tmux-256color");
+        assert_eq!(lines[2], serde_json::json!([0.5, "r", "150x45"]));
+        assert_eq!(lines[3][2], "b");
     }
 }

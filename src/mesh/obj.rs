@@ -20,6 +20,10 @@ use glam::Vec3;
 use crate::error::Error;
 use crate::mesh::{MAX_TRIANGLES, Mesh};
 
+/// The largest OBJ file read: 1 GiB, several times what a mesh of
+/// [`MAX_TRIANGLES`] takes as text.
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
+
 /// The normal index of a corner without `vn`.
 const NO_NORMAL: u32 = u32::MAX;
 
@@ -33,9 +37,10 @@ fn input(path: &Path, line: Option<usize>, why: impl Into<String>) -> Error {
 
 /// Read and parse a file (non-UTF-8 content is an error naming the first bad line).
 pub fn load(path: &Path) -> Result<Mesh, Error> {
-    let bytes = std::fs::read(path).map_err(|e| input(path, None, format!("cannot read OBJ file: {e}")))?;
+    let bytes = crate::error::read_input(path, "OBJ file", MAX_FILE_BYTES)?;
     match std::str::from_utf8(&bytes) {
-        Ok(text) => parse(text, path),
+        // A UTF-8 byte-order mark is not part of the first line.
+        Ok(text) => parse(text.strip_prefix('\u{feff}').unwrap_or(text), path),
         Err(e) => {
             let line = 1 + bytes
                 .iter()
@@ -406,5 +411,26 @@ mod tests {
             other => panic!("expected an input error, got {other:?}"),
         }
         assert!(matches!(load(&path), Err(Error::Input { line: None, .. })));
+    }
+
+    /// Devices and directories are refused before any read (`/dev/zero`
+    /// would otherwise fill memory); a byte-order mark is not a keyword.
+    #[test]
+    fn load_refuses_devices_and_skips_a_byte_order_mark() {
+        for dev in ["/dev/zero", "/dev/null"] {
+            if std::path::Path::new(dev).exists() {
+                match load(std::path::Path::new(dev)) {
+                    Err(Error::Input { why, .. }) => assert!(why.contains("not a file"), "{dev}: {why}"),
+                    other => panic!("{dev}: expected an input error, got {other:?}"),
+                }
+            }
+        }
+        let dir = std::env::temp_dir();
+        assert!(matches!(load(&dir), Err(Error::Input { why, .. }) if why.contains("directory")));
+        let path = dir.join(format!("cellrast-obj-bom-{}.obj", std::process::id()));
+        std::fs::write(&path, "\u{feff}v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+        let mesh = load(&path);
+        std::fs::remove_file(&path).unwrap();
+        assert_eq!(mesh.unwrap().triangles().len(), 1);
     }
 }

@@ -11,12 +11,21 @@ use std::path::Path;
 use super::{LightKind, Scene};
 use crate::error::Error;
 
+/// The largest scene file read (16 MiB; a scene is a few hundred bytes).
+pub const MAX_SCENE_BYTES: u64 = 16 << 20;
+
 /// Read and parse a scene file.
 pub fn load(path: &Path) -> Result<Scene, Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Input {
+    let bytes = crate::error::read_input(path, "scene", MAX_SCENE_BYTES)?;
+    let text = String::from_utf8(bytes).map_err(|e| Error::Input {
         path: path.to_path_buf(),
-        line: None,
-        why: format!("cannot read scene: {e}"),
+        line: Some(
+            1 + e.as_bytes()[..e.utf8_error().valid_up_to()]
+                .iter()
+                .filter(|&&b| b == b'\n')
+                .count(),
+        ),
+        why: "cannot read scene: the file is not UTF-8 text".into(),
     })?;
     let mut scene = parse(&text, path)?;
     scene.base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
@@ -40,28 +49,46 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
     }
     validate(&scene).map_err(|why| Error::Input {
         path: path.to_path_buf(),
-        line: find_key_line(text, &why),
+        line: key_line(text, &why),
         why,
     })?;
     Ok(scene)
 }
 
-/// The line of the first `key =` named at the start of a message.
-fn find_key_line(text: &str, why: &str) -> Option<usize> {
-    let key = why
-        .split_whitespace()
-        .next()?
-        .trim_end_matches(':')
-        .rsplit('.')
-        .next()?;
-    let key = key.split(['[', '/']).next()?;
-    text.lines()
-        .position(|l| {
-            l.trim_start()
-                .strip_prefix(key)
-                .is_some_and(|r| r.trim_start().starts_with('='))
-        })
-        .map(|i| i + 1)
+/// The line of the key a validation message starts with (a path such as
+/// `object[1].material.color`), found in the parsed document's spans — the
+/// second object's key, not the first line that names one like it. A key
+/// the file does not write (its default failed) gives the line of the
+/// nearest enclosing table the file writes; a path it cannot follow, none.
+fn key_line(text: &str, why: &str) -> Option<usize> {
+    use toml::de::DeValue;
+    let path = why.split([' ', ':']).next()?;
+    let doc = toml::de::DeTable::parse(text).ok()?;
+    let mut table = doc.get_ref();
+    let mut at = None;
+    for seg in path.split('.') {
+        let (name, index) = match seg.split_once('[') {
+            Some((name, i)) => (name, Some(i.trim_end_matches(']').parse::<usize>().ok()?)),
+            None => (seg, None),
+        };
+        let Some((key, mut value)) = table.iter().find(|(k, _)| k.get_ref() == name) else {
+            break;
+        };
+        at = Some(key.span().start);
+        if let Some(i) = index {
+            let DeValue::Array(items) = value.get_ref() else {
+                break;
+            };
+            let Some(item) = items.get(i) else { break };
+            value = item;
+            at = Some(item.span().start);
+        }
+        match value.get_ref() {
+            DeValue::Table(t) => table = t,
+            _ => break,
+        }
+    }
+    at.map(|a| text[..a.min(text.len())].matches('\n').count() + 1)
 }
 
 fn finite(v: &[f32]) -> bool {
@@ -84,13 +111,14 @@ fn validate(s: &Scene) -> Result<(), String> {
             return Err(format!("{k} must be finite, got {v:?}"));
         }
     }
-    if l.ambient
-        .iter()
-        .chain(&l.diffuse)
-        .chain(&l.specular)
-        .any(|&x| x < 0.0)
-    {
-        return Err("light intensities must not be negative".into());
+    for (k, v) in [
+        ("light.ambient", l.ambient),
+        ("light.diffuse", l.diffuse),
+        ("light.specular", l.specular),
+    ] {
+        if v.iter().any(|&x| x < 0.0) {
+            return Err(format!("{k} must not be negative, got {v:?}"));
+        }
     }
     if l.attenuation.iter().any(|&c| c < 0.0) || l.attenuation.iter().all(|&c| c == 0.0) {
         return Err(format!(
@@ -140,7 +168,10 @@ fn validate(s: &Scene) -> Result<(), String> {
                 m.shininess
             ));
         }
-        super::MeshSpec::parse(&o.mesh).map_err(|e| format!("{} {e}", at("mesh")))?;
+        super::MeshSpec::parse(&o.mesh).map_err(|e| match e {
+            Error::Invalid { why, .. } => format!("{}: {why}", at("mesh")),
+            e => format!("{}: {e}", at("mesh")),
+        })?;
     }
     Ok(())
 }
@@ -187,8 +218,8 @@ shininess = 32.0
         assert_eq!(err("[camera]\nfov_y = \"wide\"\n").0, Some(2));
         assert_eq!(err("[camera\n").0, Some(1));
         let (line, why) = err("[camera]\nnear = 1.0\nfar = 0.5\n");
-        assert!(why.contains("near"), "{why}");
-        assert_eq!(line, Some(2));
+        assert!(why.starts_with("camera.far"), "{why}");
+        assert_eq!(line, Some(3));
         let (line, why) = err("[[object]]\nmesh = \"cube\"\nscale = -1.0\n");
         assert!(why.contains("scale"), "{why}");
         assert_eq!(line, Some(3));
@@ -196,5 +227,51 @@ shininess = 32.0
         assert!(why.contains("direction"), "{why}");
         let (_, why) = err("[[object]]\nmesh = \"sphere:2x1\"\n");
         assert!(why.contains("sphere"), "{why}");
+    }
+
+    /// The line is the offending key's own, not the first line that
+    /// writes a key of that name in another table or object.
+    #[test]
+    fn errors_name_the_line_of_that_key_in_that_table() {
+        let two = "[[object]]\nmesh = \"cube\"\nscale = 1.0\n\n[[object]]\nmesh = \"cube\"\nscale = -1.0\n";
+        assert_eq!(
+            err(two),
+            (
+                Some(7),
+                "object[1].scale must be a finite number ≥ 0, got -1".into()
+            )
+        );
+        let (line, why) = err("[camera]\nposition = [0.0, 0.0, 6.0]\n[light]\nposition = [nan, 0.0, 0.0]\n");
+        assert_eq!(line, Some(4), "{why}");
+        let colour = "[[object]]\n[object.material]\ncolor = [0.1, 0.2, 0.3]\n[[object]]\n[object.material]\ncolor = [0.1, -0.2, 0.3]\n";
+        assert_eq!(err(colour).0, Some(6));
+        let (line, why) = err("[[object]]\nmesh = \"cube\"\n[[object]]\nmesh = \"sphere:2x2\"\n");
+        assert_eq!(line, Some(4));
+        assert!(why.starts_with("object[1].mesh: sphere needs"), "{why}");
+        // Inline tables and dotted keys have spans too.
+        assert_eq!(
+            err("\ncamera = { position = [0.0, 0.0, 6.0], fov_y = -3.0 }\n").0,
+            Some(2)
+        );
+        assert_eq!(err("[[object]]\nmaterial.shininess = -1.0\n").0, Some(2));
+        // A default that fails (far under the near written) names the table.
+        let (line, why) = err("\n[camera]\nnear = 200.0\n");
+        assert_eq!(line, Some(2), "{why}");
+        let (line, why) = err("[camera]\nnear = 0.5\nfar = inf\n");
+        assert_eq!((line, why.starts_with("camera.far")), (Some(3), true), "{why}");
+        let (line, why) = err("[camera]\nup = [0.0, 0.0, 0.0]\n");
+        assert_eq!(
+            (line, why.as_str()),
+            (Some(2), "camera.up: must not be the zero vector")
+        );
+        let (line, why) = err("[camera]\nposition = [0.0, 0.0, 3e38]\ntarget = [0.0, 0.0, -3e38]\n");
+        assert_eq!(line, Some(3), "{why}");
+        assert!(why.contains("overflows"), "{why}");
+        let (line, why) = err("[light]\nspecular = [1.0, -1.0, 1.0]\n");
+        assert_eq!(
+            (line, why.starts_with("light.specular")),
+            (Some(2), true),
+            "{why}"
+        );
     }
 }

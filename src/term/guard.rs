@@ -4,8 +4,9 @@
 //! [`Guard::enter`] installs a panic hook that restores the terminal before
 //! the panic message prints (then calls the previous hook), and
 //! [`restore`] is idempotent, so every exit path — return, `?`, panic —
-//! leaves the terminal as it was. Signals (SIGTERM, SIGHUP, SIGINT) set a
-//! flag the frame loop checks, so they exit through the same drop.
+//! leaves the terminal as it was. Signals whose default is to end the
+//! process (SIGTERM, SIGHUP, SIGINT, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM)
+//! set a flag the frame loop checks, so they exit through the same drop.
 
 use std::io::Write;
 use std::sync::Arc;
@@ -28,10 +29,24 @@ pub fn restore() {
     }
 }
 
+/// The signals that end the session (through [`restore`]) instead of the
+/// process: every catchable one whose default action terminates it and
+/// that a user or a system may send (SIGPIPE stays ignored, as Rust sets
+/// it; SIGKILL and SIGSTOP cannot be caught).
+pub const ENDING: [i32; 7] = [
+    signal_hook::consts::SIGTERM,
+    signal_hook::consts::SIGHUP,
+    signal_hook::consts::SIGINT,
+    signal_hook::consts::SIGQUIT,
+    signal_hook::consts::SIGUSR1,
+    signal_hook::consts::SIGUSR2,
+    signal_hook::consts::SIGALRM,
+];
+
 /// Holds the terminal in raw mode on the alternate screen until dropped.
 #[derive(Debug)]
 pub struct Guard {
-    /// Set when SIGTERM, SIGHUP or SIGINT arrives.
+    /// Set when one of [`ENDING`] arrives.
     pub signalled: Arc<AtomicBool>,
     /// Set when SIGWINCH arrives (the terminal was resized).
     pub resized: Arc<AtomicBool>,
@@ -41,11 +56,7 @@ impl Guard {
     /// Enter raw mode and the alternate screen, hide the cursor.
     pub fn enter() -> std::io::Result<Guard> {
         let signalled = Arc::new(AtomicBool::new(false));
-        for sig in [
-            signal_hook::consts::SIGTERM,
-            signal_hook::consts::SIGHUP,
-            signal_hook::consts::SIGINT,
-        ] {
+        for sig in ENDING {
             signal_hook::flag::register(sig, Arc::clone(&signalled))?;
         }
         let resized = Arc::new(AtomicBool::new(false));

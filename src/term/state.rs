@@ -168,12 +168,15 @@ impl State {
         }
     }
 
-    /// The camera moved towards its target by the zoom.
+    /// The camera zoomed: a narrower field of view (perspective) or a
+    /// smaller view height (orthographic), the camera where it stands. (It
+    /// once moved towards its target, and at 8× walked into the object:
+    /// the picture went blank, or broke into near-plane fragments.)
     #[must_use]
     pub fn camera(&self, base: &Camera) -> Camera {
-        let (p, t) = (glam::Vec3::from(base.position), glam::Vec3::from(base.target));
+        let half = (base.fov_y.to_radians() / 2.0).tan() / self.zoom;
         Camera {
-            position: (t + (p - t) / self.zoom).to_array(),
+            fov_y: (2.0 * half.atan()).to_degrees().clamp(1e-3, 179.0),
             height: base.height / self.zoom,
             ..base.clone()
         }
@@ -235,10 +238,18 @@ mod tests {
     }
 
     #[test]
-    fn zoom_moves_the_camera_and_is_bounded() {
+    fn zoom_narrows_the_view_and_is_bounded() {
         let s = press(&start(), &[Key::Char('+')]);
-        let c = s.camera(&Camera::default());
-        assert!((c.position[2] - 6.0 / ZOOM_STEP).abs() < 1e-5);
+        let base = Camera::default();
+        let c = s.camera(&base);
+        assert_eq!(c.position, base.position, "the camera stays outside the scene");
+        let tan = |c: &Camera| (c.fov_y.to_radians() / 2.0).tan();
+        assert!((tan(&base) / tan(&c) - ZOOM_STEP).abs() < 1e-4);
+        assert!((base.height / c.height - ZOOM_STEP).abs() < 1e-5);
+        let near = press(&start(), &[Key::Char('+'); 40]);
+        assert!((near.zoom - 8.0).abs() < 1e-6);
+        let c = near.camera(&base);
+        assert!(crate::camera::validate(&c).is_ok() && c.fov_y > 0.0, "{c:?}");
         let far = press(&start(), &[Key::Char('-'); 40]);
         assert!((far.zoom - 0.2).abs() < 1e-6);
     }

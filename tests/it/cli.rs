@@ -54,3 +54,48 @@ fn a_closed_pipe_is_success() {
     let status = child.wait().unwrap();
     assert_eq!(status.code(), Some(0));
 }
+
+/// A full or closed stderr is no reason to panic: the frames still go out,
+/// and an error still gets its exit code.
+#[test]
+fn an_unwritable_stderr_changes_only_what_is_seen() {
+    use std::process::{Command, Stdio};
+    if !std::path::Path::new("/dev/full").exists() {
+        return;
+    }
+    let full = || std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let bin = env!("CARGO_BIN_EXE_cellrast");
+    let explain = Command::new(bin)
+        .args(["render", "--size", "8x4", "--explain"])
+        .stdout(Stdio::piped())
+        .stderr(full())
+        .output()
+        .unwrap();
+    assert_eq!(explain.status.code(), Some(0));
+    assert_eq!(explain.stdout.iter().filter(|&&b| b == b'\n').count(), 4);
+    let missing = Command::new(bin)
+        .args(["render", "--scene", "/no/such/scene.toml"])
+        .stderr(full())
+        .output()
+        .unwrap();
+    assert_eq!(missing.status.code(), Some(2));
+}
+
+/// An output error names its cause once.
+#[test]
+fn a_write_error_names_its_cause_once() {
+    use std::process::{Command, Stdio};
+    if !std::path::Path::new("/dev/full").exists() {
+        return;
+    }
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_cellrast"))
+        .args(["render", "--size", "8x4"])
+        .stdout(full)
+        .stderr(Stdio::piped())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.matches("os error 28").count(), 1, "{err}");
+}

@@ -11,9 +11,14 @@ use crate::vt::Vt;
 /// delay); returns everything the pty printed.
 fn session(args: &str, env: &str, keys: &[(u64, &str)]) -> Vec<u8> {
     let bin = env!("CARGO_BIN_EXE_cellrast");
-    let cmd = format!(
-        "stty rows 24 cols 80; {env} {bin} {args}; rc=$?; echo; echo EXIT=$rc; stty -a | grep -o -- '-\\?icanon'"
-    );
+    shell(&format!("{env} {bin} {args}"), keys)
+}
+
+/// Run the shell command `run` as [`session`] runs cellrast, then print
+/// `EXIT=` its status and whether the pty is in canonical mode.
+fn shell(run: &str, keys: &[(u64, &str)]) -> Vec<u8> {
+    let cmd =
+        format!("stty rows 24 cols 80; {run}; rc=$?; echo; echo EXIT=$rc; stty -a | grep -o -- '-\\?icanon'");
     let mut child = Command::new("script")
         .args(["-qefc", &cmd, "/dev/null"])
         .env("TERM", "xterm-256color")
@@ -83,6 +88,30 @@ fn it_spins_c_shows_culled_faces_and_q_quits_cleanly() {
     restored(&s);
 }
 
+/// A key is drawn when it is pressed, not at the next frame of the clock:
+/// at `--fps 0.2` that would be five seconds away.
+#[test]
+fn keys_are_drawn_at_once_at_a_low_frame_rate() {
+    let out = session("--fps 0.2", "", &[(900, "s"), (600, "q")]);
+    let s = text(&out);
+    let mut vt = Vt::new(80, 24);
+    vt.feed(&out);
+    assert!(vt.frames.len() >= 2, "{} frames", vt.frames.len());
+    let (first, last) = (&vt.frames[0], vt.frames.last().unwrap());
+    assert!(
+        !first.row_text(23).contains("wireframe"),
+        "{}",
+        first.row_text(23)
+    );
+    assert!(
+        last.row_text(23).contains("wireframe"),
+        "status after `s`: {}",
+        last.row_text(23)
+    );
+    assert!(s.contains("EXIT=0"));
+    restored(&s);
+}
+
 #[test]
 fn escape_and_ctrl_c_quit_too() {
     for key in ["\x1b", "\x03"] {
@@ -112,6 +141,26 @@ fn not_a_terminal_is_exit_2_pointing_to_render() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("cellrast render"));
+}
+
+/// Signals whose default would end the process at once (leaving raw mode
+/// and the alternate screen behind) end the session through its restore.
+#[test]
+fn signals_that_would_kill_it_restore_the_terminal_first() {
+    let bin = env!("CARGO_BIN_EXE_cellrast");
+    for sig in ["QUIT", "TERM", "USR1"] {
+        let pid_file = std::env::temp_dir().join(format!("cellrast-sig-{sig}-{}", std::process::id()));
+        let f = pid_file.display();
+        let _ = std::fs::remove_file(&pid_file);
+        // The killer waits for the PID and a few frames, then signals.
+        let run = format!(
+            "( while [ ! -s {f} ]; do sleep 0.05; done; sleep 0.8; kill -{sig} $(cat {f}) ) & \
+             sh -c 'echo $$ > {f}; exec {bin}'"
+        );
+        let out = text(&shell(&run, &[]));
+        let _ = std::fs::remove_file(&pid_file);
+        restored(&out);
+    }
 }
 
 #[test]
