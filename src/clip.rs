@@ -12,11 +12,23 @@
 //! outside one, so the two triangles that share an edge produce
 //! bit-identical new vertices: clipping keeps a mesh watertight.
 //!
+//! The polygon is clipped in `f64`, its `f32` corners widened exactly and
+//! the result rounded once. In `f32` a triangle 10¹⁰ across lost the
+//! guard band's `32·w` against its coordinates (`32·6 − 2.4·10¹⁰` rounds
+//! to `−2.4·10¹⁰`), so its cuts landed at the centre of the screen and
+//! half of it went missing; in `f64` they land on the planes. Each
+//! original corner is still inside or outside exactly as its `f32`
+//! [`outcode`] says: a distance's sign is that of the exact difference in
+//! both widths (rounding is monotonic), so a vertex the vertex stage
+//! snapped as inside is never cut off here, and the mesh stays watertight
+//! across clipped and unclipped triangles.
+//!
 //! Cost: an outcode per vertex (the vertex stage tests all six planes for
 //! four vertices at once and calls [`outcode`] only for those outside); the polygon clip only for
-//! the rare triangles that cross a plane.
+//! the rare triangles that cross a plane, in `f64` (a few dozen operations
+//! per cut).
 
-use glam::{Vec3, Vec4};
+use glam::{DVec3, DVec4, Vec3, Vec4};
 
 /// The guard band in NDC units: vertices within `±G` are never cut. At the
 /// largest grid (2^15 samples) this is ±2^20 samples, inside the exact
@@ -36,9 +48,36 @@ pub struct ClipVertex {
     pub color: Vec3,
 }
 
-impl ClipVertex {
-    fn lerp(&self, o: &ClipVertex, t: f32) -> ClipVertex {
+/// A [`ClipVertex`] widened to `f64` while it is clipped.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Wide {
+    clip: DVec4,
+    world: DVec3,
+    normal: DVec3,
+    color: DVec3,
+}
+
+impl Wide {
+    fn from(v: &ClipVertex) -> Wide {
+        Wide {
+            clip: v.clip.as_dvec4(),
+            world: v.world.as_dvec3(),
+            normal: v.normal.as_dvec3(),
+            color: v.color.as_dvec3(),
+        }
+    }
+
+    fn narrow(&self) -> ClipVertex {
         ClipVertex {
+            clip: self.clip.as_vec4(),
+            world: self.world.as_vec3(),
+            normal: self.normal.as_vec3(),
+            color: self.color.as_vec3(),
+        }
+    }
+
+    fn lerp(&self, o: &Wide, t: f64) -> Wide {
+        Wide {
             clip: self.clip + (o.clip - self.clip) * t,
             world: self.world + (o.world - self.world) * t,
             normal: self.normal + (o.normal - self.normal) * t,
@@ -47,10 +86,26 @@ impl ClipVertex {
     }
 }
 
+/// The clipper's working polygons, kept between triangles so that
+/// clipping allocates only while they grow.
+#[derive(Clone, Debug, Default)]
+pub struct Scratch {
+    a: Vec<Wide>,
+    b: Vec<Wide>,
+}
+
 /// Signed distances to the six planes (≥ 0 inside).
 #[inline]
 fn distances(c: Vec4) -> [f32; 6] {
     let g = GUARD * c.w;
+    [c.z, c.w - c.z, g + c.x, g - c.x, g + c.y, g - c.y]
+}
+
+/// [`distances`] in `f64`: of an `f32` point, the same signs (`32·w` is
+/// exact in both; a rounded difference has its exact difference's sign).
+#[inline]
+fn distances_wide(c: DVec4) -> [f64; 6] {
+    let g = f64::from(GUARD) * c.w;
     [c.z, c.w - c.z, g + c.x, g - c.x, g + c.y, g - c.y]
 }
 
@@ -70,49 +125,47 @@ pub fn outcode(c: Vec4) -> u8 {
 
 /// Clip a triangle to all six planes into `out` (cleared first). Returns
 /// false when nothing remains.
-pub fn clip_triangle(
-    tri: &[ClipVertex; 3],
-    out: &mut Vec<ClipVertex>,
-    scratch: &mut Vec<ClipVertex>,
-) -> bool {
+pub fn clip_triangle(tri: &[ClipVertex; 3], out: &mut Vec<ClipVertex>, scratch: &mut Scratch) -> bool {
     out.clear();
-    out.extend_from_slice(tri);
     if tri.iter().any(|v| !v.clip.is_finite()) {
-        out.clear();
         return false;
     }
+    let Scratch { a: poly, b: next } = scratch;
+    poly.clear();
+    poly.extend(tri.iter().map(Wide::from));
     for plane in 0..6 {
-        scratch.clear();
-        let n = out.len();
+        next.clear();
+        let n = poly.len();
         for i in 0..n {
-            let (a, b) = (&out[i], &out[(i + 1) % n]);
-            let (da, db) = (distances(a.clip)[plane], distances(b.clip)[plane]);
+            let (a, b) = (&poly[i], &poly[(i + 1) % n]);
+            let (da, db) = (distances_wide(a.clip)[plane], distances_wide(b.clip)[plane]);
             if da >= 0.0 {
-                scratch.push(*a);
+                next.push(*a);
             }
             if (da >= 0.0) != (db >= 0.0) {
                 // From the inside vertex, so shared edges cut identically.
                 let (inside, outside, di, dout) = if da >= 0.0 { (a, b, da, db) } else { (b, a, db, da) };
-                scratch.push(inside.lerp(outside, di / (di - dout)));
+                next.push(inside.lerp(outside, di / (di - dout)));
             }
         }
-        std::mem::swap(out, scratch);
-        if out.len() < 3 {
-            out.clear();
+        std::mem::swap(poly, next);
+        if poly.len() < 3 {
             return false;
         }
     }
+    out.extend(poly.iter().map(Wide::narrow));
     true
 }
 
 /// Clip a segment to the near/far planes and guard band, for outlines.
 #[must_use]
-pub fn clip_segment(mut a: Vec4, mut b: Vec4) -> Option<(Vec4, Vec4)> {
+pub fn clip_segment(a: Vec4, b: Vec4) -> Option<(Vec4, Vec4)> {
     if !(a.is_finite() && b.is_finite()) {
         return None;
     }
+    let (mut a, mut b) = (a.as_dvec4(), b.as_dvec4());
     for plane in 0..6 {
-        let (da, db) = (distances(a)[plane], distances(b)[plane]);
+        let (da, db) = (distances_wide(a)[plane], distances_wide(b)[plane]);
         match (da >= 0.0, db >= 0.0) {
             (true, true) => {}
             (false, false) => return None,
@@ -120,7 +173,7 @@ pub fn clip_segment(mut a: Vec4, mut b: Vec4) -> Option<(Vec4, Vec4)> {
             (false, true) => a = b + (a - b) * (db / (db - da)),
         }
     }
-    Some((a, b))
+    Some((a.as_vec4(), b.as_vec4()))
 }
 
 #[cfg(test)]
@@ -143,7 +196,7 @@ mod tests {
             v(1.0, 0.0, 0.5, 1.0),
             v(0.0, 0.0, -0.5, 1.0),
         ];
-        let (mut out, mut s) = (Vec::new(), Vec::new());
+        let (mut out, mut s) = (Vec::new(), Scratch::default());
         assert!(clip_triangle(&tri, &mut out, &mut s));
         assert_eq!(out.len(), 4);
         assert!(out.iter().all(|p| p.clip.z >= 0.0 && p.clip.w > 0.0));
@@ -156,7 +209,7 @@ mod tests {
             v(1.0, 0.0, -1.0, -1.0),
             v(0.0, 1.0, -1.0, -1.0),
         ];
-        let (mut out, mut s) = (Vec::new(), Vec::new());
+        let (mut out, mut s) = (Vec::new(), Scratch::default());
         assert!(!clip_triangle(&tri, &mut out, &mut s));
         let tri = [
             v(f32::NAN, 0.0, 0.5, 1.0),
@@ -171,7 +224,7 @@ mod tests {
     fn shared_edges_are_cut_identically() {
         let (a, b) = (v(0.3, 0.1, 0.7, 1.0), v(-0.2, 0.4, -0.9, 1.0));
         let (c, d) = (v(0.9, -0.5, 0.2, 1.0), v(-0.7, -0.6, 0.3, 1.0));
-        let (mut o1, mut o2, mut s) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut o1, mut o2, mut s) = (Vec::new(), Vec::new(), Scratch::default());
         clip_triangle(&[a, b, c], &mut o1, &mut s);
         clip_triangle(&[b, a, d], &mut o2, &mut s);
         let cut = |o: &[ClipVertex]| o.iter().find(|p| p.clip.z == 0.0).map(|p| p.clip.to_array());

@@ -137,7 +137,7 @@ pub struct Renderer {
     proj: Vec<Projected>,
     vcolor: Vec<Option<Vec3>>,
     poly: Vec<ClipVertex>,
-    scratch: Vec<ClipVertex>,
+    scratch: crate::clip::Scratch,
     /// Per mesh vertex: the fixed-point position as `f32` (the triage's).
     xy: vertex::Lanes,
     /// One triangle's spans, between the rasterizer and the shader.
@@ -212,7 +212,7 @@ impl Renderer {
             proj: Vec::new(),
             vcolor: Vec::new(),
             poly: Vec::new(),
-            scratch: Vec::new(),
+            scratch: crate::clip::Scratch::default(),
             xy: vertex::Lanes::default(),
             spans: Vec::new(),
             rest: Vec::new(),

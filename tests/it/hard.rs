@@ -206,6 +206,46 @@ fn hard_huge_overflowing_nan_and_infinite_coordinates() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("overflow.obj:2"));
 }
 
+/// A square in the plane z = 0 facing the camera, its half-size from 10
+/// (inside the guard band, not clipped) to 10¹⁰ (clipped on four planes):
+/// every size fills the whole view with the same picture, the highlight
+/// included. Clipped in `f32`, 10¹⁰ lost half the view (the cuts landed at
+/// the centre) and 10⁹ its highlight (its corners' world positions).
+#[test]
+fn hard_huge_triangles_are_cut_where_the_planes_are() {
+    let frame = |half: &str| {
+        let text = format!(
+            "v {half} -{half} 0\nv {half} {half} 0\nv -{half} {half} 0\nv -{half} -{half} 0\nvn 0 0 1\n\
+             f 1//1 2//1 3//1 4//1\n"
+        );
+        let obj = temp("hard", &format!("square-{half}.obj"), text);
+        let out = run(&[
+            "render",
+            "--mesh",
+            obj.to_str().unwrap(),
+            "--size",
+            "30x8",
+            "--format",
+            "json",
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{half}");
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        (
+            json["rows"].clone(),
+            json["stats"]["clipped"].as_u64(),
+            json["stats"]["samples_shaded"].as_u64(),
+        )
+    };
+    let (rows, clipped, shaded) = frame("10");
+    assert_eq!((clipped, shaded), (Some(0), Some(240)));
+    assert!(rows.to_string().contains('*'), "the highlight: {rows}");
+    for half in ["1e5", "1e7", "1e9", "1e10"] {
+        let (r, c, n) = frame(half);
+        assert_eq!((c, n), (Some(2), Some(240)), "{half}");
+        assert_eq!(r, rows, "{half}");
+    }
+}
+
 #[test]
 fn hard_smooth_mesh_with_missing_or_zero_normals_draws_as_without_deferral() {
     // Marked smooth with fewer normals than vertices, or with some zero,
