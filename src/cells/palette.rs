@@ -76,14 +76,38 @@ pub fn resolve(choice: ColorChoice, env: &Env) -> ColorMode {
     }
 }
 
-/// Distance as the eye weighs it (Rec. 709 luma weights on squared
-/// differences).
-fn distance(a: Rgb, b: Rgb) -> u32 {
+/// How far 256-colour palette entry `p` looks from the wanted colour `c`: squared
+/// channel differences weighted 2 + r/256, 4 and 2 + (255 − r)/256 (×256),
+/// `r` being `c`'s red — the "redmean" weighting, with the mean taken as the
+/// wanted colour's own so that the weights do not depend on the candidate
+/// and the nearest entry of a grid of levels is each channel's nearest
+/// level. (Rec. 709 luma weights, used before, gave blue a tenth of green's
+/// weight, and dark blues went grey: (33, 66, 132) became grey 237.)
+fn distance(c: Rgb, p: Rgb) -> u32 {
+    let [wr, wg, wb] = weights(c);
+    let d = |i: usize| {
+        let x = i32::from(c[i]) - i32::from(p[i]);
+        (x * x) as u32
+    };
+    wr * d(0) + wg * d(1) + wb * d(2)
+}
+
+/// The distance the 16 colours are chosen by: Rec. 709 luma weights on
+/// squared differences. Among 16 entries, four of them greys, [`distance`]
+/// sends medium blues to grey (the cube's middle face, (33, 66, 132),
+/// to 90 rather than 94); weighing brightness first keeps them blue.
+fn distance_16(a: Rgb, b: Rgb) -> u32 {
     let d = |i: usize, w: u32| {
         let x = i32::from(a[i]) - i32::from(b[i]);
         (x * x) as u32 * w
     };
     d(0, 2126) + d(1, 7152) + d(2, 722)
+}
+
+/// [`distance`]'s channel weights for the wanted colour `c` (×256).
+fn weights(c: Rgb) -> [u32; 3] {
+    let r = u32::from(c[0]);
+    [512 + r, 1024, 512 + 255 - r]
 }
 
 const CUBE_LEVELS: [u8; 6] = [0, 95, 135, 175, 215, 255];
@@ -107,11 +131,13 @@ pub fn to_256(c: Rgb) -> u8 {
     let cube_i = 16 + 36 * idx[0] + 6 * idx[1] + idx[2];
     // Grey ramp 8, 18, …, 238: the nearest level to the weighted mean
     // (the distance is a quadratic in the level, centred there).
-    let mean = 2126 * u32::from(c[0]) + 7152 * u32::from(c[1]) + 722 * u32::from(c[2]); // ×10⁴
-    let g = if mean < 80_000 {
+    let w = weights(c);
+    let sum = w[0] + w[1] + w[2];
+    let mean10 = (0..3).map(|i| 10 * w[i] * u32::from(c[i])).sum::<u32>() / sum; // ×10
+    let g = if mean10 < 80 {
         0
     } else {
-        ((mean - 80_000 + 50_000) / 100_000).min(23)
+        ((mean10 - 80 + 50) / 100).min(23)
     };
     let grey = (8 + 10 * g) as u8;
     if distance(c, [grey; 3]) < distance(c, cube) {
@@ -145,7 +171,7 @@ pub const ANSI16: [Rgb; 16] = [
 #[must_use]
 pub fn to_16(c: Rgb) -> u8 {
     (0..16u8)
-        .min_by_key(|&i| distance(c, ANSI16[i as usize]))
+        .min_by_key(|&i| distance_16(c, ANSI16[i as usize]))
         .unwrap_or(7)
 }
 
@@ -332,6 +358,31 @@ mod tests {
         }
         assert_eq!(to_16([250, 10, 10]), 9);
         assert_eq!(to_16([10, 10, 10]), 0);
+        // Every colour of a finer sample: the grey chosen is the nearest grey.
+        for r in (0..=255).step_by(5) {
+            for g in (0..=255).step_by(15) {
+                for b in (0..=255).step_by(15) {
+                    let c = [r as u8, g as u8, b as u8];
+                    let best = distance(c, palette_256(to_256(c)));
+                    assert!(
+                        (232..=255u8).all(|i| distance(c, palette_256(i)) >= best),
+                        "{c:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// Dim saturated colours keep their hue: the middle face of the blue
+    /// cube is blue in 256 colours, not grey. (Its darkest face, (10, 19,
+    /// 38), is grey: the cube's first level above 0 is 95, and grey 28 is
+    /// nearer by any measure.)
+    #[test]
+    fn dim_blues_stay_blue() {
+        for c in [[33, 66, 132], [40, 80, 160], [30, 30, 120]] {
+            let p = palette_256(to_256(c));
+            assert!(p[2] > p[0] && p[2] > p[1], "{c:?} became {p:?} ({})", to_256(c));
+        }
     }
 
     #[test]

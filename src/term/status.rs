@@ -22,7 +22,11 @@ pub struct Timings {
     pub fps: f64,
 }
 
-/// The status line text for a grid `width` wide.
+/// The status line text for a grid `width` wide: every field in full
+/// where it fits; else each in its short form; else, still short, without
+/// the least needed fields (the key hint, then the
+/// bytes, the frame rate, the counts) until it fits; cut at the edge as a
+/// last resort.
 #[must_use]
 pub fn line(s: &State, info: Option<&FrameInfo>, color: ColorMode, t: &Timings, width: u32) -> String {
     let (drawn, culled, clipped) =
@@ -32,7 +36,6 @@ pub fn line(s: &State, info: Option<&FrameInfo>, color: ColorMode, t: &Timings, 
     } else {
         format!("{} B", t.bytes)
     };
-    let pause = if s.paused { "paused │ " } else { "" };
     let culled_view = match s.culled {
         crate::pipeline::CulledView::Hidden => String::new(),
         c => format!(" ({})", c.name()),
@@ -43,15 +46,65 @@ pub fn line(s: &State, info: Option<&FrameInfo>, color: ColorMode, t: &Timings, 
     } else {
         format!(" [{}]", s.terms.label())
     };
-    let text = format!(
-        " {}{terms} {} {} │ drawn {drawn} culled {culled}{culled_view} clipped {clipped} │ render {:.2} ms encode {:.2} ms │ {bytes} │ {:.0} fps │ {pause}? keys",
-        s.shading.name(),
-        s.blit.name(),
-        color.name(),
-        t.render_ms,
-        t.encode_ms,
-        t.fps,
-    );
+    let mode = format!("{}{terms} {} {}", s.shading.name(), s.blit.name(), color.name());
+    let (r, e) = (t.render_ms, t.encode_ms);
+    // (full, short, drop order: 0 = kept longest)
+    let fields: [(String, String, u8); 7] = [
+        (mode.clone(), mode, 0),
+        (
+            format!("drawn {drawn} culled {culled}{culled_view} clipped {clipped}"),
+            format!("drawn {drawn} culled {culled}{culled_view}"),
+            1,
+        ),
+        (
+            format!("render {r:.2} ms encode {e:.2} ms"),
+            format!("r {r:.2} e {e:.2} ms"),
+            0,
+        ),
+        (bytes.clone(), bytes, 3),
+        (format!("{:.0} fps", t.fps), format!("{:.0} fps", t.fps), 2),
+        (
+            if s.paused { "paused".into() } else { String::new() },
+            if s.paused { "paused".into() } else { String::new() },
+            0,
+        ),
+        ("? keys".into(), "?".into(), 4),
+    ];
+    let join = |short: bool, keep: &[bool; 7]| {
+        let parts: Vec<&str> = fields
+            .iter()
+            .zip(keep)
+            .filter(|&(f, &k)| k && !f.0.is_empty())
+            .map(|(f, _)| if short { f.1.as_str() } else { f.0.as_str() })
+            .collect();
+        format!(" {}", parts.join(" │ "))
+    };
+    let fits = |t: &String| t.chars().count() <= width as usize;
+    let mut keep = [true; 7];
+    let full = join(false, &keep);
+    let text = if fits(&full) {
+        full
+    } else {
+        // Drop fields in their order until the short line fits, then take
+        // back any dropped one (the most needed first) that still fits.
+        let mut order: Vec<usize> = (0..7).filter(|&i| fields[i].2 > 0).collect();
+        order.sort_by_key(|&i| std::cmp::Reverse(fields[i].2));
+        let mut dropped = Vec::new();
+        for &i in &order {
+            if fits(&join(true, &keep)) {
+                break;
+            }
+            keep[i] = false;
+            dropped.push(i);
+        }
+        for &i in dropped.iter().rev() {
+            keep[i] = true;
+            if !fits(&join(true, &keep)) {
+                keep[i] = false;
+            }
+        }
+        join(true, &keep)
+    };
     text.chars().take(width as usize).collect()
 }
 
@@ -117,5 +170,50 @@ mod tests {
         let s = s.on_key(Key::Char('3'));
         assert!(line(&s, None, ColorMode::None, &t, 200).starts_with(" phong [ambient,diffuse] ramp"));
         assert_eq!(line(&s, None, ColorMode::None, &t, 5).chars().count(), 5);
+    }
+
+    /// At 80 columns the short forms keep every field, the frame rate and
+    /// the bytes included; narrower, the key hint, the bytes, the frame
+    /// rate and the counts go, in that order, before the timings do.
+    #[test]
+    fn the_status_line_fits_its_width_by_shortening_then_dropping() {
+        let s = State::new(&RenderOptions::default());
+        let t = Timings {
+            render_ms: 0.06,
+            encode_ms: 0.03,
+            bytes: 12_345,
+            fps: 60.0,
+        };
+        let wide = line(&s, None, ColorMode::C256, &t, 200);
+        assert_eq!(
+            wide,
+            " phong ramp 256 │ drawn 0 culled 0 clipped 0 │ render 0.06 ms encode 0.03 ms │ 12.3 kB │ 60 fps │ ? keys"
+        );
+        let at80 = line(&s, None, ColorMode::C256, &t, 80);
+        assert_eq!(
+            at80,
+            " phong ramp 256 │ drawn 0 culled 0 │ r 0.06 e 0.03 ms │ 12.3 kB │ 60 fps │ ?"
+        );
+        let s = s
+            .on_key(Key::Char('3'))
+            .on_key(Key::Char('c'))
+            .on_key(Key::Char(' '));
+        let busy = line(&s, None, ColorMode::C256, &t, 80);
+        assert!(busy.chars().count() <= 80, "{busy}");
+        for want in ["[ambient,diffuse]", "r 0.06 e 0.03 ms", "fps", "paused"] {
+            assert!(busy.contains(want), "{want} in {busy}");
+        }
+        let s = State::new(&RenderOptions::default()).on_key(Key::Char(' '));
+        let narrow = line(&s, None, ColorMode::C256, &t, 62);
+        assert_eq!(
+            narrow,
+            " phong ramp 256 │ drawn 0 culled 0 │ r 0.06 e 0.03 ms │ paused"
+        );
+        let narrower = line(&s, None, ColorMode::C256, &t, 61);
+        // Without the counts, the frame rate and the key hint fit again.
+        assert_eq!(
+            narrower,
+            " phong ramp 256 │ r 0.06 e 0.03 ms │ 60 fps │ paused │ ?"
+        );
     }
 }
