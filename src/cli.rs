@@ -46,7 +46,7 @@ pub struct BenchArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
     /// A short run (within 20 seconds).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "frames")]
     pub quick: bool,
     /// Output format.
     #[arg(long, value_enum, default_value_t = BenchFormat::Table)]
@@ -81,7 +81,7 @@ pub struct SceneArgs {
     #[arg(long, value_enum)]
     pub raster: Option<RasterMode>,
     /// N×N samples per sample position, averaged (1, 2 or 4).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub aa: Option<u32>,
     /// How samples become cells.
     #[arg(long, value_enum)]
@@ -136,7 +136,7 @@ pub struct SpinArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
     /// Frames per second.
-    #[arg(long, default_value_t = 60.0)]
+    #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
     pub fps: f32,
     /// Record the session as asciicast v2.
     #[arg(long, value_name = "FILE.cast")]
@@ -156,7 +156,7 @@ pub struct RenderArgs {
     #[arg(long, default_value_t = 1)]
     pub frames: u32,
     /// Animation frames per second (sets the time step between frames).
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
     pub fps: f32,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
@@ -226,8 +226,13 @@ pub fn parse_vec3(s: &str) -> Result<[f32; 3], String> {
 pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let err = || format!("expected WxH with whole numbers ≥ 1, like 80x24, got {s:?}");
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(err)?;
-    let w: u32 = w.trim().parse().map_err(|_| err())?;
-    let h: u32 = h.trim().parse().map_err(|_| err())?;
+    let number = |t: &str| {
+        t.trim().parse::<u32>().map_err(|e| match e.kind() {
+            std::num::IntErrorKind::PosOverflow => format!("{s:?} is too large (at most {} each)", u32::MAX),
+            _ => err(),
+        })
+    };
+    let (w, h) = (number(w)?, number(h)?);
     if w == 0 || h == 0 {
         return Err(err());
     }

@@ -68,6 +68,20 @@ pub fn resolve_size(explicit: Option<(u32, u32)>, env: &Env) -> ((u32, u32), boo
     }
 }
 
+/// Whether the terminal `TERM` names can run the interactive session,
+/// which moves the cursor and switches to the alternate screen: not a
+/// `dumb` one (Emacs shells, some CI logs), which would print the escapes
+/// as text.
+pub fn check_interactive_term(env: &Env) -> Result<(), Error> {
+    match env.vars.get("TERM").map(String::as_str) {
+        Some("dumb") => Err(Error::invalid(
+            "spin",
+            "TERM=dumb: this terminal cannot move the cursor; for frames as text use `cellrast render`",
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Validate `--cell-aspect`.
 pub fn check_cell_aspect(a: f32) -> Result<f32, Error> {
     if a.is_finite() && (0.1..=10.0).contains(&a) {
@@ -213,5 +227,27 @@ mod tests {
         assert!(check_cell_aspect(0.0).is_err());
         assert!(check_cell_aspect(f32::NAN).is_err());
         assert!(check_cell_aspect(f32::INFINITY).is_err());
+    }
+
+    #[test]
+    fn a_dumb_terminal_cannot_spin_and_the_rest_can() {
+        let with = |term: Option<&str>| {
+            let mut env = Env::default();
+            if let Some(t) = term {
+                env.vars.insert("TERM".into(), t.into());
+            }
+            check_interactive_term(&env)
+        };
+        let err = with(Some("dumb")).unwrap_err().to_string();
+        assert!(err.contains("cellrast render"), "{err}");
+        for ok in [
+            None,
+            Some("xterm-256color"),
+            Some("tmux-256color"),
+            Some("linux"),
+            Some(""),
+        ] {
+            assert!(with(ok).is_ok(), "{ok:?}");
+        }
     }
 }

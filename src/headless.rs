@@ -55,7 +55,7 @@ pub fn render(
     if !(fps.is_finite() && fps > 0.0) {
         return Err(Error::invalid(
             "--fps",
-            format!("must be a positive number, got {fps}"),
+            format!("must be a positive, finite number, got {fps}"),
         ));
     }
     let mut renderer = Renderer::new(width, height, &r.opts)?;

@@ -245,11 +245,12 @@ impl MeshSpec {
         let dims = |default: (u32, u32)| -> Result<(u32, u32), Error> {
             match dims {
                 None => Ok(default),
-                Some(d) => crate::cli::parse_size(d).map_err(|_| {
-                    Error::invalid(
-                        "mesh",
-                        format!("expected {name}:AxB with whole numbers, got {s:?}"),
-                    )
+                Some(d) => crate::cli::parse_size(d).map_err(|why| {
+                    let why = match why.contains("too large") {
+                        true => why,
+                        false => format!("expected {name}:AxB with whole numbers ≥ 1, got {s:?}"),
+                    };
+                    Error::invalid("mesh", why)
                 }),
             }
         };
@@ -276,7 +277,19 @@ impl MeshSpec {
             MeshSpec::Cube => Ok(builtin::cube()),
             MeshSpec::Sphere(a, b) => builtin::sphere(*a, *b),
             MeshSpec::Torus(a, b) => builtin::torus(*a, *b),
-            MeshSpec::Obj(p) => obj::load(&base.join(p)),
+            MeshSpec::Obj(p) => {
+                let path = base.join(p);
+                // A bare word that is no file was most likely meant as a
+                // built-in name (`CUBE`, `cone`): say which there are.
+                if p.extension().is_none() && p.components().count() == 1 && !path.exists() {
+                    return Err(Error::Input {
+                        path,
+                        line: None,
+                        why: "no such file, and not a built-in mesh (cube, sphere[:SxT], torus[:MxN])".into(),
+                    });
+                }
+                obj::load(&path)
+            }
         }
     }
 }

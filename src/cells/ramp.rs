@@ -38,6 +38,15 @@ impl Ramp {
                 format!("control character {c:?} is not a glyph"),
             ));
         }
+        if let Some(&c) = glyphs.iter().find(|&&c| !single_width(c)) {
+            return Err(Error::invalid(
+                "--ramp",
+                format!(
+                    "{c:?} (U+{:04X}) does not take exactly one cell, and a ramp's glyphs must (or the rows go out of line)",
+                    u32::from(c)
+                ),
+            ));
+        }
         Ok(Ramp { glyphs })
     }
 
@@ -68,6 +77,27 @@ impl Ramp {
     }
 }
 
+/// Whether `c` takes one terminal cell: not a combining or zero-width
+/// character, and not East Asian wide or an emoji (the ranges terminals
+/// draw two cells wide). A conservative table of the common blocks, not
+/// the whole of Unicode's width data: it refuses what is known to break
+/// the grid and accepts the box, block, Braille and Latin glyphs ramps use.
+fn single_width(c: char) -> bool {
+    let u = u32::from(c);
+    let zero = matches!(u,
+        0x0300..=0x036F | 0x0483..=0x0489 | 0x0591..=0x05BD | 0x0610..=0x061A
+        | 0x064B..=0x065F | 0x0E31 | 0x0E34..=0x0E3A | 0x1AB0..=0x1AFF
+        | 0x1DC0..=0x1DFF | 0x200B..=0x200F | 0x202A..=0x202E | 0x2060..=0x2064
+        | 0x20D0..=0x20FF | 0xFE00..=0xFE0F | 0xFE20..=0xFE2F | 0xFEFF
+        | 0xE0100..=0xE01EF);
+    let wide = matches!(u,
+        0x1100..=0x115F | 0x2E80..=0x303E | 0x3041..=0x33FF | 0x3400..=0x4DBF
+        | 0x4E00..=0x9FFF | 0xA000..=0xA4CF | 0xAC00..=0xD7A3 | 0xF900..=0xFAFF
+        | 0xFE30..=0xFE4F | 0xFF00..=0xFF60 | 0xFFE0..=0xFFE6 | 0x1F300..=0x1F64F
+        | 0x1F900..=0x1F9FF | 0x20000..=0x3FFFD);
+    !(zero || wide)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -90,5 +120,17 @@ mod tests {
         assert!(Ramp::new("").is_err());
         assert!(Ramp::new("a\tb").is_err());
         assert_eq!(Ramp::new("ab").unwrap().glyph(0.6), 'b');
+    }
+
+    /// Glyphs two cells wide or none at all would push or pull the rest of
+    /// their row out of the grid; box, block, Braille and Latin ones pass.
+    #[test]
+    fn wide_and_zero_width_glyphs_are_refused() {
+        for bad in ["日本語", "a\u{301}b", "a\u{200b}", "🙂", "ｘ"] {
+            assert!(Ramp::new(bad).is_err(), "{bad:?}");
+        }
+        for good in [" .:-=+*#%@", " ░▒▓█", "⠁⠃⠇⡇⣇⣧⣷⣿", "éüñ", "─│┼"] {
+            assert!(Ramp::new(good).is_ok(), "{good:?}");
+        }
     }
 }

@@ -41,7 +41,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
         Error::Input {
             path: path.to_path_buf(),
             line,
-            why: e.message().trim().to_string(),
+            why: plain(e.message().trim()),
         }
     })?;
     if scene.objects.is_empty() {
@@ -53,6 +53,20 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
         why,
     })?;
     Ok(scene)
+}
+
+/// A parse message in the file's terms rather than Rust's: TOML has
+/// numbers and arrays, not `f32` and sequences.
+fn plain(message: &str) -> String {
+    [
+        ("expected f32", "expected a number"),
+        ("expected u32", "expected a whole number"),
+        ("expected a sequence", "expected an array"),
+        ("floating point", "number"),
+        ("type: sequence", "type: array"),
+    ]
+    .iter()
+    .fold(message.to_string(), |m, (rust, toml)| m.replace(rust, toml))
 }
 
 /// The line of the key a validation message starts with (a path such as

@@ -537,6 +537,26 @@ fn hard_out_of_range_flags() {
             String::from_utf8_lossy(&out.stderr)
         );
     }
+    // Each refusal says what is wrong with the value given.
+    for (args, says) in [
+        (
+            &["render", "--fps", "-1"][..],
+            "must be a positive, finite number, got -1",
+        ),
+        (&["render", "--fps", "inf"], "got inf"),
+        (&["render", "--size", "99999999999x1"], "too large"),
+        (
+            &["render", "--mesh", "CUBE"],
+            "not a built-in mesh (cube, sphere[:SxT], torus[:MxN])",
+        ),
+        (&["render", "--ramp", "日本"], "does not take exactly one cell"),
+        (&["bench", "--quick", "--frames", "3"], "cannot be used with"),
+    ] {
+        let out = run(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
 }
 
 /// Floats a fuzzer would pick: ordinary, NaN, ±inf, subnormal, ±f32::MAX,
