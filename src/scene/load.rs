@@ -29,6 +29,21 @@ pub fn load(path: &Path) -> Result<Scene, Error> {
     })?;
     let mut scene = parse(&text, path)?;
     scene.base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    // An OBJ file the scene names but that is not there is the scene's
+    // error, at the line that names it (the OBJ's own errors name the OBJ).
+    for (i, o) in scene.objects.iter().enumerate() {
+        if let Ok(super::MeshSpec::Obj(p)) = super::MeshSpec::parse(&o.mesh) {
+            let full = scene.base_dir.join(&p);
+            if !full.exists() {
+                let why = format!("object[{i}].mesh: no such file {}", full.display());
+                return Err(Error::Input {
+                    path: path.to_path_buf(),
+                    line: key_line(&text, &why),
+                    why,
+                });
+            }
+        }
+    }
     Ok(scene)
 }
 

@@ -462,6 +462,12 @@ fn hard_malformed_scene_files() {
         ("kind.toml", "[light]\nkind = \"spot\"\n", Some(2)),
         ("mesh.toml", "[[object]]\nmesh = \"torus:2x2\"\n", Some(2)),
         ("binary.toml", "\u{0}\u{1}\u{2}garbage", None),
+        // The second object names an OBJ that is not there: its line.
+        (
+            "missing-obj.toml",
+            "[[object]]\nmesh = \"cube\"\n[[object]]\nmesh = \"no-such-mesh.obj\"\n",
+            Some(4),
+        ),
     ] {
         rejected_with_its_place("--scene", name, text, line);
     }
