@@ -212,5 +212,35 @@ mod tests {
             ..Camera::default()
         };
         assert!(view(&c, 10, 10, 2.0).is_err());
+        // Far away, the direction survives (the squared length overflows,
+        // the scaled one does not); a difference that overflows, or a zero
+        // up, is refused by name.
+        for z in [1e20, 1e30, -3e38] {
+            let c = Camera {
+                position: [0.0, 0.0, z],
+                ..Camera::default()
+            };
+            assert!(validate(&c).is_ok(), "{z}");
+            assert_eq!(
+                forward(Vec3::from(c.position), Vec3::ZERO).unwrap(),
+                Vec3::new(0.0, 0.0, -z.signum())
+            );
+        }
+        let c = Camera {
+            position: [0.0, 0.0, 3e38],
+            target: [0.0, 0.0, -3e38],
+            ..Camera::default()
+        };
+        assert!(
+            validate(&c)
+                .unwrap_err()
+                .to_string()
+                .starts_with("camera.target: too far")
+        );
+        let c = Camera {
+            up: [0.0; 3],
+            ..Camera::default()
+        };
+        assert!(validate(&c).unwrap_err().to_string().starts_with("camera.up"));
     }
 }

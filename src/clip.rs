@@ -101,8 +101,13 @@ fn distances(c: Vec4) -> [f32; 6] {
     [c.z, c.w - c.z, g + c.x, g - c.x, g + c.y, g - c.y]
 }
 
-/// [`distances`] in `f64`: of an `f32` point, the same signs (`32·w` is
-/// exact in both; a rounded difference has its exact difference's sign).
+/// [`distances`] in `f64`: of an `f32` point, the same signs. `32·w` is
+/// exact in `f64`, and in `f32` too unless |w| > `f32::MAX`/32, where it
+/// is ±∞ there — but then |x|, |y| ≤ `f32::MAX` < 32·|w| and both widths
+/// agree (inside for w > 0, outside for w < 0); otherwise each distance is
+/// the rounding of the same exact difference, and rounding keeps a sign
+/// (a non-zero difference never rounds to zero, nor overflows to the
+/// other side).
 #[inline]
 fn distances_wide(c: DVec4) -> [f64; 6] {
     let g = f64::from(GUARD) * c.w;

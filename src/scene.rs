@@ -281,11 +281,13 @@ impl MeshSpec {
                 let path = base.join(p);
                 // A bare word that is no file was most likely meant as a
                 // built-in name (`CUBE`, `cone`): say which there are.
-                if p.extension().is_none() && p.components().count() == 1 && !path.exists() {
+                let missing =
+                    std::fs::metadata(&path).is_err_and(|e| e.kind() == std::io::ErrorKind::NotFound);
+                if p.extension().is_none() && p.components().count() == 1 && missing {
                     return Err(Error::Input {
                         path,
                         line: None,
-                        why: "no such file, and not a built-in mesh (cube, sphere[:SxT], torus[:MxN])".into(),
+                        why: format!("no such file, and not a built-in mesh {}", load::BUILT_IN),
                     });
                 }
                 obj::load(&path)

@@ -133,10 +133,21 @@ fn frame_loop(
     // Whether this pass draws the frame the clock is due for (then the
     // spin advances after it) or redraws at once for a key.
     let mut timed = true;
+    // When the last timed frame was drawn, so that a recording places the
+    // redraws after it where they happened (the frame clock gives the
+    // timed frames their times; a redraw falls between two of them).
+    let mut last_timed = Instant::now();
     loop {
         if panic_after.is_some_and(|n| frame >= n) {
             panic!("{PANIC_HOOK_VAR} reached");
         }
+        let stamp = match timed {
+            true => frame as f64 / f64::from(fps),
+            false => {
+                let step = 1.0 / f64::from(fps);
+                frame.saturating_sub(1) as f64 * step + last_timed.elapsed().as_secs_f64().min(0.999 * step)
+            }
+        };
         // Read what input is pending (one read), without blocking.
         if apply(reader.wait(Duration::ZERO)?, &mut state).is_none() {
             return Ok(()); // the terminal is gone
@@ -149,11 +160,7 @@ fn frame_loop(
             screen = Screen::new(size);
             encoder.invalidate();
             if let Some(c) = cast.as_deref_mut() {
-                c.resize(
-                    frame as f64 / f64::from(fps),
-                    u32::from(size.0),
-                    u32::from(size.1),
-                )?;
+                c.resize(stamp, u32::from(size.0), u32::from(size.1))?;
             }
         }
         let t0 = Instant::now();
@@ -173,7 +180,7 @@ fn frame_loop(
         out.write_all(bytes.as_bytes())?;
         out.flush()?;
         if let Some(c) = cast.as_deref_mut() {
-            c.frame(frame as f64 / f64::from(fps), bytes)?;
+            c.frame(stamp, bytes)?;
         }
         timings.render_ms = (t1 - t0).as_secs_f64() * 1e3;
         timings.encode_ms = (t2 - t1).as_secs_f64() * 1e3;
@@ -184,6 +191,7 @@ fn frame_loop(
             second = (Instant::now(), 0);
         }
         if timed {
+            last_timed = t0;
             state.tick();
             frame += 1;
             deadline += interval;

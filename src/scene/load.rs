@@ -29,23 +29,42 @@ pub fn load(path: &Path) -> Result<Scene, Error> {
     })?;
     let mut scene = parse(&text, path)?;
     scene.base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    // An OBJ file the scene names but that is not there is the scene's
-    // error, at the line that names it (the OBJ's own errors name the OBJ).
-    for (i, o) in scene.objects.iter().enumerate() {
-        if let Ok(super::MeshSpec::Obj(p)) = super::MeshSpec::parse(&o.mesh) {
-            let full = scene.base_dir.join(&p);
-            if !full.exists() {
-                let why = format!("object[{i}].mesh: no such file {}", full.display());
-                return Err(Error::Input {
-                    path: path.to_path_buf(),
-                    line: key_line(&text, &why),
-                    why,
-                });
-            }
-        }
-    }
     Ok(scene)
 }
+
+/// An OBJ file the scene at `path` names but that is not there: the
+/// scene's error, at the line that names it (the OBJ's own errors name
+/// the OBJ). Called where the scene's meshes are used — not when `--mesh`
+/// replaces them — and only reading the file again when one is missing.
+pub fn check_obj_paths(path: &Path, scene: &Scene) -> Result<(), Error> {
+    for (i, o) in scene.objects.iter().enumerate() {
+        let Ok(super::MeshSpec::Obj(p)) = super::MeshSpec::parse(&o.mesh) else {
+            continue;
+        };
+        let full = scene.base_dir.join(&p);
+        let missing = std::fs::metadata(&full).is_err_and(|e| e.kind() == std::io::ErrorKind::NotFound);
+        if missing {
+            let bare = p.extension().is_none() && p.components().count() == 1;
+            let why = match bare {
+                true => format!(
+                    "object[{i}].mesh: no such file {}, and not a built-in mesh {BUILT_IN}",
+                    p.display()
+                ),
+                false => format!("object[{i}].mesh: no such file {}", full.display()),
+            };
+            let text = std::fs::read_to_string(path).unwrap_or_default();
+            return Err(Error::Input {
+                path: path.to_path_buf(),
+                line: key_line(&text, &why),
+                why,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The built-in meshes, as a refusal of another name lists them.
+pub const BUILT_IN: &str = "(cube, sphere[:SxT], torus[:MxN])";
 
 /// Parse scene text; `path` names it in errors.
 pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {

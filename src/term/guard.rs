@@ -5,7 +5,8 @@
 //! the panic message prints (then calls the previous hook), and
 //! [`restore`] is idempotent, so every exit path — return, `?`, panic —
 //! leaves the terminal as it was. Signals whose default is to end the
-//! process (SIGTERM, SIGHUP, SIGINT, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM)
+//! process and that a user or the system sends ([`ENDING`]: SIGTERM,
+//! SIGHUP, SIGINT, SIGQUIT, SIGUSR1/2, the timers', the resource limits')
 //! set a flag the frame loop checks, so they exit through the same drop.
 
 use std::io::Write;
@@ -30,10 +31,15 @@ pub fn restore() {
 }
 
 /// The signals that end the session (through [`restore`]) instead of the
-/// process: every catchable one whose default action terminates it and
-/// that a user or a system may send (SIGPIPE stays ignored, as Rust sets
-/// it; SIGKILL and SIGSTOP cannot be caught).
-pub const ENDING: [i32; 7] = [
+/// process: those whose default action terminates it and that users and
+/// systems send — from the keyboard (INT, QUIT), `kill` (TERM, USR1,
+/// USR2), a closed terminal (HUP), timers (ALRM, VTALRM, PROF) and resource
+/// limits (XCPU, XFSZ). Not caught: the faults (SEGV, BUS, ILL, FPE, TRAP,
+/// SYS, ABRT), which mean the process is broken, and the panic hook
+/// restores the terminal for what Rust turns into panics; SIGPIPE, which
+/// Rust ignores; SIGKILL and SIGSTOP, which cannot be caught; real-time
+/// signals, which nothing sends a terminal program.
+pub const ENDING: [i32; 11] = [
     signal_hook::consts::SIGTERM,
     signal_hook::consts::SIGHUP,
     signal_hook::consts::SIGINT,
@@ -41,6 +47,10 @@ pub const ENDING: [i32; 7] = [
     signal_hook::consts::SIGUSR1,
     signal_hook::consts::SIGUSR2,
     signal_hook::consts::SIGALRM,
+    signal_hook::consts::SIGVTALRM,
+    signal_hook::consts::SIGPROF,
+    signal_hook::consts::SIGXCPU,
+    signal_hook::consts::SIGXFSZ,
 ];
 
 /// Holds the terminal in raw mode on the alternate screen until dropped.

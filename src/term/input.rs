@@ -141,8 +141,15 @@ pub struct Reader {
 }
 
 impl Reader {
-    /// Wait up to `timeout` for input.
+    /// Wait up to `timeout` for input — no longer than [`ESC_WAIT`] while
+    /// the parser holds an unfinished sequence, so that a lone `ESC` is
+    /// the Esc key after 50 ms whatever the caller's timeout (at `--fps
+    /// 0.1` it waited for the next frame, ten seconds).
     pub fn wait(&mut self, timeout: Duration) -> std::io::Result<Input> {
+        let timeout = match self.parser.since {
+            Some(_) => timeout.min(ESC_WAIT),
+            None => timeout,
+        };
         let stdin = std::io::stdin();
         let fd = stdin.as_fd();
         let mut fds = [rustix::event::PollFd::new(&fd, rustix::event::PollFlags::IN)];

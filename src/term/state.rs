@@ -174,9 +174,16 @@ impl State {
     /// the picture went blank, or broke into near-plane fragments.)
     #[must_use]
     pub fn camera(&self, base: &Camera) -> Camera {
+        if self.zoom == 1.0 {
+            // Unzoomed, the scene's own camera, bit for bit (the round
+            // trip through tan and atan moves 60° to 60.000004°).
+            return base.clone();
+        }
         let half = (base.fov_y.to_radians() / 2.0).tan() / self.zoom;
+        // Within (0°, 180°), and never past the scene's own extremes.
+        let fov = (2.0 * half.atan()).to_degrees();
         Camera {
-            fov_y: (2.0 * half.atan()).to_degrees().clamp(1e-3, 179.0),
+            fov_y: fov.clamp(base.fov_y.min(1e-3), base.fov_y.max(179.0)),
             height: base.height / self.zoom,
             ..base.clone()
         }
@@ -252,6 +259,20 @@ mod tests {
         assert!(crate::camera::validate(&c).is_ok() && c.fov_y > 0.0, "{c:?}");
         let far = press(&start(), &[Key::Char('-'); 40]);
         assert!((far.zoom - 0.2).abs() < 1e-6);
+        // Unzoomed, the scene's camera as it is; zoomed out from a wide
+        // view, still a valid one.
+        for fov in [30.0, 60.0, 179.5, 0.0005] {
+            let wide = Camera {
+                fov_y: fov,
+                ..Camera::default()
+            };
+            assert_eq!(start().camera(&wide), wide);
+            let out = far.camera(&wide);
+            assert!(
+                crate::camera::validate(&out).is_ok() && out.fov_y >= fov,
+                "{fov}: {out:?}"
+            );
+        }
     }
 
     #[test]

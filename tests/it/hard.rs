@@ -473,6 +473,22 @@ fn hard_malformed_scene_files() {
     }
     let out = run(&["render", "--scene", "/no/such.toml"]);
     assert_eq!(out.status.code(), Some(2));
+    // A built-in's name misspelt is told apart from a missing file; and
+    // --mesh replacing a scene's missing OBJ leaves nothing to refuse.
+    let f = scene_file("caps.toml", "[[object]]\nmesh = \"CUBE\"\n");
+    let err = String::from_utf8_lossy(&run(&["render", "--scene", &f]).stderr).into_owned();
+    assert!(
+        err.contains("caps.toml:2: object[0].mesh: no such file CUBE, and not a built-in mesh"),
+        "{err}"
+    );
+    let f = scene_file("replaced.toml", "[[object]]\nmesh = \"gone.obj\"\n");
+    let out = run(&["render", "--scene", &f, "--mesh", "cube", "--size", "8x4"]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 /// `render FLAG FILE` with `text` in a file called `name` exits 2 with a

@@ -110,6 +110,11 @@ fn keys_are_drawn_at_once_at_a_low_frame_rate() {
     );
     assert!(s.contains("EXIT=0"));
     restored(&s);
+    // A lone Esc is the Esc key after 50 ms, not at the next frame (ten
+    // seconds away here; the session gives up after five).
+    let s = text(&session("--fps 0.1", "", &[(900, "\x1b")]));
+    assert!(s.contains("EXIT=0"), "Esc quit at once");
+    restored(&s);
 }
 
 #[test]
@@ -148,13 +153,20 @@ fn not_a_terminal_is_exit_2_pointing_to_render() {
 #[test]
 fn signals_that_would_kill_it_restore_the_terminal_first() {
     let bin = env!("CARGO_BIN_EXE_cellrast");
-    for sig in ["QUIT", "TERM", "USR1"] {
+    // Linux signal numbers: the SigCgt bit of signal n is bit n − 1.
+    for (sig, n) in [("QUIT", 3), ("TERM", 15), ("USR1", 10)] {
         let pid_file = std::env::temp_dir().join(format!("cellrast-sig-{sig}-{}", std::process::id()));
         let f = pid_file.display();
         let _ = std::fs::remove_file(&pid_file);
-        // The killer waits for the PID and a few frames, then signals.
+        // The killer waits for the PID, then for the process to catch the
+        // signal (its bit in /proc's SigCgt mask: on a slow machine a
+        // fixed delay could signal before the handler is in place), then
+        // for a few frames, and signals.
+        let bit = n - 1;
         let run = format!(
-            "( while [ ! -s {f} ]; do sleep 0.05; done; sleep 0.8; kill -{sig} $(cat {f}) ) & \
+            "( while [ ! -s {f} ]; do sleep 0.05; done; p=$(cat {f}); \
+               while [ $(( 0x$(awk '/SigCgt/ {{print $2}}' /proc/$p/status) >> {bit} & 1 )) -eq 0 ]; \
+               do sleep 0.05; done; sleep 0.3; kill -{sig} $p ) & \
              sh -c 'echo $$ > {f}; exec {bin}'"
         );
         let out = text(&shell(&run, &[]));
