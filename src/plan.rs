@@ -86,6 +86,8 @@ impl Plan {
                 (false, "wireframe: no lighting".into())
             } else if !on_flag {
                 (false, format!("--terms leaves {name} out"))
+            } else if scene.objects.is_empty() {
+                (false, "the scene has no objects".into())
             } else if zero && !force.zero_terms {
                 (false, format!("every material has {k} = 0"))
             } else if light_zero && !force.zero_terms {
@@ -179,7 +181,7 @@ impl Plan {
             if !phong {
                 "only Phong shading interpolates normals".into()
             } else if !direct {
-                "only ambient remains: normals are not needed".into()
+                "no diffuse or specular term: normals are not needed".into()
             } else if !smooth {
                 "no smooth mesh: the face normal is constant per triangle".into()
             } else {
@@ -207,11 +209,13 @@ impl Plan {
             },
         );
         let single_convex = meshes.len() == 1 && meshes[0].convex;
-        let depth_test = lit && (!single_convex || force.depth_test);
+        let depth_test = lit && !meshes.is_empty() && (!single_convex || force.depth_test);
         say(
             "depth_test",
             depth_test,
-            if !lit {
+            if meshes.is_empty() {
+                "the scene has no objects".into()
+            } else if !lit {
                 "wireframe: edges are drawn without depth".into()
             } else if single_convex && !force.depth_test {
                 "one convex mesh, back faces culled: visible faces never overlap".into()

@@ -30,7 +30,8 @@ pub struct Scene {
     pub camera: Camera,
     /// The one light.
     pub light: Light,
-    /// The objects (`[[object]]`); a file without any gets the classic cube.
+    /// The objects (`[[object]]`); a file without any gets the classic cube,
+    /// one with `object = []` none.
     #[serde(rename = "object")]
     pub objects: Vec<Object>,
     /// Directory that relative OBJ paths are resolved against.

@@ -185,7 +185,8 @@ fn frame_loop(
         timings.render_ms = (t1 - t0).as_secs_f64() * 1e3;
         timings.encode_ms = (t2 - t1).as_secs_f64() * 1e3;
         timings.bytes = bytes.len();
-        second.1 += 1;
+        // The frame rate counts the clock's frames, not redraws for keys.
+        second.1 += u32::from(timed);
         if second.0.elapsed() >= Duration::from_secs(1) {
             timings.fps = f64::from(second.1) / second.0.elapsed().as_secs_f64();
             second = (Instant::now(), 0);

@@ -78,7 +78,9 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
             why: plain(e.message().trim()),
         }
     })?;
-    if scene.objects.is_empty() {
+    // A file that writes no object gets the classic cube; one that writes
+    // `object = []` asked for none, and gets an empty scene.
+    if scene.objects.is_empty() && !writes_key(text, "object") {
         scene.objects = Scene::default().objects;
     }
     validate(&scene).map_err(|why| Error::Input {
@@ -87,6 +89,11 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
         why,
     })?;
     Ok(scene)
+}
+
+/// Whether the document has a top-level `key` (it parsed already).
+fn writes_key(text: &str, key: &str) -> bool {
+    toml::de::DeTable::parse(text).is_ok_and(|doc| doc.get_ref().iter().any(|(k, _)| k.get_ref() == key))
 }
 
 /// A parse message in the file's terms rather than Rust's: TOML has
@@ -255,6 +262,31 @@ shininess = 32.0
         let s = parse(text, Path::new("s.toml")).unwrap();
         assert_eq!(s, Scene::default());
         assert_eq!(parse("", Path::new("e.toml")).unwrap(), Scene::default());
+    }
+
+    /// No object written is the classic cube; `object = []` is no object,
+    /// and such a scene renders blank, its plan saying why nothing runs.
+    #[test]
+    fn an_explicitly_empty_scene_stays_empty() {
+        assert_eq!(
+            parse("[camera]\nfov_y = 45.0\n", Path::new("c.toml"))
+                .unwrap()
+                .objects
+                .len(),
+            1
+        );
+        let empty = parse("object = []\n", Path::new("e.toml")).unwrap();
+        assert!(empty.objects.is_empty());
+        let opts = crate::pipeline::RenderOptions::default();
+        let mut r = crate::pipeline::Renderer::new(8, 4, &opts).unwrap();
+        let info = r.render(&empty, &[], 0.0, &opts).unwrap();
+        assert_eq!((info.stats.triangles, info.counters.samples_shaded), (0, 0));
+        assert!(r.grid().lines().iter().all(|l| l.trim().is_empty()));
+        assert!(
+            info.plan
+                .explain()
+                .contains("depth_test:            off — the scene has no objects")
+        );
     }
 
     #[test]
