@@ -15,7 +15,10 @@ use cellrast::demo::{self, Layout};
 use cellrast::headless;
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return parse_error(&e),
+    };
     let env = Env::from_process();
     let result = match cli.command {
         Some(Command::Demo(args)) => run_demo(&args, &env),
@@ -28,6 +31,42 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => report(&e),
     }
+}
+
+/// Report a command-line error as clap does (help and version are not
+/// errors), with a hint where scene flags came before a subcommand
+/// (`cellrast --mesh torus render`): they belong after it.
+fn parse_error(e: &clap::Error) -> ExitCode {
+    let printed = e.print();
+    if !e.use_stderr() {
+        // Help or version on stdout: a closed pipe is success, any other
+        // failure to write it is not.
+        return match printed {
+            Err(io) if io.kind() != std::io::ErrorKind::BrokenPipe => ExitCode::from(1),
+            _ => ExitCode::SUCCESS,
+        };
+    }
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let sub = args
+        .iter()
+        .position(|a| ["render", "spin", "demo", "bench"].contains(&a.as_str()));
+    if let (clap::error::ErrorKind::ArgumentConflict, Some(k)) = (e.kind(), sub)
+        && k > 0
+    {
+        let mut moved = vec![args[k].clone()];
+        moved.extend(
+            args.iter()
+                .enumerate()
+                .filter(|&(i, _)| i != k)
+                .map(|(_, a)| a.clone()),
+        );
+        let _ = writeln!(
+            std::io::stderr(),
+            "tip: a subcommand's flags go after its name: cellrast {}",
+            moved.join(" ")
+        );
+    }
+    ExitCode::from(2)
 }
 
 /// Print an error and choose the exit code.

@@ -99,3 +99,32 @@ fn a_write_error_names_its_cause_once() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(err.matches("os error 28").count(), 1, "{err}");
 }
+
+/// Flags before a subcommand are refused with where they go instead.
+#[test]
+fn flags_before_a_subcommand_get_a_hint() {
+    let out = run(&["--mesh", "torus", "render"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("tip: a subcommand's flags go after its name: cellrast render --mesh torus"),
+        "{err}"
+    );
+    assert_eq!(run(&["--help"]).status.code(), Some(0));
+}
+
+/// Help that cannot be written is a failure; to a closed pipe it is not.
+#[test]
+fn help_to_a_full_disk_fails() {
+    use std::process::Command;
+    if !std::path::Path::new("/dev/full").exists() {
+        return;
+    }
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_cellrast"))
+        .arg("--help")
+        .stdout(full)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+}
