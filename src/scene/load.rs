@@ -72,10 +72,22 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
         let line = e
             .span()
             .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
+        let mut why = plain(e.message().trim());
+        // The parser names a duplicate's place, not the key: take it from
+        // the text there.
+        if why == "duplicate key"
+            && let Some(key) = e
+                .span()
+                .and_then(|s| text.get(s))
+                .map(str::trim)
+                .filter(|k| !k.is_empty())
+        {
+            why = format!("duplicate key `{key}`");
+        }
         Error::Input {
             path: path.to_path_buf(),
             line,
-            why: plain(e.message().trim()),
+            why,
         }
     })?;
     // A file that writes no object gets the classic cube; one that writes
@@ -297,6 +309,10 @@ shininess = 32.0
         assert!(why.contains("3 numbers"), "{why}");
         assert_eq!(err("[camera]\nfov_y = \"wide\"\n").0, Some(2));
         assert_eq!(err("[camera\n").0, Some(1));
+        assert_eq!(
+            err("[camera]\nfov_y = 45.0\nfov_y = 50.0\n"),
+            (Some(3), "duplicate key `fov_y`".into())
+        );
         let (line, why) = err("[camera]\nnear = 1.0\nfar = 0.5\n");
         assert!(why.starts_with("camera.far"), "{why}");
         assert_eq!(line, Some(3));
