@@ -224,19 +224,41 @@ pub fn parse_vec3(s: &str) -> Result<[f32; 3], String> {
 
 /// Parse `WxH` (each at least 1).
 pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let err = || format!("expected WxH with whole numbers ≥ 1, like 80x24, got {s:?}");
-    let (w, h) = s.split_once(['x', 'X']).ok_or_else(err)?;
+    parse_dims(s).map_err(|e| match e {
+        DimsError::Malformed => format!("expected WxH with whole numbers ≥ 1, like 80x24, got {s:?}"),
+        DimsError::TooLarge => too_large(s),
+    })
+}
+
+/// Why `AxB` is not two whole numbers ≥ 1.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DimsError {
+    /// Not of that form, or a zero.
+    Malformed,
+    /// A number past `u32`.
+    TooLarge,
+}
+
+/// The message for a size or segment count past `u32`.
+#[must_use]
+pub fn too_large(s: &str) -> String {
+    format!("{s:?} is too large (at most {} each)", u32::MAX)
+}
+
+/// `AxB` (or `AXB`) as two whole numbers ≥ 1: a grid size, a mesh's
+/// segment counts.
+pub fn parse_dims(s: &str) -> Result<(u32, u32), DimsError> {
+    let (w, h) = s.split_once(['x', 'X']).ok_or(DimsError::Malformed)?;
     let number = |t: &str| {
         t.trim().parse::<u32>().map_err(|e| match e.kind() {
-            std::num::IntErrorKind::PosOverflow => format!("{s:?} is too large (at most {} each)", u32::MAX),
-            _ => err(),
+            std::num::IntErrorKind::PosOverflow => DimsError::TooLarge,
+            _ => DimsError::Malformed,
         })
     };
-    let (w, h) = (number(w)?, number(h)?);
-    if w == 0 || h == 0 {
-        return Err(err());
+    match (number(w)?, number(h)?) {
+        (0, _) | (_, 0) => Err(DimsError::Malformed),
+        dims => Ok(dims),
     }
-    Ok((w, h))
 }
 
 #[cfg(test)]

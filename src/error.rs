@@ -44,6 +44,15 @@ impl Error {
     }
 }
 
+/// The 1-based line of byte `offset` of `text` (clamped to its end): how
+/// loaders place a parse error or the first byte that is not UTF-8.
+pub(crate) fn line_at(text: &[u8], offset: usize) -> usize {
+    1 + text[..offset.min(text.len())]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+}
+
 /// The whole of an input file of at most `cap` bytes, for a loader that
 /// calls it `what` in errors. A device (`/dev/zero`, a terminal) is
 /// refused before reading, a regular file over the cap by its size, and a

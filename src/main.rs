@@ -47,9 +47,10 @@ fn parse_error(e: &clap::Error) -> ExitCode {
         };
     }
     let args: Vec<String> = std::env::args().skip(1).collect();
+    let cmd = <Cli as clap::CommandFactory>::command();
     let sub = args
         .iter()
-        .position(|a| ["render", "spin", "demo", "bench"].contains(&a.as_str()));
+        .position(|a| cmd.get_subcommands().any(|c| c.get_name() == a));
     if let (clap::error::ErrorKind::ArgumentConflict, Some(k)) = (e.kind(), sub)
         && k > 0
     {

@@ -73,6 +73,7 @@ impl Plan {
         let mut d = Vec::new();
         let mut say = |key, on, why: String| d.push(Decision { key, on, why });
         let lit = shading != Shading::Wireframe;
+        let no_objects = meshes.is_empty();
         let mats = || scene.objects.iter().map(|o| &o.material);
         let all_zero = |v: [f32; 3]| v.iter().all(|&x| x == 0.0);
 
@@ -86,7 +87,7 @@ impl Plan {
                 (false, "wireframe: no lighting".into())
             } else if !on_flag {
                 (false, format!("--terms leaves {name} out"))
-            } else if scene.objects.is_empty() {
+            } else if no_objects {
                 (false, "the scene has no objects".into())
             } else if zero && !force.zero_terms {
                 (false, format!("every material has {k} = 0"))
@@ -209,11 +210,11 @@ impl Plan {
             },
         );
         let single_convex = meshes.len() == 1 && meshes[0].convex;
-        let depth_test = lit && !meshes.is_empty() && (!single_convex || force.depth_test);
+        let depth_test = lit && !no_objects && (!single_convex || force.depth_test);
         say(
             "depth_test",
             depth_test,
-            if meshes.is_empty() {
+            if no_objects {
                 "the scene has no objects".into()
             } else if !lit {
                 "wireframe: edges are drawn without depth".into()

@@ -246,10 +246,12 @@ impl MeshSpec {
         let dims = |default: (u32, u32)| -> Result<(u32, u32), Error> {
             match dims {
                 None => Ok(default),
-                Some(d) => crate::cli::parse_size(d).map_err(|why| {
-                    let why = match why.contains("too large") {
-                        true => why,
-                        false => format!("expected {name}:AxB with whole numbers ≥ 1, got {s:?}"),
+                Some(d) => crate::cli::parse_dims(d).map_err(|e| {
+                    let why = match e {
+                        crate::cli::DimsError::TooLarge => crate::cli::too_large(d),
+                        crate::cli::DimsError::Malformed => {
+                            format!("expected {name}:AxB with whole numbers ≥ 1, got {s:?}")
+                        }
                     };
                     Error::invalid("mesh", why)
                 }),
@@ -278,24 +280,43 @@ impl MeshSpec {
             MeshSpec::Cube => Ok(builtin::cube()),
             MeshSpec::Sphere(a, b) => builtin::sphere(*a, *b),
             MeshSpec::Torus(a, b) => builtin::torus(*a, *b),
-            MeshSpec::Obj(p) => {
-                let path = base.join(p);
-                // A bare word that is no file was most likely meant as a
-                // built-in name (`CUBE`, `cone`): say which there are.
-                let missing =
-                    std::fs::metadata(&path).is_err_and(|e| e.kind() == std::io::ErrorKind::NotFound);
-                if p.extension().is_none() && p.components().count() == 1 && missing {
-                    return Err(Error::Input {
-                        path,
-                        line: None,
-                        why: format!("no such file, and not a built-in mesh {}", load::BUILT_IN),
-                    });
-                }
-                obj::load(&path)
-            }
+            MeshSpec::Obj(p) => match self.missing(base) {
+                // Most likely meant as a built-in name: say which there are.
+                Some(m) if m.bare => Err(Error::Input {
+                    path: m.full,
+                    line: None,
+                    why: format!("no such file, and not a built-in mesh {}", load::BUILT_IN),
+                }),
+                _ => obj::load(&base.join(p)),
+            },
         }
     }
+
+    /// For an OBJ path (under `base`) that names no file: where it was
+    /// looked for, and whether it is a bare word (`CUBE`, `cone`: no
+    /// extension, no directory), which was most likely meant as a built-in
+    /// mesh's name. `None` for a built-in, or a file that is there (or
+    /// unreadable for another reason, which loading reports).
+    pub(crate) fn missing(&self, base: &Path) -> Option<Missing> {
+        let MeshSpec::Obj(p) = self else { return None };
+        let full = base.join(p);
+        let gone = std::fs::metadata(&full).is_err_and(|e| e.kind() == std::io::ErrorKind::NotFound);
+        gone.then(|| Missing {
+            bare: p.extension().is_none() && p.components().count() == 1,
+            full,
+        })
+    }
 }
+
+/// An OBJ path that names no file ([`MeshSpec::missing`]).
+pub(crate) struct Missing {
+    /// The path it was looked for at.
+    pub full: PathBuf,
+    /// A bare word, likely meant as a built-in name.
+    pub bare: bool,
+}
+
+impl MeshSpec {}
 
 impl Scene {
     /// Load every object's mesh, applying its `smooth` setting.

@@ -84,12 +84,17 @@ pub fn resolve(choice: ColorChoice, env: &Env) -> ColorMode {
 /// level. (Rec. 709 luma weights, used before, gave blue a tenth of green's
 /// weight, and dark blues went grey: (33, 66, 132) became grey 237.)
 fn distance(c: Rgb, p: Rgb) -> u32 {
-    let [wr, wg, wb] = weights(c);
-    let d = |i: usize| {
-        let x = i32::from(c[i]) - i32::from(p[i]);
-        (x * x) as u32
-    };
-    wr * d(0) + wg * d(1) + wb * d(2)
+    weighted(c, p, weights(c))
+}
+
+/// Squared channel differences of `a` and `b`, weighted by `w`.
+fn weighted(a: Rgb, b: Rgb, w: [u32; 3]) -> u32 {
+    (0..3)
+        .map(|i| {
+            let x = i32::from(a[i]) - i32::from(b[i]);
+            (x * x) as u32 * w[i]
+        })
+        .sum()
 }
 
 /// The distance the 16 colours are chosen by: Rec. 709 luma weights on
@@ -97,11 +102,7 @@ fn distance(c: Rgb, p: Rgb) -> u32 {
 /// sends medium blues to grey (the cube's middle face, (33, 66, 132),
 /// to 90 rather than 94); weighing brightness first keeps them blue.
 fn distance_16(a: Rgb, b: Rgb) -> u32 {
-    let d = |i: usize, w: u32| {
-        let x = i32::from(a[i]) - i32::from(b[i]);
-        (x * x) as u32 * w
-    };
-    d(0, 2126) + d(1, 7152) + d(2, 722)
+    weighted(a, b, [2126, 7152, 722])
 }
 
 /// [`distance`]'s channel weights for the wanted colour `c` (×256).

@@ -42,11 +42,7 @@ pub fn load(path: &Path) -> Result<Mesh, Error> {
         // A UTF-8 byte-order mark is not part of the first line.
         Ok(text) => parse(text.strip_prefix('\u{feff}').unwrap_or(text), path),
         Err(e) => {
-            let line = 1 + bytes
-                .iter()
-                .take(e.valid_up_to())
-                .filter(|&&b| b == b'\n')
-                .count();
+            let line = crate::error::line_at(&bytes, e.valid_up_to());
             Err(input(path, Some(line), "file is not UTF-8 text"))
         }
     }

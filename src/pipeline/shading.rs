@@ -168,15 +168,17 @@ impl Renderer {
         // A smooth triangle whose corners all have normals (known per mesh
         // where none of its normals is zero, else tested here) reads its
         // face normal only where they interpolate to zero: computed then.
-        let all = SMOOTH && (ctx.mesh.every_normal_nonzero() || !normals.contains(&Vec3A::ZERO));
-        let face = match all {
-            true => Vec3A::ZERO,
-            false => face_normal(&world),
-        };
-        let normals = match all {
-            true => normals.map(|n| n * sign),
-            false => normals.map(|n| if n == Vec3A::ZERO { face } else { n * sign }),
-        };
+        let (normals, face) =
+            match SMOOTH && (ctx.mesh.every_normal_nonzero() || !normals.contains(&Vec3A::ZERO)) {
+                true => (normals.map(|n| n * sign), Vec3A::ZERO),
+                false => {
+                    let face = face_normal(&world);
+                    (
+                        normals.map(|n| if n == Vec3A::ZERO { face } else { n * sign }),
+                        face,
+                    )
+                }
+            };
         let shader = Phong::<D, S, SMOOTH, G>::new(c, normals, face, world);
         let fixed = match found {
             Found::Nothing => Some(tri.map(|i| self.snapped[i as usize].fixed())),

@@ -19,12 +19,7 @@ pub fn load(path: &Path) -> Result<Scene, Error> {
     let bytes = crate::error::read_input(path, "scene", MAX_SCENE_BYTES)?;
     let text = String::from_utf8(bytes).map_err(|e| Error::Input {
         path: path.to_path_buf(),
-        line: Some(
-            1 + e.as_bytes()[..e.utf8_error().valid_up_to()]
-                .iter()
-                .filter(|&&b| b == b'\n')
-                .count(),
-        ),
+        line: Some(crate::error::line_at(e.as_bytes(), e.utf8_error().valid_up_to())),
         why: "cannot read scene: the file is not UTF-8 text".into(),
     })?;
     let mut scene = parse(&text, path)?;
@@ -37,30 +32,23 @@ pub fn load(path: &Path) -> Result<Scene, Error> {
 /// the OBJ). Called where the scene's meshes are used — not when `--mesh`
 /// replaces them — and only reading the file again when one is missing.
 pub fn check_obj_paths(path: &Path, scene: &Scene) -> Result<(), Error> {
-    for (i, o) in scene.objects.iter().enumerate() {
-        let Ok(super::MeshSpec::Obj(p)) = super::MeshSpec::parse(&o.mesh) else {
-            continue;
-        };
-        let full = scene.base_dir.join(&p);
-        let missing = std::fs::metadata(&full).is_err_and(|e| e.kind() == std::io::ErrorKind::NotFound);
-        if missing {
-            let bare = p.extension().is_none() && p.components().count() == 1;
-            let why = match bare {
-                true => format!(
-                    "object[{i}].mesh: no such file {}, and not a built-in mesh {BUILT_IN}",
-                    p.display()
-                ),
-                false => format!("object[{i}].mesh: no such file {}", full.display()),
-            };
-            let text = std::fs::read_to_string(path).unwrap_or_default();
-            return Err(Error::Input {
-                path: path.to_path_buf(),
-                line: key_line(&text, &why),
-                why,
-            });
-        }
-    }
-    Ok(())
+    let missing = scene.objects.iter().enumerate().find_map(|(i, o)| {
+        let m = super::MeshSpec::parse(&o.mesh).ok()?.missing(&scene.base_dir)?;
+        Some(match m.bare {
+            true => format!(
+                "object[{i}].mesh: no such file {}, and not a built-in mesh {BUILT_IN}",
+                o.mesh
+            ),
+            false => format!("object[{i}].mesh: no such file {}", m.full.display()),
+        })
+    });
+    let Some(why) = missing else { return Ok(()) };
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    Err(Error::Input {
+        path: path.to_path_buf(),
+        line: key_line(&text, &why),
+        why,
+    })
 }
 
 /// The built-in meshes, as a refusal of another name lists them.
@@ -69,9 +57,7 @@ pub const BUILT_IN: &str = "(cube, sphere[:SxT], torus[:MxN])";
 /// Parse scene text; `path` names it in errors.
 pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
     let mut scene: Scene = toml::from_str(text).map_err(|e| {
-        let line = e
-            .span()
-            .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
+        let line = e.span().map(|s| crate::error::line_at(text.as_bytes(), s.start));
         let mut why = plain(e.message().trim());
         // The parser names a duplicate's place, not the key: take it from
         // the text there.
@@ -155,7 +141,7 @@ fn key_line(text: &str, why: &str) -> Option<usize> {
             _ => break,
         }
     }
-    at.map(|a| text[..a.min(text.len())].matches('\n').count() + 1)
+    at.map(|a| crate::error::line_at(text.as_bytes(), a))
 }
 
 fn finite(v: &[f32]) -> bool {

@@ -46,48 +46,53 @@ pub fn line(s: &State, info: Option<&FrameInfo>, color: ColorMode, t: &Timings, 
     } else {
         format!(" [{}]", s.terms.label())
     };
-    let mode = format!("{}{terms} {} {}", s.shading.name(), s.blit.name(), color.name());
     let (r, e) = (t.render_ms, t.encode_ms);
-    // (full, short, drop order: 0 = kept longest)
-    let fields: [(String, String, u8); 7] = [
-        (mode.clone(), mode, 0),
+    // In display order: (full form, short form where it has one, when it
+    // gives way: 0 never, else the higher the sooner).
+    let mut fields: Vec<(String, Option<String>, u8)> = vec![
+        (
+            format!("{}{terms} {} {}", s.shading.name(), s.blit.name(), color.name()),
+            None,
+            0,
+        ),
         (
             format!("drawn {drawn} culled {culled}{culled_view} clipped {clipped}"),
-            format!("drawn {drawn} culled {culled}{culled_view}"),
+            Some(format!("drawn {drawn} culled {culled}{culled_view}")),
             1,
         ),
         (
             format!("render {r:.2} ms encode {e:.2} ms"),
-            format!("r {r:.2} e {e:.2} ms"),
+            Some(format!("r {r:.2} e {e:.2} ms")),
             0,
         ),
-        (bytes.clone(), bytes, 3),
-        (format!("{:.0} fps", t.fps), format!("{:.0} fps", t.fps), 2),
-        (
-            if s.paused { "paused".into() } else { String::new() },
-            if s.paused { "paused".into() } else { String::new() },
-            0,
-        ),
-        ("? keys".into(), "?".into(), 4),
+        (bytes, None, 3),
+        (format!("{:.0} fps", t.fps), None, 2),
     ];
-    let join = |short: bool, keep: &[bool; 7]| {
+    if s.paused {
+        fields.push(("paused".into(), None, 0));
+    }
+    fields.push(("? keys".into(), Some("?".into()), 4));
+    let join = |short: bool, keep: &[bool]| {
         let parts: Vec<&str> = fields
             .iter()
             .zip(keep)
-            .filter(|&(f, &k)| k && !f.0.is_empty())
-            .map(|(f, _)| if short { f.1.as_str() } else { f.0.as_str() })
+            .filter(|&(_, &k)| k)
+            .map(|((full, brief, _), _)| match (short, brief) {
+                (true, Some(b)) => b.as_str(),
+                _ => full.as_str(),
+            })
             .collect();
         format!(" {}", parts.join(" │ "))
     };
     let fits = |t: &String| t.chars().count() <= width as usize;
-    let mut keep = [true; 7];
+    let mut keep = vec![true; fields.len()];
     let full = join(false, &keep);
     let text = if fits(&full) {
         full
     } else {
         // Drop fields in their order until the short line fits, then take
         // back any dropped one (the most needed first) that still fits.
-        let mut order: Vec<usize> = (0..7).filter(|&i| fields[i].2 > 0).collect();
+        let mut order: Vec<usize> = (0..fields.len()).filter(|&i| fields[i].2 > 0).collect();
         order.sort_by_key(|&i| std::cmp::Reverse(fields[i].2));
         let mut dropped = Vec::new();
         for &i in &order {

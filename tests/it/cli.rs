@@ -55,46 +55,45 @@ fn a_closed_pipe_is_success() {
     assert_eq!(status.code(), Some(0));
 }
 
+/// Which of the binary's streams [`on_full`] sends to `/dev/full`.
+enum Full {
+    Stdout,
+    Stderr,
+}
+
+/// `cellrast ARGS` with one stream on `/dev/full` (every write fails with
+/// ENOSPC) and the other piped; `None` where there is no `/dev/full`.
+fn on_full(args: &[&str], stream: Full) -> Option<std::process::Output> {
+    use std::process::{Command, Stdio};
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").ok()?;
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_cellrast"));
+    cmd.args(args);
+    match stream {
+        Full::Stdout => cmd.stdout(full).stderr(Stdio::piped()),
+        Full::Stderr => cmd.stdout(Stdio::piped()).stderr(full),
+    };
+    Some(cmd.output().unwrap())
+}
+
 /// A full or closed stderr is no reason to panic: the frames still go out,
 /// and an error still gets its exit code.
 #[test]
 fn an_unwritable_stderr_changes_only_what_is_seen() {
-    use std::process::{Command, Stdio};
-    if !std::path::Path::new("/dev/full").exists() {
+    let Some(explain) = on_full(&["render", "--size", "8x4", "--explain"], Full::Stderr) else {
         return;
-    }
-    let full = || std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
-    let bin = env!("CARGO_BIN_EXE_cellrast");
-    let explain = Command::new(bin)
-        .args(["render", "--size", "8x4", "--explain"])
-        .stdout(Stdio::piped())
-        .stderr(full())
-        .output()
-        .unwrap();
+    };
     assert_eq!(explain.status.code(), Some(0));
     assert_eq!(explain.stdout.iter().filter(|&&b| b == b'\n').count(), 4);
-    let missing = Command::new(bin)
-        .args(["render", "--scene", "/no/such/scene.toml"])
-        .stderr(full())
-        .output()
-        .unwrap();
+    let missing = on_full(&["render", "--scene", "/no/such/scene.toml"], Full::Stderr).unwrap();
     assert_eq!(missing.status.code(), Some(2));
 }
 
 /// An output error names its cause once.
 #[test]
 fn a_write_error_names_its_cause_once() {
-    use std::process::{Command, Stdio};
-    if !std::path::Path::new("/dev/full").exists() {
+    let Some(out) = on_full(&["render", "--size", "8x4"], Full::Stdout) else {
         return;
-    }
-    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_cellrast"))
-        .args(["render", "--size", "8x4"])
-        .stdout(full)
-        .stderr(Stdio::piped())
-        .output()
-        .unwrap();
+    };
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(err.matches("os error 28").count(), 1, "{err}");
@@ -116,15 +115,8 @@ fn flags_before_a_subcommand_get_a_hint() {
 /// Help that cannot be written is a failure; to a closed pipe it is not.
 #[test]
 fn help_to_a_full_disk_fails() {
-    use std::process::Command;
-    if !std::path::Path::new("/dev/full").exists() {
+    let Some(out) = on_full(&["--help"], Full::Stdout) else {
         return;
-    }
-    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_cellrast"))
-        .arg("--help")
-        .stdout(full)
-        .output()
-        .unwrap();
+    };
     assert_eq!(out.status.code(), Some(1));
 }
