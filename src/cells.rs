@@ -93,6 +93,23 @@ pub fn luma(c: Vec3) -> f32 {
     0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
 }
 
+/// Steps of 1 in the luma a cell keeps: four decimals, finer than any ramp.
+pub const LUMA_STEPS: u32 = 10_000;
+
+/// A luma clamped to 0..1 and rounded to a whole number of
+/// `1/`[`LUMA_STEPS`] (NaN counts as 0). The ramp chooses its glyph from
+/// this value and the JSON frame writes it, so a script that reads
+/// `luma` finds the glyph again with `floor(luma · n)`.
+#[must_use]
+#[inline]
+pub fn luma_steps(y: f32) -> u32 {
+    if y > 0.0 {
+        (y.min(1.0) * LUMA_STEPS as f32).round() as u32
+    } else {
+        0
+    }
+}
+
 /// One character cell.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Cell {

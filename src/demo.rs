@@ -1,7 +1,8 @@
 //! `cellrast demo NAME`: the report's figures, reproduced.
 //!
-//! Input: a demo name and a cell-grid size. Output: one or more [`Grid`]s,
-//! encoded like any headless frame. Each figure lives with the stage it
+//! Input: a demo name and a cell-grid size. Output: one or more
+//! [`Figure`]s — a [`Grid`] and what each pipeline pass drawn into it
+//! did — encoded like any headless frame. Each figure lives with the stage it
 //! shows: [`figures2d`] for lines and triangle fills, [`figures3d`] for
 //! the cube and visible-surface detection.
 
@@ -11,7 +12,7 @@ pub mod light;
 
 use crate::cells::Grid;
 use crate::error::Error;
-use crate::pipeline::{RenderOptions, Renderer, Stats};
+use crate::pipeline::{FrameInfo, RenderOptions, Renderer};
 use crate::scene::{Camera, Scene};
 
 /// The report's figures (`cellrast demo NAME`).
@@ -49,19 +50,39 @@ pub struct Layout {
     pub cell_aspect: f32,
 }
 
+/// One frame of a demo: the grid, and the stats, plan and counters of
+/// each pipeline pass drawn into it, in drawing order (none for the 2D
+/// figures and the hand-projected wireframe).
+#[derive(Clone, Debug)]
+pub struct Figure {
+    /// The cells.
+    pub grid: Grid,
+    /// What each panel's render did.
+    pub passes: Vec<FrameInfo>,
+}
+
+impl From<Grid> for Figure {
+    fn from(grid: Grid) -> Self {
+        Figure {
+            grid,
+            passes: Vec::new(),
+        }
+    }
+}
+
 /// Render a demo into its frames.
-pub fn render(demo: Demo, layout: &Layout) -> Result<Vec<Grid>, Error> {
+pub fn render(demo: Demo, layout: &Layout) -> Result<Vec<Figure>, Error> {
     crate::target::check_size(layout.width, layout.height)?;
-    Ok(match demo {
-        Demo::BresenhamTriangle => vec![figures2d::report_triangle(layout, false)?],
-        Demo::ScanlineTriangle => vec![figures2d::report_triangle(layout, true)?],
-        Demo::FillRules => vec![figures2d::fill_rules(layout)?],
-        Demo::CubeWireframe => vec![figures3d::cube_wireframe(layout)?],
-        Demo::CubeVisibility => vec![figures3d::cube_visibility(layout)?],
-        Demo::CubeCulled => vec![figures3d::cube_culled(layout)?],
-        Demo::PhongTerms => vec![light::phong_terms(layout)?],
-        Demo::GouraudVsPhong => vec![light::gouraud_vs_phong(layout)?],
-    })
+    Ok(vec![match demo {
+        Demo::BresenhamTriangle => figures2d::report_triangle(layout, false)?.into(),
+        Demo::ScanlineTriangle => figures2d::report_triangle(layout, true)?.into(),
+        Demo::FillRules => figures2d::fill_rules(layout)?.into(),
+        Demo::CubeWireframe => figures3d::cube_wireframe(layout)?.into(),
+        Demo::CubeVisibility => figures3d::cube_visibility(layout)?,
+        Demo::CubeCulled => figures3d::cube_culled(layout)?,
+        Demo::PhongTerms => light::phong_terms(layout)?,
+        Demo::GouraudVsPhong => light::gouraud_vs_phong(layout)?,
+    }])
 }
 
 /// A default-fov camera on +z far enough that a sphere of `radius` around
@@ -79,9 +100,14 @@ pub fn fitted_camera(radius: f32, w: u32, h: u32, aspect: f32) -> Camera {
 }
 
 /// Render a scene at time 0 with the pipeline into a `w × h` grid.
-pub fn panel(w: u32, h: u32, scene: &Scene, opts: &RenderOptions) -> Result<(Grid, Stats), Error> {
+pub fn panel(
+    w: u32,
+    h: u32,
+    scene: &Scene,
+    opts: &RenderOptions,
+) -> Result<(Grid, FrameInfo), Error> {
     let mut r = Renderer::new(w, h, opts)?;
     let meshes = scene.load_meshes()?;
     let info = r.render(scene, &meshes, 0.0, opts)?;
-    Ok((r.grid().clone(), info.stats))
+    Ok((r.grid().clone(), info))
 }

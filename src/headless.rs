@@ -22,7 +22,7 @@ use crate::plan::Plan;
 pub fn encode_frame(
     index: u64,
     grid: &Grid,
-    info: Option<&FrameInfo>,
+    passes: &[FrameInfo],
     format: Format,
     color: ColorMode,
     out: &mut String,
@@ -34,7 +34,7 @@ pub fn encode_frame(
     match format {
         Format::Text => text::encode(grid, out),
         Format::Ansi => ansi::encode(grid, color, out),
-        Format::Json => json::encode(index, grid, info, out),
+        Format::Json => json::encode(index, grid, passes, out),
     }
 }
 
@@ -74,7 +74,7 @@ pub fn render(
         encode_frame(
             u64::from(i),
             renderer.grid(),
-            Some(&info),
+            std::slice::from_ref(&info),
             format,
             r.color,
             &mut buf,

@@ -136,8 +136,8 @@ fn run_demo(args: &DemoArgs, env: &Env) -> anyhow::Result<()> {
     let color = palette::resolve(args.color, env);
     let frames = demo::render(args.name, &layout)?;
     let mut s = String::new();
-    for (i, g) in frames.iter().enumerate() {
-        headless::encode_frame(i as u64, g, None, args.format, color, &mut s);
+    for (i, f) in frames.iter().enumerate() {
+        headless::encode_frame(i as u64, &f.grid, &f.passes, args.format, color, &mut s);
     }
     write_out(&s)
 }

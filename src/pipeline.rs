@@ -110,6 +110,24 @@ pub struct Stats {
     pub samples_shaded: u64,
 }
 
+impl std::ops::AddAssign for Stats {
+    fn add_assign(&mut self, o: Self) {
+        // Destructured, so that a new count cannot be left out.
+        let Stats {
+            triangles,
+            culled,
+            clipped,
+            drawn,
+            samples_shaded,
+        } = o;
+        self.triangles += triangles;
+        self.culled += culled;
+        self.clipped += clipped;
+        self.drawn += drawn;
+        self.samples_shaded += samples_shaded;
+    }
+}
+
 /// What a frame did.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FrameInfo {

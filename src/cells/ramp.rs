@@ -1,10 +1,16 @@
 //! The density ramp: luma → glyph.
 //!
-//! Index `min(floor(Y·n), n − 1)` into a ramp of `n` glyphs, darkest first.
+//! Index `min(floor(Y·n), n − 1)` into a ramp of `n` glyphs, darkest first,
+//! where `Y` is the luma rounded to four decimals ([`luma_steps`]): the
+//! value the JSON frame writes, so the glyph can be found again from it.
+//! The index is then integer arithmetic, `min(q·n / 10⁴, n − 1)` for
+//! `q = round(Y·10⁴)`, so no float product lands on the wrong side of a
+//! glyph boundary.
 //! Covered samples always get a ramp glyph (black is `.`); only uncovered
 //! cells are background (a space), so a user sees a surface's outline even
 //! where it is unlit.
 
+use super::{LUMA_STEPS, luma_steps};
 use crate::error::Error;
 
 /// The default surface ramp, darkest first.
@@ -50,18 +56,14 @@ impl Ramp {
         Ok(Ramp { glyphs })
     }
 
-    /// The glyph for luma `y` (NaN and negatives give the darkest).
+    /// The glyph for luma `y` rounded to four decimals (NaN and
+    /// negatives give the darkest).
     #[must_use]
     #[inline]
     pub fn glyph(&self, y: f32) -> char {
         let n = self.glyphs.len();
-        // NaN fails the comparison and maps to 0, like a negative luma.
-        let i = if y > 0.0 {
-            ((y * n as f32) as usize).min(n - 1)
-        } else {
-            0
-        };
-        self.glyphs[i]
+        let q = luma_steps(y) as usize;
+        self.glyphs[(q * n / LUMA_STEPS as usize).min(n - 1)]
     }
 
     /// Number of glyphs.
@@ -107,7 +109,12 @@ mod tests {
         let r = Ramp::default();
         assert_eq!(r.glyph(0.0), '.');
         assert_eq!(r.glyph(0.999 / 9.0), '.');
-        assert_eq!(r.glyph(1.0 / 9.0), ':');
+        assert_eq!(r.glyph(0.1112), ':');
+        // 1/9 keeps four decimals, 0.1111, which is below 1/9.
+        assert_eq!(r.glyph(1.0 / 9.0), '.');
+        // Just above a boundary in f32, but not in the four decimals.
+        assert_eq!(r.glyph(4.0 / 9.0 + 3e-6), '=');
+        assert_eq!(r.glyph(0.4445), '+');
         assert_eq!(r.glyph(0.5), '+');
         assert_eq!(r.glyph(1.0), '@');
         assert_eq!(r.glyph(7.0), '@');

@@ -8,7 +8,7 @@
 
 use glam::{IVec2, Vec3, Vec4};
 
-use super::{Layout, fitted_camera, panel};
+use super::{Figure, Layout, fitted_camera, panel};
 use crate::camera;
 use crate::cells::blit::Blit;
 use crate::cells::{Cell, Grid, Rgb, to_rgb};
@@ -128,7 +128,7 @@ fn cube_scene(camera: Camera) -> Scene {
 
 /// `cube-visibility`: the cube seen along [0.5, −0.5, −1], its twelve
 /// triangles drawn, a marker at each centroid, the legend beside it.
-pub fn cube_visibility(layout: &Layout) -> Result<Grid, Error> {
+pub fn cube_visibility(layout: &Layout) -> Result<Figure, Error> {
     let (w, h) = (layout.width, layout.height);
     let legend_w = if w >= 40 { 20 } else { 0 };
     let pw = w - legend_w;
@@ -145,7 +145,8 @@ pub fn cube_visibility(layout: &Layout) -> Result<Grid, Error> {
         cell_aspect: layout.cell_aspect,
         ..RenderOptions::default()
     };
-    let (panel, stats) = panel(pw, h, &scene, &opts)?;
+    let (panel, info) = panel(pw, h, &scene, &opts)?;
+    let stats = info.stats;
     let mut g = Grid::new(w, h);
     g.paste(0, 0, &panel);
     if legend_w > 0 {
@@ -161,7 +162,10 @@ pub fn cube_visibility(layout: &Layout) -> Result<Grid, Error> {
             g.text(pw + 1, 1 + k as u32, s, *fg);
         }
     }
-    Ok(g)
+    Ok(Figure {
+        grid: g,
+        passes: vec![info],
+    })
 }
 
 /// Rotations shown by `cube-culled`.
@@ -169,13 +173,14 @@ pub const CULLED_ROTATIONS: [[f32; 3]; 3] = [[20.0, 30.0, 0.0], [-25.0, 140.0, 0
 
 /// `cube-culled`: visible faces filled, culled faces outlined in red, at
 /// several rotations side by side.
-pub fn cube_culled(layout: &Layout) -> Result<Grid, Error> {
+pub fn cube_culled(layout: &Layout) -> Result<Figure, Error> {
     let (w, h) = (layout.width, layout.height);
     let n = CULLED_ROTATIONS.len() as u32;
     let pw = (w / n).max(1);
     let ph = h.saturating_sub(1).max(1);
     let scene = cube_scene(fitted_camera(CUBE_RADIUS, pw, ph, layout.cell_aspect));
     let mut g = Grid::new(w, h);
+    let mut passes = Vec::new();
     for (k, rot) in CULLED_ROTATIONS.iter().enumerate() {
         let opts = RenderOptions {
             culled: CulledView::Outline,
@@ -184,7 +189,9 @@ pub fn cube_culled(layout: &Layout) -> Result<Grid, Error> {
             blit: Blit::Ramp,
             ..RenderOptions::default()
         };
-        let (panel, stats) = panel(pw, ph, &scene, &opts)?;
+        let (panel, info) = panel(pw, ph, &scene, &opts)?;
+        let stats = info.stats;
+        passes.push(info);
         let x = k as u32 * pw;
         g.paste(x, 0, &panel);
         if h > 1 {
@@ -198,5 +205,5 @@ pub fn cube_culled(layout: &Layout) -> Result<Grid, Error> {
             );
         }
     }
-    Ok(g)
+    Ok(Figure { grid: g, passes })
 }

@@ -5,10 +5,10 @@
 //! by the real pipeline with `--terms` and `--shading` as a user would set
 //! them.
 
-use super::{Layout, fitted_camera, panel};
+use super::{Figure, Layout, fitted_camera, panel};
 use crate::cells::Grid;
 use crate::error::Error;
-use crate::pipeline::RenderOptions;
+use crate::pipeline::{FrameInfo, RenderOptions};
 use crate::scene::{Material, Object, Scene};
 use crate::shade::{Shading, Terms};
 
@@ -59,28 +59,30 @@ fn panels(
     layout: &Layout,
     cols: u32,
     labels: &[&str],
-    mut draw: impl FnMut(usize, u32, u32) -> Result<Grid, Error>,
-) -> Result<Grid, Error> {
+    mut draw: impl FnMut(usize, u32, u32) -> Result<(Grid, FrameInfo), Error>,
+) -> Result<Figure, Error> {
     let (w, h) = (layout.width, layout.height);
     let n = labels.len() as u32;
     let rows = n.div_ceil(cols);
     let pw = (w / cols).max(1);
     let ph = (h / rows).max(2);
     let mut g = Grid::new(w, h);
+    let mut passes = Vec::new();
     for (k, label) in labels.iter().enumerate() {
         let (cx, cy) = (k as u32 % cols * pw, k as u32 / cols * ph);
-        let img = draw(k, pw, ph - 1)?;
+        let (img, info) = draw(k, pw, ph - 1)?;
+        passes.push(info);
         g.paste(cx, cy, &img);
         let label: String = label.chars().take(pw as usize).collect();
         let x = cx + (pw.saturating_sub(label.chars().count() as u32)) / 2;
         g.text(x, cy + ph - 1, &label, None);
     }
-    Ok(g)
+    Ok(Figure { grid: g, passes })
 }
 
 /// `phong-terms`: ambient, diffuse, specular, ambient+diffuse, all three,
 /// and all three with modified parameters, on one smooth sphere.
-pub fn phong_terms(layout: &Layout) -> Result<Grid, Error> {
+pub fn phong_terms(layout: &Layout) -> Result<Figure, Error> {
     let labels: Vec<&str> = PHONG_PANELS.iter().map(|p| p.0).collect();
     panels(layout, 3, &labels, |k, w, h| {
         let (_, terms, modify) = PHONG_PANELS[k];
@@ -91,7 +93,7 @@ pub fn phong_terms(layout: &Layout) -> Result<Grid, Error> {
             cell_aspect: layout.cell_aspect,
             ..RenderOptions::default()
         };
-        Ok(panel(w, h, &scene, &opts)?.0)
+        panel(w, h, &scene, &opts)
     })
 }
 
@@ -100,7 +102,7 @@ pub const COARSE_SPHERE: &str = "sphere:10x6";
 
 /// `gouraud-vs-phong`: a low-polygon sphere with a tight highlight, shaded
 /// both ways: Gouraud only sees the highlight where it hits a vertex.
-pub fn gouraud_vs_phong(layout: &Layout) -> Result<Grid, Error> {
+pub fn gouraud_vs_phong(layout: &Layout) -> Result<Figure, Error> {
     let labels = ["Gouraud (per vertex)", "Phong (per sample)"];
     panels(layout, 2, &labels, |k, w, h| {
         let mat = Material {
@@ -117,6 +119,6 @@ pub fn gouraud_vs_phong(layout: &Layout) -> Result<Grid, Error> {
             cell_aspect: layout.cell_aspect,
             ..RenderOptions::default()
         };
-        Ok(panel(w, h, &scene, &opts)?.0)
+        panel(w, h, &scene, &opts)
     })
 }

@@ -1,14 +1,18 @@
 //! JSON frames (DESIGN §6): one object per line.
 //!
-//! Input: a [`Grid`] and the frame's [`FrameInfo`]. Output: one line of
-//! JSON with `frame`, `width`, `height`, `rows`, `rgb`, `luma`, `stats`,
-//! `plan` and the per-path `counters`. Non-finite numbers cannot occur
+//! Input: a [`Grid`] and the [`FrameInfo`] of each pipeline pass drawn
+//! into it (one for a rendered frame, one per panel for a demo figure,
+//! none for a 2D figure). Output: one line of JSON with `frame`, `width`,
+//! `height`, `rows`, `rgb`, `luma`, `stats`, `plan` and the per-path
+//! `counters`; a figure of several panels adds `panels`, each panel's own
+//! `stats`, `plan` and `counters`, while the top-level ones are their
+//! sums and the effects any panel ran. Non-finite numbers cannot occur
 //! (lumas are clamped in the blitter); serde_json would write them as
 //! `null`, never as `NaN`.
 
 use serde::Serialize;
 
-use crate::cells::{Grid, Rgb};
+use crate::cells::{Grid, LUMA_STEPS, Rgb, luma_steps};
 use crate::pipeline::fragment::Counters;
 use crate::pipeline::{FrameInfo, Stats};
 
@@ -19,15 +23,52 @@ struct Frame<'a> {
     height: u32,
     rows: Vec<String>,
     rgb: Vec<&'a [Rgb]>,
-    luma: Vec<Vec<f32>>,
+    luma: Vec<Vec<f64>>,
+    #[serde(flatten)]
+    total: Pass,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    panels: Vec<Pass>,
+}
+
+/// What one or more pipeline passes did.
+#[derive(Default, Serialize)]
+struct Pass {
     stats: Stats,
     plan: serde_json::Map<String, serde_json::Value>,
     counters: Counters,
 }
 
-/// Append frame `index` as one JSON line to `out`. Frames without a 3D
-/// pass (the 2D figures) have zero stats and an empty plan.
-pub fn encode(index: u64, grid: &Grid, info: Option<&FrameInfo>, out: &mut String) {
+impl Pass {
+    /// Add `info`'s counts; an effect is on if it was on in any pass.
+    fn add(&mut self, info: &FrameInfo) {
+        self.stats += info.stats;
+        self.counters += info.counters;
+        for (k, on) in info.plan.flags() {
+            let was = self.plan.get(k).and_then(serde_json::Value::as_bool);
+            self.plan
+                .insert(k.to_string(), serde_json::Value::Bool(on || was == Some(true)));
+        }
+    }
+}
+
+/// Append frame `index` as one JSON line to `out`. A frame without a 3D
+/// pass (the 2D figures) has zero stats and an empty plan.
+pub fn encode(index: u64, grid: &Grid, passes: &[FrameInfo], out: &mut String) {
+    let mut total = Pass::default();
+    for p in passes {
+        total.add(p);
+    }
+    let panels = match passes {
+        [_, _, ..] => passes
+            .iter()
+            .map(|p| {
+                let mut one = Pass::default();
+                one.add(p);
+                one
+            })
+            .collect(),
+        _ => Vec::new(),
+    };
     let w = grid.width() as usize;
     let frame = Frame {
         frame: index,
@@ -35,20 +76,18 @@ pub fn encode(index: u64, grid: &Grid, info: Option<&FrameInfo>, out: &mut Strin
         height: grid.height(),
         rows: grid.lines(),
         rgb: grid.rgb.chunks(w.max(1)).collect(),
-        // Four decimals are finer than any ramp step; keeps lines short.
+        // The four decimals the ramp chose its glyph from.
         luma: grid
             .luma
             .chunks(w.max(1))
-            .map(|r| r.iter().map(|&l| (l * 1e4).round() / 1e4).collect())
+            .map(|r| {
+                r.iter()
+                    .map(|&l| f64::from(luma_steps(l)) / f64::from(LUMA_STEPS))
+                    .collect()
+            })
             .collect(),
-        stats: info.map(|i| i.stats).unwrap_or_default(),
-        plan: info
-            .map(|i| i.plan.flags())
-            .unwrap_or_default()
-            .into_iter()
-            .map(|(k, v)| (k.to_string(), serde_json::Value::Bool(v)))
-            .collect(),
-        counters: info.map(|i| i.counters).unwrap_or_default(),
+        total,
+        panels,
     };
     // Serializing plain numbers, strings and maps cannot fail.
     if let Ok(s) = serde_json::to_string(&frame) {

@@ -63,6 +63,38 @@ pub struct Counters {
     pub colors_interpolated: u64,
 }
 
+impl std::ops::AddAssign for Counters {
+    fn add_assign(&mut self, o: Self) {
+        // Destructured, so that a new counter cannot be left out.
+        let Counters {
+            fragments,
+            depth_tests,
+            samples_shaded,
+            illuminations,
+            diffuse,
+            specular,
+            attenuation,
+            light_dirs,
+            view_dirs,
+            normals_interpolated,
+            world_interpolated,
+            colors_interpolated,
+        } = o;
+        self.fragments += fragments;
+        self.depth_tests += depth_tests;
+        self.samples_shaded += samples_shaded;
+        self.illuminations += illuminations;
+        self.diffuse += diffuse;
+        self.specular += specular;
+        self.attenuation += attenuation;
+        self.light_dirs += light_dirs;
+        self.view_dirs += view_dirs;
+        self.normals_interpolated += normals_interpolated;
+        self.world_interpolated += world_interpolated;
+        self.colors_interpolated += colors_interpolated;
+    }
+}
+
 /// One corner after projection: where it lands and what 1/w it has.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Projected {

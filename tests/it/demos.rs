@@ -107,3 +107,45 @@ fn demo_without_size_off_a_terminal_is_80x24_and_keeps_its_shape() {
     let shape = (x1 - x0) as f32 / ((y1 - y0) as f32 * 2.0);
     assert!((shape - 301.0 / 251.0).abs() < 0.1, "shape {shape}");
 }
+
+fn demo_json(name: &str) -> serde_json::Value {
+    let out = stdout_ok(&["demo", name, "--size", "90x24", "--format", "json"]);
+    serde_json::from_str(out.lines().next().unwrap()).expect("a JSON frame")
+}
+
+/// A figure of panels carries each panel's stats and plan (DESIGN §6:
+/// every frame says what its pipeline did), and at the top their sums and
+/// the effects any panel ran; a 2D figure has no pass to report.
+#[test]
+fn demo_json_frames_carry_their_panels_stats_and_plans() {
+    let culled = demo_json("cube-culled");
+    let text = stdout_ok(&["demo", "cube-culled", "--size", "90x24"]);
+    let panels = culled["panels"].as_array().expect("panels");
+    assert_eq!(panels.len(), 3);
+    let sum = |k: &str| panels.iter().map(|p| p["stats"][k].as_u64().unwrap()).sum::<u64>();
+    for k in ["triangles", "culled", "drawn", "samples_shaded"] {
+        assert_eq!(culled["stats"][k].as_u64(), Some(sum(k)), "stats.{k}");
+    }
+    assert_eq!(sum("triangles"), 36);
+    for p in panels {
+        let (d, c) = (&p["stats"]["drawn"], &p["stats"]["culled"]);
+        assert!(text.contains(&format!("{d} drawn, {c} culled")), "{d}, {c} in\n{text}");
+    }
+    assert!(culled["counters"]["samples_shaded"].as_u64().unwrap() > 0);
+
+    let terms = demo_json("phong-terms");
+    let panels = terms["panels"].as_array().expect("panels");
+    assert_eq!(panels.len(), 6);
+    let plan = |p: &serde_json::Value, k: &str| p["plan"][k].as_bool().unwrap();
+    assert!(plan(&panels[0], "ambient") && !plan(&panels[0], "diffuse"));
+    assert!(!plan(&panels[0], "specular") && plan(&panels[2], "specular"));
+    assert!(plan(&terms, "ambient") && plan(&terms, "diffuse") && plan(&terms, "specular"));
+
+    let visibility = demo_json("cube-visibility");
+    assert_eq!(visibility["stats"]["triangles"], 12);
+    assert!(visibility.get("panels").is_none(), "one pass, no panels");
+
+    let lines = demo_json("bresenham-triangle");
+    assert_eq!(lines["stats"]["triangles"], 0);
+    assert_eq!(lines["plan"], serde_json::json!({}));
+}

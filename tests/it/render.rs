@@ -140,6 +140,46 @@ fn json_frames_have_the_documented_shape() {
     }
 }
 
+/// The glyph of every covered cell is the ramp's `floor(luma · n)` for the
+/// `luma` the frame writes (DESIGN §6: "the value the glyph was chosen
+/// from"). A luma of 0.33334 is written as 0.3333, so its glyph is `-`;
+/// chosen from the unrounded value it was `=`.
+#[test]
+fn json_luma_is_the_value_the_glyph_was_chosen_from() {
+    const RAMP: [char; 9] = ['.', ':', '-', '=', '+', '*', '#', '%', '@'];
+    let check = |frames: &[serde_json::Value]| -> usize {
+        let mut covered = 0;
+        for f in frames {
+            let rows = f["rows"].as_array().unwrap();
+            for (row, lumas) in rows.iter().zip(f["luma"].as_array().unwrap()) {
+                for (ch, l) in row.as_str().unwrap().chars().zip(lumas.as_array().unwrap()) {
+                    if ch == ' ' {
+                        continue;
+                    }
+                    covered += 1;
+                    let l = l.as_f64().unwrap();
+                    let want = RAMP[((l * 9.0).floor() as usize).min(8)];
+                    assert_eq!(ch, want, "luma {l} in frame {}", f["frame"]);
+                }
+            }
+        }
+        covered
+    };
+    let flat = temp(
+        "third.toml",
+        "[[object]]\nspin = [0.0, 0.0, 0.0]\n[object.material]\ncolor = [1.0, 1.0, 1.0]\n\
+         ambient = [0.33334, 0.33334, 0.33334]\ndiffuse = [0.0, 0.0, 0.0]\n\
+         specular = [0.0, 0.0, 0.0]\n",
+    );
+    let f = json_frames(&["--scene", flat.to_str().unwrap(), "--size", "16x6"]);
+    assert!(check(&f) > 0);
+    assert!(f[0]["rows"][3].as_str().unwrap().contains('-'));
+    let spheres = json_frames(&[
+        "--mesh", "sphere", "--size", "60x20", "--frames", "24", "--rotate", "10,0,0",
+    ]);
+    assert!(check(&spheres) > 24 * 100);
+}
+
 /// A fan of eight triangles facing the camera at the origin (looking −z),
 /// with one rim vertex moved to `rim0`.
 fn fan_obj(rim0: [f32; 3]) -> String {
