@@ -68,11 +68,17 @@ fn forward(eye: Vec3, target: Vec3) -> Result<Vec3, Error> {
             "too far from camera.position: their difference overflows f32",
         ));
     }
-    // Scaled only where the plain form fails (its squared length overflows
-    // or underflows), so ordinary cameras keep their bits.
+    direction(d).ok_or_else(|| Error::invalid("camera.target", "must differ from camera.position"))
+}
+
+/// `d` normalised, or `None` for a zero or non-finite vector. Where its
+/// squared length overflows or underflows `f32` (components near 10¹⁹
+/// or 10⁻¹⁹), `d` is first scaled to its largest component; only there,
+/// so ordinary directions keep their bits.
+#[must_use]
+pub fn direction(d: Vec3) -> Option<Vec3> {
     d.try_normalize()
         .or_else(|| (d / d.abs().max_element()).try_normalize())
-        .ok_or_else(|| Error::invalid("camera.target", "must differ from camera.position"))
 }
 
 /// Check the camera's numbers; each problem names its field.

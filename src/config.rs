@@ -138,8 +138,7 @@ pub fn resolve(args: &SceneArgs, env: &Env, interactive: bool) -> Result<Resolve
         scene::load::check_obj_paths(p, &scene)?;
     }
     if let Some(d) = args.view_dir {
-        let d = glam::Vec3::from(d)
-            .try_normalize()
+        let d = crate::camera::direction(glam::Vec3::from(d))
             .ok_or_else(|| Error::invalid("--view-dir", "must not be the zero vector"))?;
         let c = &mut scene.camera;
         c.projection = Projection::Orthographic;

@@ -100,12 +100,7 @@ pub fn fitted_camera(radius: f32, w: u32, h: u32, aspect: f32) -> Camera {
 }
 
 /// Render a scene at time 0 with the pipeline into a `w × h` grid.
-pub fn panel(
-    w: u32,
-    h: u32,
-    scene: &Scene,
-    opts: &RenderOptions,
-) -> Result<(Grid, FrameInfo), Error> {
+pub fn panel(w: u32, h: u32, scene: &Scene, opts: &RenderOptions) -> Result<(Grid, FrameInfo), Error> {
     let mut r = Renderer::new(w, h, opts)?;
     let meshes = scene.load_meshes()?;
     let info = r.render(scene, &meshes, 0.0, opts)?;

@@ -122,14 +122,22 @@ fn demo_json_frames_carry_their_panels_stats_and_plans() {
     let text = stdout_ok(&["demo", "cube-culled", "--size", "90x24"]);
     let panels = culled["panels"].as_array().expect("panels");
     assert_eq!(panels.len(), 3);
-    let sum = |k: &str| panels.iter().map(|p| p["stats"][k].as_u64().unwrap()).sum::<u64>();
+    let sum = |k: &str| {
+        panels
+            .iter()
+            .map(|p| p["stats"][k].as_u64().unwrap())
+            .sum::<u64>()
+    };
     for k in ["triangles", "culled", "drawn", "samples_shaded"] {
         assert_eq!(culled["stats"][k].as_u64(), Some(sum(k)), "stats.{k}");
     }
     assert_eq!(sum("triangles"), 36);
     for p in panels {
         let (d, c) = (&p["stats"]["drawn"], &p["stats"]["culled"]);
-        assert!(text.contains(&format!("{d} drawn, {c} culled")), "{d}, {c} in\n{text}");
+        assert!(
+            text.contains(&format!("{d} drawn, {c} culled")),
+            "{d}, {c} in\n{text}"
+        );
     }
     assert!(culled["counters"]["samples_shaded"].as_u64().unwrap() > 0);
 

@@ -11,7 +11,7 @@ use cellrast::shade::Shading;
 use glam::{Vec2, Vec3};
 use proptest::prelude::*;
 
-use crate::common::{cases, coverage, run, temp};
+use crate::common::{cases, coverage, run, stdout_ok, temp};
 
 fn scene_of(n: usize) -> Scene {
     Scene {
@@ -349,6 +349,21 @@ fn hard_cameras_are_handled_or_refused_never_nan() {
         }
     }
     assert_eq!(run(&["render", "--view-dir", "0,0,0"]).status.code(), Some(2));
+}
+
+/// A view direction whose squared length overflows or underflows `f32` is
+/// still a direction: the same frame as a plain one, not "the zero vector".
+#[test]
+fn hard_view_directions_of_huge_and_tiny_components() {
+    let frame = |d: &str| stdout_ok(&["render", &format!("--view-dir={d}"), "--size", "40x12"]);
+    for (odd, plain) in [
+        ("1e20,0,-1e20", "1,0,-1"),
+        ("3e38,3e38,3e38", "1,1,1"),
+        ("1e-45,0,0", "1,0,0"),
+        ("-2e-40,1e-41,0", "-20,1,0"),
+    ] {
+        assert_eq!(frame(odd), frame(plain), "{odd}");
+    }
 }
 
 #[test]
