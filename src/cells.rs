@@ -191,18 +191,36 @@ impl Grid {
         (x < self.width && y < self.height).then(|| &self.cells[(y * self.width + x) as usize])
     }
 
-    /// Set the cell at (x, y); outside is ignored.
+    /// Set the cell at (x, y); outside is ignored. Its values (`rgb`,
+    /// `luma`) stay: see [`Grid::draw_over`].
     pub fn set(&mut self, x: i32, y: i32, cell: Cell) {
-        if x >= 0 && y >= 0 && (x as u32) < self.width && (y as u32) < self.height {
-            let i = (y as u32 * self.width + x as u32) as usize;
+        if let Some(i) = self.index(x, y) {
             self.cells[i] = cell;
         }
     }
 
-    /// Write `s` from (x, y) rightwards, clipped to the grid.
+    /// Set a cell drawn over the frame (culled edges, markers, labels):
+    /// with a foreground colour, that colour and its luma become the
+    /// cell's values, so the JSON frame's `rgb` is what is drawn; without
+    /// one they stay.
+    pub fn draw_over(&mut self, x: i32, y: i32, cell: Cell) {
+        self.set(x, y, cell);
+        if let (Some(c), Some(i)) = (cell.fg, self.index(x, y)) {
+            self.rgb[i] = c;
+            self.luma[i] = luma(Vec3::from(c.map(f32::from)) / 255.0).clamp(0.0, 1.0);
+        }
+    }
+
+    fn index(&self, x: i32, y: i32) -> Option<usize> {
+        (x >= 0 && y >= 0 && (x as u32) < self.width && (y as u32) < self.height)
+            .then(|| (y as u32 * self.width + x as u32) as usize)
+    }
+
+    /// Write `s` from (x, y) rightwards, clipped to the grid (as
+    /// [`Grid::draw_over`]).
     pub fn text(&mut self, x: u32, y: u32, s: &str, fg: Option<Rgb>) {
         for (k, ch) in s.chars().enumerate() {
-            self.set(x as i32 + k as i32, y as i32, Cell { ch, fg, bg: None });
+            self.draw_over(x as i32 + k as i32, y as i32, Cell { ch, fg, bg: None });
         }
     }
 

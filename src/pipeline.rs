@@ -405,7 +405,7 @@ impl Renderer {
             cells,
             self.cell_values,
         );
-        self.overlay_drawn = self.overlay.draw(&mut self.grid);
+        self.overlay_drawn = self.overlay.draw(&mut self.grid, self.cell_values);
         Ok(FrameInfo {
             stats,
             counters,

@@ -85,7 +85,7 @@ pub fn cube_wireframe(layout: &Layout) -> Result<Grid, Error> {
             let (p, q) = (to_cell(p, w, h), to_cell(q, w, h));
             let ch = slope_glyph(q - p, layout.cell_aspect);
             for c in bresenham_clipped(p, q, w, h) {
-                g.set(
+                g.draw_over(
                     c.x,
                     c.y,
                     Cell {
@@ -101,7 +101,7 @@ pub fn cube_wireframe(layout: &Layout) -> Result<Grid, Error> {
     for (k, &c) in clip.iter().enumerate() {
         if c.w > 0.0 {
             let p = to_cell(c, w, h);
-            g.set(
+            g.draw_over(
                 p.x,
                 p.y,
                 Cell {

@@ -97,9 +97,10 @@ impl Overlay {
     }
 
     /// Draw onto `grid`: culled edges, then culled markers, then visible
-    /// markers on top.
-    /// Returns whether there was anything to draw.
-    pub fn draw(&self, grid: &mut Grid) -> bool {
+    /// markers on top; with `values`, their colours become the cells'
+    /// values too ([`Grid::draw_over`]). Returns whether there was
+    /// anything to draw.
+    pub fn draw(&self, grid: &mut Grid, values: bool) -> bool {
         if self.edges.is_empty() && self.markers.is_empty() {
             return false;
         }
@@ -116,15 +117,15 @@ impl Overlay {
                 && p.x >= 0
                 && p.y >= 0
             {
-                grid.set(
-                    p.x,
-                    p.y,
-                    Cell {
-                        ch,
-                        fg: Some(fg),
-                        bg: old.bg,
-                    },
-                );
+                let cell = Cell {
+                    ch,
+                    fg: Some(fg),
+                    bg: old.bg,
+                };
+                match values {
+                    true => grid.draw_over(p.x, p.y, cell),
+                    false => grid.set(p.x, p.y, cell),
+                }
             }
         };
         for &[a, b] in &self.edges {

@@ -648,3 +648,27 @@ fn a_triangle_of_one_sample_a_row_is_deferred_and_its_hidden_sample_never_lit() 
         (2, 3)
     );
 }
+
+/// Cells drawn over the frame carry the colour they are drawn in (DESIGN
+/// §6: `rgb` is the drawn colour before quantization): a culled edge's `·`
+/// is red in the JSON as it is on the terminal, not the face beneath it.
+#[test]
+fn json_rgb_of_culled_edges_is_the_colour_they_are_drawn_in() {
+    use cellrast::pipeline::overlay::RED;
+    let f = &json_frames(&["--show-culled", "--rotate", "20,30,0", "--size", "40x14"])[0];
+    let mut seen = 0;
+    for (row, rgb) in f["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(f["rgb"].as_array().unwrap())
+    {
+        for (ch, c) in row.as_str().unwrap().chars().zip(rgb.as_array().unwrap()) {
+            if ch == '·' {
+                seen += 1;
+                assert_eq!(c, &serde_json::json!(RED));
+            }
+        }
+    }
+    assert!(seen > 10, "{seen} culled-edge cells");
+}
