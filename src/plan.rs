@@ -133,6 +133,8 @@ impl Plan {
                 "directional light: f_att = 1".into()
             } else if !varying && !force.attenuation {
                 "c1 = c2 = 0: f_att = min(1, 1/c0) is constant".into()
+            } else if !varying {
+                "forced on (c1 = c2 = 0: f_att is constant)".into()
             } else {
                 "point light, f_att varies with distance".into()
             },
@@ -144,14 +146,13 @@ impl Plan {
             "per_sample_light_dir",
             per_sample_light_dir,
             if !phong {
-                format!(
-                    "{} shading evaluates light per triangle or vertex",
-                    shading.name()
-                )
+                unlit_reason(shading)
             } else if !direct {
                 "no diffuse or specular term".into()
             } else if !point && !force.per_sample_geometry {
                 "directional light: L is constant".into()
+            } else if !point {
+                "forced on (directional light: L is constant)".into()
             } else {
                 "point light: L varies across a surface".into()
             },
@@ -162,14 +163,13 @@ impl Plan {
             "per_sample_view_dir",
             per_sample_view_dir,
             if !phong {
-                format!(
-                    "{} shading evaluates light per triangle or vertex",
-                    shading.name()
-                )
+                unlit_reason(shading)
             } else if !specular {
                 "no specular term: V is not used".into()
             } else if !perspective && !force.per_sample_geometry {
                 "orthographic camera: V is constant".into()
+            } else if !perspective {
+                "forced on (orthographic camera: V is constant)".into()
             } else {
                 "perspective camera: V varies across a surface".into()
             },
@@ -221,7 +221,7 @@ impl Plan {
             } else if single_convex && !force.depth_test {
                 "one convex mesh, back faces culled: visible faces never overlap".into()
             } else if single_convex {
-                "forced on".into()
+                "forced on (one convex mesh: visible faces never overlap)".into()
             } else {
                 "several meshes or a non-convex one".into()
             },
@@ -274,5 +274,13 @@ impl Plan {
     #[must_use]
     pub fn flags(&self) -> Vec<(&'static str, bool)> {
         self.decisions.iter().map(|d| (d.key, d.on)).collect()
+    }
+}
+
+/// Why a shading other than Phong computes nothing per sample.
+fn unlit_reason(shading: Shading) -> String {
+    match shading {
+        Shading::Wireframe => "wireframe shading evaluates no light".into(),
+        s => format!("{} shading evaluates light per triangle or vertex", s.name()),
     }
 }

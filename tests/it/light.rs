@@ -148,6 +148,38 @@ fn flat_and_gouraud_on_a_flat_face_in_parallel_light_are_the_formula() {
     }
 }
 
+/// A forced effect says it was forced, and why the plan would have
+/// skipped it; nothing forced gives the scene's own reason.
+#[test]
+fn forced_effects_are_explained_as_forced() {
+    use cellrast::plan::Plan;
+    let mut s = still("sphere:16x8");
+    s.light.kind = LightKind::Directional;
+    s.camera.projection = Projection::Orthographic;
+    let meshes = s.load_meshes().unwrap();
+    let explain = |shading, force| Plan::new(&s, &meshes, shading, Terms::default(), force).explain();
+    let force = Force {
+        per_sample_geometry: true,
+        attenuation: true,
+        depth_test: true,
+        ..Force::default()
+    };
+    let forced = explain(Shading::Phong, force);
+    for line in [
+        "per_sample_light_dir:  on  — forced on (directional light: L is constant)",
+        "per_sample_view_dir:   on  — forced on (orthographic camera: V is constant)",
+        "depth_test:            on  — forced on (one convex mesh: visible faces never overlap)",
+        "attenuation:           off — directional light: f_att = 1",
+    ] {
+        assert!(forced.contains(line), "{line}\nin\n{forced}");
+    }
+    let planned = explain(Shading::Phong, Force::default());
+    assert!(planned.contains("per_sample_light_dir:  off — directional light: L is constant"));
+    assert!(!planned.contains("forced"), "{planned}");
+    let wire = explain(Shading::Wireframe, Force::default());
+    assert!(wire.contains("per_sample_light_dir:  off — wireframe shading evaluates no light"));
+}
+
 #[test]
 fn plans_for_representative_scenes() {
     let cube = still("cube");
