@@ -44,6 +44,19 @@ impl Env {
         }
     }
 
+    /// The environment `--color auto` is resolved against for headless
+    /// frames in `format`: asking for ANSI frames is asking for their
+    /// colours, so their stdout counts as a terminal even when it is a
+    /// file or a pipe (`NO_COLOR` and `TERM=dumb` still turn colour off,
+    /// and `COLORTERM` and `TERM` still pick the depth).
+    #[must_use]
+    pub fn for_frames(&self, format: crate::encode::Format) -> Env {
+        Env {
+            stdout_tty: self.stdout_tty || format == crate::encode::Format::Ansi,
+            ..self.clone()
+        }
+    }
+
     /// A variable's value, if set and non-empty.
     #[must_use]
     pub fn var(&self, name: &str) -> Option<&str> {

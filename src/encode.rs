@@ -22,7 +22,8 @@ pub enum Format {
     /// Glyphs only, H lines per frame.
     #[default]
     Text,
-    /// Glyphs with SGR colour escapes (in the `--color` depth).
+    /// Glyphs with SGR colour escapes in the `--color` depth (`auto`
+    /// colours them in a file or a pipe too).
     Ansi,
     /// One JSON object per frame per line (DESIGN §6).
     Json,

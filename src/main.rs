@@ -103,7 +103,7 @@ fn write_out(s: &str) -> anyhow::Result<()> {
 }
 
 fn run_render(args: &RenderArgs, env: &Env) -> anyhow::Result<()> {
-    let resolved = config::resolve(&args.scene, env, false)?;
+    let resolved = config::resolve(&args.scene, &env.for_frames(args.format), false)?;
     let mut out = std::io::stdout().lock();
     let plan = headless::render(
         &resolved,
@@ -133,7 +133,7 @@ fn run_demo(args: &DemoArgs, env: &Env) -> anyhow::Result<()> {
         keep_shape: !explicit,
         cell_aspect,
     };
-    let color = palette::resolve(args.color, env);
+    let color = palette::resolve(args.color, &env.for_frames(args.format));
     let frames = demo::render(args.name, &layout)?;
     let mut s = String::new();
     for (i, f) in frames.iter().enumerate() {

@@ -368,6 +368,34 @@ fn colour_modes_as_ansi_bytes() {
     }
 }
 
+/// `--format ansi` into a pipe is coloured by `--color auto` (asking for
+/// ANSI frames asks for their colours): the depth from `COLORTERM` and
+/// `TERM`, none with `NO_COLOR` or a dumb terminal.
+#[test]
+fn ansi_frames_into_a_pipe_are_coloured_by_auto() {
+    let with = |vars: &[(&str, &str)]| {
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_cellrast"));
+        c.args(["render", "--size", "24x8", "--format", "ansi"]);
+        for k in ["NO_COLOR", "CLICOLOR_FORCE", "FORCE_COLOR", "COLORTERM", "TERM"] {
+            c.env_remove(k);
+        }
+        c.envs(vars.iter().copied());
+        let out = c.output().unwrap();
+        assert!(out.status.success());
+        String::from_utf8(out.stdout).unwrap()
+    };
+    assert!(with(&[("COLORTERM", "truecolor")]).contains("\x1b[38;2;"));
+    let c256 = with(&[("TERM", "xterm-256color")]);
+    assert!(c256.contains("\x1b[38;5;") && !c256.contains("38;2;"));
+    let c16 = with(&[("TERM", "xterm")]);
+    assert!(c16.contains("\x1b[") && !c16.contains("38;5;") && !c16.contains("38;2;"));
+    assert!(!with(&[("NO_COLOR", "1"), ("COLORTERM", "truecolor")]).contains('\x1b'));
+    assert!(!with(&[("TERM", "dumb")]).contains('\x1b'));
+    // Text frames stay plain.
+    let text = stdout_ok(&["render", "--size", "24x8"]);
+    assert!(!text.contains('\x1b'));
+}
+
 #[test]
 fn blitters_half_braille_and_aa() {
     let half = stdout_ok(&[
