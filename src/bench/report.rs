@@ -98,6 +98,9 @@ pub fn table(rep: &Report) -> String {
     s
 }
 
+/// The plot's mark for a cell two settings off the front share.
+const SEVERAL: char = '*';
+
 /// Glyph mismatch (y) against time per frame (x, log scale).
 fn plot(rows: &[&Row]) -> String {
     let (w, h) = PLOT;
@@ -120,17 +123,25 @@ fn plot(rows: &[&Row]) -> String {
         let fy = r.glyph_mismatch / emax;
         let x = ((fx * (w - 1) as f64).round() as usize).min(w - 1);
         let y = h - 1 - ((fy * (h - 1) as f64).round() as usize).min(h - 1);
-        canvas[y][x] = if r.pareto { '◆' } else { mark(r) };
+        let cell = &mut canvas[y][x];
+        // Two settings in one cell: `*`, unless one is on the front.
+        *cell = match (*cell, r.pareto) {
+            (_, true) | ('◆', _) => '◆',
+            (' ', false) => mark(r),
+            (old, false) if old == mark(r) => old,
+            _ => SEVERAL,
+        };
     };
     rows.iter().filter(|r| !r.pareto).for_each(|r| place(r));
     rows.iter().filter(|r| r.pareto).for_each(|r| place(r));
     let mut s = String::new();
-    let _ = writeln!(s, "\n  glyphs ≠ {:>5.1}% ┐", emax * 100.0);
+    // The axes' corners sit in the vertical axis's column (19).
+    let _ = writeln!(s, "\n  glyphs ≠ {:>6.1}% ┐", emax * 100.0);
     for row in canvas {
         let line: String = row.into_iter().collect();
         let _ = writeln!(s, "                   │{line}");
     }
-    let _ = writeln!(s, "               0% └{}", "─".repeat(w));
+    let _ = writeln!(s, "                0% └{}", "─".repeat(w));
     let _ = writeln!(
         s,
         "                    {:<w2$}{:>8.3} ms/frame (log)",
@@ -140,7 +151,7 @@ fn plot(rows: &[&Row]) -> String {
     );
     let _ = writeln!(
         s,
-        "                    f g p = flat gouraud phong (scanline), F G P (exact), ◆ Pareto front"
+        "                    f g p = flat gouraud phong (scanline), F G P (exact), ◆ Pareto front, {SEVERAL} several"
     );
     s
 }
@@ -210,5 +221,64 @@ pub fn single(r: &Single, format: BenchFormat) -> String {
             r.bytes_per_frame,
             r.cluster_culled
         ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::raster::RasterMode;
+    use crate::shade::Shading;
+
+    fn row(raster: RasterMode, shading: Shading, ms: f64, glyphs: f64, pareto: bool) -> Row {
+        Row {
+            scene: "s".into(),
+            raster,
+            shading,
+            aa: 1,
+            ms_per_frame: ms,
+            luma_mae: 0.0,
+            luma_max: 0.0,
+            glyph_mismatch: glyphs,
+            pareto,
+        }
+    }
+
+    /// Where each setting lands: the fastest in the first column, the
+    /// slowest in the last, the worst on the top row, a perfect one on the
+    /// bottom; the axes' corners in the vertical axis's column; two
+    /// settings in one cell marked as several.
+    #[test]
+    fn plot_places_points_on_the_axes_it_draws() {
+        let rows = [
+            row(RasterMode::Exact, Shading::Flat, 0.01, 0.10, true),
+            row(RasterMode::Scanline, Shading::Phong, 1.0, 0.0, false),
+            row(RasterMode::Scanline, Shading::Gouraud, 0.1, 0.05, false),
+            row(RasterMode::Exact, Shading::Phong, 0.1, 0.05, false),
+        ];
+        let s = plot(&rows.iter().collect::<Vec<_>>());
+        let lines: Vec<Vec<char>> = s.lines().map(|l| l.chars().collect()).collect();
+        let at = |c: char| lines.iter().position(|l| l.contains(&c)).unwrap();
+        let (top, bottom) = (at('┐'), at('└'));
+        let col = |line: usize, c: char| lines[line].iter().position(|&x| x == c).unwrap();
+        assert_eq!(col(top, '┐'), 19);
+        assert_eq!(col(bottom, '└'), 19);
+        assert!((top + 1..bottom).all(|l| col(l, '│') == 19));
+        let (w, h) = PLOT;
+        assert_eq!(bottom - top - 1, h);
+        assert_eq!(col(top + 1, '◆'), 20, "fastest, worst: first column, top row");
+        assert_eq!(
+            col(bottom - 1, 'p'),
+            20 + w - 1,
+            "slowest, exact: last column, bottom row"
+        );
+        let mid = top + 1 + (h - 1) / 2;
+        let star = (top + 1..bottom).find(|&l| lines[l].contains(&SEVERAL)).unwrap();
+        assert!(star.abs_diff(mid) <= 1, "both middle settings in one cell");
+        let marks: String = (top + 1..bottom)
+            .flat_map(|l| lines[l][20..].iter().copied())
+            .filter(|&c| c != ' ')
+            .collect();
+        assert_eq!(marks, format!("◆{SEVERAL}p"), "\n{s}");
     }
 }
