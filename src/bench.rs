@@ -299,7 +299,7 @@ pub fn run_grid(
     if progress {
         let _ = write!(std::io::stderr(), "\r\x1b[K");
     }
-    mark_pareto(&mut rows);
+    mark_pareto(&mut rows, Ranking::for_blit(base.blit));
     Ok(Report {
         size,
         blit: base.blit,
@@ -308,10 +308,40 @@ pub fn run_grid(
     })
 }
 
+/// Which error ranks the settings: the one a blitter's cells show.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ranking {
+    /// Glyph mismatch, ties broken by luma MAE: a ramp's glyph is its luma.
+    Glyphs,
+    /// Luma MAE, ties broken by glyph mismatch: half blocks, Braille and
+    /// overdraw glyphs show only coverage, which rewards fat edges.
+    Luma,
+}
+
+impl Ranking {
+    /// The ranking for a blitter.
+    #[must_use]
+    pub fn for_blit(blit: Blit) -> Self {
+        match blit {
+            Blit::Ramp => Ranking::Glyphs,
+            _ => Ranking::Luma,
+        }
+    }
+
+    /// A row's error, in this ranking's order.
+    #[must_use]
+    pub fn error(self, r: &Row) -> (f64, f64) {
+        match self {
+            Ranking::Glyphs => (r.glyph_mismatch, r.luma_mae),
+            Ranking::Luma => (r.luma_mae, r.glyph_mismatch),
+        }
+    }
+}
+
 /// Mark, per scene, the settings no other setting beats on both time and
-/// error (glyph mismatch, ties broken by luma MAE).
-pub fn mark_pareto(rows: &mut [Row]) {
-    let err = |r: &Row| (r.glyph_mismatch, r.luma_mae);
+/// error (as `ranking` orders it).
+pub fn mark_pareto(rows: &mut [Row], ranking: Ranking) {
+    let err = |r: &Row| ranking.error(r);
     let snapshot = rows.to_vec();
     for r in rows.iter_mut() {
         r.pareto = !snapshot.iter().any(|o| {

@@ -5,7 +5,7 @@
 
 use std::fmt::Write;
 
-use super::{Report, Row, Single};
+use super::{Ranking, Report, Row, Single};
 
 /// Output format of `cellrast bench`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
@@ -47,6 +47,14 @@ pub fn table(rep: &Report) -> String {
         rep.size.1,
         rep.blit.name()
     );
+    let ranking = Ranking::for_blit(rep.blit);
+    if ranking == Ranking::Luma {
+        let _ = writeln!(
+            s,
+            "({} glyphs show only coverage, so the front and the plot rank by luma MAE)",
+            rep.blit.name()
+        );
+    }
     let mut scenes: Vec<&str> = rep.rows.iter().map(|r| r.scene.as_str()).collect();
     scenes.dedup();
     for scene in scenes {
@@ -72,7 +80,7 @@ pub fn table(rep: &Report) -> String {
                 if r.pareto { "◆" } else { "" }
             );
         }
-        s.push_str(&plot(&rows));
+        s.push_str(&plot(&rows, ranking));
         let front: Vec<String> = rows.iter().filter(|r| r.pareto).map(|r| label(r)).collect();
         let _ = writeln!(s, "  Pareto front: {}", front.join(", "));
     }
@@ -101,15 +109,16 @@ pub fn table(rep: &Report) -> String {
 /// The plot's mark for a cell two settings off the front share.
 const SEVERAL: char = '*';
 
-/// Glyph mismatch (y) against time per frame (x, log scale).
-fn plot(rows: &[&Row]) -> String {
+/// The ranking's error (y: glyph mismatch or luma MAE) against time per
+/// frame (x, log scale).
+fn plot(rows: &[&Row], ranking: Ranking) -> String {
     let (w, h) = PLOT;
     let (tmin, tmax) = rows.iter().fold((f64::MAX, f64::MIN), |a, r| {
         (a.0.min(r.ms_per_frame), a.1.max(r.ms_per_frame))
     });
     let emax = rows
         .iter()
-        .map(|r| r.glyph_mismatch)
+        .map(|r| ranking.error(r).0)
         .fold(0.0, f64::max)
         .max(1e-6);
     let (lt0, lt1) = (tmin.max(1e-6).ln(), tmax.max(1e-6).ln());
@@ -120,7 +129,7 @@ fn plot(rows: &[&Row]) -> String {
         } else {
             0.5
         };
-        let fy = r.glyph_mismatch / emax;
+        let fy = ranking.error(r).0 / emax;
         let x = ((fx * (w - 1) as f64).round() as usize).min(w - 1);
         let y = h - 1 - ((fy * (h - 1) as f64).round() as usize).min(h - 1);
         let cell = &mut canvas[y][x];
@@ -136,12 +145,20 @@ fn plot(rows: &[&Row]) -> String {
     rows.iter().filter(|r| r.pareto).for_each(|r| place(r));
     let mut s = String::new();
     // The axes' corners sit in the vertical axis's column (19).
-    let _ = writeln!(s, "\n  glyphs ≠ {:>6.1}% ┐", emax * 100.0);
+    let _ = match ranking {
+        Ranking::Glyphs => writeln!(s, "\n  glyphs ≠ {:>6.1}% ┐", emax * 100.0),
+        Ranking::Luma => writeln!(s, "\n  luma MAE {:>7.4} ┐", emax),
+    };
     for row in canvas {
         let line: String = row.into_iter().collect();
         let _ = writeln!(s, "                   │{line}");
     }
-    let _ = writeln!(s, "                0% └{}", "─".repeat(w));
+    let _ = writeln!(
+        s,
+        "{:>18} └{}",
+        if ranking == Ranking::Glyphs { "0%" } else { "0" },
+        "─".repeat(w)
+    );
     let _ = writeln!(
         s,
         "                    {:<w2$}{:>8.3} ms/frame (log)",
@@ -256,7 +273,7 @@ mod tests {
             row(RasterMode::Scanline, Shading::Gouraud, 0.1, 0.05, false),
             row(RasterMode::Exact, Shading::Phong, 0.1, 0.05, false),
         ];
-        let s = plot(&rows.iter().collect::<Vec<_>>());
+        let s = plot(&rows.iter().collect::<Vec<_>>(), Ranking::Glyphs);
         let lines: Vec<Vec<char>> = s.lines().map(|l| l.chars().collect()).collect();
         let at = |c: char| lines.iter().position(|l| l.contains(&c)).unwrap();
         let (top, bottom) = (at('┐'), at('└'));

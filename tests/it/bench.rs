@@ -1,6 +1,7 @@
 //! `cellrast bench` and the reference renderer.
 
 use cellrast::bench::{self, Effort};
+use cellrast::cells::blit::Blit;
 use cellrast::pipeline::{RenderOptions, Renderer};
 use cellrast::raster::RasterMode;
 use cellrast::reference;
@@ -133,21 +134,34 @@ fn the_reference_agrees_with_high_quality_and_ranks_the_settings() {
 
 #[test]
 fn pareto_marking() {
-    use cellrast::bench::{Row, mark_pareto};
-    let row = |ms, g| Row {
+    use cellrast::bench::{Ranking, Row, mark_pareto};
+    let row = |ms, g, luma| Row {
         scene: "s".into(),
         raster: RasterMode::Exact,
         shading: Shading::Phong,
         aa: 1,
         ms_per_frame: ms,
-        luma_mae: g,
+        luma_mae: luma,
         luma_max: 0.0,
         glyph_mismatch: g,
         pareto: false,
     };
-    let mut rows = vec![row(1.0, 0.5), row(2.0, 0.2), row(3.0, 0.3), row(4.0, 0.1)];
-    mark_pareto(&mut rows);
-    let front: Vec<bool> = rows.iter().map(|r| r.pareto).collect();
-    assert_eq!(front, [true, true, false, true]);
+    let front = |ranking| {
+        // Glyphs rank 1, 2, 4 on the front; luma ranks 1, 3, 4 (the second
+        // has fewer glyphs wrong than the first but more luma error).
+        let mut rows = vec![
+            row(1.0, 0.5, 0.5),
+            row(2.0, 0.2, 0.6),
+            row(3.0, 0.3, 0.2),
+            row(4.0, 0.1, 0.1),
+        ];
+        mark_pareto(&mut rows, ranking);
+        rows.iter().map(|r| r.pareto).collect::<Vec<bool>>()
+    };
+    assert_eq!(front(Ranking::Glyphs), [true, true, false, true]);
+    assert_eq!(front(Ranking::Luma), [true, false, true, true]);
+    assert_eq!(Ranking::for_blit(Blit::Ramp), Ranking::Glyphs);
+    assert_eq!(Ranking::for_blit(Blit::Half), Ranking::Luma);
+    assert_eq!(Ranking::for_blit(Blit::Braille), Ranking::Luma);
     let _ = Effort::QUICK;
 }
