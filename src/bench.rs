@@ -227,16 +227,10 @@ pub fn run_grid(
     base: &RenderOptions,
     size: (u32, u32),
     effort: &Effort,
+    only: Only,
 ) -> Result<Report, Error> {
     let progress = std::io::stderr().is_terminal();
-    let settings: Vec<(RasterMode, Shading, u32)> = [RasterMode::Scanline, RasterMode::Exact]
-        .into_iter()
-        .flat_map(|r| {
-            [Shading::Flat, Shading::Gouraud, Shading::Phong]
-                .into_iter()
-                .flat_map(move |s| [1, 2, 4].map(|aa| (r, s, aa)))
-        })
-        .collect();
+    let settings = only.settings()?;
     let total = scenes.len() * settings.len();
     let mut rows = Vec::new();
     let mut savings = Vec::new();
@@ -306,6 +300,45 @@ pub fn run_grid(
         rows,
         savings,
     })
+}
+
+/// The part of the grid to run: each axis given (`--raster`, `--shading`,
+/// `--aa`) is held at that value; the others take all theirs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Only {
+    /// One rasterizer, or both.
+    pub raster: Option<RasterMode>,
+    /// One shading, or flat, Gouraud and Phong.
+    pub shading: Option<Shading>,
+    /// One anti-aliasing factor, or 1, 2 and 4.
+    pub aa: Option<u32>,
+}
+
+impl Only {
+    /// The settings, rasterizer by shading by `aa`. Wireframe has no
+    /// shading to measure and is refused.
+    pub fn settings(self) -> Result<Vec<(RasterMode, Shading, u32)>, Error> {
+        if self.shading == Some(Shading::Wireframe) {
+            return Err(Error::invalid(
+                "--shading",
+                "bench measures lit surfaces: wireframe has no shading error (use flat, gouraud or phong)",
+            ));
+        }
+        let mut settings = Vec::new();
+        for r in [RasterMode::Scanline, RasterMode::Exact] {
+            for s in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
+                for aa in [1, 2, 4] {
+                    if self.raster.is_none_or(|o| o == r)
+                        && self.shading.is_none_or(|o| o == s)
+                        && self.aa.is_none_or(|o| o == aa)
+                    {
+                        settings.push((r, s, aa));
+                    }
+                }
+            }
+        }
+        Ok(settings)
+    }
 }
 
 /// Which error ranks the settings: the one a blitter's cells show.

@@ -42,7 +42,9 @@ pub enum Command {
 /// `cellrast bench`.
 #[derive(Debug, Args, Clone)]
 pub struct BenchArgs {
-    /// The scene (grid mode: replaces the built-in scenes) and settings.
+    /// The scene (grid mode: replaces the built-in scenes) and settings
+    /// (grid mode: `--raster`, `--shading` and `--aa` each hold one axis of
+    /// the grid at that value).
     #[command(flatten)]
     pub scene: SceneArgs,
     /// A short run (within 20 seconds).

@@ -173,7 +173,12 @@ fn run_bench(args: &BenchArgs, env: &Env) -> anyhow::Result<()> {
     } else {
         bench::Effort::FULL
     };
-    let rep = bench::run_grid(&scenes, &resolved.opts, args.size, &effort)?;
+    let only = bench::Only {
+        raster: s.raster,
+        shading: s.shading,
+        aa: s.aa,
+    };
+    let rep = bench::run_grid(&scenes, &resolved.opts, args.size, &effort, only)?;
     let text = match args.format {
         report::BenchFormat::Table => report::table(&rep),
         report::BenchFormat::Csv => report::csv(&rep),

@@ -59,6 +59,32 @@ fn quick_bench_table_and_csv() {
     assert_eq!(lines.len(), 1 + 18);
 }
 
+/// `--raster`, `--shading` and `--aa` hold the grid's axes at one value
+/// each (they were silently ignored); wireframe has nothing to measure.
+#[test]
+fn the_grids_axes_are_held_by_their_flags() {
+    let csv = |extra: &[&str]| {
+        let mut a = vec![
+            "bench", "--quick", "--size", "30x10", "--mesh", "cube", "--format", "csv",
+        ];
+        a.extend_from_slice(extra);
+        stdout_ok(&a)
+            .lines()
+            .skip(1)
+            .map(String::from)
+            .collect::<Vec<_>>()
+    };
+    let flat = csv(&["--shading", "flat", "--raster", "exact"]);
+    assert_eq!(flat.len(), 3);
+    assert!(flat.iter().all(|l| l.contains(",exact,flat,")), "{flat:?}");
+    let aa2 = csv(&["--aa", "2"]);
+    assert_eq!(aa2.len(), 6);
+    assert!(aa2.iter().all(|l| l.split(',').nth(3) == Some("2")), "{aa2:?}");
+    let out = run(&["bench", "--quick", "--shading", "wireframe"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("wireframe"));
+}
+
 #[test]
 fn one_setup_reports_render_and_encode_separately() {
     let out = stdout_ok(&[
