@@ -109,6 +109,21 @@ pub fn plan_scene() -> Result<BenchScene, Error> {
     })
 }
 
+/// A measured figure in JSON: six decimals, which is finer than any
+/// timing here is repeatable and keeps `0.0204` from reading
+/// `0.020400000000000001`.
+pub(crate) fn six_decimals<S: serde::Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_f64((v * 1e6).round() / 1e6)
+}
+
+/// [`six_decimals`] for a figure that may be missing (`null`).
+pub(crate) fn six_decimals_opt<S: serde::Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+    match v {
+        Some(v) => six_decimals(v, s),
+        None => s.serialize_none(),
+    }
+}
+
 /// One measured setting.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Row {
@@ -121,12 +136,16 @@ pub struct Row {
     /// Samples per sample position per axis.
     pub aa: u32,
     /// Median render time per frame.
+    #[serde(serialize_with = "six_decimals")]
     pub ms_per_frame: f64,
     /// Mean absolute luma difference from the reference.
+    #[serde(serialize_with = "six_decimals")]
     pub luma_mae: f64,
     /// Largest luma difference.
+    #[serde(serialize_with = "six_decimals")]
     pub luma_max: f64,
     /// Fraction of cells with another glyph than the reference's.
+    #[serde(serialize_with = "six_decimals")]
     pub glyph_mismatch: f64,
     /// No other setting of this scene is both faster and closer (by glyph
     /// mismatch, then luma error).

@@ -224,15 +224,19 @@ pub fn single(r: &Single, format: BenchFormat) -> String {
             r.cluster_culled
         ),
         BenchFormat::Table => format!(
-            "{}x{} cells, {} triangles, {} frames (median, single thread)\n  render {:.3} ms/frame\n{}  \
-             encode {:.3} ms/frame\n  {:.0} bytes/frame\n  {:.0} triangles/frame culled with their cluster\n",
+            "{}x{} cells, {} triangles, {} frame{} (single thread)\n\
+             \x20 render       {:>9.3} ms/frame   median wall clock: transform … blit\n{}\
+             \x20 encode       {:>9.3} ms/frame   median: the interactive diff encoder\n\
+             \x20 bytes        {:>9.0} B/frame    what that encoder would write\n\
+             \x20 culled whole {:>9.0} tri/frame  with their cluster (up to 64 neighbours all facing away), before any work per triangle\n",
             r.size.0,
             r.size.1,
             r.triangles,
             r.frames,
+            if r.frames == 1 { "" } else { "s" },
             r.ms_per_frame,
             cpu.map_or(String::new(), |c| format!(
-                "  render {c:.3} ms/frame of CPU time (mean of a second pass, without the host's steal)\n"
+                "  render CPU   {c:>9.3} ms/frame   mean of a second pass: the thread's own CPU time, without the host's steal\n"
             )),
             r.encode_ms_per_frame,
             r.bytes_per_frame,

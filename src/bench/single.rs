@@ -23,19 +23,24 @@ pub struct Single {
     /// Frames timed.
     pub frames: u32,
     /// Median render ms per frame (transform … blit).
+    #[serde(serialize_with = "super::six_decimals")]
     pub ms_per_frame: f64,
     /// Mean render CPU ms per frame over a second pass of the frames (the
     /// thread's run time, without the host's steal); `None` where the
     /// kernel does not report it.
+    #[serde(serialize_with = "super::six_decimals_opt")]
     pub render_cpu_ms_per_frame: Option<f64>,
     /// Median encode ms per frame (the interactive diff encoder).
+    #[serde(serialize_with = "super::six_decimals")]
     pub encode_ms_per_frame: f64,
     /// Mean bytes per frame the interactive encoder would write.
+    #[serde(serialize_with = "super::six_decimals")]
     pub bytes_per_frame: f64,
     /// Triangles per frame.
     pub triangles: u64,
     /// Mean triangles per frame culled with their whole cluster, before
     /// their vertices were transformed (part of the culled ones).
+    #[serde(serialize_with = "super::six_decimals")]
     pub cluster_culled: f64,
 }
 

@@ -110,7 +110,34 @@ fn one_setup_reports_render_and_encode_separately() {
         None => assert!(v["render_cpu_ms_per_frame"].is_null() && !cfg!(target_os = "linux")),
     }
     assert_eq!(v["triangles"], 256);
+    // Figures with six decimals at most, not 0.020400000000000001.
+    for (k, x) in v.as_object().unwrap() {
+        if let Some(f) = x.as_f64() {
+            let text = x.to_string();
+            let decimals = text.split('.').nth(1).map_or(0, str::len);
+            assert!(decimals <= 6 && ((f * 1e6).round() / 1e6) == f, "{k}: {text}");
+        }
+    }
     assert_eq!(run(&["bench", "--frames", "0"]).status.code(), Some(2));
+    let one = stdout_ok(&["bench", "--mesh", "cube", "--size", "20x6", "--frames", "1"]);
+    assert!(
+        one.starts_with("20x6 cells, 12 triangles, 1 frame (single thread)"),
+        "{one}"
+    );
+    // Each figure on its own labelled line, the two render times told apart.
+    for label in [
+        "  render  ",
+        "  render CPU ",
+        "  encode ",
+        "  bytes ",
+        "  culled whole ",
+    ] {
+        assert_eq!(
+            one.lines().filter(|l| l.starts_with(label)).count(),
+            1,
+            "{label:?} in\n{one}"
+        );
+    }
 }
 
 #[test]
