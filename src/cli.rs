@@ -76,7 +76,7 @@ pub struct SceneArgs {
     /// Where lighting is evaluated.
     #[arg(long, value_enum)]
     pub shading: Option<Shading>,
-    /// Terms of the Phong model: a subset of ambient,diffuse,specular.
+    /// Terms of the Phong model: a subset of ambient,diffuse,specular, or none.
     #[arg(long, value_parser = Terms::parse)]
     pub terms: Option<Terms>,
     /// Triangle rasterizer.

@@ -12,6 +12,7 @@
 
 use serde::Serialize;
 
+use crate::cells::palette::ColorMode;
 use crate::cells::{Grid, LUMA_STEPS, Rgb, luma_steps};
 use crate::pipeline::fragment::Counters;
 use crate::pipeline::{FrameInfo, Stats};
@@ -74,7 +75,16 @@ pub fn encode(index: u64, grid: &Grid, passes: &[FrameInfo], out: &mut String) {
         frame: index,
         width: grid.width(),
         height: grid.height(),
-        rows: grid.lines(),
+        // The glyphs `text` prints: the JSON frame has no per-half colours,
+        // so a half block meaning "both halves" is written as the full one.
+        rows: (0..grid.height())
+            .map(|y| {
+                (0..grid.width())
+                    .filter_map(|x| grid.get(x, y))
+                    .map(|c| super::text::glyph(c, ColorMode::None))
+                    .collect()
+            })
+            .collect(),
         rgb: grid.rgb.chunks(w.max(1)).collect(),
         // The four decimals the ramp chose its glyph from.
         luma: grid

@@ -672,3 +672,25 @@ fn json_rgb_of_culled_edges_is_the_colour_they_are_drawn_in() {
     }
     assert!(seen > 10, "{seen} culled-edge cells");
 }
+
+/// A JSON frame's `rows` are the glyphs `text` prints: it carries one
+/// colour a cell, so a half block whose halves are both covered (`▀` on a
+/// coloured background in ANSI) is the full block there too.
+#[test]
+fn json_rows_are_the_text_frames_glyphs() {
+    for blit in ["half", "ramp", "braille"] {
+        let args = ["--mesh", "sphere", "--blit", blit, "--size", "30x10"];
+        let text = stdout_ok(&[&["render"][..], &args].concat());
+        let f = &json_frames(&args)[0];
+        let rows: Vec<&str> = f["rows"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r.as_str().unwrap())
+            .collect();
+        assert_eq!(rows, text.lines().collect::<Vec<_>>(), "{blit}");
+        if blit == "half" {
+            assert!(rows.concat().contains('█'));
+        }
+    }
+}
