@@ -195,8 +195,15 @@ pub fn cube_culled(layout: &Layout) -> Result<Figure, Error> {
         let x = k as u32 * pw;
         g.paste(x, 0, &panel);
         if h > 1 {
-            let label = format!("{} drawn, {} culled", stats.drawn, stats.culled);
-            let label: String = label.chars().take(pw as usize).collect();
+            let (d, c) = (stats.drawn, stats.culled);
+            // The longest form that leaves a blank column between panels.
+            let forms = [
+                format!("{d} drawn, {c} culled"),
+                format!("{d} drawn {c} culled"),
+                format!("{d}/{c}"),
+            ];
+            let fits = |f: &&String| f.chars().count() < pw as usize;
+            let label = forms.iter().find(fits).cloned().unwrap_or_default();
             g.text(
                 x + (pw.saturating_sub(label.chars().count() as u32)) / 2,
                 h - 1,

@@ -157,3 +157,16 @@ fn demo_json_frames_carry_their_panels_stats_and_plans() {
     assert_eq!(lines["stats"]["triangles"], 0);
     assert_eq!(lines["plan"], serde_json::json!({}));
 }
+
+/// A narrow `cube-culled` shortens its labels instead of running them
+/// into each other ("6 draw6 draw6 draw").
+#[test]
+fn narrow_cube_culled_labels_stay_apart() {
+    let out = stdout_ok(&["demo", "cube-culled", "--size", "20x8"]);
+    let last = out.lines().last().unwrap();
+    assert_eq!(
+        last.split_whitespace().collect::<Vec<_>>(),
+        ["6/6", "6/6", "6/6"],
+        "{last:?}"
+    );
+}
