@@ -181,15 +181,29 @@ impl Mesh {
     }
 
     /// Replace the vertex normals by the normalised average of the unit
-    /// normals of the faces around each vertex; a vertex whose face normals
-    /// cancel (or that has none) gets a zero normal, which shading treats as
-    /// "use the face normal". Marks the mesh smooth.
+    /// normals of the faces around each vertex, each weighted by the angle
+    /// its triangle makes at the vertex; a vertex whose face normals cancel
+    /// (or that has none) gets a zero normal, which shading treats as "use
+    /// the face normal". Marks the mesh smooth.
+    ///
+    /// The angle weights make the average one of faces, not of triangles:
+    /// a flat face contributes the angle it spans at the vertex however it
+    /// was cut into triangles. Unweighted, a cube corner shared by both
+    /// triangles of one face and one triangle of each other face leaned
+    /// towards the first, and Gouraud shading showed the diagonal.
     pub fn average_normals(&mut self) {
         let mut sum = vec![Vec3::ZERO; self.positions.len()];
         for &t in &self.triangles {
             let n = self.face_normal(t).try_normalize().unwrap_or(Vec3::ZERO);
-            for i in t {
-                sum[i as usize] += n;
+            let p = t.map(|i| self.positions[i as usize]);
+            for k in 0..3 {
+                let (u, v) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
+                // atan2 of |u × v| and u · v: finite for any finite input,
+                // 0 for a degenerate corner.
+                let angle = u.cross(v).length().atan2(u.dot(v));
+                if angle.is_finite() {
+                    sum[t[k] as usize] += n * angle;
+                }
             }
         }
         self.set_normals(
@@ -210,5 +224,65 @@ impl Mesh {
     #[must_use]
     pub fn is_empty(&self) -> bool {
         self.triangles.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each corner of the averaged cube points along its diagonal: the
+    /// three faces count alike, whichever of them have both their
+    /// triangles at the corner. Triangle by triangle, corner E leaned
+    /// towards the front face.
+    #[test]
+    fn averaged_normals_weigh_faces_not_triangles() {
+        let mut cube = builtin::cube();
+        cube.average_normals();
+        for (p, n) in cube.positions.iter().zip(cube.normals()) {
+            let d = p.normalize();
+            assert!((*n - d).length() < 1e-6, "{p}: {n}, not {d}");
+        }
+        // A face cut into four triangles instead of two changes no corner.
+        let mut fan = builtin::cube();
+        let centre = fan.positions.len() as u32;
+        fan.positions.push(Vec3::new(0.0, 0.0, 1.0));
+        let front: Vec<usize> = (0..fan.triangles.len())
+            .filter(|&t| {
+                fan.triangles[t]
+                    .iter()
+                    .all(|&i| fan.positions[i as usize].z == 1.0)
+            })
+            .collect();
+        assert_eq!(front.len(), 2);
+        let mut rim: Vec<[u32; 3]> = Vec::new();
+        for &t in &front {
+            let [a, b, c] = fan.triangles[t];
+            for (u, v) in [(a, b), (b, c), (c, a)] {
+                let (pu, pv) = (fan.positions[u as usize], fan.positions[v as usize]);
+                // The face's outline: edges that are not its diagonal.
+                if pu.x == pv.x || pu.y == pv.y {
+                    rim.push([u, v, centre]);
+                }
+            }
+        }
+        assert_eq!(rim.len(), 4);
+        fan.triangles = fan
+            .triangles
+            .iter()
+            .enumerate()
+            .filter(|(t, _)| !front.contains(t))
+            .map(|(_, &t)| t)
+            .chain(rim)
+            .collect();
+        let positions = fan.positions.clone();
+        let mut fan = Mesh::new(positions, Vec::new(), fan.triangles);
+        fan.average_normals();
+        for k in 0..8 {
+            assert!(
+                (fan.normals()[k] - cube.normals()[k]).length() < 1e-6,
+                "corner {k}"
+            );
+        }
     }
 }
