@@ -190,7 +190,9 @@ fn visible_steps(s: &Setup, width: u32, height: u32) -> Option<(i64, i64)> {
         return None;
     }
     let lo = IVec2::ZERO;
-    let hi = IVec2::new(width as i32 - 1, height as i32 - 1);
+    // Sizes past i32::MAX hold every i32 pixel (`as` would wrap them to −1).
+    let last = |n: u32| i32::try_from(n - 1).unwrap_or(i32::MAX);
+    let hi = IVec2::new(last(width), last(height));
     // Major axis: pixel coordinate origin + k·step must be in [lo, hi].
     let (omaj, smaj, lomaj, himaj) = axis(s.origin, s.major_step, lo, hi);
     let (mut k0, mut k1) = step_range(omaj, smaj, lomaj, himaj, s.dmaj)?;

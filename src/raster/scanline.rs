@@ -49,7 +49,11 @@ impl Scanline {
             return false;
         }
         let y0 = a.y.min(b.y).min(c.y).max(0);
-        let y1 = a.y.max(b.y).max(c.y).min(height as i32 - 1);
+        // A height past i32::MAX holds every snapped row (no wrap to −1).
+        let y1 =
+            a.y.max(b.y)
+                .max(c.y)
+                .min(i32::try_from(height).unwrap_or(i32::MAX) - 1);
         if y0 > y1 {
             return true;
         }

@@ -165,3 +165,15 @@ fn lines_are_sets_without_repeats() {
     let set: HashSet<_> = line.iter().collect();
     assert_eq!(set.len(), line.len());
 }
+
+/// A clipping rectangle wider or taller than `i32::MAX` holds every pixel
+/// of a line: its last column was computed as `width as i32 − 1`, which
+/// wrapped to a negative bound and clipped the line away.
+#[test]
+fn clipping_to_a_rectangle_past_i32_max_keeps_the_line() {
+    let (a, b) = (IVec2::new(0, 0), IVec2::new(5, 2));
+    let all: Vec<IVec2> = bresenham(a, b).collect();
+    for (w, h) in [(3_000_000_000, 10), (10, 3_000_000_000), (u32::MAX, u32::MAX)] {
+        assert_eq!(bresenham_clipped(a, b, w, h).collect::<Vec<_>>(), all, "{w}×{h}");
+    }
+}

@@ -102,3 +102,17 @@ proptest! {
         }
     }
 }
+
+/// A grid taller than `i32::MAX` fills a triangle as a small grid does
+/// (its last row was `height as i32 − 1`, wrapped to a negative bound).
+#[test]
+fn a_grid_past_i32_max_fills_as_a_small_one() {
+    let t = tri(&[(1.0, 1.0), (9.0, 2.0), (3.0, 7.0)]);
+    let samples = |h: u32| {
+        let mut n = 0;
+        cellrast::raster::scanline::Scanline::default().fill(t, 20, h, |s| n += s.len);
+        n
+    };
+    assert!(samples(20) > 0);
+    assert_eq!(samples(3_000_000_000), samples(20));
+}
