@@ -111,7 +111,10 @@ pub fn validate(c: &Camera) -> Result<(), Error> {
     if !(c.far.is_finite() && c.far > c.near) {
         return Err(Error::invalid(
             "camera.far",
-            format!("must be finite and greater than near ({}), got {}", c.near, c.far),
+            format!(
+                "must be finite and greater than camera.near ({}), got {}",
+                c.near, c.far
+            ),
         ));
     }
     if !(c.height.is_finite() && c.height > 0.0) {

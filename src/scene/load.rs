@@ -111,37 +111,64 @@ fn plain(message: &str) -> String {
 /// The line of the key a validation message starts with (a path such as
 /// `object[1].material.color`), found in the parsed document's spans — the
 /// second object's key, not the first line that names one like it. A key
-/// the file does not write (its default failed) gives the line of the
+/// the file does not write (its default failed) gives the line of another
+/// key the message names that the file does write (`camera.target: must
+/// differ from camera.position` with only `position` written), else the
 /// nearest enclosing table the file writes; a path it cannot follow, none.
 fn key_line(text: &str, why: &str) -> Option<usize> {
-    use toml::de::DeValue;
-    let path = why.split([' ', ':']).next()?;
     let doc = toml::de::DeTable::parse(text).ok()?;
-    let mut table = doc.get_ref();
+    let first = why.split([' ', ':']).next()?;
+    let (at, written) = locate(doc.get_ref(), first);
+    let at = if written {
+        at
+    } else {
+        why.split([' ', ':', ',', '(', ')'])
+            .skip(1)
+            .filter(|w| w.contains('.') && w.chars().next().is_some_and(char::is_alphabetic))
+            .find_map(|other| match locate(doc.get_ref(), other) {
+                (Some(a), true) => Some(a),
+                _ => None,
+            })
+            .or(at)
+    };
+    at.map(|a| crate::error::line_at(text.as_bytes(), a))
+}
+
+/// Where `path`'s key is (or the deepest enclosing key the document
+/// writes), and whether the document writes the key itself.
+fn locate(doc: &toml::de::DeTable<'_>, path: &str) -> (Option<usize>, bool) {
+    use toml::de::DeValue;
+    let mut table = doc;
     let mut at = None;
-    for seg in path.split('.') {
+    let segs: Vec<&str> = path.split('.').collect();
+    for (n, seg) in segs.iter().enumerate() {
         let (name, index) = match seg.split_once('[') {
-            Some((name, i)) => (name, Some(i.trim_end_matches(']').parse::<usize>().ok()?)),
-            None => (seg, None),
+            Some((name, i)) => match i.trim_end_matches(']').parse::<usize>() {
+                Ok(i) => (name, Some(i)),
+                Err(_) => return (None, false),
+            },
+            None => (*seg, None),
         };
         let Some((key, mut value)) = table.iter().find(|(k, _)| k.get_ref() == name) else {
-            break;
+            return (at, false);
         };
         at = Some(key.span().start);
         if let Some(i) = index {
             let DeValue::Array(items) = value.get_ref() else {
-                break;
+                return (at, false);
             };
-            let Some(item) = items.get(i) else { break };
+            let Some(item) = items.get(i) else {
+                return (at, false);
+            };
             value = item;
             at = Some(item.span().start);
         }
         match value.get_ref() {
             DeValue::Table(t) => table = t,
-            _ => break,
+            _ => return (at, n + 1 == segs.len()),
         }
     }
-    at.map(|a| crate::error::line_at(text.as_bytes(), a))
+    (at, true)
 }
 
 fn finite(v: &[f32]) -> bool {
@@ -336,9 +363,21 @@ shininess = 32.0
             Some(2)
         );
         assert_eq!(err("[[object]]\nmaterial.shininess = -1.0\n").0, Some(2));
-        // A default that fails (far under the near written) names the table.
+        // A default that fails (far under the near written) names the line
+        // of the other key its message names, else the table.
         let (line, why) = err("\n[camera]\nnear = 200.0\n");
-        assert_eq!(line, Some(2), "{why}");
+        assert_eq!(line, Some(3), "{why}");
+        let (line, why) = err("[camera]\nfov_y = 40.0\nposition = [0.0, 0.0, 0.0]\n");
+        assert_eq!(
+            (line, why.as_str()),
+            (Some(3), "camera.target: must differ from camera.position")
+        );
+        let (line, why) =
+            err("\n[camera]\nfov_y = 40.0\n[light]\ndirection = [0.0, 0.0, 0.0]\nkind = \"directional\"\n");
+        assert!(
+            why.starts_with("light.direction") && line == Some(5),
+            "{line:?} {why}"
+        );
         let (line, why) = err("[camera]\nnear = 0.5\nfar = inf\n");
         assert_eq!((line, why.starts_with("camera.far")), (Some(3), true), "{why}");
         let (line, why) = err("[camera]\nup = [0.0, 0.0, 0.0]\n");
