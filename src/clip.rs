@@ -30,9 +30,11 @@
 
 use glam::{DVec3, DVec4, Vec3, Vec4};
 
-/// The guard band in NDC units: vertices within `±G` are never cut. At the
-/// largest grid (2^15 samples) this is ±2^20 samples, inside the exact
-/// rasterizer's ±2^21.
+/// The guard band in NDC units: vertices within `±G` are never cut.
+/// [`project`](crate::pipeline::vertex::project) maps NDC x to
+/// `(x + 1)·½·width`, so at the largest grid (2^15 samples) the band
+/// reaches `33·½·2^15` = 540,672 samples (about 2^19) on one side and
+/// −507,904 on the other, inside the exact rasterizer's ±2^21.
 pub const GUARD: f32 = 32.0;
 
 /// A vertex with the attributes that are interpolated through clipping.
@@ -94,7 +96,9 @@ pub struct Scratch {
     b: Vec<Wide>,
 }
 
-/// Signed distances to the six planes (≥ 0 inside).
+/// Signed distances to the six planes (≥ 0 inside). Depth is kept in
+/// `0 ≤ z ≤ w` (z/w in [0, 1] after the divide, as in Direct3D and Vulkan;
+/// OpenGL uses `−w ≤ z ≤ w`), x and y in the guard band `|x|, |y| ≤ G·w`.
 #[inline]
 fn distances(c: Vec4) -> [f32; 6] {
     let g = GUARD * c.w;
@@ -148,7 +152,10 @@ pub fn clip_triangle(tri: &[ClipVertex; 3], out: &mut Vec<ClipVertex>, scratch: 
                 next.push(*a);
             }
             if (da >= 0.0) != (db >= 0.0) {
-                // From the inside vertex, so shared edges cut identically.
+                // A distance is linear along the edge, so it is zero at
+                // t = di / (di − dout) of the way from the inside vertex
+                // (di ≥ 0) to the outside one (dout < 0). From the inside
+                // vertex, so shared edges cut identically.
                 let (inside, outside, di, dout) = if da >= 0.0 { (a, b, da, db) } else { (b, a, db, da) };
                 next.push(inside.lerp(outside, di / (di - dout)));
             }

@@ -1,7 +1,9 @@
-//! Visible-surface detection: the sign of a dot product (DESIGN §1.3).
+//! Visible-surface detection: the sign of a dot product (the rule of
+//! DESIGN §1.3, stated below).
 //!
-//! Input: a triangle's face normal (from its winding, counter-clockwise =
-//! outward) and one of its vertices, in world space, and the [`Eye`].
+//! Input: a triangle's face normal (from its winding: counter-clockwise
+//! seen from outside means the normal points outward) and one of its
+//! vertices, in world space, and the [`Eye`].
 //! Output: visible or culled. Perspective: visible iff `n · (eye − p) > 0`
 //! — the vector to the eye from the face itself, never a constant view
 //! vector, which misjudges faces near the edge of a wide view. Orthographic
@@ -39,8 +41,11 @@ pub fn visible(eye: Eye, n: Vec3, p: Vec3) -> bool {
 
 /// Whether a projected triangle faces the eye, decided on the exact
 /// rasterizer's snapped fixed-point coordinates ([`exact::snap`]; sample
-/// space, y down): front faces are counter-clockwise in NDC, so clockwise
-/// on the screen. Zero area (edge-on) is culled.
+/// space, y down): front faces have *negative area*,
+/// `cross(b − a, c − a) < 0` (the convention of `raster/exact/edge.rs`).
+/// They look counter-clockwise on the screen, as in NDC (y up): the
+/// viewport's y flip changes the sign of the area, not what is seen.
+/// Zero area (edge-on) is culled.
 #[must_use]
 #[inline]
 pub fn visible_fixed(a: I64Vec2, b: I64Vec2, c: I64Vec2) -> bool {

@@ -3,6 +3,21 @@
 //! One pipeline fills a grid of samples; a blitter turns samples into
 //! character cells; an encoder turns cells into bytes.
 //!
+//! The pipeline is the textbook chain:
+//!
+//! ```text
+//! transform → outcode → clip → divide → viewport → cull → rasterize → shade → blit → encode
+//! ```
+//!
+//! Transform, outcode, divide and viewport are [`pipeline::vertex`] (with
+//! [`clip::outcode`]); clip is [`clip`], cull [`cull`], rasterize
+//! [`raster`]; shade (with the depth test) is [`pipeline::fragment`] calling
+//! [`shade`]; blit is [`cells::blit`], encode [`encode`]. The fast paths —
+//! triage, clusters culled whole, deferred one-sample triangles, candidate
+//! boxes — are shortcuts within this chain: each skips work the chain
+//! would do for nothing, and the frames stay the same bit for bit. The
+//! stages in full, with what passes between them:
+//!
 //! ```text
 //!  Scene + Mesh ──plan──▶ Plan
 //!  clusters ──cull::cluster──▶ back-facing runs skipped whole
@@ -23,6 +38,35 @@
 //! (the classic fill) and [`raster::exact`] (the watertight one), then
 //! [`cull`], [`clip`] and [`shade`]; [`pipeline`] puts them together for
 //! one frame. The `demo` figures ([`demo`]) show each stage on its own.
+//!
+//! Words used throughout:
+//!
+//! - *sample*: one point of the framebuffer grid (the rasterizer's pixel),
+//!   centred at (i + ½, j + ½); a *cell* is one terminal character, made
+//!   by a blitter from one or more samples (two for `half`, 2×4 for
+//!   `braille`).
+//! - *clip space*: a vertex after the model-view-projection matrix, `(x,
+//!   y, z, w)` before the divide; *NDC* (normalized device coordinates) is
+//!   `(x, y, z)/w`, the screen being x, y in [−1, 1] and depth z in [0, 1].
+//! - *outcode*: a byte with one bit per clip plane a vertex is outside of
+//!   (0: inside all six); a triangle whose three outcodes are 0 needs no
+//!   clipping.
+//! - *guard band*: the x and y planes at ±32·w instead of ±w, so triangles
+//!   that merely overhang the screen are not cut, yet stay in the
+//!   fixed-point range ([`clip::GUARD`]).
+//! - *lane set*: four values handled together in one SIMD vector (glam's
+//!   `Vec4`), e.g. four vertices or four samples.
+//! - *cluster*: a run of up to 64 neighbouring triangles of a mesh, with a
+//!   bounding sphere and a normal cone, culled whole when certainly
+//!   back-facing ([`cull::cluster`]).
+//! - *triage*: the test of four tiny triangles at a time that sorts them
+//!   into culled, covering no sample, or passed on (`pipeline/triage.rs`).
+//! - *candidates*: the sample centres inside a triangle's bounding box;
+//!   a box of one or two is settled without the fill's setup
+//!   ([`raster::exact::candidates`]).
+//! - *span*: a run of covered samples in one row, with the triangle's
+//!   barycentric weights at its first sample and their step per column
+//!   ([`raster::Span`]).
 
 pub mod bench;
 pub mod camera;

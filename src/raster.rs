@@ -9,7 +9,8 @@
 //!
 //! Two triangle rasterizers sit behind [`Rasterizer`] (`--raster`):
 //! - [`exact`] — 8-bit sub-pixel fixed point, top-left rule, watertight.
-//! - [`scanline`] — the report's method: snapped vertices, Bresenham edges,
+//! - [`scanline`] — the report's method (the classic one, from the course
+//!   report this project grew from): snapped vertices, Bresenham edges,
 //!   min–max spans. Cheaper setup, doubled shared edges.
 //!
 //! [`line`](mod@line) holds the Bresenham line both the scanline fill and every

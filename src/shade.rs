@@ -7,7 +7,10 @@
 //! `I = c ⊗ ( Ia⊗ka + f_att · ( Id⊗kd · max(N·L, 0) + Is⊗ks · max(R·V, 0)^α ) )`
 //!
 //! with `R = 2(N·L)N − L`, the specular term 0 where `N·L ≤ 0`, and
-//! `f_att = min(1, 1 / (c0 + c1·d + c2·d²))`. [`illuminate`] is generic
+//! `f_att = min(1, 1 / (c0 + c1·d + c2·d²))`, `d` the distance from a point
+//! light to the shaded point (a directional light has `f_att = 1`). The
+//! surface colour `c` multiplies every term, the ambient one too: an
+//! object's ambient light has its colour. [`illuminate`] is generic
 //! over which terms are on, so a plan that turns a term off compiles to a
 //! path without it (nothing computed and then thrown away). A whole
 //! shininess from 1 to 256 is raised by squaring (within 2e-5 of `powf`),
@@ -142,7 +145,8 @@ pub struct Lighting {
     /// calling `powf` on most of a surface).
     pub specular_cut: f32,
     /// `α` when it is a whole number from 1 to 256: the power is then
-    /// taken by squaring (at most 15 multiplications, within 2e-5
+    /// taken by squaring (at most 16 multiplications, for `α = 255`: eight
+    /// squarings and eight products, the last squaring unused; within 2e-5
     /// relative) instead of `powf`; 0 otherwise.
     pub shininess_int: u32,
 }

@@ -98,9 +98,14 @@ pub fn clip_of(m: &Mat4, p: Vec3) -> Vec4 {
     *m * p.extend(1.0)
 }
 
-/// Divide by w and map NDC to sample coordinates (y down) for a
-/// `w × h` sample grid. Only called for points inside the clip volume,
-/// where w ≥ near > 0.
+/// The perspective divide and the viewport transform: divide by w, then
+/// map NDC (x right, y up, both in [−1, 1] on screen) to sample
+/// coordinates of a `w × h` sample grid, x right and y down. NDC x = −1 is
+/// the grid's left edge (0) and +1 its right edge (`w`); y is flipped
+/// (`1 − ndc.y`), so NDC y = +1, the top, is row 0. `z` is the depth z/w,
+/// in [0, 1] from the near plane to the far one (the clip volume's
+/// `0 ≤ z ≤ w`). Only called for points inside the clip volume, where
+/// w > 0 (w ≥ near in perspective, 1 in orthographic).
 #[must_use]
 #[inline]
 pub fn project(clip: Vec4, w: f32, h: f32) -> Projected {

@@ -5,14 +5,19 @@
 //!
 //! Vertices are snapped to 8 fractional bits (round to nearest), so every
 //! edge function `E(p) = (b − a) × (p − a)` is an exact integer, computed in
-//! `i64`. A sample is covered when all three edge functions are positive at
-//! its centre, or zero on a *top* or *left* edge. Two triangles that share
-//! an edge see exactly opposite edge functions, so every sample centre on or
-//! inside a closed mesh is covered exactly once: no cracks, no doubles.
+//! `i64`. A sample is covered when each edge function is positive at its
+//! centre, or zero there for a *top* or *left* edge (the top-left rule; the
+//! vertices are first put in positive-area order, see `exact/edge.rs`). Two
+//! triangles that share an edge see exactly opposite edge functions, so
+//! triangles that tile a region cover each sample centre inside it exactly
+//! once (a centre on the region's outline is covered only where the
+//! outline is a top or left edge): no cracks, no doubles. (A closed convex
+//! mesh's front faces tile its outline on the screen, and so do its back
+//! faces: unculled, each centre inside is covered twice.)
 //!
 //! Per row, each edge bounds the span by one exact integer division (the
 //! first and last sample with `E ≥ 0`) rather than by testing every sample
-//! of the bounding box; in a box under 8 samples wide, where a division
+//! of the bounding box; in a box of at most 8 columns, where a division
 //! costs more than a few tests, a row's samples are tested four at a time
 //! in exact `f32` lanes (`exact/lanes.rs`: no branch per sample), or,
 //! where the edge values are too large for `f32`, the row is scanned from
@@ -21,7 +26,7 @@
 //! nothing drifts along a tall triangle.
 //! Cost: setup plus three divisions (or a few additions and tests) per
 //! row, then one callback per row. [`candidates`] settles triangles with
-//! at most one candidate sample before any of that.
+//! at most two candidate samples before any of that.
 //!
 //! Range: coordinates must be finite and within ±[`MAX_COORD`] samples
 //! (the pipeline's guard band guarantees it). Then fixed-point coordinates
@@ -63,9 +68,11 @@ pub fn snap(v: Vec2) -> Option<I64Vec2> {
 #[must_use]
 #[inline(always)]
 pub fn to_fixed(c: f32) -> i64 {
-    // f64 holds c·256 exactly, and c·256 ± ½ too (c has 24 significant
-    // bits, |c·256| < 2^30): rounding half away from zero, like `round`,
-    // without its libm call on targets lacking SSE4.1.
+    // f64 holds c·256 exactly (c has 24 significant bits, |c·256| < 2^30),
+    // and c·256 ± ½ too when |c| ≥ 2^-38; for smaller c the sum may round,
+    // but stays within 2^-30 of ±½ and truncates to 0, the nearest
+    // integer. So this rounds half away from zero, like `round`, without
+    // its libm call on targets lacking SSE4.1.
     let t = f64::from(c) * ONE as f64;
     (t + 0.5f64.copysign(t)) as i64
 }
@@ -185,9 +192,10 @@ fn covers_a_sample(p: [I64Vec2; 3], width: u32, height: u32) -> bool {
     candidates(p, width, height) != Candidates::None
 }
 
-/// Bounding boxes narrower than this many columns test each sample of a
-/// row directly (additions only) instead of dividing per edge: the same
-/// exact inequality, cheaper for the small triangles of dense meshes.
+/// Boxes whose last column is less than this many past their first (at
+/// most 8 columns: `x_hi − x_lo < NARROW`) test each sample of a row
+/// directly (additions only) instead of dividing per edge: the same exact
+/// inequality, cheaper for the small triangles of dense meshes.
 const NARROW: i64 = 8;
 
 /// [`fill`] for vertices already snapped by [`snap`] (the pipeline snaps
@@ -259,7 +267,7 @@ fn narrow_rows(
     span: &mut impl FnMut(&Span),
 ) {
     let edges = &t.edges;
-    let (dx, dy) = (edges.map(|e| e.ax * ONE), edges.map(|e| e.by * ONE));
+    let (dx, dy) = (edges.map(|e| e.kx * ONE), edges.map(|e| e.ky * ONE));
     let n = x_hi - x_lo;
     let (x0c, y0c) = (x_lo * ONE + HALF, y_lo * ONE + HALF);
     let mut row = edges.map(|e| e.value(x0c, y0c) + e.bias);

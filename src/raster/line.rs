@@ -5,11 +5,13 @@
 //! 8-connected, each within half a pixel of the ideal line along the minor
 //! axis.
 //!
-//! The walk is the report's decision rule, generalised to all eight octants
-//! by symmetry: along the *major* axis (the one with the larger Δ) every step
+//! The walk is the report's decision rule (the course report this project
+//! grew from; see ARCHITECTURE.md), generalised to all eight octants by
+//! symmetry: along the *major* axis (the one with the larger Δ) every step
 //! moves one pixel; the decision parameter `p0 = 2Δminor − Δmajor` chooses
-//! between *E* (minor unchanged, `p += 2Δminor`) and *NE* (minor steps
-//! too, `p += 2Δminor − 2Δmajor`). Only integer additions and comparisons
+//! between a major step only (the first octant's *E*: minor unchanged,
+//! `p += 2Δminor`) and a major and a minor step (its *NE*:
+//! `p += 2Δminor − 2Δmajor`). Only integer additions and comparisons
 //! run per pixel; the state is kept in `i64` so any pair of `i32` endpoints
 //! works without overflow.
 //!
@@ -102,6 +104,13 @@ impl Setup {
     }
 
     /// The decision parameter that chooses pixel `k + 1` from pixel `k`.
+    ///
+    /// Closed form: `p` starts at `2·dmin − dmaj`, gains `2·dmin` on every
+    /// one of the `k` major steps and loses `2·dmaj` on every one of the `m`
+    /// minor steps, so `p_k = 2·dmin·(k + 1) − dmaj − 2·dmaj·m`. That is
+    /// `2·dmaj·(dmin·(k + 1)/dmaj − (m + ½))`: twice `dmaj` times how far
+    /// the ideal line at step `k + 1` passes beyond the midpoint between
+    /// minor offsets `m` and `m + 1`; `p ≥ 0` (or `> 0` reversed) steps minor.
     fn decision_at(&self, k: i64, m: i64) -> i64 {
         // Bounded by 2·dmaj in magnitude, though its terms are not.
         let (k, m) = (i128::from(k), i128::from(m));

@@ -1,5 +1,6 @@
 //! The report's scanline fill: snapped vertices, Bresenham edges, min–max
-//! spans.
+//! spans. (The report is the course report this project grew from; see
+//! ARCHITECTURE.md. This is the classic textbook method.)
 //!
 //! Input: three vertices in sample coordinates. Output: one [`Span`] per
 //! row between the lowest and highest snapped vertex.

@@ -1,17 +1,27 @@
 //! Edge functions and the triangle setup of the exact rasterizer.
 //!
 //! Input: three snapped vertices (`I64Vec2`, 8 fractional bits). Output:
-//! a [`Setup`] — three [`Edge`]s in counter-clockwise order, each with
-//! its top-left bias, twice the area, and the map back to the caller's
-//! vertex order — from which the row scans find spans and weigh their
-//! samples. Cost: a cross product, three edges (two multiplies each) and a
-//! comparison per triangle; `1/area`, one `f64` division, when its weights
-//! are first needed (at once for a box of several candidates, only once
-//! the sample is found covered for a box of one); for the wide boxes'
-//! rows, one integer division per edge and row ([`Edge::columns`]).
+//! a [`Setup`] — three [`Edge`]s in the order that gives the triangle a
+//! positive area, each with its top-left bias, twice the area, and the map
+//! back to the caller's vertex order — from which the row scans find spans
+//! and weigh their samples. Cost: a cross product, three edges (two
+//! multiplies each) and a comparison per triangle; `1/area`, one `f64`
+//! division, when its weights are first needed (at once for a box of
+//! several candidates, only once the sample is found covered for a box of
+//! one); for the wide boxes' rows, one integer division per edge and row
+//! ([`Edge::columns`]).
 //! Exact: edge values and the area are `i64` integers, with no overflow
 //! in the rasterizer's coordinate range; a sample's weights are those
 //! integers times `1/area` in `f64`, rounded once to `f32`.
+//!
+//! Orientation, defined once for the whole crate: in sample space (x
+//! right, y down) a triangle `(a, b, c)` has *positive area* when
+//! `cross(b − a, c − a) > 0`, *negative area* when it is `< 0`. On a
+//! y-down screen a positive-area triangle looks clockwise: `a = (0, 0)`,
+//! `b = (1, 0)`, `c = (0, 1)` has area +1 and runs top-left → top-right →
+//! bottom-left. A negative-area one looks counter-clockwise. [`Setup::new`]
+//! swaps two vertices of a negative-area triangle, so every edge below
+//! belongs to a positive-area triangle: its inside is where `E ≥ 0`.
 
 use glam::{I64Vec2, Vec3A};
 
@@ -20,9 +30,14 @@ use crate::raster::Span;
 
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Edge {
-    /// `E(x, y) = ax·x + by·y + c` in fixed-point units.
-    pub(super) ax: i64,
-    pub(super) by: i64,
+    /// The edge function of edge `a → b`, `d = b − a`:
+    /// `E(x, y) = kx·x + ky·y + c = cross(d, (x, y) − a)`, in fixed-point
+    /// units. Positive on the inside of a positive-area triangle, zero on
+    /// the edge's line. `kx = −d.y` is its change per unit of x,
+    pub(super) kx: i64,
+    /// `ky = d.x` its change per unit of y,
+    pub(super) ky: i64,
+    /// and `c = d.y·a.x − d.x·a.y` its value at the origin.
     pub(super) c: i64,
     /// 0 on top and left edges (a sample exactly on them is inside), −1
     /// elsewhere (the sample must be strictly inside).
@@ -32,10 +47,18 @@ pub(super) struct Edge {
 impl Edge {
     pub(super) fn new(a: I64Vec2, b: I64Vec2) -> Self {
         let d = b - a;
+        // The top-left rule, for a positive-area triangle (y down, so it
+        // looks clockwise): a *top* edge is horizontal with the triangle
+        // below it, walked in +x (`d.y == 0, d.x > 0`); a *left* edge is
+        // on the triangle's left side, walked upwards (`d.y < 0`). A
+        // sample centre exactly on one of these (E = 0) is inside: bias 0;
+        // on any other edge bias −1 asks for E ≥ 1, strictly inside. Two
+        // triangles sharing an edge walk it in opposite directions, so it
+        // is top or left for exactly one of them: its samples count once.
         let top_left = d.y < 0 || (d.y == 0 && d.x > 0);
         Edge {
-            ax: -d.y,
-            by: d.x,
+            kx: -d.y,
+            ky: d.x,
             c: d.y * a.x - d.x * a.y,
             bias: if top_left { 0 } else { -1 },
         }
@@ -44,9 +67,9 @@ impl Edge {
     /// Sample columns `lo..=hi` of row centre `yc` where this edge admits
     /// the sample; `None` when it admits none.
     pub(super) fn columns(&self, yc: i64) -> Option<(i64, i64)> {
-        // E(i) = ax·256·i + k, with the sample centre at 256·i + 128.
-        let k = self.ax * HALF + self.by * yc + self.c + self.bias;
-        let step = self.ax * ONE;
+        // E(i) = kx·256·i + k, with the sample centre at 256·i + 128.
+        let k = self.kx * HALF + self.ky * yc + self.c + self.bias;
+        let step = self.kx * ONE;
         match step.signum() {
             0 => (k >= 0).then_some((i64::MIN, i64::MAX)),
             // i ≥ −k / step, rounded up.
@@ -57,7 +80,7 @@ impl Edge {
     }
 
     pub(super) fn value(&self, xc: i64, yc: i64) -> i64 {
-        self.ax * xc + self.by * yc + self.c
+        self.kx * xc + self.ky * yc + self.c
     }
 }
 
@@ -65,8 +88,9 @@ fn ceil_div(a: i64, b: i64) -> i64 {
     -((-a).div_euclid(b))
 }
 
-/// A triangle set up for edge tests: counter-clockwise (in y-down sample
-/// space) edge functions, and the map back to the caller's vertex order.
+/// A triangle set up for edge tests: its vertices in positive-area order
+/// (see the module doc), their edge functions, and the map back to the
+/// caller's vertex order.
 pub(super) struct Setup {
     /// Edge k is opposite vertex k, so `E_k / area` is vertex k's weight.
     pub(super) edges: [Edge; 3],
@@ -119,7 +143,7 @@ impl Setup {
     /// Their change per column.
     #[inline]
     pub(super) fn dweights(&self, inv_area: f64) -> Vec3A {
-        let d = self.edges.map(|e| (e.ax as f64 * ONE as f64 * inv_area) as f32);
+        let d = self.edges.map(|e| (e.kx as f64 * ONE as f64 * inv_area) as f32);
         self.in_caller_order(d)
     }
 

@@ -9,9 +9,9 @@
 //! one of them is at most 2²⁴ in magnitude, `f32` holds them exactly, and
 //! so do the lanes' sums (each is such a value). The triangle's extents
 //! alone bound them (an edge value is twice the area of a triangle inside
-//! the bounding box, so at most the box's area: [`exact`]), which costs
-//! one product per triangle and refuses only tall slivers. A row then costs one
-//! addition per edge and lane set, two minimums and a compare — the
+//! the bounding box, so at most the box's area: [`values_fit_f32`]), which
+//! costs one product per triangle and refuses only tall slivers. A row then
+//! costs one addition per edge and lane set, two minimums and a compare — the
 //! covered columns as a bit mask, whose lowest and highest bits are the
 //! span's ends (coverage in a row is contiguous) — where the scalar scan
 //! walks in from both ends with a data-dependent branch per sample, which
@@ -27,7 +27,7 @@ use glam::{Vec3A, Vec4};
 use super::{HALF, ONE, SampleBox, Setup, Span, step3};
 
 /// The triangle's box area in fixed-point units must stay below this for
-/// its edge values to be exact in `f32` ([`exact`]).
+/// its edge values to be exact in `f32` ([`values_fit_f32`]).
 const TERM: i64 = 1 << 24;
 
 /// The rows of box `b` (at most 8 columns) in lanes, calling `span` as
@@ -55,11 +55,11 @@ fn rows_in<const G: usize>(
     (inv_area, dbary): (f64, Vec3A),
     span: &mut impl FnMut(&Span),
 ) -> bool {
-    if !exact(t) {
+    if !values_fit_f32(t) {
         return false;
     }
     let edges = &t.edges;
-    let (dx, dy) = (edges.map(|e| e.ax * ONE), edges.map(|e| e.by * ONE));
+    let (dx, dy) = (edges.map(|e| e.kx * ONE), edges.map(|e| e.ky * ONE));
     let n = x_hi - x_lo;
     let (x0c, y0c) = (x_lo * ONE + HALF, y_lo * ONE + HALF);
     let mut row = edges.map(|e| e.value(x0c, y0c) + e.bias);
@@ -107,13 +107,13 @@ fn rows_in<const G: usize>(
 /// a lane of the box takes is an integer of at most 2²⁴ with its bias:
 /// an `f32`. Steps are multiples of 256 (`d·256`, `|d|` < 2²⁴), also
 /// exact, and a sum of exact terms whose result is an `f32` is exact.
-/// `W` is the largest `|d.x|` of the three edges (the two corners
-/// farthest apart in x share an edge), `H` the largest `|d.y|`: six
-/// magnitudes and one product per triangle, where bounding each edge's
-/// terms took nine products.
+/// `W` is the largest `|d.x|` (`|ky|`) of the three edges (the two
+/// corners farthest apart in x share an edge), `H` the largest `|d.y|`
+/// (`|kx|`): six magnitudes and one product per triangle, where bounding
+/// each edge's terms took nine products.
 #[inline(always)]
-fn exact(t: &Setup) -> bool {
-    let [w, h] = [t.edges.map(|e| e.by.abs()), t.edges.map(|e| e.ax.abs())].map(|v| v[0].max(v[1]).max(v[2]));
+fn values_fit_f32(t: &Setup) -> bool {
+    let [w, h] = [t.edges.map(|e| e.ky.abs()), t.edges.map(|e| e.kx.abs())].map(|v| v[0].max(v[1]).max(v[2]));
     w * h < TERM
 }
 
@@ -210,7 +210,7 @@ mod tests {
             let (Some(t), Some(b)) = (Setup::new(p), sample_box(p, 8, 1 << 21)) else {
                 continue;
             };
-            if b.1 - b.0 > 7 || !exact(&t) {
+            if b.1 - b.0 > 7 || !values_fit_f32(&t) {
                 continue;
             }
             admitted += 1;
@@ -222,7 +222,7 @@ mod tests {
             // sample centre of the box.
             let (x0c, y0c) = (b.0 * ONE + HALF, b.2 * ONE + HALF);
             for e in &t.edges {
-                let (dx, dy) = (e.ax * ONE, e.by * ONE);
+                let (dx, dy) = (e.kx * ONE, e.ky * ONE);
                 let mut lanes = columns::<2>(e.value(x0c, y0c) + e.bias, dx);
                 for j in 0..=b.3 - b.2 {
                     for k in 0..=b.1 - b.0 {
