@@ -147,8 +147,8 @@ pub struct Row {
     /// Fraction of cells with another glyph than the reference's.
     #[serde(serialize_with = "six_decimals")]
     pub glyph_mismatch: f64,
-    /// No other setting of this scene is both faster and closer (by glyph
-    /// mismatch, then luma error).
+    /// No other setting of this scene is both faster and closer (by the
+    /// blitter's [`Ranking`]).
     pub pareto: bool,
 }
 
@@ -249,6 +249,12 @@ pub fn run_grid(
     only: Only,
 ) -> Result<Report, Error> {
     let progress = std::io::stderr().is_terminal();
+    if base.blit == Blit::Overdraw {
+        return Err(Error::invalid(
+            "--blit",
+            "bench measures shading error, and overdraw cells show fragment counts (use ramp, half or braille; --frames times any blitter)",
+        ));
+    }
     let settings = only.settings()?;
     let total = scenes.len() * settings.len();
     let mut rows = Vec::new();
@@ -365,8 +371,8 @@ impl Only {
 pub enum Ranking {
     /// Glyph mismatch, ties broken by luma MAE: a ramp's glyph is its luma.
     Glyphs,
-    /// Luma MAE, ties broken by glyph mismatch: half blocks, Braille and
-    /// overdraw glyphs show only coverage, which rewards fat edges.
+    /// Luma MAE, ties broken by glyph mismatch: half-block and Braille
+    /// glyphs show only coverage, which rewards fat edges.
     Luma,
 }
 

@@ -93,6 +93,10 @@ impl Plan {
                 (false, format!("every material has {k} = 0"))
             } else if light_zero && !force.zero_terms {
                 (false, format!("the light's {name} intensity is 0"))
+            } else if zero {
+                (true, format!("forced on (every material has {k} = 0)"))
+            } else if light_zero {
+                (true, format!("forced on (the light's {name} intensity is 0)"))
             } else {
                 (true, format!("a material has {k} > 0"))
             }
@@ -193,7 +197,9 @@ impl Plan {
         say(
             "interpolate_world",
             interpolate_world,
-            if interpolate_world {
+            if interpolate_world && !point && !perspective {
+                "forced on (L and V are constant)".into()
+            } else if interpolate_world {
                 "L, V or the light distance vary per sample".into()
             } else {
                 "no per-sample L, V or distance".into()

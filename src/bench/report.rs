@@ -106,7 +106,8 @@ pub fn table(rep: &Report) -> String {
     s
 }
 
-/// The plot's mark for a cell two settings off the front share.
+/// The plot's mark for a cell that two or more settings off the front
+/// share (whatever their marks).
 const SEVERAL: char = '*';
 
 /// The ranking's error (y: glyph mismatch or luma MAE) against time per
@@ -137,7 +138,6 @@ fn plot(rows: &[&Row], ranking: Ranking) -> String {
         *cell = match (*cell, r.pareto) {
             (_, true) | ('◆', _) => '◆',
             (' ', false) => mark(r),
-            (old, false) if old == mark(r) => old,
             _ => SEVERAL,
         };
     };

@@ -3,9 +3,11 @@
 //! Index `min(floor(Y·n), n − 1)` into a ramp of `n` glyphs, darkest first,
 //! where `Y` is the luma rounded to four decimals ([`luma_steps`]): the
 //! value the JSON frame writes, so the glyph can be found again from it.
-//! The index is then integer arithmetic, `min(q·n / 10⁴, n − 1)` for
-//! `q = round(Y·10⁴)`, so no float product lands on the wrong side of a
-//! glyph boundary.
+//! The index is `min(floor(y·n), n − 1)` for `y = q / 10⁴` in `f64`
+//! (`q = round(Y·10⁴)`): the double a script reads from the frame's
+//! decimal, multiplied and floored as the script would, so it finds the
+//! same glyph even where `y·n` rounds below a whole number (0.58 · 50 =
+//! 28.999999999999996).
 //! Covered samples always get a ramp glyph (black is `.`); only uncovered
 //! cells are background (a space), so a user sees a surface's outline even
 //! where it is unlit.
@@ -62,8 +64,9 @@ impl Ramp {
     #[inline]
     pub fn glyph(&self, y: f32) -> char {
         let n = self.glyphs.len();
-        let q = luma_steps(y) as usize;
-        self.glyphs[(q * n / LUMA_STEPS as usize).min(n - 1)]
+        let y = f64::from(luma_steps(y)) / f64::from(LUMA_STEPS);
+        // In 0..=n, so the cast neither saturates nor wraps.
+        self.glyphs[((y * n as f64).floor() as usize).min(n - 1)]
     }
 
     /// Number of glyphs.
@@ -115,6 +118,11 @@ mod tests {
         // Just above a boundary in f32, but not in the four decimals.
         assert_eq!(r.glyph(4.0 / 9.0 + 3e-6), '=');
         assert_eq!(r.glyph(0.4445), '+');
+        // As a script computes it from the frame's 0.58: floor(28.999…).
+        let fifty = Ramp::new(&('A'..='Z').chain('a'..='x').collect::<String>()).unwrap();
+        assert_eq!(fifty.len(), 50);
+        assert_eq!(fifty.glyph(0.58), 'c');
+        assert_eq!(fifty.glyph(0.6), 'e');
         assert_eq!(r.glyph(0.5), '+');
         assert_eq!(r.glyph(1.0), '@');
         assert_eq!(r.glyph(7.0), '@');

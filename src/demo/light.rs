@@ -73,7 +73,14 @@ fn panels(
         let (img, info) = draw(k, pw, ph - 1)?;
         passes.push(info);
         g.paste(cx, cy, &img);
-        let label: String = label.chars().take(pw as usize).collect();
+        // The label, or its part before " (…)", in fewer columns than the
+        // panel, so that neighbouring labels stay apart.
+        let room = (pw as usize).saturating_sub(1).max(1);
+        let short = label.split(" (").next().unwrap_or(label);
+        let label: String = [*label, short]
+            .into_iter()
+            .find(|l| l.chars().count() <= room)
+            .map_or_else(|| short.chars().take(room).collect(), String::from);
         let x = cx + (pw.saturating_sub(label.chars().count() as u32)) / 2;
         g.text(x, cy + ph - 1, &label, None);
     }

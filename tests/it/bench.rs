@@ -83,6 +83,10 @@ fn the_grids_axes_are_held_by_their_flags() {
     let out = run(&["bench", "--quick", "--shading", "wireframe"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("wireframe"));
+    // Overdraw cells count fragments: no shading error to rank.
+    let out = run(&["bench", "--quick", "--blit", "overdraw"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("overdraw"));
 }
 
 #[test]

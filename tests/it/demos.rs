@@ -158,15 +158,23 @@ fn demo_json_frames_carry_their_panels_stats_and_plans() {
     assert_eq!(lines["plan"], serde_json::json!({}));
 }
 
-/// A narrow `cube-culled` shortens its labels instead of running them
-/// into each other ("6 draw6 draw6 draw").
+/// Narrow figures shorten their labels instead of running them into each
+/// other ("6 draw6 draw6 draw", "Gouraud (per vertePhong (per sample)").
 #[test]
-fn narrow_cube_culled_labels_stay_apart() {
+fn narrow_figures_keep_their_labels_apart() {
     let out = stdout_ok(&["demo", "cube-culled", "--size", "20x8"]);
     let last = out.lines().last().unwrap();
     assert_eq!(
         last.split_whitespace().collect::<Vec<_>>(),
         ["6/6", "6/6", "6/6"],
+        "{last:?}"
+    );
+    // The light demos drop their labels' "(…)" where it does not fit.
+    let out = stdout_ok(&["demo", "gouraud-vs-phong", "--size", "36x8"]);
+    let last = out.lines().last().unwrap();
+    assert_eq!(
+        last.split_whitespace().collect::<Vec<_>>(),
+        ["Gouraud", "Phong"],
         "{last:?}"
     );
 }

@@ -170,9 +170,21 @@ fn forced_effects_are_explained_as_forced() {
         "per_sample_view_dir:   on  — forced on (orthographic camera: V is constant)",
         "depth_test:            on  — forced on (one convex mesh: visible faces never overlap)",
         "attenuation:           off — directional light: f_att = 1",
+        "interpolate_world:     on  — forced on (L and V are constant)",
     ] {
         assert!(forced.contains(line), "{line}\nin\n{forced}");
     }
+    let mut dull = s.clone();
+    dull.objects[0].material.specular = [0.0; 3];
+    let zero_terms = Force {
+        zero_terms: true,
+        ..Force::default()
+    };
+    let forced = Plan::new(&dull, &meshes, Shading::Phong, Terms::default(), zero_terms).explain();
+    assert!(
+        forced.contains("specular:              on  — forced on (every material has ks = 0)"),
+        "{forced}"
+    );
     let planned = explain(Shading::Phong, Force::default());
     assert!(planned.contains("per_sample_light_dir:  off — directional light: L is constant"));
     assert!(!planned.contains("forced"), "{planned}");

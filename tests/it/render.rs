@@ -146,8 +146,10 @@ fn json_frames_have_the_documented_shape() {
 /// chosen from the unrounded value it was `=`.
 #[test]
 fn json_luma_is_the_value_the_glyph_was_chosen_from() {
-    const RAMP: [char; 9] = ['.', ':', '-', '=', '+', '*', '#', '%', '@'];
-    let check = |frames: &[serde_json::Value]| -> usize {
+    // Every covered cell's glyph, found again as a script would: floor of
+    // the frame's luma times the ramp's length, in doubles.
+    let check = |frames: &[serde_json::Value], ramp: &[char]| -> usize {
+        let n = ramp.len();
         let mut covered = 0;
         for f in frames {
             let rows = f["rows"].as_array().unwrap();
@@ -158,26 +160,44 @@ fn json_luma_is_the_value_the_glyph_was_chosen_from() {
                     }
                     covered += 1;
                     let l = l.as_f64().unwrap();
-                    let want = RAMP[((l * 9.0).floor() as usize).min(8)];
+                    let want = ramp[((l * n as f64).floor() as usize).min(n - 1)];
                     assert_eq!(ch, want, "luma {l} in frame {}", f["frame"]);
                 }
             }
         }
         covered
     };
-    let flat = temp(
-        "third.toml",
-        "[[object]]\nspin = [0.0, 0.0, 0.0]\n[object.material]\ncolor = [1.0, 1.0, 1.0]\n\
-         ambient = [0.33334, 0.33334, 0.33334]\ndiffuse = [0.0, 0.0, 0.0]\n\
-         specular = [0.0, 0.0, 0.0]\n",
-    );
-    let f = json_frames(&["--scene", flat.to_str().unwrap(), "--size", "16x6"]);
-    assert!(check(&f) > 0);
+    let nine: Vec<char> = ".:-=+*#%@".chars().collect();
+    let grey = |k: f32| {
+        temp(
+            &format!("grey{k}.toml"),
+            &format!(
+                "[[object]]\nspin = [0.0, 0.0, 0.0]\n[object.material]\ncolor = [1.0, 1.0, 1.0]\n\
+                 ambient = [{k}, {k}, {k}]\ndiffuse = [0.0, 0.0, 0.0]\nspecular = [0.0, 0.0, 0.0]\n"
+            ),
+        )
+    };
+    let third = grey(0.33334);
+    let f = json_frames(&["--scene", third.to_str().unwrap(), "--size", "16x6"]);
+    assert!(check(&f, &nine) > 0);
     assert!(f[0]["rows"][3].as_str().unwrap().contains('-'));
+    // 0.58 · 50 is 28.999999999999996 in doubles: glyph 28, not 29.
+    let fifty: String = ('A'..='Z').chain('a'..='x').collect();
+    let odd = grey(0.58);
+    let f = json_frames(&[
+        "--scene",
+        odd.to_str().unwrap(),
+        "--size",
+        "16x6",
+        "--ramp",
+        &fifty,
+    ]);
+    assert!(check(&f, &fifty.chars().collect::<Vec<_>>()) > 0);
+    assert!(f[0]["rows"][3].as_str().unwrap().contains('c'));
     let spheres = json_frames(&[
         "--mesh", "sphere", "--size", "60x20", "--frames", "24", "--rotate", "10,0,0",
     ]);
-    assert!(check(&spheres) > 24 * 100);
+    assert!(check(&spheres, &nine) > 24 * 100);
 }
 
 /// A fan of eight triangles facing the camera at the origin (looking −z),
