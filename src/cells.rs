@@ -96,18 +96,19 @@ pub fn luma(c: Vec3) -> f32 {
 /// Steps of 1 in the luma a cell keeps: four decimals, finer than any ramp.
 pub const LUMA_STEPS: u32 = 10_000;
 
-/// A luma clamped to 0..1 and rounded to a whole number of
-/// `1/`[`LUMA_STEPS`] (NaN counts as 0). The ramp chooses its glyph from
-/// this value and the JSON frame writes it, so a script that reads
+/// A luma clamped to 0..1 and rounded to four decimals (NaN counts as 0),
+/// as the double a reader of the decimal gets. The ramp chooses its glyph
+/// from this value and the JSON frame writes it, so a script that reads
 /// `luma` finds the glyph again with `floor(luma · n)`.
 #[must_use]
 #[inline]
-pub fn luma_steps(y: f32) -> u32 {
-    if y > 0.0 {
-        (y.min(1.0) * LUMA_STEPS as f32).round() as u32
+pub fn kept_luma(y: f32) -> f64 {
+    let steps = if y > 0.0 {
+        (y.min(1.0) * LUMA_STEPS as f32).round()
     } else {
-        0
-    }
+        0.0
+    };
+    f64::from(steps) / f64::from(LUMA_STEPS)
 }
 
 /// One character cell.
@@ -204,10 +205,12 @@ impl Grid {
     /// cell's values, so the JSON frame's `rgb` is what is drawn; without
     /// one they stay.
     pub fn draw_over(&mut self, x: i32, y: i32, cell: Cell) {
-        self.set(x, y, cell);
-        if let (Some(c), Some(i)) = (cell.fg, self.index(x, y)) {
-            self.rgb[i] = c;
-            self.luma[i] = luma(Vec3::from(c.map(f32::from)) / 255.0).clamp(0.0, 1.0);
+        if let Some(i) = self.index(x, y) {
+            self.cells[i] = cell;
+            if let Some(c) = cell.fg {
+                self.rgb[i] = c;
+                self.luma[i] = luma(Vec3::from(c.map(f32::from)) / 255.0).clamp(0.0, 1.0);
+            }
         }
     }
 

@@ -99,6 +99,16 @@ pub fn fitted_camera(radius: f32, w: u32, h: u32, aspect: f32) -> Camera {
     }
 }
 
+/// The first of `forms` (longest first) that fits a panel `width` cells
+/// wide with a blank column to spare, so neighbouring panels' labels stay
+/// apart.
+pub fn label_for(forms: &[&str], width: u32) -> Option<String> {
+    forms
+        .iter()
+        .find(|f| f.chars().count() < width as usize)
+        .map(|f| (*f).to_string())
+}
+
 /// Render a scene at time 0 with the pipeline into a `w × h` grid.
 pub fn panel(w: u32, h: u32, scene: &Scene, opts: &RenderOptions) -> Result<(Grid, FrameInfo), Error> {
     let mut r = Renderer::new(w, h, opts)?;

@@ -1,7 +1,7 @@
 //! The density ramp: luma → glyph.
 //!
 //! Index `min(floor(Y·n), n − 1)` into a ramp of `n` glyphs, darkest first,
-//! where `Y` is the luma rounded to four decimals ([`luma_steps`]): the
+//! where `Y` is the luma rounded to four decimals ([`kept_luma`]): the
 //! value the JSON frame writes, so the glyph can be found again from it.
 //! The index is `min(floor(y·n), n − 1)` for `y = q / 10⁴` in `f64`
 //! (`q = round(Y·10⁴)`): the double a script reads from the frame's
@@ -12,7 +12,7 @@
 //! cells are background (a space), so a user sees a surface's outline even
 //! where it is unlit.
 
-use super::{LUMA_STEPS, luma_steps};
+use super::kept_luma;
 use crate::error::Error;
 
 /// The default surface ramp, darkest first.
@@ -64,9 +64,8 @@ impl Ramp {
     #[inline]
     pub fn glyph(&self, y: f32) -> char {
         let n = self.glyphs.len();
-        let y = f64::from(luma_steps(y)) / f64::from(LUMA_STEPS);
         // In 0..=n, so the cast neither saturates nor wraps.
-        self.glyphs[((y * n as f64).floor() as usize).min(n - 1)]
+        self.glyphs[((kept_luma(y) * n as f64).floor() as usize).min(n - 1)]
     }
 
     /// Number of glyphs.

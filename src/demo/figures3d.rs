@@ -8,7 +8,7 @@
 
 use glam::{IVec2, Vec3, Vec4};
 
-use super::{Figure, Layout, fitted_camera, panel};
+use super::{Figure, Layout, fitted_camera, label_for, panel};
 use crate::camera;
 use crate::cells::blit::Blit;
 use crate::cells::{Cell, Grid, Rgb, to_rgb};
@@ -196,14 +196,13 @@ pub fn cube_culled(layout: &Layout) -> Result<Figure, Error> {
         g.paste(x, 0, &panel);
         if h > 1 {
             let (d, c) = (stats.drawn, stats.culled);
-            // The longest form that leaves a blank column between panels.
             let forms = [
                 format!("{d} drawn, {c} culled"),
                 format!("{d} drawn {c} culled"),
                 format!("{d}/{c}"),
             ];
-            let fits = |f: &&String| f.chars().count() < pw as usize;
-            let label = forms.iter().find(fits).cloned().unwrap_or_default();
+            let forms: Vec<&str> = forms.iter().map(String::as_str).collect();
+            let label = label_for(&forms, pw).unwrap_or_default();
             g.text(
                 x + (pw.saturating_sub(label.chars().count() as u32)) / 2,
                 h - 1,

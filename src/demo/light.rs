@@ -5,7 +5,7 @@
 //! by the real pipeline with `--terms` and `--shading` as a user would set
 //! them.
 
-use super::{Figure, Layout, fitted_camera, panel};
+use super::{Figure, Layout, fitted_camera, label_for, panel};
 use crate::cells::Grid;
 use crate::error::Error;
 use crate::pipeline::{FrameInfo, RenderOptions};
@@ -73,14 +73,10 @@ fn panels(
         let (img, info) = draw(k, pw, ph - 1)?;
         passes.push(info);
         g.paste(cx, cy, &img);
-        // The label, or its part before " (…)", in fewer columns than the
-        // panel, so that neighbouring labels stay apart.
-        let room = (pw as usize).saturating_sub(1).max(1);
+        // The label, or its part before " (…)", else that part cut short.
         let short = label.split(" (").next().unwrap_or(label);
-        let label: String = [*label, short]
-            .into_iter()
-            .find(|l| l.chars().count() <= room)
-            .map_or_else(|| short.chars().take(room).collect(), String::from);
+        let room = (pw as usize).saturating_sub(1).max(1);
+        let label = label_for(&[label, short], pw).unwrap_or_else(|| short.chars().take(room).collect());
         let x = cx + (pw.saturating_sub(label.chars().count() as u32)) / 2;
         g.text(x, cy + ph - 1, &label, None);
     }

@@ -12,8 +12,7 @@
 
 use serde::Serialize;
 
-use crate::cells::palette::ColorMode;
-use crate::cells::{Grid, LUMA_STEPS, Rgb, luma_steps};
+use crate::cells::{Grid, Rgb, kept_luma};
 use crate::pipeline::fragment::Counters;
 use crate::pipeline::{FrameInfo, Stats};
 
@@ -78,23 +77,14 @@ pub fn encode(index: u64, grid: &Grid, passes: &[FrameInfo], out: &mut String) {
         // The glyphs `text` prints: the JSON frame has no per-half colours,
         // so a half block meaning "both halves" is written as the full one.
         rows: (0..grid.height())
-            .map(|y| {
-                (0..grid.width())
-                    .filter_map(|x| grid.get(x, y))
-                    .map(|c| super::text::glyph(c, ColorMode::None))
-                    .collect()
-            })
+            .map(|y| super::text::row(grid, y).collect())
             .collect(),
         rgb: grid.rgb.chunks(w.max(1)).collect(),
         // The four decimals the ramp chose its glyph from.
         luma: grid
             .luma
             .chunks(w.max(1))
-            .map(|r| {
-                r.iter()
-                    .map(|&l| f64::from(luma_steps(l)) / f64::from(LUMA_STEPS))
-                    .collect()
-            })
+            .map(|r| r.iter().map(|&l| kept_luma(l)).collect())
             .collect(),
         total,
         panels,

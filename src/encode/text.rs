@@ -19,14 +19,15 @@ pub fn glyph(c: &Cell, mode: ColorMode) -> char {
     }
 }
 
+/// The glyphs of row `y` as text prints them.
+pub fn row(grid: &Grid, y: u32) -> impl Iterator<Item = char> + '_ {
+    (0..grid.width()).filter_map(move |x| grid.get(x, y).map(|c| glyph(c, ColorMode::None)))
+}
+
 /// Append `grid` as text lines to `out`.
 pub fn encode(grid: &Grid, out: &mut String) {
     for y in 0..grid.height() {
-        for x in 0..grid.width() {
-            if let Some(c) = grid.get(x, y) {
-                out.push(glyph(c, ColorMode::None));
-            }
-        }
+        out.extend(row(grid, y));
         out.push('\n');
     }
 }
