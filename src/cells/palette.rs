@@ -168,12 +168,32 @@ pub const ANSI16: [Rgb; 16] = [
     [255, 255, 255],
 ];
 
-/// The ANSI colour (0..16) nearest to `c`.
+/// The ANSI colour (1..16) a drawn colour `c` becomes: the nearest entry,
+/// except that nothing drawn becomes black (0). Sixteen colours have no
+/// entry between black and the dim ones, so every dark colour — a cube's
+/// face lit by ambient light alone — went to black, which on a dark
+/// terminal is the background: the face vanished. A colour whose nearest
+/// entry is black takes the dim entry of its hue instead: each channel
+/// over half of the largest is one of the entry's primaries (ANSI
+/// numbers colours as red + 2·green + 4·blue), and all three (a grey)
+/// or none (black itself) give grey 8 rather than the brighter 7.
 #[must_use]
 pub fn to_16(c: Rgb) -> u8 {
-    (0..16u8)
-        .min_by_key(|&i| distance_16(c, ANSI16[i as usize]))
-        .unwrap_or(7)
+    let nearest = (0..16u8)
+        .min_by_key(|&i| distance_16(c, ANSI16[usize::from(i)]))
+        .unwrap_or(7);
+    if nearest != 0 {
+        return nearest;
+    }
+    let top = c.iter().copied().max().unwrap_or(0);
+    let primaries = (0..3)
+        .filter(|&k| 2 * u16::from(c[k]) > u16::from(top))
+        .map(|k| 1u8 << k)
+        .sum::<u8>();
+    match primaries {
+        0 | 0b111 => 8,
+        hue => hue,
+    }
 }
 
 /// The RGB of xterm palette entry `i` (16..=255; below 16, the ANSI colour).
@@ -358,7 +378,14 @@ mod tests {
             }
         }
         assert_eq!(to_16([250, 10, 10]), 9);
-        assert_eq!(to_16([10, 10, 10]), 0);
+        // Nothing drawn is black: a dark colour keeps its hue in a dim entry.
+        assert_eq!(to_16([10, 10, 10]), 8);
+        assert_eq!(to_16([0, 0, 0]), 8);
+        assert_eq!(to_16([40, 0, 0]), 1);
+        assert_eq!(to_16([0, 0, 40]), 4);
+        assert_eq!(to_16([0, 30, 30]), 6);
+        assert_eq!(to_16([10, 19, 38]), 4);
+        assert_eq!(to_16([30, 25, 28]), 8);
         // Every colour of a finer sample: the grey chosen is the nearest grey.
         for r in (0..=255).step_by(5) {
             for g in (0..=255).step_by(15) {

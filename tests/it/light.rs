@@ -360,7 +360,15 @@ fn colour_modes_as_ansi_bytes() {
         match mode {
             "truecolor" => assert!(out.contains("\x1b[38;2;")),
             "256" => assert!(out.contains("\x1b[38;5;") && !out.contains("38;2;")),
-            "16" => assert!(out.contains("\x1b[3") && !out.contains("38;5;")),
+            "16" => {
+                assert!(out.contains("\x1b[3") && !out.contains("38;5;"));
+                // Nothing drawn is black (30, 40): on a dark terminal the
+                // face lit by ambient light alone would vanish.
+                let params = out.split("\x1b[").skip(1).filter_map(|e| e.split_once('m'));
+                let params: Vec<&str> = params.flat_map(|(p, _)| p.split(';')).collect();
+                assert!(params.contains(&"34"), "the dark face keeps its hue: {params:?}");
+                assert!(!params.iter().any(|p| *p == "30" || *p == "40"), "{params:?}");
+            }
             _ => assert!(!out.contains('\x1b')),
         }
     }
