@@ -171,7 +171,13 @@ fn frame_loop(
         }
         let h = screen.grid.height();
         if h > 0 {
-            let text = status::line(&state, info.as_ref(), r.color, &timings, screen.grid.width());
+            let text = status::line(
+                &state,
+                info.as_ref().map(|i| &i.stats),
+                r.color,
+                &timings,
+                screen.grid.width(),
+            );
             let grey = Some([200, 200, 200]);
             screen.grid.text(0, h - 1, &text, grey);
         }
@@ -188,7 +194,7 @@ fn frame_loop(
         // The frame rate counts the clock's frames, not redraws for keys.
         second.1 += u32::from(timed);
         if second.0.elapsed() >= Duration::from_secs(1) {
-            timings.fps = f64::from(second.1) / second.0.elapsed().as_secs_f64();
+            timings.fps = Some(f64::from(second.1) / second.0.elapsed().as_secs_f64());
             second = (Instant::now(), 0);
         }
         if timed {

@@ -1,13 +1,13 @@
 //! The status line and the key overlay.
 //!
-//! Input: the [`State`], the frame's [`FrameInfo`] and measured timings.
+//! Input: the [`State`], the frame's [`Stats`] and measured timings.
 //! Output: text drawn on the last row (and, with `?`, a box of keys in the
 //! middle) of the [`Grid`] the encoder sends.
 
 use super::state::State;
 use crate::cells::palette::ColorMode;
 use crate::cells::{Cell, Grid};
-use crate::pipeline::FrameInfo;
+use crate::pipeline::Stats;
 
 /// What the last frames cost.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -18,23 +18,33 @@ pub struct Timings {
     pub encode_ms: f64,
     /// Bytes written for the last frame.
     pub bytes: usize,
-    /// Frames per second over the last second.
-    pub fps: f64,
+    /// Frames per second over the last second or more; `None` until the
+    /// first second has passed.
+    pub fps: Option<f64>,
 }
 
 /// The status line text for a grid `width` wide: every field in full
 /// where it fits; else each in its short form; else, still short, without
-/// the least needed fields (the key hint, then the
-/// bytes, the frame rate, the counts) until it fits; cut at the edge as a
-/// last resort.
+/// the least needed fields, as few as it takes — the key hint, the bytes,
+/// the frame rate, the counts, the times, "paused" — and the mode cut at
+/// the edge as a last resort. A dropped field does not come back in a
+/// narrower one's place, and the numbers are padded to widths that do not
+/// change from frame to frame (the counts to the digits of the triangle
+/// total), so at one width the line keeps one layout.
 #[must_use]
-pub fn line(s: &State, info: Option<&FrameInfo>, color: ColorMode, t: &Timings, width: u32) -> String {
-    let (drawn, culled, clipped) =
-        info.map_or((0, 0, 0), |i| (i.stats.drawn, i.stats.culled, i.stats.clipped));
+pub fn line(s: &State, stats: Option<&Stats>, color: ColorMode, t: &Timings, width: u32) -> String {
+    let (drawn, culled, clipped) = stats.map_or((0, 0, 0), |i| (i.drawn, i.culled, i.clipped));
+    let total = stats.map_or(0, |i| i.triangles);
+    let n = total.max(drawn + culled + clipped).to_string().len();
     let bytes = if t.bytes >= 10_000 {
-        format!("{:.1} kB", t.bytes as f64 / 1000.0)
+        format!("{:>4.1} kB", t.bytes as f64 / 1000.0)
     } else {
-        format!("{} B", t.bytes)
+        format!("{:>4} B", t.bytes)
+    };
+    let fps = match t.fps {
+        None => "  – fps".to_string(),
+        Some(f) if f < 9.95 => format!("{f:>3.1} fps"),
+        Some(f) => format!("{f:>3.0} fps"),
     };
     let culled_view = match s.culled {
         crate::pipeline::CulledView::Hidden => String::new(),
@@ -48,7 +58,7 @@ pub fn line(s: &State, info: Option<&FrameInfo>, color: ColorMode, t: &Timings, 
     };
     let (r, e) = (t.render_ms, t.encode_ms);
     // In display order: (full form, short form where it has one, when it
-    // gives way: 0 never, else the higher the sooner).
+    // gives way: 0 never (it is cut), else the higher the sooner).
     let mut fields: Vec<(String, Option<String>, u8)> = vec![
         (
             format!("{}{terms} {} {}", s.shading.name(), s.blit.name(), color.name()),
@@ -56,22 +66,22 @@ pub fn line(s: &State, info: Option<&FrameInfo>, color: ColorMode, t: &Timings, 
             0,
         ),
         (
-            format!("drawn {drawn} culled {culled}{culled_view} clipped {clipped}"),
-            Some(format!("drawn {drawn} culled {culled}{culled_view}")),
-            1,
+            format!("drawn {drawn:>n$} culled {culled:>n$}{culled_view} clipped {clipped:>n$}"),
+            Some(format!("drawn {drawn:>n$} culled {culled:>n$}{culled_view}")),
+            3,
         ),
         (
             format!("render {r:.2} ms encode {e:.2} ms"),
             Some(format!("r {r:.2} e {e:.2} ms")),
-            0,
+            2,
         ),
-        (bytes, None, 3),
-        (format!("{:.0} fps", t.fps), None, 2),
+        (bytes, None, 5),
+        (fps, None, 4),
     ];
     if s.paused {
-        fields.push(("paused".into(), None, 0));
+        fields.push(("paused".into(), None, 1));
     }
-    fields.push(("? keys".into(), Some("?".into()), 4));
+    fields.push(("? keys".into(), Some("?".into()), 6));
     let join = |short: bool, keep: &[bool]| {
         let parts: Vec<&str> = fields
             .iter()
@@ -90,23 +100,13 @@ pub fn line(s: &State, info: Option<&FrameInfo>, color: ColorMode, t: &Timings, 
     let text = if fits(&full) {
         full
     } else {
-        // Drop fields in their order until the short line fits, then take
-        // back any dropped one (the most needed first) that still fits.
         let mut order: Vec<usize> = (0..fields.len()).filter(|&i| fields[i].2 > 0).collect();
         order.sort_by_key(|&i| std::cmp::Reverse(fields[i].2));
-        let mut dropped = Vec::new();
         for &i in &order {
             if fits(&join(true, &keep)) {
                 break;
             }
             keep[i] = false;
-            dropped.push(i);
-        }
-        for &i in dropped.iter().rev() {
-            keep[i] = true;
-            if !fits(&join(true, &keep)) {
-                keep[i] = false;
-            }
         }
         join(true, &keep)
     };
@@ -177,27 +177,32 @@ mod tests {
         assert_eq!(line(&s, None, ColorMode::None, &t, 5).chars().count(), 5);
     }
 
+    fn timings(bytes: usize, fps: f64) -> Timings {
+        Timings {
+            render_ms: 0.06,
+            encode_ms: 0.03,
+            bytes,
+            fps: Some(fps),
+        }
+    }
+
     /// At 80 columns the short forms keep every field, the frame rate and
     /// the bytes included; narrower, the key hint, the bytes, the frame
-    /// rate and the counts go, in that order, before the timings do.
+    /// rate, the counts, the times and "paused" go, in that order, and
+    /// none comes back in a narrower field's place.
     #[test]
     fn the_status_line_fits_its_width_by_shortening_then_dropping() {
         let s = State::new(&RenderOptions::default());
-        let t = Timings {
-            render_ms: 0.06,
-            encode_ms: 0.03,
-            bytes: 12_345,
-            fps: 60.0,
-        };
+        let t = timings(12_345, 60.0);
         let wide = line(&s, None, ColorMode::C256, &t, 200);
         assert_eq!(
             wide,
-            " phong ramp 256 │ drawn 0 culled 0 clipped 0 │ render 0.06 ms encode 0.03 ms │ 12.3 kB │ 60 fps │ ? keys"
+            " phong ramp 256 │ drawn 0 culled 0 clipped 0 │ render 0.06 ms encode 0.03 ms │ 12.3 kB │  60 fps │ ? keys"
         );
         let at80 = line(&s, None, ColorMode::C256, &t, 80);
         assert_eq!(
             at80,
-            " phong ramp 256 │ drawn 0 culled 0 │ r 0.06 e 0.03 ms │ 12.3 kB │ 60 fps │ ?"
+            " phong ramp 256 │ drawn 0 culled 0 │ r 0.06 e 0.03 ms │ 12.3 kB │  60 fps │ ?"
         );
         let s = s
             .on_key(Key::Char('3'))
@@ -205,7 +210,7 @@ mod tests {
             .on_key(Key::Char(' '));
         let busy = line(&s, None, ColorMode::C256, &t, 80);
         assert!(busy.chars().count() <= 80, "{busy}");
-        for want in ["[ambient,diffuse]", "r 0.06 e 0.03 ms", "fps", "paused"] {
+        for want in ["[ambient,diffuse]", "r 0.06 e 0.03 ms", "paused"] {
             assert!(busy.contains(want), "{want} in {busy}");
         }
         let s = State::new(&RenderOptions::default()).on_key(Key::Char(' '));
@@ -214,11 +219,56 @@ mod tests {
             narrow,
             " phong ramp 256 │ drawn 0 culled 0 │ r 0.06 e 0.03 ms │ paused"
         );
+        // Without the counts, the frame rate and the key hint would fit
+        // again; being less needed, they stay out.
         let narrower = line(&s, None, ColorMode::C256, &t, 61);
-        // Without the counts, the frame rate and the key hint fit again.
+        assert_eq!(narrower, " phong ramp 256 │ r 0.06 e 0.03 ms │ paused");
+        // Then the times give way to "paused", and the mode is cut last.
         assert_eq!(
-            narrower,
-            " phong ramp 256 │ r 0.06 e 0.03 ms │ 60 fps │ paused │ ?"
+            line(&s, None, ColorMode::C256, &t, 30),
+            " phong ramp 256 │ paused"
         );
+        assert_eq!(line(&s, None, ColorMode::C256, &t, 10), " phong ram");
+    }
+
+    /// The layout at a width does not depend on how many digits this
+    /// frame's numbers have: a byte count of 99 or 9,999, a frame rate of
+    /// 0.2, 5 or 60, counts of 6 or 10,000 of a mesh's 39,600 triangles
+    /// keep the same fields, at the same columns (times under 10 ms are
+    /// four characters anyway).
+    #[test]
+    fn the_status_line_keeps_one_layout_at_one_width() {
+        let s = State::new(&RenderOptions::default());
+        let info = |drawn: u64| Stats {
+            triangles: 39_600,
+            drawn,
+            culled: 39_600 - drawn,
+            ..Stats::default()
+        };
+        for width in 1..=140 {
+            let lines: Vec<String> = [(99, 60.0, 6), (9_999, 5.0, 10_000), (116, 0.2, 999)]
+                .iter()
+                .map(|&(b, f, d)| line(&s, Some(&info(d)), ColorMode::C256, &timings(b, f), width))
+                .collect();
+            let bars = |l: &String| {
+                l.char_indices()
+                    .filter(|&(_, c)| c == '│')
+                    .map(|(i, _)| i)
+                    .collect::<Vec<_>>()
+            };
+            assert!(
+                lines.iter().all(|l| bars(l) == bars(&lines[0])),
+                "at {width}: {lines:#?}"
+            );
+            assert!(
+                lines
+                    .iter()
+                    .all(|l| l.chars().count() == lines[0].chars().count()),
+                "{lines:#?}"
+            );
+        }
+        let before = line(&s, None, ColorMode::C256, &Timings::default(), 200);
+        assert!(before.contains("  – fps"), "{before}");
+        assert!(line(&s, None, ColorMode::C256, &timings(0, 0.2), 200).contains(" 0.2 fps"));
     }
 }
