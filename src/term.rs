@@ -3,7 +3,8 @@
 //! Input: a resolved scene and options, the frame rate, an optional
 //! recording path. Output: frames on the terminal until a quit key or a
 //! signal. Each frame: drain input (pure [`state::State::on_key`]), render
-//! at animation time `spin_frames / fps`, compose the status line, encode
+//! at the spin clock's time (wall-clock seconds spun, so the scene turns at
+//! its speed whatever frame rate is reached), compose the status line, encode
 //! the difference from the last frame ([`DiffEncoder`]), write it in one
 //! `write`, then wait for the next deadline with `poll` (so keys are seen
 //! at once). The [`guard::Guard`] restores the terminal on every exit.
@@ -54,7 +55,7 @@ impl Screen {
     }
 
     /// Render the scene part (all rows but the status line).
-    fn render(&mut self, r: &Resolved, s: &State, fps: f32) -> Result<Option<FrameInfo>, Error> {
+    fn render(&mut self, r: &Resolved, s: &State) -> Result<Option<FrameInfo>, Error> {
         let (w, h) = (u32::from(self.size.0), u32::from(self.size.1));
         self.grid = Grid::new(w, h);
         let scene_h = h.saturating_sub(1);
@@ -72,14 +73,16 @@ impl Screen {
         let Some(renderer) = self.renderer.as_mut() else {
             return Ok(None);
         };
-        let info = renderer.render(&scene, &r.meshes, s.time(fps), &opts)?;
+        let info = renderer.render(&scene, &r.meshes, s.time(), &opts)?;
         self.grid.paste(0, 0, renderer.grid());
         Ok(Some(info))
     }
 }
 
-/// Run the interactive session until quit.
-pub fn run(r: &Resolved, fps: f32, record: Option<&Path>) -> Result<(), Error> {
+/// Run the interactive session until quit. Returns the signal that ended
+/// it, if one did: the caller ends the process by it
+/// ([`guard::end_by`]) once everything is written.
+pub fn run(r: &Resolved, fps: f32, record: Option<&Path>) -> Result<Option<i32>, Error> {
     if !std::io::stdin().is_terminal() || !std::io::stdout().is_terminal() {
         return Err(Error::invalid(
             "spin",
@@ -104,11 +107,12 @@ pub fn run(r: &Resolved, fps: f32, record: Option<&Path>) -> Result<(), Error> {
     };
     let guard = guard::Guard::enter()?;
     let result = frame_loop(r, fps, size, &guard, cast.as_mut());
+    let signal = guard.signalled.load(Ordering::SeqCst);
     drop(guard);
     if let Some(c) = cast {
         c.finish()?;
     }
-    result
+    result.map(|()| i32::try_from(signal).ok().filter(|&s| s > 0))
 }
 
 fn frame_loop(
@@ -152,8 +156,21 @@ fn frame_loop(
         if apply(reader.wait(Duration::ZERO)?, &mut state).is_none() {
             return Ok(()); // the terminal is gone
         }
-        if state.quit || guard.signalled.load(Ordering::SeqCst) {
+        if state.quit || guard.signalled.load(Ordering::SeqCst) != 0 {
             return Ok(());
+        }
+        // Ctrl-Z or SIGTSTP: give the terminal back and stop; SIGCONT
+        // (ours, or after a SIGSTOP we could not see) enters our modes
+        // again and redraws every cell, whatever the shell left there.
+        let stop = std::mem::take(&mut state.suspend) | guard.stop.swap(false, Ordering::SeqCst);
+        if stop {
+            guard::suspend()?;
+            guard.continued.store(false, Ordering::SeqCst);
+            guard.resized.store(true, Ordering::SeqCst);
+            last_timed = Instant::now();
+        } else if guard.continued.swap(false, Ordering::SeqCst) {
+            guard::resume()?;
+            guard.resized.store(true, Ordering::SeqCst);
         }
         if guard.resized.swap(false, Ordering::SeqCst) {
             let size = crossterm::terminal::size()?;
@@ -164,7 +181,7 @@ fn frame_loop(
             }
         }
         let t0 = Instant::now();
-        let info = screen.render(r, &state, fps)?;
+        let info = screen.render(r, &state)?;
         let t1 = Instant::now();
         if state.help {
             status::overlay(&mut screen.grid);
@@ -198,8 +215,8 @@ fn frame_loop(
             second = (Instant::now(), 0);
         }
         if timed {
+            state.tick((t0 - last_timed).as_secs_f64());
             last_timed = t0;
-            state.tick();
             frame += 1;
             deadline += interval;
             let now = Instant::now();
@@ -218,7 +235,11 @@ fn frame_loop(
             let Some(keys) = apply(reader.wait(left)?, &mut state) else {
                 return Ok(());
             };
-            if keys > 0 || guard.signalled.load(Ordering::SeqCst) || guard.resized.load(Ordering::SeqCst) {
+            let woken = [&guard.resized, &guard.stop, &guard.continued]
+                .iter()
+                .any(|f| f.load(Ordering::SeqCst))
+                || guard.signalled.load(Ordering::SeqCst) != 0;
+            if keys > 0 || woken {
                 timed = false;
                 break;
             }

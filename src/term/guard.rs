@@ -7,11 +7,16 @@
 //! leaves the terminal as it was. Signals whose default is to end the
 //! process and that a user or the system sends ([`ENDING`]: SIGTERM,
 //! SIGHUP, SIGINT, SIGQUIT, SIGUSR1/2, the timers', the resource limits')
-//! set a flag the frame loop checks, so they exit through the same drop.
+//! set a flag the frame loop checks, so they exit through the same drop;
+//! the process then ends by that signal ([`end_by`]), so that a shell
+//! sees 128 + n as if it had not been caught.
+//! A stop (Ctrl-Z, SIGTSTP) restores the terminal before the process
+//! stops, and SIGCONT enters our modes again ([`suspend`], [`resume`]):
+//! a stopped session leaves the shell a usable terminal.
 
 use std::io::Write;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// Whether the terminal is currently in our modes.
 static ACTIVE: AtomicBool = AtomicBool::new(false);
@@ -53,21 +58,61 @@ pub const ENDING: [i32; 11] = [
     signal_hook::consts::SIGXFSZ,
 ];
 
+/// What puts the terminal in our modes: the alternate screen (cleared),
+/// the cursor hidden and at home.
+pub const ENTER: &str = "\x1b[?1049h\x1b[?25l\x1b[H\x1b[2J";
+
 /// Holds the terminal in raw mode on the alternate screen until dropped.
 #[derive(Debug)]
 pub struct Guard {
-    /// Set when one of [`ENDING`] arrives.
-    pub signalled: Arc<AtomicBool>,
+    /// The number of the last of [`ENDING`] to arrive, 0 before any:
+    /// the session ends, and then the process, by that signal
+    /// ([`end_by`]).
+    pub signalled: Arc<AtomicUsize>,
     /// Set when SIGWINCH arrives (the terminal was resized).
     pub resized: Arc<AtomicBool>,
+    /// Set when SIGTSTP arrives (a stop request from outside: the job
+    /// control of a shell, `kill -TSTP`): the session [`suspend`]s.
+    pub stop: Arc<AtomicBool>,
+    /// Set when SIGCONT arrives: after a stop this session did not see
+    /// coming (SIGSTOP), the shell may have reset the terminal, so the
+    /// session [`resume`]s and redraws everything.
+    pub continued: Arc<AtomicBool>,
+}
+
+/// Give the terminal back and stop as a shell job does (restore, then
+/// the default action of SIGTSTP: stop); on SIGCONT, [`resume`]. The
+/// terminal is in its own modes while the job is stopped.
+pub fn suspend() -> std::io::Result<()> {
+    restore();
+    signal_hook::low_level::emulate_default_handler(signal_hook::consts::SIGTSTP)?;
+    resume()
+}
+
+/// End the process by `signal`'s default action, as if the session had
+/// not caught it: the terminal is restored first, and a shell then sees
+/// 128 + `signal`, not a clean exit. Returns only if the signal's default
+/// is not to end the process.
+pub fn end_by(signal: i32) {
+    restore();
+    let _ = signal_hook::low_level::emulate_default_handler(signal);
+}
+
+/// Enter (again) raw mode, the alternate screen and the hidden cursor.
+pub fn resume() -> std::io::Result<()> {
+    crossterm::terminal::enable_raw_mode()?;
+    ACTIVE.store(true, Ordering::SeqCst);
+    let mut out = std::io::stdout();
+    out.write_all(ENTER.as_bytes())?;
+    out.flush()
 }
 
 impl Guard {
     /// Enter raw mode and the alternate screen, hide the cursor.
     pub fn enter() -> std::io::Result<Guard> {
-        let signalled = Arc::new(AtomicBool::new(false));
+        let signalled = Arc::new(AtomicUsize::new(0));
         for sig in ENDING {
-            signal_hook::flag::register(sig, Arc::clone(&signalled))?;
+            signal_hook::flag::register_usize(sig, Arc::clone(&signalled), sig as usize)?;
         }
         let resized = Arc::new(AtomicBool::new(false));
         signal_hook::flag::register(signal_hook::consts::SIGWINCH, Arc::clone(&resized))?;
@@ -76,12 +121,17 @@ impl Guard {
             restore();
             previous(info);
         }));
-        crossterm::terminal::enable_raw_mode()?;
-        ACTIVE.store(true, Ordering::SeqCst);
-        let mut out = std::io::stdout();
-        out.write_all(b"\x1b[?1049h\x1b[?25l\x1b[H\x1b[2J")?;
-        out.flush()?;
-        Ok(Guard { signalled, resized })
+        let stop = Arc::new(AtomicBool::new(false));
+        signal_hook::flag::register(signal_hook::consts::SIGTSTP, Arc::clone(&stop))?;
+        let continued = Arc::new(AtomicBool::new(false));
+        signal_hook::flag::register(signal_hook::consts::SIGCONT, Arc::clone(&continued))?;
+        resume()?;
+        Ok(Guard {
+            signalled,
+            resized,
+            stop,
+            continued,
+        })
     }
 }
 

@@ -6,8 +6,10 @@
 //! whose terminal went away would never notice. Here [`Reader::wait`] polls
 //! stdin with a timeout and reports end of file as [`Input::Closed`], and
 //! [`KeyParser`] — pure, tested without a terminal — turns bytes into keys:
-//! printable characters, Ctrl-C, Esc, and the arrow keys in both cursor
-//! modes (`ESC [ A` and `ESC O A`). Other escape sequences are skipped. A
+//! printable characters, Ctrl-C, Ctrl-Z, Esc, and the arrow keys in both
+//! cursor modes (`ESC [ A` and `ESC O A`). Other escape sequences are
+//! skipped, and so is Alt+key (`ESC` then a printable byte in one read),
+//! which is not the Esc key followed by the key: Alt+q does not quit. A
 //! lone `ESC` at the end of a read is held until a wait times out at
 //! least [`ESC_WAIT`] after it arrived, so an arrow split across two reads
 //! is still an arrow — even when the next poll, as the frame loop's does,
@@ -61,6 +63,10 @@ impl KeyParser {
                     out.push(Key::CtrlC);
                     i += 1;
                 }
+                0x1a => {
+                    out.push(Key::CtrlZ);
+                    i += 1;
+                }
                 0x1b => {
                     match buf.get(i + 1) {
                         None => {
@@ -86,6 +92,11 @@ impl KeyParser {
                                 _ => {}
                             }
                             i = j + 1;
+                        }
+                        Some(&next) if (0x20..0x7f).contains(&next) => {
+                            // Alt+key (ESC and the key in one read): no
+                            // key of ours, so neither Esc nor the key.
+                            i += 2;
                         }
                         Some(_) => {
                             out.push(Key::Esc);
@@ -262,7 +273,13 @@ mod tests {
         assert_eq!(keys(&[b"\x1bOA\x1bOD"]), [Key::Up, Key::Left]);
         assert_eq!(keys(&[b"\x03"]), [Key::CtrlC]);
         assert_eq!(keys(&[b"\x1b"]), [Key::Esc]);
-        assert_eq!(keys(&[b"\x1bq"]), [Key::Esc, Key::Char('q')]);
+        // Alt+q (and Alt+s) is no key, not Esc then q.
+        assert_eq!(keys(&[b"\x1bq"]), []);
+        assert_eq!(keys(&[b"\x1bsq"]), [Key::Char('q')]);
+        // Esc then Esc, or Esc then a control: the first is the Esc key.
+        assert_eq!(keys(&[b"\x1b\x1b"]), [Key::Esc, Key::Esc]);
+        assert_eq!(keys(&[b"\x1b\x03"]), [Key::Esc, Key::CtrlC]);
+        assert_eq!(keys(&[b"\x1a"]), [Key::CtrlZ]);
         assert_eq!(keys(&["é".as_bytes()]), [Key::Char('é')]);
     }
 

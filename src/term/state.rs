@@ -22,6 +22,8 @@ pub enum Key {
     Esc,
     /// Ctrl-C (raw mode delivers it as a key, not a signal).
     CtrlC,
+    /// Ctrl-Z (likewise a key in raw mode): suspend, as a shell job.
+    CtrlZ,
     /// A printable character.
     Char(char),
 }
@@ -56,10 +58,17 @@ pub struct State {
     pub help: bool,
     /// Quit requested.
     pub quit: bool,
-    /// Frames advanced while spinning: animation time = this / fps.
-    pub spin_frames: u64,
+    /// Suspend requested (Ctrl-Z); the session clears it once back.
+    pub suspend: bool,
+    /// Seconds the spin has run (the animation time), advanced by the
+    /// wall clock between frames, so the scene spins at its speed
+    /// whatever the frame rate reached.
+    pub spin_time: f64,
     initial: Box<Option<State>>,
 }
+
+/// The longest step of the spin clock between two frames, seconds.
+pub const MAX_STEP: f64 = 0.25;
 
 /// The initial tilt: a little from above, so the top face shows.
 pub const INITIAL_PITCH: f32 = 25.0;
@@ -80,7 +89,8 @@ impl State {
             terms: opts.terms,
             help: false,
             quit: false,
-            spin_frames: 0,
+            suspend: false,
+            spin_time: 0.0,
             initial: Box::new(None),
         };
         State {
@@ -99,6 +109,7 @@ impl State {
             Key::Up => s.pitch -= STEP_DEG,
             Key::Down => s.pitch += STEP_DEG,
             Key::Esc | Key::CtrlC | Key::Char('q') => s.quit = true,
+            Key::CtrlZ => s.suspend = true,
             Key::Char('[') => s.roll -= STEP_DEG,
             Key::Char(']') => s.roll += STEP_DEG,
             Key::Char(' ') => s.paused = !s.paused,
@@ -138,17 +149,19 @@ impl State {
         s
     }
 
-    /// Advance one frame (the spin moves only when not paused).
-    pub fn tick(&mut self) {
-        if !self.paused {
-            self.spin_frames += 1;
+    /// Advance the spin by `dt` seconds, at most [`MAX_STEP`] (a stall —
+    /// a stopped job, a slow frame — does not jump the picture), and not
+    /// while paused.
+    pub fn tick(&mut self, dt: f64) {
+        if !self.paused && dt.is_finite() && dt > 0.0 {
+            self.spin_time += dt.min(MAX_STEP);
         }
     }
 
-    /// Animation time at `fps`.
+    /// Animation time, seconds.
     #[must_use]
-    pub fn time(&self, fps: f32) -> f32 {
-        self.spin_frames as f32 / fps
+    pub fn time(&self) -> f32 {
+        self.spin_time as f32
     }
 
     /// The render options this state asks for.
@@ -233,15 +246,27 @@ mod tests {
     #[test]
     fn space_pauses_the_spin_clock() {
         let mut s = start();
-        s.tick();
-        s.tick();
+        s.tick(0.02);
+        s.tick(0.03);
         s = s.on_key(Key::Char(' '));
-        s.tick();
-        assert_eq!(s.spin_frames, 2);
+        s.tick(0.1);
+        assert_eq!(s.spin_time, 0.05);
         s = s.on_key(Key::Char(' '));
-        s.tick();
-        assert_eq!(s.spin_frames, 3);
-        assert!((s.time(60.0) - 0.05).abs() < 1e-6);
+        s.tick(0.01);
+        assert!((s.time() - 0.06).abs() < 1e-6);
+        // A stall counts as one short step; a clock gone wrong as none.
+        s.tick(30.0);
+        assert!((s.time() - 0.31).abs() < 1e-6);
+        for bad in [f64::NAN, -1.0, f64::INFINITY] {
+            s.tick(bad);
+        }
+        assert!((s.time() - 0.31).abs() < 1e-6);
+    }
+
+    #[test]
+    fn ctrl_z_asks_to_suspend() {
+        let s = start().on_key(Key::CtrlZ);
+        assert!(s.suspend && !s.quit);
     }
 
     #[test]

@@ -114,7 +114,7 @@ pub fn line(s: &State, stats: Option<&Stats>, color: ColorMode, t: &Timings, wid
 }
 
 /// The keys, as the overlay and the README list them.
-pub const KEYS: [(&str, &str); 13] = [
+pub const KEYS: [(&str, &str); 14] = [
     ("← →", "yaw"),
     ("↑ ↓", "pitch"),
     ("[ ]", "roll"),
@@ -128,6 +128,7 @@ pub const KEYS: [(&str, &str); 13] = [
     ("? h", "this help"),
     ("q Esc", "quit"),
     ("Ctrl-C", "quit"),
+    ("Ctrl-Z", "suspend (fg resumes)"),
 ];
 
 /// Draw the key overlay centred on `g` (clipped to what fits).
