@@ -10,12 +10,20 @@
 //! when the cell is not where the cursor already is — and for a short gap
 //! it rewrites the unchanged cells in between instead, when that is
 //! cheaper than a move — and changes the pen only when the colour changes.
-//! With a `tolerance` > 0 (truecolor), a cell whose colours are within that
-//! many 8-bit steps per channel of what the screen shows is left alone,
-//! and a cell within it of the current pen reuses the pen: fewer escapes
-//! for changes no one can see. An unchanged frame costs just the wrapper.
+//! With a `tolerance` > 0, a cell whose colours are within that many 8-bit
+//! steps per channel of what the screen shows is left alone, and a cell
+//! within it of the current pen reuses the pen: fewer escapes for changes
+//! no one can see. What the screen shows is what was written, so it stays
+//! within the tolerance of each frame's colours and never creeps away
+//! (tested on drifting colours). The tolerance matters in truecolor only:
+//! the 256 and 16 palettes' entries are further apart than any tolerance
+//! the session uses (2). An unchanged frame costs just the wrapper.
 //!
-//! Cost: one pass over the cells; the buffer is reused.
+//! Cost: one pass over the cells; the buffer is reused. In truecolor a
+//! cell the screen shows as it is costs one compare; in the palette modes
+//! the screen holds quantized colours, so an unchanged cell is quantized
+//! again before it compares equal (`same`): O(1) in 256 colours, a scan of
+//! 16 entries in 16.
 
 use super::ansi::{Pen, pen, set_pen};
 use super::text::glyph;
@@ -105,10 +113,10 @@ impl DiffEncoder {
             let mut x = 0;
             while x < w {
                 if !full {
-                    // Most cells are what the screen shows, as it shows
-                    // them: skipped by a compare, before the pen's
-                    // quantization and the tolerance (`same` holds for
-                    // them: see there).
+                    // In truecolor most cells are what the screen shows,
+                    // as it shows them: skipped by a compare, before the
+                    // pen's quantization and the tolerance (`same` holds
+                    // for them: see there).
                     let (g, s) = (&grid.cells[row.clone()], &screen.cells[row.clone()]);
                     match g[x as usize..]
                         .iter()

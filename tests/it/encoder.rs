@@ -107,6 +107,57 @@ proptest! {
     }
 }
 
+/// Colours that drift a few steps a frame, as a slowly turning face's do:
+/// under a tolerance the screen keeps what it shows until a change shows,
+/// so what it shows must stay within the tolerance of every frame's
+/// colours — it must not creep away from them step by step.
+fn drifting() -> impl Strategy<Value = (u32, Vec<Grid>)> {
+    (1u32..10, any::<[u8; 3]>()).prop_flat_map(|(w, start)| {
+        let steps = proptest::collection::vec(proptest::collection::vec(any::<[i8; 3]>(), w as usize), 2..40);
+        (Just(w), steps).prop_map(move |(w, steps)| {
+            let mut colours = vec![start; w as usize];
+            let frames = steps.iter().map(|step| {
+                for (c, d) in colours.iter_mut().zip(step) {
+                    for k in 0..3 {
+                        c[k] = (i16::from(c[k]) + i16::from(d[k] % 4)).clamp(0, 255) as u8;
+                    }
+                }
+                let mut g = Grid::new(w, 1);
+                for (x, &c) in colours.iter().enumerate() {
+                    g.cells[x] = Cell {
+                        ch: '▀',
+                        fg: Some(c),
+                        bg: Some(c.map(|v| v / 2)),
+                    };
+                }
+                g
+            });
+            (w, frames.collect())
+        })
+    })
+}
+
+proptest! {
+    #![proptest_config(cases(256))]
+
+    #[test]
+    fn what_the_screen_shows_stays_within_the_tolerance((w, frames) in drifting()) {
+        let mut enc = DiffEncoder::new(ColorMode::Truecolor, 2);
+        let mut vt = Vt::new(w, 1);
+        vt.in_alt = true;
+        for (k, g) in frames.iter().enumerate() {
+            vt.feed(enc.encode(g).as_bytes());
+            for (shown, want) in vt.alt.cells.iter().zip(&g.cells) {
+                prop_assert_eq!(shown.ch, want.ch);
+                for (a, b) in [(shown.fg, want.fg), (shown.bg, want.bg)] {
+                    let (a, b) = (a.unwrap(), b.unwrap());
+                    prop_assert!((0..3).all(|i| a[i].abs_diff(b[i]) <= 2), "frame {k}: {a:?} for {b:?}");
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn a_resize_redraws_everything() {
     let mut enc = DiffEncoder::new(ColorMode::Truecolor, 0);
