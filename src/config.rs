@@ -121,6 +121,9 @@ pub struct Resolved {
     /// `TERM`, for an interactive recording's header (`xterm-256color`
     /// where unset).
     pub term: String,
+    /// The files read: the scene file and its OBJ files (a `--record`
+    /// must not overwrite one).
+    pub inputs: Vec<std::path::PathBuf>,
 }
 
 /// The `TERM` a recording names when there is none (and the one a
@@ -160,6 +163,14 @@ pub fn resolve(args: &SceneArgs, env: &Env, interactive: bool) -> Result<Resolve
     }
     crate::camera::validate(&scene.camera)?;
     let meshes = scene.load_meshes()?;
+    let objs = scene
+        .objects
+        .iter()
+        .filter_map(|o| match scene::MeshSpec::parse(&o.mesh) {
+            Ok(scene::MeshSpec::Obj(p)) => Some(scene.base_dir.join(p)),
+            _ => None,
+        });
+    let inputs = args.scene.iter().cloned().chain(objs).collect();
     let color = palette::resolve(args.color.unwrap_or(ColorChoice::Auto), env);
     let blit = args
         .blit
@@ -198,6 +209,7 @@ pub fn resolve(args: &SceneArgs, env: &Env, interactive: bool) -> Result<Resolve
             .get("TERM")
             .filter(|t| !t.is_empty())
             .map_or_else(|| DEFAULT_TERM.to_string(), Clone::clone),
+        inputs,
     })
 }
 

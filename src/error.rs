@@ -23,6 +23,10 @@ pub enum Error {
         why: String,
     },
 
+    /// Writing a recording (`--record FILE`) failed.
+    #[error("writing recording {}: {source}", path.display())]
+    Recording { path: PathBuf, source: std::io::Error },
+
     /// Writing output failed (other than a closed pipe, which is success).
     #[error("writing output: {0}")]
     Io(#[from] std::io::Error),
@@ -32,7 +36,7 @@ impl Error {
     /// Whether this is bad usage or a bad input file (exit code 2).
     #[must_use]
     pub fn is_input(&self) -> bool {
-        !matches!(self, Error::Io(_))
+        !matches!(self, Error::Io(_) | Error::Recording { .. })
     }
 
     /// Shorthand for an [`Error::Invalid`].

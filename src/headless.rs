@@ -61,7 +61,7 @@ pub fn render(
     let mut renderer = Renderer::new(width, height, &r.opts)?;
     let mut cast = match record {
         Some(p) => Some((
-            cast::create(p, width, height, crate::config::DEFAULT_TERM)?,
+            cast::create(p, (width, height), crate::config::DEFAULT_TERM, &r.inputs)?,
             DiffEncoder::new(r.color, 0),
         )),
         None => None,

@@ -99,9 +99,9 @@ pub fn run(r: &Resolved, fps: f32, record: Option<&Path>) -> Result<Option<i32>,
     let mut cast = match record {
         Some(p) => Some(crate::encode::cast::create(
             p,
-            u32::from(size.0),
-            u32::from(size.1),
+            (u32::from(size.0), u32::from(size.1)),
             &r.term,
+            &r.inputs,
         )?),
         None => None,
     };

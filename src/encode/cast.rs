@@ -48,18 +48,86 @@ impl<W: Write> CastWriter<W> {
     }
 }
 
-/// A recording file: `FILE.cast`, buffered.
-pub type CastFile = CastWriter<std::io::BufWriter<std::fs::File>>;
+/// A recording file: `FILE.cast`, buffered; a failure to write it names
+/// the file.
+#[derive(Debug)]
+pub struct CastFile {
+    writer: CastWriter<std::io::BufWriter<std::fs::File>>,
+    path: std::path::PathBuf,
+}
+
+impl CastFile {
+    fn named<T>(&self, r: std::io::Result<T>) -> Result<T, crate::Error> {
+        r.map_err(|source| crate::Error::Recording {
+            path: self.path.clone(),
+            source,
+        })
+    }
+
+    /// [`CastWriter::frame`].
+    pub fn frame(&mut self, time: f64, data: &str) -> Result<(), crate::Error> {
+        let r = self.writer.frame(time, data);
+        self.named(r)
+    }
+
+    /// [`CastWriter::resize`].
+    pub fn resize(&mut self, time: f64, width: u32, height: u32) -> Result<(), crate::Error> {
+        let r = self.writer.resize(time, width, height);
+        self.named(r)
+    }
+
+    /// Flush the file.
+    pub fn finish(self) -> Result<(), crate::Error> {
+        let path = self.path;
+        self.writer
+            .finish()
+            .map(drop)
+            .map_err(|source| crate::Error::Recording { path, source })
+    }
+}
 
 /// Create `path` and start a recording of a `width × height` terminal of
-/// type `term`; a file that cannot be created is an input error naming it.
-pub fn create(path: &std::path::Path, width: u32, height: u32, term: &str) -> Result<CastFile, crate::Error> {
-    let f = std::fs::File::create(path).map_err(|e| crate::Error::Input {
+/// type `term`. A file that cannot be created, or one of the run's
+/// `inputs` (the scene or an OBJ it reads: `--record scene.toml` would
+/// destroy it), is an input error naming it.
+pub fn create(
+    path: &std::path::Path,
+    (width, height): (u32, u32),
+    term: &str,
+    inputs: &[std::path::PathBuf],
+) -> Result<CastFile, crate::Error> {
+    let refuse = |why: String| crate::Error::Input {
         path: path.to_path_buf(),
         line: None,
-        why: format!("cannot create recording: {e}"),
+        why,
+    };
+    if let Some(input) = inputs.iter().find(|i| same_file(path, i)) {
+        return Err(refuse(format!(
+            "is an input of this run ({}); a recording there would overwrite it",
+            input.display()
+        )));
+    }
+    let f = std::fs::File::create(path).map_err(|e| refuse(format!("cannot create recording: {e}")))?;
+    let writer = CastWriter::new(std::io::BufWriter::new(f), width, height, term).map_err(|source| {
+        crate::Error::Recording {
+            path: path.to_path_buf(),
+            source,
+        }
     })?;
-    Ok(CastWriter::new(std::io::BufWriter::new(f), width, height, term)?)
+    Ok(CastFile {
+        writer,
+        path: path.to_path_buf(),
+    })
+}
+
+/// Whether `a` and `b` are one existing file (device and inode: through
+/// links, `./`, and relative against absolute paths alike).
+fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        (Ok(x), Ok(y)) => (x.dev(), x.ino()) == (y.dev(), y.ino()),
+        _ => false,
+    }
 }
 
 #[cfg(test)]

@@ -311,3 +311,38 @@ fn render_records_an_asciicast_that_replays_to_the_frames() {
     let last = text.split("\u{c}\n").last().unwrap();
     assert_eq!(vt.alt.lines().join("\n") + "\n", last);
 }
+
+/// `--record` onto a file the run reads (the scene, an OBJ it names,
+/// through a link or another spelling of the path) would destroy it:
+/// refused before anything is written, exit 2, naming both; a recording
+/// that cannot be written names its file and exits 1.
+#[test]
+fn a_recording_never_overwrites_an_input_and_names_its_file() {
+    let dir = crate::common::temp_dir("cast-inputs");
+    let obj = crate::common::temp("cast-inputs", "tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    let scene = crate::common::temp("cast-inputs", "s.toml", "[[object]]\nmesh = \"tri.obj\"\n");
+    let link = dir.join("link.cast");
+    let _ = std::fs::remove_file(&link);
+    std::os::unix::fs::symlink(&obj, &link).unwrap();
+    let dotted = dir.join(".").join("s.toml");
+    for (args, input) in [
+        (vec!["--scene", scene.to_str().unwrap()], &scene),
+        (vec!["--scene", scene.to_str().unwrap()], &obj),
+        (vec!["--mesh", obj.to_str().unwrap()], &link),
+        (vec!["--scene", scene.to_str().unwrap()], &dotted),
+    ] {
+        let before = std::fs::read(input).unwrap();
+        let mut all = vec!["render", "--size", "8x4"];
+        all.extend(&args);
+        all.extend(["--record", input.to_str().unwrap()]);
+        let out = crate::common::run(&all);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{all:?}: {err}");
+        assert!(err.contains("is an input of this run"), "{err}");
+        assert_eq!(std::fs::read(input).unwrap(), before, "{input:?} untouched");
+    }
+    let out = crate::common::run(&["render", "--size", "8x4", "--record", "/dev/full"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("writing recording /dev/full"), "{err}");
+}
