@@ -8,7 +8,9 @@
 //!
 //! Headless text is deterministic: a frame is H lines of W glyphs, and
 //! consecutive frames are separated by a line holding one form feed
-//! (U+000C), so `split('\u{c}')` recovers them.
+//! (U+000C, [`FRAME_SEPARATOR`] = `"\u{c}\n"`), so
+//! `split("\u{c}\n")` recovers them exactly (splitting on the form feed
+//! alone would leave a `\n` at the start of every frame after the first).
 
 pub mod ansi;
 pub mod cast;

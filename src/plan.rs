@@ -258,9 +258,9 @@ impl Plan {
             key: "near_clip",
             on: needed,
             why: if needed {
-                "a vertex is behind the near plane or outside the guard band".into()
+                "a vertex is outside the near or far plane or the guard band".into()
             } else {
-                "every vertex is in front of the near plane, inside the guard band".into()
+                "every vertex is inside the near and far planes and the guard band".into()
             },
         });
     }

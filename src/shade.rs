@@ -140,9 +140,13 @@ pub struct Lighting {
     pub shininess: f32,
     /// `c0, c1, c2`.
     pub attenuation: Vec3,
-    /// Below this `R·V`, `(R·V)^α < 1e-6`: the specular term is skipped
-    /// (an error under a millionth, far below one 8-bit step, for not
-    /// calling `powf` on most of a surface).
+    /// Below this `R·V`, `(R·V)^α < 1e-6`: the specular term is skipped,
+    /// for not calling `powf` on most of a surface. The error per channel
+    /// is under `c·Is·ks·10⁻⁶` (`f_att ≤ 1`, and the final clamp only
+    /// shrinks it): under a millionth where `c·Is·ks ≤ 1`, and below one
+    /// 8-bit step (1/255) while `c·Is·ks < 3900` — colours, intensities
+    /// and coefficients above 1 are allowed, so the bound scales with
+    /// them.
     pub specular_cut: f32,
     /// `α` when it is a whole number from 1 to 256: the power is then
     /// taken by squaring (at most 16 multiplications, for `α = 255`: eight
@@ -177,8 +181,10 @@ impl Lighting {
         power(rv, self.shininess, self.shininess_int)
     }
 
-    /// `f_att = min(1, 1 / (c0 + c1·d + c2·d²))`; 1 where the denominator
-    /// is 0 (a light on the surface with c0 = 0), never NaN.
+    /// `f_att = min(1, 1 / (c0 + c1·d + c2·d²))`, computed as 1 wherever
+    /// the denominator is ≤ 1 (where the `min` gives 1 anyway) or NaN, so
+    /// a denominator of 0 — a light on the surface with c0 = 0 — gives 1,
+    /// never ∞ or NaN; `1/den` only above 1.
     #[must_use]
     #[inline]
     pub fn attenuation_at(&self, d: f32) -> f32 {

@@ -8,9 +8,12 @@
 //! decimal, multiplied and floored as the script would, so it finds the
 //! same glyph even where `y·n` rounds below a whole number (0.58 · 50 =
 //! 28.999999999999996).
-//! Covered samples always get a ramp glyph (black is `.`); only uncovered
-//! cells are background (a space), so a user sees a surface's outline even
-//! where it is unlit.
+//! Covered samples always get a ramp glyph (black is the first, `.` in
+//! the default ramp) and uncovered cells are background (a space), so
+//! with the default ramp a user sees a surface's outline even where it is
+//! unlit. A `--ramp` may itself contain a space (`" .:"`): covered cells
+//! in that band then print as a space too, indistinguishable from
+//! background in text (their colour and luma still differ).
 
 use super::kept_luma;
 use crate::error::Error;

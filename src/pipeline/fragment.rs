@@ -11,9 +11,11 @@
 //! triangle (`TriSetup`) and once per span, and divides by `Σq` only
 //! what is not renormalised anyway. The loop is generic over the shader
 //! and over whether a depth test runs, so each plan is its own
-//! straight-line loop. Cost per sample: one fragment count, a depth
-//! compare (when planned), a division, the shader; per span a few
-//! multiply-adds; the counters and the dirty rectangle once per triangle.
+//! straight-line loop. Cost per sample: one fragment count, the depth
+//! interpolation and compare (when planned), the shader (the loop itself
+//! never divides; a shader divides by `Σq` only where it needs the
+//! weights, [`recip_sum`]); per span a few multiply-adds; the counters and
+//! the dirty rectangle once per triangle.
 //!
 //! The shaders: [`Flat`] and [`Gouraud`] here, [`Phong`] in `phong.rs`;
 //! a triangle at least six samples wide (`LANES_FROM`) under a Phong shader

@@ -30,7 +30,7 @@
 //! (`write_spans`): their spans already amortise the setup, a sample
 //! past a span's first is stepped from it (queued as it is, its colour
 //! would round differently), and queueing each of their samples costs
-//! more than shading it (tried: ARCHITECTURE.md). Counters count the
+//! more than shading it (tried: PERFORMANCE.md, "deferring every sample"). Counters count the
 //! evaluations as they happen, once per live entry.
 
 use glam::Vec3A;
