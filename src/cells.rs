@@ -2,11 +2,25 @@
 //!
 //! Input: a [`Target`](crate::target::Target) of samples. Output: a [`Grid`]
 //! of cells — a glyph, a foreground and an optional background colour, plus
-//! the colour and luma each glyph was chosen from (the JSON frame reports
-//! them). The encoders in [`crate::encode`] turn a grid into bytes.
+//! per cell a colour and a luma the JSON frame reports (the ramp's glyph is
+//! chosen from that luma; the other blitters' glyphs follow coverage or the
+//! fragment count, and their luma is that of the cell's colour). The
+//! encoders in [`crate::encode`] turn a grid into bytes.
 //!
 //! [`blit`] holds the blitters (samples → cells), [`ramp`] the density ramp
-//! glyph choice.
+//! glyph choice, [`palette`] the colour depth (`--color`): quantization
+//! to 256 or 16 colours and the `auto` decision.
+//!
+//! Colours are display values: a colour in 0..1 is an sRGB-encoded value,
+//! as the terminal takes it, never linear light. The Phong sums of
+//! `shade.rs` go straight to bytes ([`to_rgb`]) with no linearisation or
+//! transfer curve, and the `--aa` average, the half blitter's mean of its
+//! two halves and the Rec. 709 weights of [`luma`] are all applied to the
+//! encoded values: `Y` is luma (Y′), not the luminance DESIGN §3 names.
+//!
+//! Cost: the blitters make one pass over the cells they blit (see
+//! [`blit`]); a colour's conversion ([`to_rgb`]) and its [`luma`] are a
+//! few arithmetic operations each, without a branch.
 
 pub mod blit;
 pub mod palette;
@@ -140,7 +154,8 @@ pub struct Grid {
     pub cells: Vec<Cell>,
     /// Row-major colour before palette quantization (JSON `rgb`).
     pub rgb: Vec<Rgb>,
-    /// Row-major luma the glyph was chosen from (JSON `luma`).
+    /// Row-major luma (JSON `luma`): the one the ramp chose its glyph
+    /// from; for the other blitters that of the cell's colour.
     pub luma: Vec<f32>,
 }
 

@@ -3,7 +3,9 @@
 //!
 //! Input: the same scene, meshes, time and options as the pipeline.
 //! Output: a [`Grid`] blitted exactly as the pipeline's is, from a
-//! [`Target`] with `n × n` stratified samples per sample position.
+//! [`Target`] with `n × n` samples per sample position, on an ordered
+//! grid: the centres of the position's `n × n` sub-cells (no jitter),
+//! the same layout `--aa` uses.
 //!
 //! It shares no raster or shading code with the pipeline: every sample is
 //! a ray from the eye through its centre, intersected in f64 with every

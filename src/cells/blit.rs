@@ -11,8 +11,19 @@
 //! - `overdraw` — the fragment count at the cell's sample: `1`..`9`, `+`.
 //!
 //! With `aa > 1` each sample position is an `aa × aa` block of samples,
-//! averaged (uncovered samples count as black, so silhouettes blend); a
-//! position with no covered sample is background. Cost: one pass over the
+//! averaged (uncovered samples count as black, so silhouettes blend; the
+//! average is of display values, see [`crate::cells`]); a position with no
+//! covered sample is background. The overdraw blitter does not average:
+//! with `aa > 1` it shows the largest count in the cell's block, where
+//! DESIGN §3 says "the cell's sample" (there are `aa²` of them; the most
+//! drawn one is what a fill rule's mistake shows as).
+//!
+//! The luma a cell keeps (JSON `luma`) is what the ramp chose its glyph
+//! from. The other blitters choose their glyph by coverage (half,
+//! braille) or by the count (overdraw), and keep the luma of the cell's
+//! colour: half, the mean of its two halves (an uncovered half black,
+//! averaged in floats, while its `rgb` is the mean of the halves' bytes);
+//! braille, the mean of its covered dots; overdraw, its count's colour. Cost: one pass over the
 //! samples, no allocation; [`blit_rect`] blits only a rectangle of cells
 //! (the pipeline's dirty region).
 

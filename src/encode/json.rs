@@ -80,7 +80,8 @@ pub fn encode(index: u64, grid: &Grid, passes: &[FrameInfo], out: &mut String) {
             .map(|y| super::text::row(grid, y).collect())
             .collect(),
         rgb: grid.rgb.chunks(w.max(1)).collect(),
-        // The four decimals the ramp chose its glyph from.
+        // Four decimals: what the ramp chose its glyph from (the other
+        // blitters' cells keep their colour's luma).
         luma: grid
             .luma
             .chunks(w.max(1))
