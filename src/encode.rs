@@ -4,7 +4,8 @@
 //! format per submodule — plain text (`text`), ANSI SGR bytes (`ansi`),
 //! JSON lines (`json`), the interactive session's diffing encoder
 //! (`diff`) and asciicast recordings (`cast`). This module holds what they
-//! share: the [`Format`] names and the frame separator.
+//! share: the [`Format`] names and the frame separator. Cost: each encoder
+//! is one pass over the cells of a frame (see each submodule).
 //!
 //! Headless text is deterministic: a frame is H lines of W glyphs, and
 //! consecutive frames are separated by a line holding one form feed

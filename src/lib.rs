@@ -67,6 +67,31 @@
 //! - *span*: a run of covered samples in one row, with the triangle's
 //!   barycentric weights at its first sample and their step per column
 //!   ([`raster::Span`]).
+//! - *q, Σq*: a corner's perspective weight at a sample, `qᵢ = bᵢ/wᵢ`
+//!   (the screen barycentric over the corner's w). It is linear on the
+//!   screen, so it steps along a span, and `qᵢ/Σq` are the
+//!   perspective-correct weights ([`pipeline::fragment`]).
+//! - *rigid frame*: an object's own frame, its rotation and translation
+//!   undone but its uniform scale kept (`Rᵀ(p − t)`). An unclipped Phong
+//!   object is lit there, its corners read straight from the mesh
+//!   (`pipeline/shading/space.rs`).
+//! - *geometry `NONE`, `VIEW`, `ANY`*: what a Phong loop computes per
+//!   sample, fixed at compile time: nothing (L, V and f_att constant), V
+//!   only (towards an eye point), or whatever the run-time flags say
+//!   ([`pipeline::fragment::geometry`]).
+//! - *live entry*: a deferred sample still due its colour: the last
+//!   deferred write at its sample, with no immediate write there since
+//!   ([`pipeline::fragment::defer`]).
+//! - *pen*: the foreground and background colours the terminal's last SGR
+//!   escape set; an encoder writes an escape only when a cell needs
+//!   another pen ([`encode::ansi::Pen`]).
+//! - *luma, luminance*: luma (Y′) is the Rec. 709 weighting of encoded
+//!   (sRGB) values, which is what [`cells::luma`] computes; luminance,
+//!   DESIGN's word, would weigh linear light.
+//! - *redmean*: a colour distance that weights squared channel
+//!   differences by 2 + r/256, 4 and 2 + (255 − r)/256, r the wanted
+//!   red; the nearest of the 256 colours is chosen by it
+//!   ([`cells::palette`]).
 
 pub mod bench;
 pub mod camera;

@@ -9,6 +9,10 @@
 //!
 //! `--explain` prints [`Plan::explain`]; the JSON frame carries
 //! [`Plan::flags`].
+//!
+//! Cost: once per frame, a few comparisons per object and material and a
+//! short string per decision; [`Plan::set_near_clip`] after the vertex
+//! stage replaces one decision.
 
 use crate::mesh::Mesh;
 use crate::scene::{LightKind, Projection, Scene};

@@ -19,6 +19,11 @@
 //!
 //! The modes ([`Shading`]) decide *where* the model is evaluated: once per
 //! triangle (flat), per vertex (Gouraud), per sample (Phong).
+//!
+//! Cost: [`Lighting::new`] once per object; an evaluation a few dot
+//! products and multiply-adds for the terms compiled in, plus the power
+//! only where `R·V` reaches the cut (by squaring, at most 16
+//! multiplications, or `powf`).
 
 use glam::{Vec3, Vec3A};
 

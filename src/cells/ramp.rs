@@ -1,13 +1,16 @@
 //! The density ramp: luma → glyph.
 //!
-//! Index `min(floor(Y·n), n − 1)` into a ramp of `n` glyphs, darkest first,
-//! where `Y` is the luma rounded to four decimals ([`kept_luma`]): the
-//! value the JSON frame writes, so the glyph can be found again from it.
-//! The index is `min(floor(y·n), n − 1)` for `y = q / 10⁴` in `f64`
-//! (`q = round(Y·10⁴)`): the double a script reads from the frame's
-//! decimal, multiplied and floored as the script would, so it finds the
-//! same glyph even where `y·n` rounds below a whole number (0.58 · 50 =
-//! 28.999999999999996).
+//! Input: a covered cell's luma `Y` (from the blitter) and a [`Ramp`] of
+//! `n` glyphs, darkest first ([`DEFAULT`] or `--ramp`). Output: one glyph.
+//! Cost: per cell a rounding, a multiply, a floor and an index
+//! ([`Ramp::glyph`]); [`Ramp::new`] checks each glyph once.
+//!
+//! The index is `min(floor(y·n), n − 1)` (DESIGN §3) for `y` the luma
+//! rounded to four decimals, as a double ([`kept_luma`]): the value the
+//! JSON frame writes, multiplied and floored as a script that reads it
+//! would, so the script finds the same glyph, even where `y·n` rounds
+//! below a whole number (0.58 · 50 = 28.999999999999996).
+//!
 //! Covered samples always get a ramp glyph (black is the first, `.` in
 //! the default ramp) and uncovered cells are background (a space), so
 //! with the default ramp a user sees a surface's outline even where it is

@@ -6,7 +6,10 @@
 //! `height`, `rows`, `rgb`, `luma`, `stats`, `plan` and the per-path
 //! `counters`; a figure of several panels adds `panels`, each panel's own
 //! `stats`, `plan` and `counters`, while the top-level ones are their
-//! sums and the effects any panel ran. Non-finite numbers cannot occur
+//! sums and the effects any panel ran. Cost: one pass over the cells,
+//! allocating per frame (a string per row and the `rgb` and `luma` rows
+//! as serde values) — a headless format, not the interactive path.
+//! Non-finite numbers cannot occur
 //! (lumas are clamped in the blitter); serde_json would write them as
 //! `null`, never as `NaN`.
 

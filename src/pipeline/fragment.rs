@@ -37,6 +37,15 @@ use crate::target::{Rect, Target};
 
 /// What each plan path did, counted per sample shaded: the proof that a
 /// skipped effect was not computed.
+///
+/// Under deferral (`defer.rs`) the two kinds of count part: a queued
+/// sample is counted in `samples_shaded` (and `fragments`, `depth_tests`)
+/// when its depth passes, but `illuminations` and the counts of what the
+/// lighting computes (`diffuse` to `world_interpolated`) only for the
+/// entries still live when the queue is lit at the end of the object. A
+/// queued sample a later triangle hides is written but never lit, so
+/// there `illuminations` can be below `samples_shaded`; written at once,
+/// every sample is lit when written, hidden later or not.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
 pub struct Counters {
     /// Fragments generated (before any depth test).

@@ -2,36 +2,45 @@
 //! row): queue the samples, light the queue four at a time at the end of
 //! the object.
 //!
-//! Input: a triangle of a smooth object lit in its rigid frame under the
-//! geometries `NONE` and `VIEW` (no per-sample light), every normal of
-//! its mesh non-zero, whose one covered sample the pretest found — or
-//! whose covered samples are each the only one of their row, each then
-//! the first of its span, where the span writer's values are the
-//! sample's own — and its corners' [`Projected`]. Output: each sample's
-//! depth, and a [`Deferred`] entry in the target's queue — its
-//! perspective weights and the triangle; then [`resolve`] reads the corners ([`Corners`]) of every
-//! entry still live (no later write at its sample), computes the normal
-//! and the vector to the eye exactly as `write_one` computes them for the
-//! Phong shader, and lights them with the lanes of `quad.rs`, which give
-//! the one-sample shader's colour bit for bit, so the frames do not
-//! change.
+//! Input: a triangle, its corners' [`Projected`] and its covered samples.
+//! It qualifies when its object is smooth, lit in its rigid frame under
+//! the geometry `NONE` or `VIEW` (no per-sample light), and every normal
+//! of its mesh is non-zero. Each of its covered samples must be the first
+//! of its span: the one sample the pretest found, or the only one of its
+//! row. There the span writer's values are the sample's own (see
+//! [`defer_one`]).
+//!
+//! Output: [`defer_one`] writes each sample's depth and pushes a
+//! [`Deferred`] entry to the target's queue: the sample's perspective
+//! weights and the triangle. At the end of the object, [`resolve`] reads
+//! the corners ([`Corners`]) of every live entry (no later write at its
+//! sample). It computes the normal and the vector to the eye exactly as
+//! `write_one` does for the Phong shader, and lights them in the lanes of
+//! `quad.rs`. Those give the one-sample shader's colour bit for bit, so
+//! the frames do not change.
+//!
+//! Cost (the sphere at 160×96): ~200 instructions per queued triangle
+//! and ~130 per entry in the resolve, against ~420 for a one-sample
+//! triangle shaded at once; 32 bytes per queued sample, and 4 per sample
+//! of the target once a frame defers. Counters count the evaluations as
+//! they happen, once per live entry (see [`Counters`]).
 //!
 //! Why. On a dense mesh at terminal sizes most drawn triangles cover one
 //! sample, and shading that sample on its own — a shader set up for the
-//! triangle, its lighting three lanes wide — cost about 420 instructions
-//! (the sphere at 160×96). Queued, the triangle costs its depth and a
-//! 32-byte push, and the lighting runs in full lanes, four queued samples
-//! at a time; a sample a later triangle hides is never lit, and its
-//! corners are read only when a live entry shares its four. Reading them
-//! at the resolve, four entries at a time, lets their cache misses (the
-//! mesh's attributes are read nowhere else in the frame) overlap, where
-//! the writer waited for each.
+//! triangle, its lighting three lanes wide — cost about 420 instructions.
+//! Queued, the triangle costs its depth and a 32-byte push, and the
+//! lighting runs in full lanes, four queued samples at a time; a sample a
+//! later triangle hides is never lit, and its corners are read only when
+//! a live entry shares its four. Reading them at the resolve, four
+//! entries at a time, lets their cache misses (the mesh's attributes are
+//! read nowhere else in the frame) overlap, where the writer waited for
+//! each.
+//!
 //! Triangles with a span of two or more samples are shaded at once
 //! (`write_spans`): their spans already amortise the setup, a sample
 //! past a span's first is stepped from it (queued as it is, its colour
 //! would round differently), and queueing each of their samples costs
-//! more than shading it (tried: PERFORMANCE.md, "deferring every sample"). Counters count the
-//! evaluations as they happen, once per live entry.
+//! more than shading it (tried: PERFORMANCE.md, "deferring every sample").
 
 use glam::Vec3A;
 

@@ -7,9 +7,10 @@
 //! smooth normals (`SMOOTH`), per-sample geometry (`GEOM`, a [`geometry`]
 //! constant) — and nothing else: each combination is its own
 //! monomorphised loop. Cost per sample: a normal's interpolation and
-//! renormalisation when smooth, V's when the eye is a point, `R·V` and the
-//! power by squaring when the highlight is near; the rest once per
-//! triangle. Four samples at a time in `quad.rs`.
+//! renormalisation when smooth, V's when the eye is a point, `R·V`, and
+//! where the highlight is near (`R·V` at or above `specular_cut`) the
+//! power: by squaring for a whole α from 1 to 256, `powf` otherwise; the
+//! rest once per triangle. Four samples at a time in `quad.rs`.
 
 use glam::{Vec3A, Vec4};
 
@@ -20,10 +21,13 @@ use crate::shade::{Facing, Lighting, LightingSimd, illuminate_facing};
 /// time for the two common plans so their loops carry no flags and fewer
 /// live constants.
 pub mod geometry {
-    /// L, V and f_att constant (parallel light, orthographic camera).
+    /// L, V and f_att constant: no per-sample L (a parallel light, or no
+    /// diffuse or specular term), no per-sample V (an orthographic
+    /// camera, or no specular term to read V — so also a perspective
+    /// camera without one), no per-sample attenuation.
     pub const NONE: u8 = 0;
     /// V per sample only, towards an eye point (parallel light,
-    /// perspective camera).
+    /// perspective camera, a specular term).
     pub const VIEW: u8 = 1;
     /// Whatever the run-time flags say (point lights, attenuation, forced).
     pub const ANY: u8 = 2;

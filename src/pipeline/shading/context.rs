@@ -8,6 +8,11 @@
 //! normal (both paths), a world-space normal or clip position (one matrix
 //! product each, the general path), the model evaluated at a point (flat
 //! and Gouraud: its normalisations, attenuation and terms).
+//!
+//! Cost: a [`TriContext`] is built once per object (its Phong constants
+//! once in each frame it lights in); per corner a helper costs a read, a
+//! matrix product or one evaluation of the model, only on the path that
+//! calls it.
 
 use glam::{I64Vec2, Mat3, Mat4, Vec3, Vec4};
 

@@ -27,7 +27,10 @@ use crate::shade::{Lighting, LightingSimd};
 pub(in crate::pipeline) struct PhongSpace {
     /// The uniform scale s (1 in world space).
     pub(in crate::pipeline) scale: f32,
-    /// sign(s): normals transform by the inverse transpose, R/s.
+    /// sign(s): normals transform by the inverse transpose, R/s. A scene
+    /// file cannot give a negative scale (`scene/load.rs` refuses it),
+    /// but a library user can build a [`Scene`] whose `Object::scale` is
+    /// negative (a mirror), so the sign is kept rather than assumed +1.
     pub(in crate::pipeline) normal_sign: f32,
     pub(super) light_pos: Vec3,
     pub(super) eye_pos: Vec3,
@@ -109,6 +112,13 @@ impl PhongSpace {
         }
         let s = det.cbrt();
         let r = lin * (1.0 / s);
+        // r is orthonormal up to rounding for every matrix a scene can
+        // express (rotation × uniform scale: rᵀr − I of order 10⁻⁷), and
+        // 1e-4 leaves a wide margin over that. What fails it is a scale
+        // whose cube is imprecise (subnormal: det, hence s, are off) —
+        // lit in world space instead. A frame within 1e-4 of rigid would
+        // change a length or cosine by ~10⁻⁴ relative, far under one
+        // 8-bit step (1/255 ≈ 4·10⁻³).
         let off = (r.transpose() * r - Mat3::IDENTITY).to_cols_array();
         if !off.iter().all(|e| e.abs() < 1e-4) {
             return None;
