@@ -26,6 +26,7 @@
 //! clipping buffers are reused once the first frame has sized them; per
 //! frame only the plan (a dozen short reason strings) is rebuilt.
 
+pub mod counters;
 mod filled;
 pub mod fragment;
 pub mod overlay;
@@ -48,10 +49,10 @@ use crate::raster::{RasterMode, Rasterizer, Span};
 use crate::scene::{Object, Scene};
 use crate::shade::{Lighting, Shading, Terms};
 use crate::target::{Rect, Target};
-use fragment::{Counters, Projected};
+use counters::Counters;
 pub use overlay::CulledView;
 use shading::{Found, PhongSpace, TriContext};
-use vertex::Snapped;
+use vertex::{Projected, Snapped};
 
 /// Everything about how to draw, independent of the scene.
 #[derive(Clone, Debug, PartialEq)]

@@ -5,7 +5,7 @@
 //! and view directions, depth test, clipping and each interpolated
 //! attribute are needed — with a reason for each decision. The pipeline
 //! picks its code path from the plan, so what the plan turns off is not
-//! computed at all (the counters in `pipeline::fragment::Counters` prove it).
+//! computed at all (the counters in `pipeline::counters::Counters` prove it).
 //!
 //! `--explain` prints [`Plan::explain`]; the JSON frame carries
 //! [`Plan::flags`].

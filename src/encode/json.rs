@@ -16,7 +16,7 @@
 use serde::Serialize;
 
 use crate::cells::{Grid, Rgb, kept_luma};
-use crate::pipeline::fragment::Counters;
+use crate::pipeline::counters::Counters;
 use crate::pipeline::{FrameInfo, Stats};
 
 #[derive(Serialize)]

@@ -22,7 +22,7 @@ use super::{Renderer, Stats, triage};
 use crate::cull::{self, cluster::ClusterCull};
 use crate::mesh::Mesh;
 use crate::mesh::cluster::Clusters;
-use crate::pipeline::fragment::Counters;
+use crate::pipeline::counters::Counters;
 use crate::raster::{Span, exact};
 
 impl Renderer {

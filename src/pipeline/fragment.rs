@@ -17,105 +17,28 @@
 //! weights, [`recip_sum`]); per span a few multiply-adds; the counters and
 //! the dirty rectangle once per triangle.
 //!
-//! The shaders: [`Flat`] and [`Gouraud`] here, [`Phong`] in `phong.rs`;
+//! The shaders: [`Flat`] and [`Gouraud`] in `basic.rs`, [`Phong`] in `phong.rs`;
 //! a triangle at least six samples wide (`LANES_FROM`) under a Phong shader
 //! without a per-sample light goes four samples at a time (`quad.rs`, the
 //! same writes bit for bit); a one-sample triangle of a smooth object under
 //! such a shader, or one with one sample a row, is queued and lit at the
 //! end of its object (`defer.rs`, the same colours bit for bit).
 
+mod basic;
 pub mod defer;
 mod phong;
 mod quad;
 
-use glam::{Vec2, Vec3, Vec3A, Vec4};
+pub use basic::{Flat, Gouraud};
+use glam::{Vec3A, Vec4};
 pub use phong::{Phong, PhongConst, PhongLinear, face_normal, geometry};
 pub use quad::Lanes3;
 
+pub use crate::pipeline::counters::Counters;
+pub use crate::pipeline::vertex::Projected;
+
 use crate::raster::Span;
 use crate::target::{Rect, Target};
-
-/// What each plan path did, counted per sample shaded: the proof that a
-/// skipped effect was not computed.
-///
-/// Under deferral (`defer.rs`) the two kinds of count part: a queued
-/// sample is counted in `samples_shaded` (and `fragments`, `depth_tests`)
-/// when its depth passes, but `illuminations` and the counts of what the
-/// lighting computes (`diffuse` to `world_interpolated`) only for the
-/// entries still live when the queue is lit at the end of the object. A
-/// queued sample a later triangle hides is written but never lit, so
-/// there `illuminations` can be below `samples_shaded`; written at once,
-/// every sample is lit when written, hidden later or not.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
-pub struct Counters {
-    /// Fragments generated (before any depth test).
-    pub fragments: u64,
-    /// Depth comparisons made.
-    pub depth_tests: u64,
-    /// Samples written.
-    pub samples_shaded: u64,
-    /// Evaluations of the illumination model (any term).
-    pub illuminations: u64,
-    /// Evaluations that included the diffuse term.
-    pub diffuse: u64,
-    /// Evaluations that included the specular term.
-    pub specular: u64,
-    /// Distance attenuations computed.
-    pub attenuation: u64,
-    /// Per-sample light directions computed.
-    pub light_dirs: u64,
-    /// Per-sample view directions computed.
-    pub view_dirs: u64,
-    /// Normals interpolated and renormalised.
-    pub normals_interpolated: u64,
-    /// World positions interpolated.
-    pub world_interpolated: u64,
-    /// Colours interpolated.
-    pub colors_interpolated: u64,
-}
-
-impl std::ops::AddAssign for Counters {
-    fn add_assign(&mut self, o: Self) {
-        // Destructured, so that a new counter cannot be left out.
-        let Counters {
-            fragments,
-            depth_tests,
-            samples_shaded,
-            illuminations,
-            diffuse,
-            specular,
-            attenuation,
-            light_dirs,
-            view_dirs,
-            normals_interpolated,
-            world_interpolated,
-            colors_interpolated,
-        } = o;
-        self.fragments += fragments;
-        self.depth_tests += depth_tests;
-        self.samples_shaded += samples_shaded;
-        self.illuminations += illuminations;
-        self.diffuse += diffuse;
-        self.specular += specular;
-        self.attenuation += attenuation;
-        self.light_dirs += light_dirs;
-        self.view_dirs += view_dirs;
-        self.normals_interpolated += normals_interpolated;
-        self.world_interpolated += world_interpolated;
-        self.colors_interpolated += colors_interpolated;
-    }
-}
-
-/// One corner after projection: where it lands and what 1/w it has.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Projected {
-    /// Sample coordinates.
-    pub screen: Vec2,
-    /// Depth z/w in [0, 1].
-    pub z: f32,
-    /// 1/w, for perspective-correct weights.
-    pub inv_w: f32,
-}
 
 /// Computes a sample's colour along a span.
 ///
@@ -396,44 +319,6 @@ fn write_span_in<S: SampleShader, const DEPTH: bool>(
 pub fn unit(v: Vec3A) -> Option<Vec3A> {
     let rcp = v.length_recip();
     (rcp.to_bits().wrapping_sub(1) < 0x7f7f_ffff).then(|| v * rcp)
-}
-
-/// One colour for the whole triangle (flat shading, or unlit).
-pub struct Flat(pub Vec3);
-
-impl SampleShader for Flat {
-    type Tri = ();
-    type Span = ();
-    fn triangle(&self, _: Vec3A) {}
-    fn span(&self, _: &(), _: Vec3A) {}
-    #[inline(always)]
-    fn shade(&self, _: &(), _: &(), _: f32, _: f32) -> Vec3A {
-        self.0.into()
-    }
-    fn count(&self, _: &mut Counters, _: u64) {}
-}
-
-/// Vertex colours, interpolated (Gouraud).
-pub struct Gouraud(pub [Vec3; 3]);
-
-impl SampleShader for Gouraud {
-    /// `Σ dqᵢ·cᵢ`.
-    type Tri = Vec3A;
-    /// `Σ q0ᵢ·cᵢ`.
-    type Span = Vec3A;
-    fn triangle(&self, dq: Vec3A) -> Vec3A {
-        lin(&self.0.map(Vec3A::from), dq)
-    }
-    fn span(&self, _: &Vec3A, q0: Vec3A) -> Vec3A {
-        lin(&self.0.map(Vec3A::from), q0)
-    }
-    #[inline(always)]
-    fn shade(&self, dc: &Vec3A, c0: &Vec3A, k: f32, sum: f32) -> Vec3A {
-        (*c0 + *dc * k) * recip_sum(sum)
-    }
-    fn count(&self, c: &mut Counters, n: u64) {
-        c.colors_interpolated += n;
-    }
 }
 
 #[cfg(test)]

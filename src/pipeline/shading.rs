@@ -24,10 +24,11 @@ pub(super) use space::PhongSpace;
 use glam::{I64Vec2, Vec3, Vec3A};
 
 use super::Renderer;
+use super::counters::Counters;
 use super::fragment::{
-    Counters, Flat, Gouraud, Phong, PhongConst, Projected, SampleShader, defer, face_normal, geometry,
-    write_one, write_spans,
+    Flat, Gouraud, Phong, PhongConst, SampleShader, defer, face_normal, geometry, write_one, write_spans,
 };
+use super::vertex::Projected;
 use crate::mesh::Mesh;
 use crate::plan::Plan;
 use crate::raster::Span;

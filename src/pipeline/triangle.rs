@@ -16,7 +16,7 @@ use super::shading::{Drawn, Found, TriContext, corners};
 use super::{CulledView, Renderer, Stats, vertex};
 use crate::clip::{self, ClipVertex};
 use crate::cull;
-use crate::pipeline::fragment::Counters;
+use crate::pipeline::counters::Counters;
 use crate::shade::Shading;
 
 impl Renderer {

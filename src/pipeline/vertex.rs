@@ -29,11 +29,21 @@
 
 use glam::{I64Vec2, Mat4, Vec2, Vec3, Vec4};
 
-use super::fragment::Projected;
 use crate::clip::{self, GUARD};
 use crate::mesh::lanes::PositionLanes;
 #[cfg(test)]
 use crate::raster::exact;
+
+/// One corner after projection: where it lands and what 1/w it has.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Projected {
+    /// Sample coordinates.
+    pub screen: Vec2,
+    /// Depth z/w in [0, 1].
+    pub z: f32,
+    /// 1/w, for perspective-correct weights.
+    pub inv_w: f32,
+}
 
 /// A vertex's snapped position, meaningful where its outcode (kept
 /// beside it, one byte per vertex) is 0. Eight bytes, so that the stage
