@@ -4,11 +4,14 @@
 //! format per submodule — plain text (`text`), ANSI SGR bytes (`ansi`),
 //! JSON lines (`json`), the interactive session's diffing encoder
 //! (`diff`) and asciicast recordings (`cast`). This module holds what they
-//! share: the [`Format`] names and the frame separator.
+//! share: the [`Format`] names and the frame separator. Cost: each encoder
+//! is one pass over the cells of a frame (see each submodule).
 //!
 //! Headless text is deterministic: a frame is H lines of W glyphs, and
 //! consecutive frames are separated by a line holding one form feed
-//! (U+000C), so `split('\u{c}')` recovers them.
+//! (U+000C, [`FRAME_SEPARATOR`] = `"\u{c}\n"`), so
+//! `split("\u{c}\n")` recovers them exactly (splitting on the form feed
+//! alone would leave a `\n` at the start of every frame after the first).
 
 pub mod ansi;
 pub mod cast;

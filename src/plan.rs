@@ -5,10 +5,14 @@
 //! and view directions, depth test, clipping and each interpolated
 //! attribute are needed — with a reason for each decision. The pipeline
 //! picks its code path from the plan, so what the plan turns off is not
-//! computed at all (the counters in `pipeline::fragment::Counters` prove it).
+//! computed at all (the counters in `pipeline::counters::Counters` prove it).
 //!
 //! `--explain` prints [`Plan::explain`]; the JSON frame carries
 //! [`Plan::flags`].
+//!
+//! Cost: once per frame, a few comparisons per object and material and a
+//! short string per decision; [`Plan::set_near_clip`] after the vertex
+//! stage replaces one decision.
 
 use crate::mesh::Mesh;
 use crate::scene::{LightKind, Projection, Scene};
@@ -258,9 +262,9 @@ impl Plan {
             key: "near_clip",
             on: needed,
             why: if needed {
-                "a vertex is behind the near plane or outside the guard band".into()
+                "a vertex is outside the near or far plane or the guard band".into()
             } else {
-                "every vertex is in front of the near plane, inside the guard band".into()
+                "every vertex is inside the near and far planes and the guard band".into()
             },
         });
     }

@@ -6,14 +6,17 @@
 //! `height`, `rows`, `rgb`, `luma`, `stats`, `plan` and the per-path
 //! `counters`; a figure of several panels adds `panels`, each panel's own
 //! `stats`, `plan` and `counters`, while the top-level ones are their
-//! sums and the effects any panel ran. Non-finite numbers cannot occur
+//! sums and the effects any panel ran. Cost: one pass over the cells,
+//! allocating per frame (a string per row and the `rgb` and `luma` rows
+//! as serde values) — a headless format, not the interactive path.
+//! Non-finite numbers cannot occur
 //! (lumas are clamped in the blitter); serde_json would write them as
 //! `null`, never as `NaN`.
 
 use serde::Serialize;
 
 use crate::cells::{Grid, Rgb, kept_luma};
-use crate::pipeline::fragment::Counters;
+use crate::pipeline::counters::Counters;
 use crate::pipeline::{FrameInfo, Stats};
 
 #[derive(Serialize)]
@@ -80,7 +83,8 @@ pub fn encode(index: u64, grid: &Grid, passes: &[FrameInfo], out: &mut String) {
             .map(|y| super::text::row(grid, y).collect())
             .collect(),
         rgb: grid.rgb.chunks(w.max(1)).collect(),
-        // The four decimals the ramp chose its glyph from.
+        // Four decimals: what the ramp chose its glyph from (the other
+        // blitters' cells keep their colour's luma).
         luma: grid
             .luma
             .chunks(w.max(1))
