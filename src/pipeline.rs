@@ -190,12 +190,34 @@ pub fn rotation_xyz(deg: Vec3) -> Mat4 {
     Mat4::from_rotation_z(r[2]) * Mat4::from_rotation_y(r[1]) * Mat4::from_rotation_x(r[0])
 }
 
+/// The angle `rotation + spin·t`, degrees. In `f32` where that is exact
+/// enough (under 2¹⁸ degrees, where an `f32` step is under 1/32°); past
+/// it — a long session, a huge `spin` — reduced modulo 360 in `f64`, so
+/// the picture neither jitters nor goes blank (`3e38·2` overflows `f32`
+/// to ∞, and a rotation by ∞ is NaN). `t` is finite: the frame clocks
+/// refuse rates that would make it infinite.
+#[must_use]
+pub fn spun(rotation: f32, spin: f32, t: f32) -> f32 {
+    let a = rotation + spin * t;
+    if a.abs() < 262_144.0 {
+        return a;
+    }
+    let wide = f64::from(rotation) + f64::from(spin) * f64::from(t);
+    if wide.is_finite() {
+        wide.rem_euclid(360.0) as f32
+    } else {
+        0.0
+    }
+}
+
 /// The model matrix of an object at time `t`: scale, its own rotation and
 /// spin, then the extra rotation (`--rotate`, the interactive keys) about
 /// world axes through its position, then translation.
 #[must_use]
 pub fn model_matrix(o: &Object, t: f32, extra: [f32; 3]) -> Mat4 {
-    let own = rotation_xyz(Vec3::from(o.rotation) + Vec3::from(o.spin) * t);
+    let own = rotation_xyz(Vec3::from_array(std::array::from_fn(|k| {
+        spun(o.rotation[k], o.spin[k], t)
+    })));
     Mat4::from_translation(Vec3::from(o.position))
         * rotation_xyz(Vec3::from(extra))
         * own
@@ -430,5 +452,34 @@ impl Renderer {
             &mut self.xy,
             needed,
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Angles in the ordinary range are the plain `f32` sum (frames stay
+    /// as they were); huge ones are reduced, never ∞ or NaN, and a long
+    /// run's angle is its remainder modulo 360.
+    #[test]
+    fn spun_angles_stay_finite_and_exact_enough() {
+        assert_eq!(spun(10.0, 40.0, 0.5), 30.0);
+        assert_eq!(spun(1.0, 40.0, 1.0 / 30.0), 1.0 + 40.0 * (1.0f32 / 30.0));
+        for (spin, t) in [(3e38, 2.0), (-3e38, 3.0), (f32::MAX, f32::MAX), (1e30, 1e-3)] {
+            let a = spun(0.0, spin, t);
+            assert!(a.is_finite() && (0.0..360.0).contains(&a), "{spin}·{t}: {a}");
+        }
+        // A day at 40°/s: 3,456,000° is 0° modulo 360 (9,600 turns).
+        assert_eq!(spun(0.0, 40.0, 86_400.0), 0.0);
+        let m = model_matrix(
+            &Object {
+                spin: [3e38, 0.0, 0.0],
+                ..Object::default()
+            },
+            2.0,
+            [0.0; 3],
+        );
+        assert!(m.is_finite(), "{m:?}");
     }
 }

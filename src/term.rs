@@ -89,10 +89,11 @@ pub fn run(r: &Resolved, fps: f32, record: Option<&Path>) -> Result<Option<i32>,
             "needs a terminal on stdin and stdout; for frames in a pipe or file use `cellrast render`",
         ));
     }
-    if !(fps.is_finite() && fps > 0.0 && fps <= 1000.0) {
+    let min = crate::headless::MIN_FPS;
+    if !(fps.is_finite() && (min..=1000.0).contains(&fps)) {
         return Err(Error::invalid(
             "--fps",
-            format!("must be a positive number no larger than 1000, got {fps}"),
+            format!("must be a number from {min} to 1000, got {fps}"),
         ));
     }
     let size = crossterm::terminal::size()?;

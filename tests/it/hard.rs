@@ -578,8 +578,9 @@ fn hard_out_of_range_flags() {
     for (args, says) in [
         (
             &["render", "--fps", "-1"][..],
-            "must be a positive, finite number, got -1",
+            "must be a finite number of at least 0.001, got -1",
         ),
+        (&["render", "--fps", "1e-45"], "at least 0.001"),
         (&["render", "--fps", "inf"], "got inf"),
         (&["render", "--size", "99999999999x1"], "too large"),
         (
