@@ -177,7 +177,10 @@ pub struct Effort {
 }
 
 impl Effort {
-    /// `--quick`: within 20 s on a 2-core machine.
+    /// `--quick`: 40 timed frames a setting and one error time (about a
+    /// second at the default size and scenes on a 2-core machine; the
+    /// f64 reference grows with the cells and the mesh: 400×400 cells
+    /// take over a minute).
     pub const QUICK: Effort = Effort {
         warmup: 5,
         frames: 40,
@@ -264,6 +267,18 @@ pub fn run_grid(
             shading: Shading::Phong,
             ..base.clone()
         };
+        if progress {
+            // The reference is most of a large run's time: say so.
+            let _ = write!(
+                std::io::stderr(),
+                "\r\x1b[K[{}/{total}] {}: the f64 reference, {} time(s) of {}x{} cells…",
+                si * settings.len() + 1,
+                s.name,
+                effort.error_times.len(),
+                size.0,
+                size.1
+            );
+        }
         let refs = effort.error_times[..]
             .iter()
             .map(|&t| {

@@ -47,7 +47,9 @@ pub struct BenchArgs {
     /// the grid at that value).
     #[command(flatten)]
     pub scene: SceneArgs,
-    /// A short run (within 20 seconds).
+    /// A short run: 40 timed frames a setting, one error time (about a
+    /// second at the default size; the reference ray cast grows with
+    /// --size and the mesh).
     #[arg(long, conflicts_with = "frames")]
     pub quick: bool,
     /// Output format.
