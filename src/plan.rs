@@ -254,6 +254,25 @@ impl Plan {
         }
     }
 
+    /// The plan of a frame without a 3D pass (the 2D figures): every
+    /// effect off, with the keys DESIGN §6 lists, so a reader of the JSON
+    /// finds `plan.depth_test` in every frame.
+    #[must_use]
+    pub fn none() -> Plan {
+        let empty = Scene {
+            objects: Vec::new(),
+            ..Scene::default()
+        };
+        let mut p = Plan::new(&empty, &[], Shading::Wireframe, Terms::default(), Force::default());
+        p.set_near_clip(false);
+        for d in &mut p.decisions {
+            d.on = false;
+            d.why = "a 2D figure: no 3D pipeline".into();
+        }
+        p.depth_test = false;
+        p
+    }
+
     /// Record whether this frame needed clipping.
     pub fn set_near_clip(&mut self, needed: bool) {
         self.near_clip = needed;

@@ -55,11 +55,16 @@ impl Pass {
 }
 
 /// Append frame `index` as one JSON line to `out`. A frame without a 3D
-/// pass (the 2D figures) has zero stats and an empty plan.
+/// pass (the 2D figures) has zero stats and every effect of its plan off.
 pub fn encode(index: u64, grid: &Grid, passes: &[FrameInfo], out: &mut String) {
     let mut total = Pass::default();
     for p in passes {
         total.add(p);
+    }
+    if passes.is_empty() {
+        for (k, on) in crate::plan::Plan::none().flags() {
+            total.plan.insert(k.to_string(), serde_json::Value::Bool(on));
+        }
     }
     let panels = match passes {
         [_, _, ..] => passes

@@ -155,7 +155,14 @@ fn demo_json_frames_carry_their_panels_stats_and_plans() {
 
     let lines = demo_json("bresenham-triangle");
     assert_eq!(lines["stats"]["triangles"], 0);
-    assert_eq!(lines["plan"], serde_json::json!({}));
+    // Every key DESIGN §6 lists is there, off, as in any other frame.
+    let keys = visibility["plan"].as_object().unwrap();
+    let plan2d = lines["plan"].as_object().unwrap();
+    assert_eq!(plan2d.keys().collect::<Vec<_>>(), keys.keys().collect::<Vec<_>>());
+    assert!(plan2d.values().all(|v| v == false), "{plan2d:?}");
+    for k in ["depth_test", "specular", "diffuse", "attenuation"] {
+        assert!(plan2d.contains_key(k), "{k}");
+    }
 }
 
 /// Narrow figures shorten their labels instead of running them into each
