@@ -85,7 +85,7 @@ pub struct SceneArgs {
     #[arg(long, value_enum)]
     pub raster: Option<RasterMode>,
     /// N×N samples per sample position, averaged (1, 2 or 4).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, value_parser = parse_aa)]
     pub aa: Option<u32>,
     /// How samples become cells.
     #[arg(long, value_enum)]
@@ -265,6 +265,15 @@ pub fn parse_dims(s: &str) -> Result<(u32, u32), DimsError> {
     }
 }
 
+/// `--aa`: 1, 2 or 4, with one message for every other value (clap's own
+/// said "-1 is not in 0..=4294967295" for a negative one).
+fn parse_aa(s: &str) -> Result<u32, String> {
+    match s.trim().parse::<u32>() {
+        Ok(n @ (1 | 2 | 4)) => Ok(n),
+        _ => Err(format!("must be 1, 2 or 4, got {s}")),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -277,6 +286,14 @@ mod tests {
         assert!(parse_size("80").is_err());
         assert!(parse_size("ax3").is_err());
         assert!(parse_size("-1x3").is_err());
+    }
+
+    #[test]
+    fn aa_takes_one_two_or_four_and_says_so_otherwise() {
+        assert_eq!(parse_aa("2"), Ok(2));
+        for bad in ["-1", "3", "0", "x", "4294967296"] {
+            assert_eq!(parse_aa(bad), Err(format!("must be 1, 2 or 4, got {bad}")));
+        }
     }
 
     #[test]

@@ -95,6 +95,17 @@ pub fn check_interactive_term(env: &Env) -> Result<(), Error> {
     }
 }
 
+/// A float as an error message shows it: plain where that is short,
+/// else in exponent form (`1e-30`, not thirty decimals).
+#[must_use]
+pub fn show_f32(x: f32) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e7).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 /// Validate `--cell-aspect`.
 pub fn check_cell_aspect(a: f32) -> Result<f32, Error> {
     if a.is_finite() && (0.1..=10.0).contains(&a) {
@@ -102,7 +113,7 @@ pub fn check_cell_aspect(a: f32) -> Result<f32, Error> {
     } else {
         Err(Error::invalid(
             "--cell-aspect",
-            format!("expected a number from 0.1 to 10, got {a}"),
+            format!("expected a number from 0.1 to 10, got {}", show_f32(a)),
         ))
     }
 }
@@ -253,6 +264,16 @@ mod tests {
         assert!(check_cell_aspect(0.0).is_err());
         assert!(check_cell_aspect(f32::NAN).is_err());
         assert!(check_cell_aspect(f32::INFINITY).is_err());
+    }
+
+    #[test]
+    fn floats_in_messages_are_short() {
+        assert_eq!(show_f32(2.5), "2.5");
+        assert_eq!(show_f32(0.0), "0");
+        assert_eq!(show_f32(1e-30), "1e-30");
+        assert_eq!(show_f32(-3e38), "-3e38");
+        assert_eq!(show_f32(f32::INFINITY), "inf");
+        assert!(check_cell_aspect(1e-30).unwrap_err().to_string().ends_with("got 1e-30"));
     }
 
     #[test]

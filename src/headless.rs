@@ -61,7 +61,10 @@ pub fn render(
     if !(fps.is_finite() && fps >= MIN_FPS) {
         return Err(Error::invalid(
             "--fps",
-            format!("must be a finite number of at least {MIN_FPS}, got {fps}"),
+            format!(
+                "must be a finite number of at least {MIN_FPS}, got {}",
+                crate::config::show_f32(fps)
+            ),
         ));
     }
     let mut renderer = Renderer::new(width, height, &r.opts)?;

@@ -263,7 +263,13 @@ impl Plan {
             objects: Vec::new(),
             ..Scene::default()
         };
-        let mut p = Plan::new(&empty, &[], Shading::Wireframe, Terms::default(), Force::default());
+        let mut p = Plan::new(
+            &empty,
+            &[],
+            Shading::Wireframe,
+            Terms::default(),
+            Force::default(),
+        );
         p.set_near_clip(false);
         for d in &mut p.decisions {
             d.on = false;

@@ -93,7 +93,10 @@ pub fn run(r: &Resolved, fps: f32, record: Option<&Path>) -> Result<Option<i32>,
     if !(fps.is_finite() && (min..=1000.0).contains(&fps)) {
         return Err(Error::invalid(
             "--fps",
-            format!("must be a number from {min} to 1000, got {fps}"),
+            format!(
+                "must be a number from {min} to 1000, got {}",
+                crate::config::show_f32(fps)
+            ),
         ));
     }
     let size = crossterm::terminal::size()?;
