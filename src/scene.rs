@@ -22,6 +22,36 @@ fn vec3<'de, D: Deserializer<'de>>(d: D) -> Result<[f32; 3], D::Error> {
 use crate::error::Error;
 use crate::mesh::{Mesh, builtin, obj};
 
+/// The objects, refused at the first past [`MAX_OBJECTS`] while they are
+/// read, so a scene file of millions of `{}` never becomes millions of
+/// [`Object`]s. The message names that object, so that the loader can
+/// give its line.
+fn capped_objects<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Object>, D::Error> {
+    struct Capped;
+    impl<'de> serde::de::Visitor<'de> for Capped {
+        type Value = Vec<Object>;
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("an array of objects")
+        }
+        fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Vec<Object>, A::Error> {
+            let mut objects = Vec::new();
+            while let Some(o) = seq.next_element::<Object>()? {
+                if objects.len() == MAX_OBJECTS {
+                    return Err(serde::de::Error::custom(too_many_objects(MAX_OBJECTS)));
+                }
+                objects.push(o);
+            }
+            Ok(objects)
+        }
+    }
+    d.deserialize_seq(Capped)
+}
+
+/// The refusal of object `i`, the first past [`MAX_OBJECTS`].
+pub(crate) fn too_many_objects(i: usize) -> String {
+    format!("object[{i}]: a scene may have at most {MAX_OBJECTS} objects")
+}
+
 /// A whole scene.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -32,12 +62,56 @@ pub struct Scene {
     pub light: Light,
     /// The objects (`[[object]]`); a file without any gets the classic cube,
     /// one with `object = []` none.
-    #[serde(rename = "object")]
+    #[serde(rename = "object", deserialize_with = "capped_objects")]
     pub objects: Vec<Object>,
     /// Directory that relative OBJ paths are resolved against.
     #[serde(skip)]
     pub base_dir: PathBuf,
+    /// The file the scene was read from, for errors found while its
+    /// meshes load ([`Scene::load_meshes`]); `None` for a scene built in
+    /// code.
+    #[serde(skip)]
+    pub origin: Origin,
 }
+
+/// Where a scene was read from: its file and text, and the objects and
+/// base directory it had then. A mesh that fails to load is reported at
+/// its object's line in that file only while the scene still has those
+/// objects and that directory — not once `--mesh` has replaced them.
+#[derive(Clone, Debug, Default)]
+pub struct Origin(pub(crate) Option<Read>);
+
+/// A scene file as read ([`Origin`]).
+#[derive(Clone, Debug)]
+pub(crate) struct Read {
+    /// The scene file, as named.
+    pub(crate) path: PathBuf,
+    /// Its text, to find an object's line in (shared, not copied).
+    pub(crate) text: std::sync::Arc<str>,
+    /// Each object's `mesh` as read.
+    pub(crate) meshes: Vec<String>,
+    /// The base directory as read.
+    pub(crate) base_dir: PathBuf,
+}
+
+/// Where a scene came from is not part of its value: two scenes that
+/// describe the same thing are equal wherever each was read (or built).
+impl PartialEq for Origin {
+    fn eq(&self, _: &Origin) -> bool {
+        true
+    }
+}
+
+/// The most objects a scene may have: each object costs its mesh's fixed
+/// overhead (about 2 KB for a cube, whatever its triangles) and its own
+/// setup per frame, so the total triangle cap alone would still let a
+/// 16 MiB scene of bare `[[object]]` lines ask for gigabytes.
+pub const MAX_OBJECTS: usize = 1 << 16;
+
+/// The most triangles the meshes of one scene may have together: the cap
+/// of one mesh ([`crate::mesh::MAX_TRIANGLES`]), so a scene needs at most
+/// the memory its largest allowed mesh would.
+pub const MAX_SCENE_TRIANGLES: usize = crate::mesh::MAX_TRIANGLES;
 
 impl Default for Scene {
     fn default() -> Self {
@@ -46,6 +120,7 @@ impl Default for Scene {
             light: Light::default(),
             objects: vec![Object::default()],
             base_dir: PathBuf::new(),
+            origin: Origin::default(),
         }
     }
 }
@@ -274,6 +349,18 @@ impl MeshSpec {
         })
     }
 
+    /// The triangles a built-in mesh will have (known before it is
+    /// built); `None` for an OBJ file, counted as it is parsed.
+    #[must_use]
+    pub fn triangles(&self) -> Option<u64> {
+        match *self {
+            MeshSpec::Cube => Some(12),
+            MeshSpec::Sphere(a, b) => Some(2 * u64::from(a) * u64::from(b.saturating_sub(1))),
+            MeshSpec::Torus(a, b) => Some(2 * u64::from(a) * u64::from(b)),
+            MeshSpec::Obj(_) => None,
+        }
+    }
+
     /// Build or load the mesh; relative OBJ paths resolve against `base`.
     pub fn load(&self, base: &Path) -> Result<Mesh, Error> {
         match self {
@@ -316,22 +403,107 @@ pub(crate) struct Missing {
     pub bare: bool,
 }
 
-impl MeshSpec {}
-
 impl Scene {
-    /// Load every object's mesh, applying its `smooth` setting.
+    /// Load every object's mesh, applying its `smooth` setting. At most
+    /// [`MAX_OBJECTS`] objects and [`MAX_SCENE_TRIANGLES`] triangles in
+    /// all: the built-ins' counts are known before anything is built (and
+    /// are reserved first), and an OBJ file is parsed with what the
+    /// others leave as its cap, so no mesh is built past the cap. A refusal names the object that
+    /// crosses it, at its line in the scene file where it has one.
     pub fn load_meshes(&self) -> Result<Vec<Mesh>, Error> {
-        self.objects
+        let specs = self
+            .objects
             .iter()
-            .map(|o| {
-                let mut m = MeshSpec::parse(&o.mesh)?.load(&self.base_dir)?;
-                match o.smooth {
-                    Some(true) if !m.smooth => m.average_normals(),
-                    Some(false) => m.smooth = false,
-                    _ => {}
+            .map(|o| MeshSpec::parse(&o.mesh))
+            .collect::<Result<Vec<_>, _>>()?;
+        check_totals(specs.iter().map(MeshSpec::triangles)).map_err(|(i, why)| self.object_error(i, why))?;
+        // The built-ins' triangles are reserved first, so an OBJ file
+        // before them cannot take what they need.
+        let builtin: u64 = specs.iter().filter_map(MeshSpec::triangles).sum();
+        let mut total = usize::try_from(builtin).unwrap_or(MAX_SCENE_TRIANGLES);
+        let mut meshes = Vec::with_capacity(specs.len());
+        for (i, (o, spec)) in self.objects.iter().zip(&specs).enumerate() {
+            let left = MAX_SCENE_TRIANGLES.saturating_sub(total);
+            let mut m = match spec {
+                // What the others leave is less than one mesh may have:
+                // parsed with that as its cap, and a refusal is the
+                // scene's, at this object's line.
+                MeshSpec::Obj(p) if left < crate::mesh::MAX_TRIANGLES => {
+                    let note = format!(", what the scene's other objects leave of its {MAX_SCENE_TRIANGLES}");
+                    obj::load_limited(&self.base_dir.join(p), left, &note).map_err(|e| {
+                        let e = e.to_string();
+                        match e.ends_with(&note) {
+                            true => self.object_error(
+                                i,
+                                format!(
+                                    "the scene's meshes would have more than {MAX_SCENE_TRIANGLES} \
+                                     triangles, the limit for a scene: {e}"
+                                ),
+                            ),
+                            false => self.object_error(i, e),
+                        }
+                    })?
                 }
-                Ok(m)
-            })
-            .collect()
+                spec => spec.load(&self.base_dir)?,
+            };
+            if spec.triangles().is_none() {
+                total += m.len();
+            }
+            match o.smooth {
+                Some(true) if !m.smooth => m.average_normals(),
+                Some(false) => m.smooth = false,
+                _ => {}
+            }
+            meshes.push(m);
+        }
+        Ok(meshes)
     }
+
+    /// An error about object `i`: at its line in the scene file while
+    /// the scene is the one read from it, else the bare message.
+    pub(crate) fn object_error(&self, i: usize, why: String) -> Error {
+        let why = match why.starts_with("object[") {
+            true => why,
+            false => format!("object[{i}].mesh: {why}"),
+        };
+        match self.origin.0.as_ref().filter(|o| self.read_as(o)) {
+            Some(o) => Error::Input {
+                path: o.path.clone(),
+                line: load::key_line(&o.text, &why),
+                why,
+            },
+            None => Error::invalid("scene", why),
+        }
+    }
+
+    /// Whether the scene still has the objects and base directory it was
+    /// read with (`--mesh` replaces both).
+    fn read_as(&self, o: &Read) -> bool {
+        o.base_dir == self.base_dir
+            && o.meshes.len() == self.objects.len()
+            && o.meshes.iter().zip(&self.objects).all(|(m, obj)| *m == obj.mesh)
+    }
+}
+
+/// Check the object count and the built-in meshes' triangles against the
+/// scene's caps; an OBJ (`None`) counts nothing yet. On failure, the index
+/// of the object that crosses a cap and why.
+pub(crate) fn check_totals(triangles: impl Iterator<Item = Option<u64>>) -> Result<(), (usize, String)> {
+    let mut total = 0u64;
+    for (i, t) in triangles.enumerate() {
+        if i >= MAX_OBJECTS {
+            return Err((i, too_many_objects(i)));
+        }
+        total = total.saturating_add(t.unwrap_or(0));
+        if total > MAX_SCENE_TRIANGLES as u64 {
+            return Err((
+                i,
+                format!(
+                    "with this object the scene's meshes would have {total} triangles; \
+                     the limit for a scene is {MAX_SCENE_TRIANGLES}"
+                ),
+            ));
+        }
+    }
+    Ok(())
 }

@@ -37,10 +37,21 @@ fn input(path: &Path, line: Option<usize>, why: impl Into<String>) -> Error {
 
 /// Read and parse a file (non-UTF-8 content is an error naming the first bad line).
 pub fn load(path: &Path) -> Result<Mesh, Error> {
+    load_limited(path, MAX_TRIANGLES, "")
+}
+
+/// [`load`] with at most `max_triangles`; `note` follows the count in the
+/// refusal (what the limit is).
+pub(crate) fn load_limited(path: &Path, max_triangles: usize, note: &str) -> Result<Mesh, Error> {
     let bytes = crate::error::read_input(path, "OBJ file", MAX_FILE_BYTES)?;
     match std::str::from_utf8(&bytes) {
         // A UTF-8 byte-order mark is not part of the first line.
-        Ok(text) => parse(text.strip_prefix('\u{feff}').unwrap_or(text), path),
+        Ok(text) => parse_limited(
+            text.strip_prefix('\u{feff}').unwrap_or(text),
+            path,
+            max_triangles,
+            note,
+        ),
         Err(e) => {
             let line = crate::error::line_at(&bytes, e.valid_up_to());
             Err(input(path, Some(line), "file is not UTF-8 text"))
@@ -50,12 +61,13 @@ pub fn load(path: &Path) -> Result<Mesh, Error> {
 
 /// Parse OBJ text; `path` is only used in error messages.
 pub fn parse(text: &str, path: &Path) -> Result<Mesh, Error> {
-    parse_limited(text, path, MAX_TRIANGLES)
+    parse_limited(text, path, MAX_TRIANGLES, "")
 }
 
-fn parse_limited(text: &str, path: &Path, max_triangles: usize) -> Result<Mesh, Error> {
+fn parse_limited(text: &str, path: &Path, max_triangles: usize, note: &str) -> Result<Mesh, Error> {
     let mut b = Builder {
         max_triangles,
+        note,
         ..Builder::default()
     };
     for (i, line) in text.lines().enumerate() {
@@ -69,8 +81,10 @@ fn parse_limited(text: &str, path: &Path, max_triangles: usize) -> Result<Mesh, 
 
 /// Parser state: the OBJ lists defined so far and the mesh being built.
 #[derive(Default)]
-struct Builder {
+struct Builder<'n> {
     max_triangles: usize,
+    /// Follows the count where the cap is passed.
+    note: &'n str,
     /// OBJ `v` positions, in file order.
     v: Vec<Vec3>,
     /// OBJ `vn` normals, normalised (zero if zero-length).
@@ -86,7 +100,7 @@ struct Builder {
     corners: Vec<u32>,
 }
 
-impl Builder {
+impl Builder<'_> {
     fn line(&mut self, line: &str) -> Result<(), String> {
         let data = line.split_once('#').map_or(line, |(data, _)| data);
         let mut tokens = data.split_ascii_whitespace();
@@ -107,7 +121,8 @@ impl Builder {
 
     fn face<'a>(&mut self, tokens: impl Iterator<Item = &'a str>) -> Result<(), String> {
         let max = self.max_triangles;
-        let too_many = || format!("more than {max} triangles");
+        let note = self.note;
+        let too_many = || format!("more than {max} triangles{note}");
         self.corners.clear();
         for corner in tokens {
             // Checked per corner, so a giant polygon fails before it allocates.
@@ -248,7 +263,7 @@ mod tests {
 
     /// The error's line and message.
     fn fails(text: &str) -> (Option<usize>, String) {
-        match parse_limited(text, Path::new("t.obj"), 4) {
+        match parse_limited(text, Path::new("t.obj"), 4, "") {
             Err(Error::Input { line, why, .. }) => (line, why),
             other => panic!("expected an input error, got {other:?}"),
         }

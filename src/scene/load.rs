@@ -24,6 +24,9 @@ pub fn load(path: &Path) -> Result<Scene, Error> {
     })?;
     let mut scene = parse(&text, path)?;
     scene.base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    if let Some(o) = &mut scene.origin.0 {
+        o.base_dir.clone_from(&scene.base_dir);
+    }
     Ok(scene)
 }
 
@@ -57,8 +60,13 @@ pub const BUILT_IN: &str = "(cube, sphere[:SxT], torus[:MxN])";
 /// Parse scene text; `path` names it in errors.
 pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
     let mut scene: Scene = toml::from_str(text).map_err(|e| {
-        let line = e.span().map(|s| crate::error::line_at(text.as_bytes(), s.start));
         let mut why = plain(e.message().trim());
+        // The object past the cap names itself (its line is not the
+        // error's span, the whole array's).
+        let line = match why.starts_with("object[") {
+            true => key_line(text, &why),
+            false => e.span().map(|s| crate::error::line_at(text.as_bytes(), s.start)),
+        };
         // The parser names a duplicate's place, not the key: take it from
         // the text there.
         if why == "duplicate key"
@@ -86,6 +94,12 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
         line: key_line(text, &why),
         why,
     })?;
+    scene.origin = super::Origin(Some(super::Read {
+        path: path.to_path_buf(),
+        text: text.into(),
+        meshes: scene.objects.iter().map(|o| o.mesh.clone()).collect(),
+        base_dir: scene.base_dir.clone(),
+    }));
     Ok(scene)
 }
 
@@ -115,7 +129,7 @@ fn plain(message: &str) -> String {
 /// key the message names that the file does write (`camera.target: must
 /// differ from camera.position` with only `position` written), else the
 /// nearest enclosing table the file writes; a path it cannot follow, none.
-fn key_line(text: &str, why: &str) -> Option<usize> {
+pub(crate) fn key_line(text: &str, why: &str) -> Option<usize> {
     let doc = toml::de::DeTable::parse(text).ok()?;
     let first = why.split([' ', ':']).next()?;
     let (at, written) = locate(doc.get_ref(), first);
@@ -209,6 +223,17 @@ fn validate(s: &Scene) -> Result<(), String> {
     if l.kind == LightKind::Directional && l.direction.iter().all(|&x| x == 0.0) {
         return Err("light.direction of a directional light must not be zero".into());
     }
+    // The caps before anything else about objects: past the object cap,
+    // nothing more is looked at.
+    super::check_totals(
+        s.objects
+            .iter()
+            .map(|o| super::MeshSpec::parse(&o.mesh).ok().and_then(|m| m.triangles())),
+    )
+    .map_err(|(i, why)| match why.starts_with("object[") {
+        true => why,
+        false => format!("object[{i}].mesh: {why}"),
+    })?;
     for (i, o) in s.objects.iter().enumerate() {
         let at = |k: &str| format!("object[{i}].{k}");
         for (k, v) in [

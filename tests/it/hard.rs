@@ -766,3 +766,55 @@ fn the_seam_of_a_sphere_is_watertight() {
     assert!(front.iter().all(|&n| n <= 1) && covered > 20, "{covered}");
     assert_eq!(front, back);
 }
+
+/// A scene's objects together are capped as one mesh is: at most
+/// 2^23 triangles and 2^16 objects, refused before any mesh is built
+/// (exit 2, quickly, at the line of the object that crosses the cap).
+/// Unchecked, 40 of the largest spheres asked for ~23 GB and aborted.
+#[test]
+fn hard_scenes_too_large_for_memory_are_refused_before_building() {
+    let refused = |name: &str, text: &str, at: &str, part: &str| {
+        let f = scene_file(name, text);
+        let t = std::time::Instant::now();
+        let out = run(&["render", "--scene", &f, "--size", "8x4"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(t.elapsed().as_secs() < 20, "{name}: refused up front");
+        assert!(
+            err.contains(&format!("{name}:{at}")) && err.contains(part),
+            "{name}: {err}"
+        );
+    };
+    // Each sphere is within the cap of one mesh (8,386,816); the second
+    // crosses the scene's.
+    let spheres = "[[object]]\nmesh = \"sphere:2896x1449\"\n".repeat(40);
+    refused("spheres.toml", &spheres, "4", "object[1].mesh: with this object");
+    let bare = "[[object]]\n".repeat(cellrast::scene::MAX_OBJECTS + 1);
+    let line = cellrast::scene::MAX_OBJECTS + 1;
+    refused("bare.toml", &bare, &line.to_string(), "at most 65536 objects");
+    // An OBJ file first gets what the built-ins after it leave, and the
+    // one that takes one triangle more is refused at its object's line,
+    // without building the sphere.
+    let sphere = cellrast::scene::MeshSpec::parse("sphere:2896x1448").unwrap();
+    let left = cellrast::scene::MAX_SCENE_TRIANGLES - 12 - sphere.triangles().unwrap() as usize;
+    let mut fan = String::from("v 0 0 0\n");
+    for k in 0..=left + 1 {
+        let a = k as f32 / (left + 1) as f32 * 3.0;
+        fan += &format!("v {} {} 0\n", a.cos(), a.sin());
+    }
+    (0..=left).for_each(|k| fan += &format!("f 1 {} {}\n", k + 2, k + 3));
+    temp("hard", "fan.obj", fan);
+    refused(
+        "budget.toml",
+        "[[object]]\nmesh = \"cube\"\n[[object]]\nmesh = \"fan.obj\"\n[[object]]\nmesh = \"sphere:2896x1448\"\n",
+        "4",
+        &format!(
+            "object[1].mesh: the scene's meshes would have more than {}",
+            cellrast::scene::MAX_SCENE_TRIANGLES
+        ),
+    );
+    // At the caps exactly, nothing is refused.
+    let dir = crate::common::temp_dir("hard");
+    let most = "[[object]]\n".repeat(cellrast::scene::MAX_OBJECTS);
+    assert!(cellrast::scene::load::parse(&most, &dir.join("most.toml")).is_ok());
+}
