@@ -94,6 +94,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
         line: key_line(text, &why),
         why,
     })?;
+    scene.light.direction = reduced(scene.light.direction);
     scene.origin = super::Origin(Some(super::Read {
         path: path.to_path_buf(),
         text: text.into(),
@@ -185,6 +186,30 @@ fn locate(doc: &toml::de::DeTable<'_>, path: &str) -> (Option<usize>, bool) {
     (at, true)
 }
 
+/// A light direction whose squared length would overflow or underflow
+/// `f32` (components near 10¹⁹ or 10⁻¹⁹, where shading's normalisation
+/// gives zero and the light went dark), reduced as
+/// [`crate::camera::direction`] reduces a view direction: scaled to its
+/// largest component, then normalised (here always, where that function
+/// first tries without, which a subnormal square survives inexactly). Any other keeps its bits, so
+/// ordinary scenes draw as before.
+fn reduced(d: [f32; 3]) -> [f32; 3] {
+    let v = glam::Vec3::from(d);
+    if (1e-30..=1e30).contains(&v.length_squared()) {
+        return d;
+    }
+    (v / v.abs().max_element())
+        .try_normalize()
+        .map_or(d, |u| u.to_array())
+}
+
+/// The largest magnitude of a point light's coordinate: within it, the
+/// squared distance to any point as far out (`3·(2·10¹⁸)²`, 1.2·10³⁷)
+/// stays finite in `f32`. Beyond it, shading's distances overflow and the
+/// light falls back to the surface normal (a highlight where none is). A
+/// light that far lights a scene as a directional light does.
+pub const MAX_LIGHT_COORDINATE: f32 = 1e18;
+
 fn finite(v: &[f32]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
@@ -218,6 +243,15 @@ fn validate(s: &Scene) -> Result<(), String> {
         return Err(format!(
             "light.attenuation needs c0, c1, c2 ≥ 0 and not all zero, got {:?}",
             l.attenuation
+        ));
+    }
+    if l.kind == LightKind::Point && l.position.iter().any(|x| x.abs() > MAX_LIGHT_COORDINATE) {
+        let [x, y, z] = l.position;
+        return Err(format!(
+            "light.position must be within ±{MAX_LIGHT_COORDINATE:e} on each axis (beyond it squared \
+             distances overflow f32), got {:?}; a light that far lights the scene as a directional \
+             one: kind = \"directional\", direction = [{:e}, {:e}, {:e}]",
+            l.position, -x, -y, -z
         ));
     }
     if l.kind == LightKind::Directional && l.direction.iter().all(|&x| x == 0.0) {

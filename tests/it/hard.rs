@@ -818,3 +818,66 @@ fn hard_scenes_too_large_for_memory_are_refused_before_building() {
     let most = "[[object]]\n".repeat(cellrast::scene::MAX_OBJECTS);
     assert!(cellrast::scene::load::parse(&most, &dir.join("most.toml")).is_ok());
 }
+
+/// The `rows` of a render of scene `text` (exit 0 required).
+fn rows_of(name: &str, text: &str, extra: &[&str]) -> Vec<String> {
+    let f = scene_file(name, text);
+    let mut args = vec!["render", "--scene", &f, "--format", "json", "--size", "24x10"];
+    args.extend_from_slice(extra);
+    let out = run(&args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{name}: {err}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    v["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r.as_str().unwrap().to_string())
+        .collect()
+}
+
+/// A directional light of huge or tiny components lights as the same
+/// direction of ordinary size does: reduced to its largest component
+/// when the scene loads. Unreduced, its squared length overflowed (or
+/// underflowed) to a zero `L`, and the frame was ambient only.
+#[test]
+fn hard_light_vectors_of_huge_and_tiny_components() {
+    let lit = |d: &str| {
+        let text =
+            format!("[light]\nkind = \"directional\"\ndirection = {d}\n[[object]]\nspin = [0.0, 0.0, 0.0]\n");
+        rows_of("dir.toml", &text, &["--rotate", "20,30,0", "--shading", "flat"])
+    };
+    let want = lit("[-1.0, -1.0, -1.0]");
+    let ambient = rows_of(
+        "amb.toml",
+        "[light]\nkind = \"directional\"\ndirection = [-1.0, -1.0, -1.0]\n[[object]]\nspin = [0.0, 0.0, 0.0]\n",
+        &["--rotate", "20,30,0", "--shading", "flat", "--terms", "ambient"],
+    );
+    assert_ne!(want, ambient);
+    for d in [
+        "[-1e20, -1e20, -1e20]",
+        "[-1e-25, -1e-25, -1e-25]",
+        "[-3e38, -3e38, -3e38]",
+        "[-1e-45, -1e-45, -1e-45]",
+    ] {
+        assert_eq!(lit(d), want, "{d}");
+    }
+    // A point light so far that squared distances overflow f32 is
+    // refused at its line, pointing to the directional light it acts as;
+    // within the bound it lights the cube.
+    let f = scene_file("far.toml", "[light]\nposition = [4e19, 5e19, 6e19]\n");
+    let out = run(&["render", "--scene", &f]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("far.toml:2: light.position must be within ±1e18")
+            && err.contains("direction = [-4e19, -5e19, -6e19]"),
+        "{err}"
+    );
+    let near = rows_of(
+        "near.toml",
+        "[light]\nposition = [4e17, 5e17, 6e17]\n[[object]]\nspin = [0.0, 0.0, 0.0]\n",
+        &["--rotate", "20,30,0", "--shading", "flat"],
+    );
+    assert_ne!(near, ambient);
+}
