@@ -1,7 +1,10 @@
 //! Wavefront OBJ loading: text → [`Mesh`].
 //!
-//! Input: OBJ text (`v`, `vn` and `f` are read; `vt`, groups, materials,
-//! lines, points and unknown keywords are skipped). Output: an indexed
+//! Input: OBJ text (`v`, `vn` and `f` are read; `vt` lines and the faces'
+//! `vt` indices are checked as `vn` are but not used, since nothing is
+//! textured; groups, materials, lines, points and unknown keywords are
+//! skipped). An empty index field (`1/`, `1//`, `1//3`) is an absent one,
+//! and an index may have a `+` sign, as in tinyobjloader and Blender. Output: an indexed
 //! [`Mesh`] whose vertices are the distinct (position, normal) pairs of the
 //! face corners, each polygon fanned into triangles from its first corner.
 //! Every refusal is an [`Error::Input`] naming the 1-based line.
@@ -89,6 +92,8 @@ struct Builder<'n> {
     v: Vec<Vec3>,
     /// OBJ `vn` normals, normalised (zero if zero-length).
     vn: Vec<Vec3>,
+    /// How many `vt` lines so far (only checked: nothing is textured).
+    vt: usize,
     /// Output vertex positions.
     positions: Vec<Vec3>,
     /// The `vn` index of each output vertex, or [`NO_NORMAL`].
@@ -108,6 +113,10 @@ impl Builder<'_> {
             Some("v") => {
                 let p = vec3(&mut tokens)?;
                 self.v.push(p);
+            }
+            Some("vt") => {
+                texture(&mut tokens)?;
+                self.vt += 1;
             }
             Some("vn") => {
                 let n = vec3(&mut tokens)?;
@@ -151,7 +160,7 @@ impl Builder<'_> {
     fn corner(&mut self, corner: &str) -> Result<u32, String> {
         let mut parts = corner.split('/');
         let v = parts.next().unwrap_or_default();
-        let _vt = parts.next();
+        let vt = parts.next();
         let vn = parts.next();
         if parts.next().is_some() {
             return Err(format!(
@@ -159,6 +168,9 @@ impl Builder<'_> {
             ));
         }
         let p = resolve(v, self.v.len(), "face index", "vertices")?;
+        if let Some(s) = vt.filter(|s| !s.is_empty()) {
+            resolve(s, self.vt, "texture coordinate index", "texture coordinates")?;
+        }
         let n = match vn {
             Some(s) if !s.is_empty() => resolve(s, self.vn.len(), "normal index", "normals")?,
             _ => NO_NORMAL,
@@ -228,6 +240,30 @@ fn vec3<'a>(tokens: &mut impl Iterator<Item = &'a str>) -> Result<Vec3, String> 
     Ok(Vec3::from_array(xyz))
 }
 
+/// A `vt` line's numbers: `u`, and optionally `v` and `w`, finite; more
+/// than three is an error, as are none.
+fn texture<'a>(tokens: &mut impl Iterator<Item = &'a str>) -> Result<(), String> {
+    let mut n = 0;
+    for (token, axis) in tokens.zip(["u", "v", "w", ""]) {
+        if axis.is_empty() {
+            return Err(format!(
+                "expected at most 3 texture coordinates (u v w), got more: {token:?}"
+            ));
+        }
+        let c: f32 = token
+            .parse()
+            .map_err(|_| format!("expected a number for the {axis} texture coordinate, got {token:?}"))?;
+        if !c.is_finite() {
+            return Err(format!("{axis} texture coordinate is not finite: {token:?}"));
+        }
+        n += 1;
+    }
+    match n {
+        0 => Err("expected a number for the u texture coordinate, got nothing".into()),
+        _ => Ok(()),
+    }
+}
+
 /// A 1-based or negative (relative) OBJ index into a list of `count` elements.
 fn resolve(s: &str, count: usize, what: &str, things: &str) -> Result<u32, String> {
     let out_of_range = || format!("{what} {s} is out of range ({count} {things} so far)");
@@ -291,7 +327,10 @@ mod tests {
         assert_eq!(m.normals()[4], Vec3::X);
         assert!(m.smooth && !m.convex);
         // The same corners without normals share vertices.
-        let m = ok(&format!("{SQUARE}v 1 0 -1\nv 1 1 -1\nf 1 2 3 4\nf 2/1 5 6 3/7\n"));
+        let vt = "vt 0 0\n".repeat(7);
+        let m = ok(&format!(
+            "{SQUARE}v 1 0 -1\nv 1 1 -1\n{vt}f 1 2 3 4\nf 2/1 5 6 3/7\n"
+        ));
         assert_eq!(m.positions.len(), 6);
         assert_eq!(m.triangles, vec![[0, 1, 2], [0, 2, 3], [1, 4, 5], [1, 5, 2]]);
         assert!(!m.smooth);
@@ -398,6 +437,49 @@ mod tests {
             &format!("{SQUARE}f 1 2 3 4 1 2 3 4 1 2 3\n"),
             5,
             "more than 4 triangles",
+        );
+    }
+
+    /// `vt` references are checked as `vn` ones are (texture coordinates
+    /// are otherwise unused); empty fields are absent ones, and a `+`
+    /// sign is allowed on any index.
+    #[test]
+    fn texture_coordinates_are_checked_like_normals() {
+        for (face, part) in [
+            (
+                "f 1/x 2/x 3/x",
+                "expected an integer texture coordinate index, got \"x\"",
+            ),
+            (
+                "f 1/0 2/0 3/0",
+                "texture coordinate index 0: OBJ indices start at 1",
+            ),
+            (
+                "f 1/5 2/5 3/5",
+                "texture coordinate index 5 is out of range (0 texture coordinates so far)",
+            ),
+            ("f 1/-1 2 3", "texture coordinate index -1 is out of range"),
+        ] {
+            assert_fails(&format!("{SQUARE}{face}\n"), 5, part);
+        }
+        assert_fails(
+            "vt a b\n",
+            1,
+            "expected a number for the u texture coordinate, got \"a\"",
+        );
+        assert_fails("vt 0 b\n", 1, "for the v texture coordinate, got \"b\"");
+        assert_fails("vt\n", 1, "got nothing");
+        assert_fails("vt 0 0 0 0\n", 1, "at most 3 texture coordinates");
+        assert_fails("vt nan\n", 1, "not finite");
+        let m = ok(&format!(
+            "{SQUARE}vt 0 0\nvt 1\nvt 1 1 0\nf 1/1 2/2 3/3\nf 1/ 3/ 4/\nf +1/+1 +3/-1 +4//\n"
+        ));
+        assert_eq!(m.len(), 3);
+        assert_eq!(m.positions.len(), 4);
+        assert_fails(
+            &format!("{SQUARE}vt 0 0\nf 1/1 2/2 3/1\n"),
+            6,
+            "texture coordinate index 2 is out of range (1 texture coordinates so far)",
         );
     }
 
