@@ -16,7 +16,7 @@ pub enum Error {
 
     /// An input file that could not be read or parsed, or a file named on
     /// the command line that could not be created (`--record`).
-    #[error("{}{}: {why}", path.display(), line.map(|l| format!(":{l}")).unwrap_or_default())]
+    #[error("{}{}: {why}", shown(path), line.map(|l| format!(":{l}")).unwrap_or_default())]
     Input {
         path: PathBuf,
         line: Option<usize>,
@@ -42,6 +42,22 @@ impl Error {
             why: why.into(),
         }
     }
+}
+
+/// A path as a message shows it: control characters (a NUL, an escape,
+/// a newline that a scene's `mesh = "a\u0000b"` can put in a file name)
+/// escaped as Rust writes them, so a message is one line of text that
+/// cannot drive the terminal; the rest as [`std::path::Path::display`].
+#[must_use]
+pub fn shown(path: &std::path::Path) -> String {
+    path.display()
+        .to_string()
+        .chars()
+        .map(|c| match c.is_control() {
+            true => c.escape_debug().to_string(),
+            false => c.to_string(),
+        })
+        .collect()
 }
 
 /// The 1-based line of byte `offset` of `text` (clamped to its end): how

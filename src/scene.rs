@@ -425,23 +425,38 @@ impl Scene {
         for (i, (o, spec)) in self.objects.iter().zip(&specs).enumerate() {
             let left = MAX_SCENE_TRIANGLES.saturating_sub(total);
             let mut m = match spec {
-                // What the others leave is less than one mesh may have:
-                // parsed with that as its cap, and a refusal is the
-                // scene's, at this object's line.
-                MeshSpec::Obj(p) if left < crate::mesh::MAX_TRIANGLES => {
-                    let note = format!(", what the scene's other objects leave of its {MAX_SCENE_TRIANGLES}");
-                    obj::load_limited(&self.base_dir.join(p), left, &note).map_err(|e| {
-                        let e = e.to_string();
-                        match e.ends_with(&note) {
-                            true => self.object_error(
-                                i,
-                                format!(
-                                    "the scene's meshes would have more than {MAX_SCENE_TRIANGLES} \
-                                     triangles, the limit for a scene: {e}"
-                                ),
-                            ),
-                            false => self.object_error(i, e),
+                // Parsed with what the others leave as its cap; any
+                // refusal is also the scene's, at this object's line, with
+                // the path that was tried.
+                MeshSpec::Obj(p) => {
+                    // The path tried, absolute in the scene's errors (its
+                    // base directory may be relative); a `--mesh` path as
+                    // it was given.
+                    let full = self.base_dir.join(p);
+                    let full = match self.origin.0.as_ref().is_some_and(|o| self.read_as(o)) {
+                        true => std::path::absolute(&full).unwrap_or(full),
+                        false => full,
+                    };
+                    let note = match left < crate::mesh::MAX_TRIANGLES {
+                        true => {
+                            format!(", what the scene's other objects leave of its {MAX_SCENE_TRIANGLES}")
                         }
+                        false => String::new(),
+                    };
+                    let loaded = match spec.missing(&self.base_dir) {
+                        Some(_) => spec.load(&self.base_dir),
+                        None => obj::load_limited(&full, left.min(crate::mesh::MAX_TRIANGLES), &note),
+                    };
+                    loaded.map_err(|e| {
+                        let text = e.to_string();
+                        let why = match !note.is_empty() && text.ends_with(&note) {
+                            true => format!(
+                                "the scene's meshes would have more than {MAX_SCENE_TRIANGLES} \
+                                 triangles, the limit for a scene: {text}"
+                            ),
+                            false => text,
+                        };
+                        self.object_failure(i, why, e)
                     })?
                 }
                 spec => spec.load(&self.base_dir)?,
@@ -473,6 +488,16 @@ impl Scene {
                 why,
             },
             None => Error::invalid("scene", why),
+        }
+    }
+
+    /// `e`, a failure to load object `i`'s mesh, as the scene's error
+    /// (`why` at the object's line) while the scene is the one read from
+    /// its file; else `e` itself (a `--mesh` path names itself).
+    fn object_failure(&self, i: usize, why: String, e: Error) -> Error {
+        match self.origin.0.as_ref().is_some_and(|o| self.read_as(o)) {
+            true => self.object_error(i, why),
+            false => e,
         }
     }
 

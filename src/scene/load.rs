@@ -37,12 +37,13 @@ pub fn load(path: &Path) -> Result<Scene, Error> {
 pub fn check_obj_paths(path: &Path, scene: &Scene) -> Result<(), Error> {
     let missing = scene.objects.iter().enumerate().find_map(|(i, o)| {
         let m = super::MeshSpec::parse(&o.mesh).ok()?.missing(&scene.base_dir)?;
+        let tried = crate::error::shown(&std::path::absolute(&m.full).unwrap_or(m.full));
         Some(match m.bare {
             true => format!(
-                "object[{i}].mesh: no such file {}, and not a built-in mesh {BUILT_IN}",
-                o.mesh
+                "object[{i}].mesh: no such file {}, and not a built-in mesh {BUILT_IN}; looked for {tried}",
+                crate::error::shown(Path::new(&o.mesh))
             ),
-            false => format!("object[{i}].mesh: no such file {}", m.full.display()),
+            false => format!("object[{i}].mesh: no such file {tried}"),
         })
     });
     let Some(why) = missing else { return Ok(()) };

@@ -881,3 +881,82 @@ fn hard_light_vectors_of_huge_and_tiny_components() {
     );
     assert_ne!(near, ambient);
 }
+
+/// A scene's OBJ that cannot be loaded — a directory, a path through a
+/// file (or, not as root, an unreadable file), a missing one, one with a
+/// bad line, a name with control characters — is refused as the scene's
+/// error at that object's line, with the absolute path tried, on one
+/// line of text with nothing unescaped. Before, a directory or an
+/// unreadable file named only itself, and a NUL reached stderr raw.
+#[test]
+fn hard_scene_mesh_errors_name_the_scene_line_and_the_path_tried() {
+    let dir = crate::common::temp_dir("hard");
+    let abs = std::path::absolute(&dir).unwrap();
+    temp("hard", "one-bad-line.obj", "v 0 0 0\nf 1 2 3\n");
+    let dir_s = abs.display().to_string();
+    for (name, mesh, part) in [
+        (
+            "m-dir.toml",
+            dir_s.clone(),
+            format!("{dir_s}: cannot read OBJ file: it is a directory"),
+        ),
+        (
+            "m-notdir.toml",
+            "one-bad-line.obj/x.obj".into(),
+            format!("{dir_s}/one-bad-line.obj/x.obj: cannot read OBJ file"),
+        ),
+        (
+            "m-gone.toml",
+            "gone.obj".into(),
+            format!("no such file {dir_s}/gone.obj"),
+        ),
+        (
+            "m-line.toml",
+            "one-bad-line.obj".into(),
+            format!("{dir_s}/one-bad-line.obj:2: face index 2 is out of range"),
+        ),
+        (
+            "m-nul.toml",
+            "a\\u0000b\\u001b[2J.obj".into(),
+            format!("{dir_s}/a\\0b\\u{{1b}}[2J.obj: cannot read OBJ file"),
+        ),
+    ] {
+        let f = scene_file(
+            name,
+            &format!("[camera]\nfov_y = 40.0\n\n[[object]]\nmesh = \"{mesh}\"\n"),
+        );
+        let out = run(&["render", "--scene", &f, "--size", "8x4"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(
+            err.contains(&format!("{name}:5: object[0].mesh: {part}")),
+            "{name}: {err}"
+        );
+        assert_eq!(err.lines().count(), 1, "{name}: {err}");
+        assert!(!err.trim_end().chars().any(char::is_control), "{name}: {err:?}");
+    }
+    // Not as root, an unreadable file too.
+    let unread = temp("hard", "unread.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&unread, std::fs::Permissions::from_mode(0o000)).unwrap();
+    if std::fs::read(&unread).is_err() {
+        let f = scene_file("m-unread.toml", "[[object]]\nmesh = \"unread.obj\"\n");
+        let err = String::from_utf8_lossy(&run(&["render", "--scene", &f]).stderr).into_owned();
+        assert!(
+            err.contains(&format!(
+                "m-unread.toml:2: object[0].mesh: {dir_s}/unread.obj: cannot read"
+            )),
+            "{err}"
+        );
+    }
+    // A --mesh path still names itself as given.
+    let out = run(&["render", "--mesh", dir.join("one-bad-line.obj").to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.starts_with(&format!(
+            "cellrast: {}:2: face index",
+            dir.join("one-bad-line.obj").display()
+        )),
+        "{err}"
+    );
+}
