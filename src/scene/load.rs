@@ -95,6 +95,13 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
         line: key_line(text, &why),
         why,
     })?;
+    if let Some(why) = inapplicable_light_key(text, scene.light.kind) {
+        return Err(Error::Input {
+            path: path.to_path_buf(),
+            line: key_line(text, &why),
+            why,
+        });
+    }
     scene.light.direction = reduced(scene.light.direction);
     scene.origin = super::Origin(Some(super::Read {
         path: path.to_path_buf(),
@@ -103,6 +110,27 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
         base_dir: scene.base_dir.clone(),
     }));
     Ok(scene)
+}
+
+/// A light key the file writes that the light's kind does not read:
+/// `direction` on a point light, `position` on a directional one. Either
+/// was ignored, which hid a missing or wrong `kind`.
+fn inapplicable_light_key(text: &str, kind: LightKind) -> Option<String> {
+    let doc = toml::de::DeTable::parse(text).ok()?;
+    let written = |key: &str| locate(doc.get_ref(), key).1;
+    match kind {
+        LightKind::Point if written("light.direction") => Some(
+            "light.direction does not apply to a point light (kind = \"point\", the default): \
+             it is the way a directional light travels; write kind = \"directional\", or remove it"
+                .into(),
+        ),
+        LightKind::Directional if written("light.position") => Some(
+            "light.position does not apply to a directional light, which has no position, only \
+             light.direction; write kind = \"point\", or remove it"
+                .into(),
+        ),
+        _ => None,
+    }
 }
 
 /// Whether the document has a top-level `key` (it parsed already).
@@ -394,6 +422,18 @@ shininess = 32.0
         assert_eq!(line, Some(3));
         let (_, why) = err("[light]\nkind = \"directional\"\ndirection = [0.0, 0.0, 0.0]\n");
         assert!(why.contains("direction"), "{why}");
+        let (line, why) = err("[light]\nposition = [1.0, 2.0, 3.0]\ndirection = [0.0, 0.0, -1.0]\n");
+        assert_eq!(line, Some(3), "{why}");
+        assert!(
+            why.starts_with("light.direction does not apply to a point light"),
+            "{why}"
+        );
+        let (line, why) = err("[light]\nposition = [1.0, 2.0, 3.0]\nkind = \"directional\"\n");
+        assert_eq!(line, Some(2), "{why}");
+        assert!(
+            why.starts_with("light.position does not apply to a directional light"),
+            "{why}"
+        );
         let (_, why) = err("[[object]]\nmesh = \"sphere:2x1\"\n");
         assert!(why.contains("sphere"), "{why}");
     }

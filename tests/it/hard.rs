@@ -960,3 +960,29 @@ fn hard_scene_mesh_errors_name_the_scene_line_and_the_path_tried() {
         "{err}"
     );
 }
+
+/// `direction` on a point light and `position` on a directional one are
+/// refused at their line: each was silently ignored.
+#[test]
+fn hard_light_keys_of_the_other_kind() {
+    for (name, text, line, part) in [
+        (
+            "l-dir.toml",
+            "[light]\nposition = [1.0, 2.0, 3.0]\ndirection = [0.0, 0.0, -1.0]\n",
+            3,
+            "light.direction does not apply to a point light",
+        ),
+        (
+            "l-pos.toml",
+            "[light]\nkind = \"directional\"\ndirection = [0.0, 0.0, -1.0]\nposition = [1.0, 2.0, 3.0]\n",
+            4,
+            "light.position does not apply to a directional light",
+        ),
+    ] {
+        let f = scene_file(name, text);
+        let out = run(&["render", "--scene", &f]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(&format!("{name}:{line}: {part}")), "{name}: {err}");
+    }
+}
