@@ -24,6 +24,9 @@ pub fn load(path: &Path) -> Result<Scene, Error> {
     })?;
     let mut scene = parse(&text, path)?;
     scene.base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    if let Some(o) = &mut scene.origin.0 {
+        o.base_dir.clone_from(&scene.base_dir);
+    }
     Ok(scene)
 }
 
@@ -34,12 +37,13 @@ pub fn load(path: &Path) -> Result<Scene, Error> {
 pub fn check_obj_paths(path: &Path, scene: &Scene) -> Result<(), Error> {
     let missing = scene.objects.iter().enumerate().find_map(|(i, o)| {
         let m = super::MeshSpec::parse(&o.mesh).ok()?.missing(&scene.base_dir)?;
+        let tried = crate::error::shown(&std::path::absolute(&m.full).unwrap_or(m.full));
         Some(match m.bare {
             true => format!(
-                "object[{i}].mesh: no such file {}, and not a built-in mesh {BUILT_IN}",
-                o.mesh
+                "object[{i}].mesh: no such file {}, and not a built-in mesh {BUILT_IN}; looked for {tried}",
+                crate::error::shown(Path::new(&o.mesh))
             ),
-            false => format!("object[{i}].mesh: no such file {}", m.full.display()),
+            false => format!("object[{i}].mesh: no such file {tried}"),
         })
     });
     let Some(why) = missing else { return Ok(()) };
@@ -57,8 +61,13 @@ pub const BUILT_IN: &str = "(cube, sphere[:SxT], torus[:MxN])";
 /// Parse scene text; `path` names it in errors.
 pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
     let mut scene: Scene = toml::from_str(text).map_err(|e| {
-        let line = e.span().map(|s| crate::error::line_at(text.as_bytes(), s.start));
         let mut why = plain(e.message().trim());
+        // The object past the cap names itself (its line is not the
+        // error's span, the whole array's).
+        let line = match why.starts_with("object[") {
+            true => key_line(text, &why),
+            false => e.span().map(|s| crate::error::line_at(text.as_bytes(), s.start)),
+        };
         // The parser names a duplicate's place, not the key: take it from
         // the text there.
         if why == "duplicate key"
@@ -86,7 +95,42 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
         line: key_line(text, &why),
         why,
     })?;
+    if let Some(why) = inapplicable_light_key(text, scene.light.kind) {
+        return Err(Error::Input {
+            path: path.to_path_buf(),
+            line: key_line(text, &why),
+            why,
+        });
+    }
+    scene.light.direction = reduced(scene.light.direction);
+    scene.origin = super::Origin(Some(super::Read {
+        path: path.to_path_buf(),
+        text: text.into(),
+        meshes: scene.objects.iter().map(|o| o.mesh.clone()).collect(),
+        base_dir: scene.base_dir.clone(),
+    }));
     Ok(scene)
+}
+
+/// A light key the file writes that the light's kind does not read:
+/// `direction` on a point light, `position` on a directional one. Either
+/// was ignored, which hid a missing or wrong `kind`.
+fn inapplicable_light_key(text: &str, kind: LightKind) -> Option<String> {
+    let doc = toml::de::DeTable::parse(text).ok()?;
+    let written = |key: &str| locate(doc.get_ref(), key).1;
+    match kind {
+        LightKind::Point if written("light.direction") => Some(
+            "light.direction does not apply to a point light (kind = \"point\", the default): \
+             it is the way a directional light travels; write kind = \"directional\", or remove it"
+                .into(),
+        ),
+        LightKind::Directional if written("light.position") => Some(
+            "light.position does not apply to a directional light, which has no position, only \
+             light.direction; write kind = \"point\", or remove it"
+                .into(),
+        ),
+        _ => None,
+    }
 }
 
 /// Whether the document has a top-level `key` (it parsed already).
@@ -115,7 +159,7 @@ fn plain(message: &str) -> String {
 /// key the message names that the file does write (`camera.target: must
 /// differ from camera.position` with only `position` written), else the
 /// nearest enclosing table the file writes; a path it cannot follow, none.
-fn key_line(text: &str, why: &str) -> Option<usize> {
+pub(crate) fn key_line(text: &str, why: &str) -> Option<usize> {
     let doc = toml::de::DeTable::parse(text).ok()?;
     let first = why.split([' ', ':']).next()?;
     let (at, written) = locate(doc.get_ref(), first);
@@ -171,6 +215,30 @@ fn locate(doc: &toml::de::DeTable<'_>, path: &str) -> (Option<usize>, bool) {
     (at, true)
 }
 
+/// A light direction whose squared length would overflow or underflow
+/// `f32` (components near 10¹⁹ or 10⁻¹⁹, where shading's normalisation
+/// gives zero and the light went dark), reduced as
+/// [`crate::camera::direction`] reduces a view direction: scaled to its
+/// largest component, then normalised (here always, where that function
+/// first tries without, which a subnormal square survives inexactly). Any other keeps its bits, so
+/// ordinary scenes draw as before.
+fn reduced(d: [f32; 3]) -> [f32; 3] {
+    let v = glam::Vec3::from(d);
+    if (1e-30..=1e30).contains(&v.length_squared()) {
+        return d;
+    }
+    (v / v.abs().max_element())
+        .try_normalize()
+        .map_or(d, |u| u.to_array())
+}
+
+/// The largest magnitude of a point light's coordinate: within it, the
+/// squared distance to any point as far out (`3·(2·10¹⁸)²`, 1.2·10³⁷)
+/// stays finite in `f32`. Beyond it, shading's distances overflow and the
+/// light falls back to the surface normal (a highlight where none is). A
+/// light that far lights a scene as a directional light does.
+pub const MAX_LIGHT_COORDINATE: f32 = 1e18;
+
 fn finite(v: &[f32]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
@@ -206,9 +274,29 @@ fn validate(s: &Scene) -> Result<(), String> {
             l.attenuation
         ));
     }
+    if l.kind == LightKind::Point && l.position.iter().any(|x| x.abs() > MAX_LIGHT_COORDINATE) {
+        let [x, y, z] = l.position;
+        return Err(format!(
+            "light.position must be within ±{MAX_LIGHT_COORDINATE:e} on each axis (beyond it squared \
+             distances overflow f32), got {:?}; a light that far lights the scene as a directional \
+             one: kind = \"directional\", direction = [{:e}, {:e}, {:e}]",
+            l.position, -x, -y, -z
+        ));
+    }
     if l.kind == LightKind::Directional && l.direction.iter().all(|&x| x == 0.0) {
         return Err("light.direction of a directional light must not be zero".into());
     }
+    // The caps before anything else about objects: past the object cap,
+    // nothing more is looked at.
+    super::check_totals(
+        s.objects
+            .iter()
+            .map(|o| super::MeshSpec::parse(&o.mesh).ok().and_then(|m| m.triangles())),
+    )
+    .map_err(|(i, why)| match why.starts_with("object[") {
+        true => why,
+        false => format!("object[{i}].mesh: {why}"),
+    })?;
     for (i, o) in s.objects.iter().enumerate() {
         let at = |k: &str| format!("object[{i}].{k}");
         for (k, v) in [
@@ -334,6 +422,18 @@ shininess = 32.0
         assert_eq!(line, Some(3));
         let (_, why) = err("[light]\nkind = \"directional\"\ndirection = [0.0, 0.0, 0.0]\n");
         assert!(why.contains("direction"), "{why}");
+        let (line, why) = err("[light]\nposition = [1.0, 2.0, 3.0]\ndirection = [0.0, 0.0, -1.0]\n");
+        assert_eq!(line, Some(3), "{why}");
+        assert!(
+            why.starts_with("light.direction does not apply to a point light"),
+            "{why}"
+        );
+        let (line, why) = err("[light]\nposition = [1.0, 2.0, 3.0]\nkind = \"directional\"\n");
+        assert_eq!(line, Some(2), "{why}");
+        assert!(
+            why.starts_with("light.position does not apply to a directional light"),
+            "{why}"
+        );
         let (_, why) = err("[[object]]\nmesh = \"sphere:2x1\"\n");
         assert!(why.contains("sphere"), "{why}");
     }

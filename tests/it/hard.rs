@@ -767,3 +767,223 @@ fn the_seam_of_a_sphere_is_watertight() {
     assert!(front.iter().all(|&n| n <= 1) && covered > 20, "{covered}");
     assert_eq!(front, back);
 }
+
+/// A scene's objects together are capped as one mesh is: at most
+/// 2^23 triangles and 2^16 objects, refused before any mesh is built
+/// (exit 2, quickly, at the line of the object that crosses the cap).
+/// Unchecked, 40 of the largest spheres asked for ~23 GB and aborted.
+#[test]
+fn hard_scenes_too_large_for_memory_are_refused_before_building() {
+    let refused = |name: &str, text: &str, at: &str, part: &str| {
+        let f = scene_file(name, text);
+        let t = std::time::Instant::now();
+        let out = run(&["render", "--scene", &f, "--size", "8x4"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(t.elapsed().as_secs() < 20, "{name}: refused up front");
+        assert!(
+            err.contains(&format!("{name}:{at}")) && err.contains(part),
+            "{name}: {err}"
+        );
+    };
+    // Each sphere is within the cap of one mesh (8,386,816); the second
+    // crosses the scene's.
+    let spheres = "[[object]]\nmesh = \"sphere:2896x1449\"\n".repeat(40);
+    refused("spheres.toml", &spheres, "4", "object[1].mesh: with this object");
+    let bare = "[[object]]\n".repeat(cellrast::scene::MAX_OBJECTS + 1);
+    let line = cellrast::scene::MAX_OBJECTS + 1;
+    refused("bare.toml", &bare, &line.to_string(), "at most 65536 objects");
+    // An OBJ file first gets what the built-ins after it leave, and the
+    // one that takes one triangle more is refused at its object's line,
+    // without building the sphere.
+    let sphere = cellrast::scene::MeshSpec::parse("sphere:2896x1448").unwrap();
+    let left = cellrast::scene::MAX_SCENE_TRIANGLES - 12 - sphere.triangles().unwrap() as usize;
+    let mut fan = String::from("v 0 0 0\n");
+    for k in 0..=left + 1 {
+        let a = k as f32 / (left + 1) as f32 * 3.0;
+        fan += &format!("v {} {} 0\n", a.cos(), a.sin());
+    }
+    (0..=left).for_each(|k| fan += &format!("f 1 {} {}\n", k + 2, k + 3));
+    temp("hard", "fan.obj", fan);
+    refused(
+        "budget.toml",
+        "[[object]]\nmesh = \"cube\"\n[[object]]\nmesh = \"fan.obj\"\n[[object]]\nmesh = \"sphere:2896x1448\"\n",
+        "4",
+        &format!(
+            "object[1].mesh: the scene's meshes would have more than {}",
+            cellrast::scene::MAX_SCENE_TRIANGLES
+        ),
+    );
+    // At the caps exactly, nothing is refused.
+    let dir = crate::common::temp_dir("hard");
+    let most = "[[object]]\n".repeat(cellrast::scene::MAX_OBJECTS);
+    assert!(cellrast::scene::load::parse(&most, &dir.join("most.toml")).is_ok());
+}
+
+/// The `rows` of a render of scene `text` (exit 0 required).
+fn rows_of(name: &str, text: &str, extra: &[&str]) -> Vec<String> {
+    let f = scene_file(name, text);
+    let mut args = vec!["render", "--scene", &f, "--format", "json", "--size", "24x10"];
+    args.extend_from_slice(extra);
+    let out = run(&args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{name}: {err}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    v["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r.as_str().unwrap().to_string())
+        .collect()
+}
+
+/// A directional light of huge or tiny components lights as the same
+/// direction of ordinary size does: reduced to its largest component
+/// when the scene loads. Unreduced, its squared length overflowed (or
+/// underflowed) to a zero `L`, and the frame was ambient only.
+#[test]
+fn hard_light_vectors_of_huge_and_tiny_components() {
+    let lit = |d: &str| {
+        let text =
+            format!("[light]\nkind = \"directional\"\ndirection = {d}\n[[object]]\nspin = [0.0, 0.0, 0.0]\n");
+        rows_of("dir.toml", &text, &["--rotate", "20,30,0", "--shading", "flat"])
+    };
+    let want = lit("[-1.0, -1.0, -1.0]");
+    let ambient = rows_of(
+        "amb.toml",
+        "[light]\nkind = \"directional\"\ndirection = [-1.0, -1.0, -1.0]\n[[object]]\nspin = [0.0, 0.0, 0.0]\n",
+        &["--rotate", "20,30,0", "--shading", "flat", "--terms", "ambient"],
+    );
+    assert_ne!(want, ambient);
+    for d in [
+        "[-1e20, -1e20, -1e20]",
+        "[-1e-25, -1e-25, -1e-25]",
+        "[-3e38, -3e38, -3e38]",
+        "[-1e-45, -1e-45, -1e-45]",
+    ] {
+        assert_eq!(lit(d), want, "{d}");
+    }
+    // A point light so far that squared distances overflow f32 is
+    // refused at its line, pointing to the directional light it acts as;
+    // within the bound it lights the cube.
+    let f = scene_file("far.toml", "[light]\nposition = [4e19, 5e19, 6e19]\n");
+    let out = run(&["render", "--scene", &f]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("far.toml:2: light.position must be within ±1e18")
+            && err.contains("direction = [-4e19, -5e19, -6e19]"),
+        "{err}"
+    );
+    let near = rows_of(
+        "near.toml",
+        "[light]\nposition = [4e17, 5e17, 6e17]\n[[object]]\nspin = [0.0, 0.0, 0.0]\n",
+        &["--rotate", "20,30,0", "--shading", "flat"],
+    );
+    assert_ne!(near, ambient);
+}
+
+/// A scene's OBJ that cannot be loaded — a directory, a path through a
+/// file (or, not as root, an unreadable file), a missing one, one with a
+/// bad line, a name with control characters — is refused as the scene's
+/// error at that object's line, with the absolute path tried, on one
+/// line of text with nothing unescaped. Before, a directory or an
+/// unreadable file named only itself, and a NUL reached stderr raw.
+#[test]
+fn hard_scene_mesh_errors_name_the_scene_line_and_the_path_tried() {
+    let dir = crate::common::temp_dir("hard");
+    let abs = std::path::absolute(&dir).unwrap();
+    temp("hard", "one-bad-line.obj", "v 0 0 0\nf 1 2 3\n");
+    let dir_s = abs.display().to_string();
+    for (name, mesh, part) in [
+        (
+            "m-dir.toml",
+            dir_s.clone(),
+            format!("{dir_s}: cannot read OBJ file: it is a directory"),
+        ),
+        (
+            "m-notdir.toml",
+            "one-bad-line.obj/x.obj".into(),
+            format!("{dir_s}/one-bad-line.obj/x.obj: cannot read OBJ file"),
+        ),
+        (
+            "m-gone.toml",
+            "gone.obj".into(),
+            format!("no such file {dir_s}/gone.obj"),
+        ),
+        (
+            "m-line.toml",
+            "one-bad-line.obj".into(),
+            format!("{dir_s}/one-bad-line.obj:2: face index 2 is out of range"),
+        ),
+        (
+            "m-nul.toml",
+            "a\\u0000b\\u001b[2J.obj".into(),
+            format!("{dir_s}/a\\0b\\u{{1b}}[2J.obj: cannot read OBJ file"),
+        ),
+    ] {
+        let f = scene_file(
+            name,
+            &format!("[camera]\nfov_y = 40.0\n\n[[object]]\nmesh = \"{mesh}\"\n"),
+        );
+        let out = run(&["render", "--scene", &f, "--size", "8x4"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(
+            err.contains(&format!("{name}:5: object[0].mesh: {part}")),
+            "{name}: {err}"
+        );
+        assert_eq!(err.lines().count(), 1, "{name}: {err}");
+        assert!(!err.trim_end().chars().any(char::is_control), "{name}: {err:?}");
+    }
+    // Not as root, an unreadable file too.
+    let unread = temp("hard", "unread.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&unread, std::fs::Permissions::from_mode(0o000)).unwrap();
+    if std::fs::read(&unread).is_err() {
+        let f = scene_file("m-unread.toml", "[[object]]\nmesh = \"unread.obj\"\n");
+        let err = String::from_utf8_lossy(&run(&["render", "--scene", &f]).stderr).into_owned();
+        assert!(
+            err.contains(&format!(
+                "m-unread.toml:2: object[0].mesh: {dir_s}/unread.obj: cannot read"
+            )),
+            "{err}"
+        );
+    }
+    // A --mesh path still names itself as given.
+    let out = run(&["render", "--mesh", dir.join("one-bad-line.obj").to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.starts_with(&format!(
+            "cellrast: {}:2: face index",
+            dir.join("one-bad-line.obj").display()
+        )),
+        "{err}"
+    );
+}
+
+/// `direction` on a point light and `position` on a directional one are
+/// refused at their line: each was silently ignored.
+#[test]
+fn hard_light_keys_of_the_other_kind() {
+    for (name, text, line, part) in [
+        (
+            "l-dir.toml",
+            "[light]\nposition = [1.0, 2.0, 3.0]\ndirection = [0.0, 0.0, -1.0]\n",
+            3,
+            "light.direction does not apply to a point light",
+        ),
+        (
+            "l-pos.toml",
+            "[light]\nkind = \"directional\"\ndirection = [0.0, 0.0, -1.0]\nposition = [1.0, 2.0, 3.0]\n",
+            4,
+            "light.position does not apply to a directional light",
+        ),
+    ] {
+        let f = scene_file(name, text);
+        let out = run(&["render", "--scene", &f]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(&format!("{name}:{line}: {part}")), "{name}: {err}");
+    }
+}
