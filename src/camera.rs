@@ -81,6 +81,13 @@ pub fn direction(d: Vec3) -> Option<Vec3> {
         .or_else(|| (d / d.abs().max_element()).try_normalize())
 }
 
+/// The narrowest perspective view, degrees. Narrower, the view is finer
+/// than `f32` places the points it looks at (at 10⁻⁴° the default cube
+/// spans about a hundred `f32` steps), and the projection's scale pushes
+/// clip coordinates to where clipping's `f64` arithmetic loses whole
+/// samples (`fov_y = 1e-18` drew half the cube's front face).
+pub const MIN_FOV_Y: f32 = 1e-4;
+
 /// Check the camera's numbers; each problem names its field.
 pub fn validate(c: &Camera) -> Result<(), Error> {
     for (k, v) in [
@@ -96,10 +103,13 @@ pub fn validate(c: &Camera) -> Result<(), Error> {
         return Err(Error::invalid("camera.up", "must not be the zero vector"));
     }
     forward(Vec3::from(c.position), Vec3::from(c.target))?;
-    if !(c.fov_y.is_finite() && c.fov_y > 0.0 && c.fov_y < 180.0) {
+    if !(c.fov_y.is_finite() && c.fov_y >= MIN_FOV_Y && c.fov_y < 180.0) {
         return Err(Error::invalid(
             "camera.fov_y",
-            format!("must be between 0 and 180 degrees (exclusive), got {}", c.fov_y),
+            format!(
+                "must be at least {MIN_FOV_Y} and under 180 degrees, got {}",
+                crate::config::show_f32(c.fov_y)
+            ),
         ));
     }
     if !(c.near.is_finite() && c.near > 0.0) {
@@ -195,6 +205,28 @@ mod tests {
         // In cells: x spans W/2·ndc, y spans H/2·ndc.
         let (cols, rows) = (p.x * 40.0, p.y * 12.0);
         assert!((cols / rows - 2.0).abs() < 1e-4, "{cols} cols for {rows} rows");
+    }
+
+    /// A view narrower than `f32` can place points in is refused (at
+    /// 1e-18° clipping lost half the cube's front face); the narrowest
+    /// allowed one still draws the face whole.
+    #[test]
+    fn views_narrower_than_f32_resolves_are_refused() {
+        for fov_y in [1e-18, 1e-5, 0.0] {
+            let c = Camera {
+                fov_y,
+                ..Camera::default()
+            };
+            assert!(
+                validate(&c).unwrap_err().to_string().contains("at least 0.0001"),
+                "{fov_y}"
+            );
+        }
+        let c = Camera {
+            fov_y: MIN_FOV_Y,
+            ..Camera::default()
+        };
+        assert!(validate(&c).is_ok());
     }
 
     #[test]

@@ -273,7 +273,12 @@ mod tests {
         assert_eq!(show_f32(1e-30), "1e-30");
         assert_eq!(show_f32(-3e38), "-3e38");
         assert_eq!(show_f32(f32::INFINITY), "inf");
-        assert!(check_cell_aspect(1e-30).unwrap_err().to_string().ends_with("got 1e-30"));
+        assert!(
+            check_cell_aspect(1e-30)
+                .unwrap_err()
+                .to_string()
+                .ends_with("got 1e-30")
+        );
     }
 
     #[test]

@@ -223,7 +223,15 @@ impl Builder<'_> {
     }
 }
 
-/// Three finite coordinates; anything after them (`w`, colours) is ignored.
+/// The largest coordinate an OBJ may hold. A product of two coordinates
+/// (a cross product, a squared length) must stay finite in `f32`, which
+/// ends at 3.4·10³⁸: `v 3e38 …` was accepted and its faces all culled,
+/// their normals NaN. Under 10¹⁶ those products are under 10³², with room
+/// for a scene's `scale`; a model that large wants rescaling anyway.
+pub const MAX_COORDINATE: f32 = 1e16;
+
+/// Three finite coordinates within [`MAX_COORDINATE`]; anything after
+/// them (`w`, colours) is ignored.
 fn vec3<'a>(tokens: &mut impl Iterator<Item = &'a str>) -> Result<Vec3, String> {
     let mut xyz = [0.0f32; 3];
     for (c, axis) in xyz.iter_mut().zip(["x", "y", "z"]) {
@@ -235,6 +243,11 @@ fn vec3<'a>(tokens: &mut impl Iterator<Item = &'a str>) -> Result<Vec3, String> 
             .map_err(|_| format!("expected a number for the {axis} coordinate, got {token:?}"))?;
         if !c.is_finite() {
             return Err(format!("{axis} coordinate is not finite: {token:?}"));
+        }
+        if c.abs() > MAX_COORDINATE {
+            return Err(format!(
+                "{axis} coordinate {token} is beyond ±1e16, where products of coordinates overflow f32; rescale the model"
+            ));
         }
     }
     Ok(Vec3::from_array(xyz))
@@ -427,6 +440,8 @@ mod tests {
         assert_fails("# a\nvn 1 2 nan\n", 2, "coordinate is not finite");
         assert_fails("v inf 0 0\n", 1, "coordinate is not finite");
         assert_fails("v 1e39 0 0\n", 1, "coordinate is not finite");
+        assert_fails("v 0 0 0\nv 3e38 3e38 0\n", 2, "beyond ±1e16");
+        assert_fails("vn 0 -2e16 0\n", 1, "y coordinate -2e16 is beyond");
         // The limit in these tests is 4 triangles.
         assert_fails(
             &format!("{SQUARE}f 1 2 3 4\nf 1 2 3 4\nf 1 2 3\n"),
