@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 use std::io::IsTerminal;
 
 use crate::cells::blit::Blit;
-use crate::cells::palette::{self, ColorMode};
+use crate::cells::palette::ColorMode;
 use crate::cells::ramp::Ramp;
 use crate::cli::{ColorChoice, SceneArgs};
 use crate::error::Error;
@@ -182,7 +182,7 @@ pub fn resolve(args: &SceneArgs, env: &Env, interactive: bool) -> Result<Resolve
             _ => None,
         });
     let inputs = args.scene.iter().cloned().chain(objs).collect();
-    let color = palette::resolve(args.color.unwrap_or(ColorChoice::Auto), env);
+    let color = color_mode(args.color.unwrap_or(ColorChoice::Auto), env);
     let blit = args
         .blit
         .unwrap_or(if interactive && color == ColorMode::Truecolor {
@@ -239,6 +239,40 @@ pub fn check_frames(n: u32) -> Result<u32, Error> {
         Err(Error::invalid("--frames", "must be at least 1"))
     } else {
         Ok(n)
+    }
+}
+
+/// Resolve `--color` against the environment (DESIGN §3): `NO_COLOR`
+/// (non-empty) → none; `CLICOLOR_FORCE` / `FORCE_COLOR` (non-empty, not
+/// `0`) force colour even off a terminal; otherwise no terminal or
+/// `TERM=dumb` → none; then `COLORTERM=truecolor|24bit` → truecolor,
+/// `TERM` containing `256` → 256, else 16.
+#[must_use]
+pub fn color_mode(choice: ColorChoice, env: &Env) -> ColorMode {
+    match choice {
+        ColorChoice::Truecolor => return ColorMode::Truecolor,
+        ColorChoice::C256 => return ColorMode::C256,
+        ColorChoice::C16 => return ColorMode::C16,
+        ColorChoice::None => return ColorMode::None,
+        ColorChoice::Auto => {}
+    }
+    if env.var("NO_COLOR").is_some() {
+        return ColorMode::None;
+    }
+    let forced = ["CLICOLOR_FORCE", "FORCE_COLOR"]
+        .iter()
+        .any(|k| env.var(k).is_some_and(|v| v != "0" && v != "false"));
+    let term = env.var("TERM").unwrap_or("");
+    if !forced && (!env.stdout_tty || term == "dumb") {
+        return ColorMode::None;
+    }
+    let colorterm = env.var("COLORTERM").unwrap_or("").to_ascii_lowercase();
+    if colorterm == "truecolor" || colorterm == "24bit" {
+        ColorMode::Truecolor
+    } else if term.contains("256") {
+        ColorMode::C256
+    } else {
+        ColorMode::C16
     }
 }
 
@@ -301,5 +335,47 @@ mod tests {
         ] {
             assert!(with(ok).is_ok(), "{ok:?}");
         }
+    }
+    fn env(tty: bool, vars: &[(&str, &str)]) -> Env {
+        Env {
+            vars: vars.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect(),
+            stdout_tty: tty,
+            term_size: None,
+        }
+    }
+
+    #[test]
+    fn auto_follows_the_environment_branch_by_branch() {
+        let auto = |e: &Env| color_mode(ColorChoice::Auto, e);
+        let tc = [("COLORTERM", "truecolor"), ("TERM", "xterm-256color")];
+        assert_eq!(auto(&env(true, &tc)), ColorMode::Truecolor);
+        assert_eq!(auto(&env(true, &[("COLORTERM", "24bit")])), ColorMode::Truecolor);
+        assert_eq!(auto(&env(true, &[("TERM", "xterm-256color")])), ColorMode::C256);
+        assert_eq!(auto(&env(true, &[("TERM", "xterm")])), ColorMode::C16);
+        assert_eq!(auto(&env(true, &[])), ColorMode::C16);
+        // NO_COLOR wins over everything, but only when non-empty.
+        assert_eq!(auto(&env(true, &[("NO_COLOR", "1"), tc[0]])), ColorMode::None);
+        assert_eq!(auto(&env(true, &[("NO_COLOR", ""), tc[0]])), ColorMode::Truecolor);
+        assert_eq!(
+            auto(&env(true, &[("NO_COLOR", "1"), ("CLICOLOR_FORCE", "1")])),
+            ColorMode::None
+        );
+        // Not a terminal, or a dumb one: none, unless forced.
+        assert_eq!(auto(&env(false, &tc)), ColorMode::None);
+        assert_eq!(auto(&env(true, &[("TERM", "dumb")])), ColorMode::None);
+        assert_eq!(
+            auto(&env(false, &[("CLICOLOR_FORCE", "1"), tc[0]])),
+            ColorMode::Truecolor
+        );
+        assert_eq!(
+            auto(&env(false, &[("FORCE_COLOR", "1"), ("TERM", "dumb")])),
+            ColorMode::C16
+        );
+        assert_eq!(auto(&env(false, &[("FORCE_COLOR", "0")])), ColorMode::None);
+        // An explicit choice ignores the environment.
+        assert_eq!(
+            color_mode(ColorChoice::C256, &env(false, &[("NO_COLOR", "1")])),
+            ColorMode::C256
+        );
     }
 }

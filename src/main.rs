@@ -8,7 +8,6 @@ use std::process::ExitCode;
 use clap::Parser;
 
 use cellrast::bench::{self, report};
-use cellrast::cells::palette;
 use cellrast::cli::{BenchArgs, Cli, Command, DemoArgs, RenderArgs, SpinArgs};
 use cellrast::config::{self, Env};
 use cellrast::demo::{self, Layout};
@@ -133,7 +132,7 @@ fn run_demo(args: &DemoArgs, env: &Env) -> anyhow::Result<()> {
         keep_shape: !explicit,
         cell_aspect,
     };
-    let color = palette::resolve(args.color, &env.for_frames(args.format));
+    let color = config::color_mode(args.color, &env.for_frames(args.format));
     let frames = demo::render(args.name, &layout)?;
     let mut s = String::new();
     for (i, f) in frames.iter().enumerate() {

@@ -1,5 +1,7 @@
 //! Colour depth: truecolor, the xterm 256 palette, the 16 ANSI colours, or
-//! none; and the pure decision of which one `--color auto` means.
+//! none, and quantization to them. (Which depth `--color auto` means is
+//! decided in `config::color_mode`; the SGR bytes are written by
+//! `encode::ansi`.)
 //!
 //! Input: 8-bit colours from the [`Grid`](super::Grid). Output: SGR
 //! parameter strings (`38;2;r;g;b`, `38;5;n`, `31`…). Quantization picks
@@ -9,8 +11,6 @@
 //! directly); 16-colour is a scan of 16 entries.
 
 use super::Rgb;
-use crate::cli::ColorChoice;
-use crate::config::Env;
 
 /// The colour depth frames are encoded in.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize)]
@@ -39,40 +39,6 @@ impl ColorMode {
             ColorMode::C16 => "16",
             ColorMode::None => "none",
         }
-    }
-}
-
-/// Resolve `--color` against the environment (DESIGN §3): `NO_COLOR`
-/// (non-empty) → none; `CLICOLOR_FORCE` / `FORCE_COLOR` (non-empty, not
-/// `0`) force colour even off a terminal; otherwise no terminal or
-/// `TERM=dumb` → none; then `COLORTERM=truecolor|24bit` → truecolor,
-/// `TERM` containing `256` → 256, else 16.
-#[must_use]
-pub fn resolve(choice: ColorChoice, env: &Env) -> ColorMode {
-    match choice {
-        ColorChoice::Truecolor => return ColorMode::Truecolor,
-        ColorChoice::C256 => return ColorMode::C256,
-        ColorChoice::C16 => return ColorMode::C16,
-        ColorChoice::None => return ColorMode::None,
-        ColorChoice::Auto => {}
-    }
-    if env.var("NO_COLOR").is_some() {
-        return ColorMode::None;
-    }
-    let forced = ["CLICOLOR_FORCE", "FORCE_COLOR"]
-        .iter()
-        .any(|k| env.var(k).is_some_and(|v| v != "0" && v != "false"));
-    let term = env.var("TERM").unwrap_or("");
-    if !forced && (!env.stdout_tty || term == "dumb") {
-        return ColorMode::None;
-    }
-    let colorterm = env.var("COLORTERM").unwrap_or("").to_ascii_lowercase();
-    if colorterm == "truecolor" || colorterm == "24bit" {
-        ColorMode::Truecolor
-    } else if term.contains("256") {
-        ColorMode::C256
-    } else {
-        ColorMode::C16
     }
 }
 
@@ -220,58 +186,6 @@ pub fn quantize(mode: ColorMode, c: Rgb) -> Rgb {
     }
 }
 
-/// Append the SGR parameters that set the foreground (`fg`) or
-/// background colour `c` in `mode` (nothing for [`ColorMode::None`]).
-pub fn sgr(mode: ColorMode, c: Rgb, fg: bool, out: &mut String) {
-    let base = if fg { "38" } else { "48" };
-    match mode {
-        ColorMode::Truecolor => {
-            out.push_str(base);
-            out.push_str(";2");
-            for v in c {
-                out.push(';');
-                push_decimal(out, u32::from(v));
-            }
-        }
-        ColorMode::C256 => {
-            out.push_str(base);
-            out.push_str(";5;");
-            push_decimal(out, u32::from(to_256(c)));
-        }
-        ColorMode::C16 => {
-            let i = u32::from(to_16(c));
-            let code = match (fg, i < 8) {
-                (true, true) => 30 + i,
-                (true, false) => 90 + i - 8,
-                (false, true) => 40 + i,
-                (false, false) => 100 + i - 8,
-            };
-            push_decimal(out, code);
-        }
-        ColorMode::None => {}
-    }
-}
-
-/// Append `v` in decimal, as `{}` formats it, without the formatter's
-/// machinery: the escapes' numbers are written several times a cell
-/// that changes colour, and `core::fmt` spent ~60 instructions on each.
-pub fn push_decimal(out: &mut String, v: u32) {
-    let mut digits = [0u8; 10];
-    let mut n = v;
-    let mut i = digits.len();
-    loop {
-        i -= 1;
-        digits[i] = b'0' + (n % 10) as u8;
-        n /= 10;
-        if n == 0 {
-            break;
-        }
-    }
-    for &d in &digits[i..] {
-        out.push(char::from(d));
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -300,59 +214,6 @@ mod tests {
                 assert_eq!(quantize(mode, q), q, "{mode:?} {c:?}");
             }
         }
-    }
-
-    #[test]
-    fn push_decimal_writes_what_display_writes() {
-        let mut s = String::new();
-        for v in (0..=20_000).chain([99_999, 100_000, 1 << 31, u32::MAX]) {
-            s.clear();
-            push_decimal(&mut s, v);
-            assert_eq!(s, v.to_string());
-        }
-    }
-
-    fn env(tty: bool, vars: &[(&str, &str)]) -> Env {
-        Env {
-            vars: vars.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect(),
-            stdout_tty: tty,
-            term_size: None,
-        }
-    }
-
-    #[test]
-    fn auto_follows_the_environment_branch_by_branch() {
-        let auto = |e: &Env| resolve(ColorChoice::Auto, e);
-        let tc = [("COLORTERM", "truecolor"), ("TERM", "xterm-256color")];
-        assert_eq!(auto(&env(true, &tc)), ColorMode::Truecolor);
-        assert_eq!(auto(&env(true, &[("COLORTERM", "24bit")])), ColorMode::Truecolor);
-        assert_eq!(auto(&env(true, &[("TERM", "xterm-256color")])), ColorMode::C256);
-        assert_eq!(auto(&env(true, &[("TERM", "xterm")])), ColorMode::C16);
-        assert_eq!(auto(&env(true, &[])), ColorMode::C16);
-        // NO_COLOR wins over everything, but only when non-empty.
-        assert_eq!(auto(&env(true, &[("NO_COLOR", "1"), tc[0]])), ColorMode::None);
-        assert_eq!(auto(&env(true, &[("NO_COLOR", ""), tc[0]])), ColorMode::Truecolor);
-        assert_eq!(
-            auto(&env(true, &[("NO_COLOR", "1"), ("CLICOLOR_FORCE", "1")])),
-            ColorMode::None
-        );
-        // Not a terminal, or a dumb one: none, unless forced.
-        assert_eq!(auto(&env(false, &tc)), ColorMode::None);
-        assert_eq!(auto(&env(true, &[("TERM", "dumb")])), ColorMode::None);
-        assert_eq!(
-            auto(&env(false, &[("CLICOLOR_FORCE", "1"), tc[0]])),
-            ColorMode::Truecolor
-        );
-        assert_eq!(
-            auto(&env(false, &[("FORCE_COLOR", "1"), ("TERM", "dumb")])),
-            ColorMode::C16
-        );
-        assert_eq!(auto(&env(false, &[("FORCE_COLOR", "0")])), ColorMode::None);
-        // An explicit choice ignores the environment.
-        assert_eq!(
-            resolve(ColorChoice::C256, &env(false, &[("NO_COLOR", "1")])),
-            ColorMode::C256
-        );
     }
 
     #[test]
@@ -420,18 +281,5 @@ mod tests {
                 assert_eq!(quantize(m, quantize(m, c)), quantize(m, c));
             }
         }
-    }
-
-    #[test]
-    fn sgr_codes() {
-        let mut s = String::new();
-        sgr(ColorMode::Truecolor, [1, 2, 3], true, &mut s);
-        assert_eq!(s, "38;2;1;2;3");
-        s.clear();
-        sgr(ColorMode::C256, [255, 0, 0], false, &mut s);
-        assert_eq!(s, "48;5;196");
-        s.clear();
-        sgr(ColorMode::C16, [255, 0, 0], true, &mut s);
-        assert_eq!(s, "91");
     }
 }

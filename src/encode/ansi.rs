@@ -7,7 +7,7 @@
 //! pass, one reused `String`.
 
 use super::text::glyph;
-use crate::cells::palette::{ColorMode, quantize, sgr};
+use crate::cells::palette::{ColorMode, quantize, to_16, to_256};
 use crate::cells::{Cell, Grid, Rgb};
 
 /// The colours an SGR sequence has set.
@@ -80,5 +80,85 @@ pub fn encode(grid: &Grid, mode: ColorMode, out: &mut String) {
         }
         set_pen(mode, cur, Pen::default(), out);
         out.push('\n');
+    }
+}
+
+/// Append the SGR parameters that set the foreground (`fg`) or
+/// background colour `c` in `mode` (nothing for [`ColorMode::None`]).
+pub fn sgr(mode: ColorMode, c: Rgb, fg: bool, out: &mut String) {
+    let base = if fg { "38" } else { "48" };
+    match mode {
+        ColorMode::Truecolor => {
+            out.push_str(base);
+            out.push_str(";2");
+            for v in c {
+                out.push(';');
+                push_decimal(out, u32::from(v));
+            }
+        }
+        ColorMode::C256 => {
+            out.push_str(base);
+            out.push_str(";5;");
+            push_decimal(out, u32::from(to_256(c)));
+        }
+        ColorMode::C16 => {
+            let i = u32::from(to_16(c));
+            let code = match (fg, i < 8) {
+                (true, true) => 30 + i,
+                (true, false) => 90 + i - 8,
+                (false, true) => 40 + i,
+                (false, false) => 100 + i - 8,
+            };
+            push_decimal(out, code);
+        }
+        ColorMode::None => {}
+    }
+}
+
+/// Append `v` in decimal, as `{}` formats it, without the formatter's
+/// machinery: the escapes' numbers are written several times a cell
+/// that changes colour, and `core::fmt` spent ~60 instructions on each.
+pub fn push_decimal(out: &mut String, v: u32) {
+    let mut digits = [0u8; 10];
+    let mut n = v;
+    let mut i = digits.len();
+    loop {
+        i -= 1;
+        digits[i] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    for &d in &digits[i..] {
+        out.push(char::from(d));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn push_decimal_writes_what_display_writes() {
+        let mut s = String::new();
+        for v in (0..=20_000).chain([99_999, 100_000, 1 << 31, u32::MAX]) {
+            s.clear();
+            push_decimal(&mut s, v);
+            assert_eq!(s, v.to_string());
+        }
+    }
+
+    #[test]
+    fn sgr_codes() {
+        let mut s = String::new();
+        sgr(ColorMode::Truecolor, [1, 2, 3], true, &mut s);
+        assert_eq!(s, "38;2;1;2;3");
+        s.clear();
+        sgr(ColorMode::C256, [255, 0, 0], false, &mut s);
+        assert_eq!(s, "48;5;196");
+        s.clear();
+        sgr(ColorMode::C16, [255, 0, 0], true, &mut s);
+        assert_eq!(s, "91");
     }
 }

@@ -25,9 +25,10 @@
 //! again before it compares equal (`same`): O(1) in 256 colours, a scan of
 //! 16 entries in 16.
 
+use super::ansi::push_decimal;
 use super::ansi::{Pen, pen, set_pen};
 use super::text::glyph;
-use crate::cells::palette::{ColorMode, push_decimal};
+use crate::cells::palette::ColorMode;
 use crate::cells::{Cell, Grid, Rgb};
 
 /// Begin synchronized update (DEC mode 2026).
@@ -217,9 +218,9 @@ pub fn full_redraw_bytes(grid: &Grid, mode: ColorMode) -> usize {
             let c = grid.get(x, y).copied().unwrap_or(Cell::BLANK);
             let p = pen(mode, &c);
             s.push_str("\x1b[");
-            crate::cells::palette::sgr(mode, p.fg.unwrap_or([0; 3]), true, &mut s);
+            super::ansi::sgr(mode, p.fg.unwrap_or([0; 3]), true, &mut s);
             s.push(';');
-            crate::cells::palette::sgr(mode, p.bg.unwrap_or([0; 3]), false, &mut s);
+            super::ansi::sgr(mode, p.bg.unwrap_or([0; 3]), false, &mut s);
             s.push('m');
             s.push(glyph(&c, mode));
         }
