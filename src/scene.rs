@@ -322,6 +322,16 @@ impl MeshSpec {
             match dims {
                 None => Ok(default),
                 Some(d) => crate::cli::parse_dims(d).map_err(|e| {
+                    // Whole numbers under the minimum (`sphere:0x0`) get
+                    // the minimum's message, as `sphere:1x1` does.
+                    let whole = d
+                        .split_once('x')
+                        .and_then(|(a, b)| Some((a.parse().ok()?, b.parse().ok()?)));
+                    if let Some((a, b)) = whole
+                        && let Err(e) = builtin::check(name == "torus", a, b)
+                    {
+                        return e;
+                    }
                     let why = match e {
                         crate::cli::DimsError::TooLarge => crate::cli::too_large(d),
                         crate::cli::DimsError::Malformed => {
@@ -531,4 +541,26 @@ pub(crate) fn check_totals(triangles: impl Iterator<Item = Option<u64>>) -> Resu
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Segment counts below a mesh's minimum say the minimum, whether they
+    /// are zero or merely small; what is not a count says the form.
+    #[test]
+    fn mesh_names_say_what_is_wrong() {
+        let why = |s: &str| MeshSpec::parse(s).unwrap_err().to_string();
+        assert_eq!(why("sphere:0x0"), why("sphere:1x1").replace("1x1", "0x0"));
+        assert!(
+            why("sphere:0x0").contains("at least 3x2"),
+            "{}",
+            why("sphere:0x0")
+        );
+        assert!(why("torus:0x5").contains("at least 3x3"));
+        assert!(why("sphere:ax2").contains("expected sphere:AxB"));
+        assert!(why("sphere:99999999999x2").contains("too large"));
+        assert_eq!(MeshSpec::parse("sphere:3x2").unwrap(), MeshSpec::Sphere(3, 2));
+    }
 }
