@@ -116,7 +116,12 @@ pub fn run(r: &Resolved, fps: f32, record: Option<&Path>) -> Result<Option<i32>,
     if let Some(c) = cast {
         c.finish()?;
     }
-    result.map(|()| i32::try_from(signal).ok().filter(|&s| s > 0))
+    // A signal that ended the session decides how it ends, even when the
+    // terminal it took away failed the last write.
+    match i32::try_from(signal).ok().filter(|&s| s > 0) {
+        Some(s) => Ok(Some(s)),
+        None => result.map(|()| None),
+    }
 }
 
 fn frame_loop(
@@ -167,8 +172,13 @@ fn frame_loop(
         // (ours, or after a SIGSTOP we could not see) enters our modes
         // again and redraws every cell, whatever the shell left there.
         let stop = std::mem::take(&mut state.suspend) | guard.stop.swap(false, Ordering::SeqCst);
-        if stop {
-            guard::suspend()?;
+        if stop && guard::suspend() {
+            // Ended while stopped (a hang-up, SIGTERM): end now, by that
+            // signal, without drawing again.
+            if guard.signalled.load(Ordering::SeqCst) != 0 {
+                return Ok(());
+            }
+            guard::resume()?;
             guard.continued.store(false, Ordering::SeqCst);
             guard.resized.store(true, Ordering::SeqCst);
             last_timed = Instant::now();
@@ -219,7 +229,8 @@ fn frame_loop(
             second = (Instant::now(), 0);
         }
         if timed {
-            state.tick((t0 - last_timed).as_secs_f64());
+            let longest = state::MAX_STEP.max(1.5 / f64::from(fps));
+            state.tick((t0 - last_timed).as_secs_f64(), longest);
             last_timed = t0;
             frame += 1;
             deadline += interval;

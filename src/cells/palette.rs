@@ -142,7 +142,8 @@ pub const ANSI16: [Rgb; 16] = [
 /// entry is black takes the dim entry of its hue instead: each channel
 /// over half of the largest is one of the entry's primaries (ANSI
 /// numbers colours as red + 2·green + 4·blue), and all three (a grey)
-/// or none (black itself) give grey 8 rather than the brighter 7.
+/// or none (black itself) give grey 8 rather than the brighter 7, and so
+/// does a colour nearer grey 8 than its hue's entry.
 #[must_use]
 pub fn to_16(c: Rgb) -> u8 {
     let nearest = (0..16u8)
@@ -158,6 +159,10 @@ pub fn to_16(c: Rgb) -> u8 {
         .sum::<u8>();
     match primaries {
         0 | 0b111 => 8,
+        // Grey 8 where it is nearer than the hue's entry, so that the
+        // bands stay in order of brightness: dark green (0, 60, 0) is
+        // grey like (0, 100, 0), and only a brighter green is green.
+        hue if distance_16(c, ANSI16[8]) < distance_16(c, ANSI16[usize::from(hue)]) => 8,
         hue => hue,
     }
 }
@@ -244,9 +249,17 @@ mod tests {
         assert_eq!(to_16([0, 0, 0]), 8);
         assert_eq!(to_16([40, 0, 0]), 1);
         assert_eq!(to_16([0, 0, 40]), 4);
-        assert_eq!(to_16([0, 30, 30]), 6);
+        assert_eq!(to_16([0, 30, 30]), 8);
         assert_eq!(to_16([10, 19, 38]), 4);
         assert_eq!(to_16([30, 25, 28]), 8);
+        // A ramp of green leaves grey 8 for green once and does not go
+        // back (dark greens went to green 205, medium ones to grey, then
+        // green again). Sixteen entries cannot keep every hue in order of
+        // brightness: an orange ramp is red, grey, then yellow either way.
+        let entries: Vec<u8> = (1..=255u8).map(|v| to_16([0, v, 0])).collect();
+        let left = entries.iter().position(|&e| e != 8).unwrap_or(entries.len());
+        assert!(entries[..left].iter().all(|&e| e == 8), "{entries:?}");
+        assert!(!entries[left..].contains(&8), "{entries:?}");
         // Every colour of a finer sample: the grey chosen is the nearest grey.
         for r in (0..=255).step_by(5) {
             for g in (0..=255).step_by(15) {

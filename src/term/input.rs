@@ -8,8 +8,9 @@
 //! [`KeyParser`] — pure, tested without a terminal — turns bytes into keys:
 //! printable characters, Ctrl-C, Ctrl-Z, Esc, and the arrow keys in both
 //! cursor modes (`ESC [ A` and `ESC O A`). Other escape sequences are
-//! skipped, and so is Alt+key (`ESC` then a printable byte in one read),
-//! which is not the Esc key followed by the key: Alt+q does not quit. A
+//! skipped, and so is Alt+key (`ESC` then a printable byte, in one read
+//! or within [`ESC_WAIT`] of the `ESC`, as terminals send it), which is
+//! not the Esc key followed by the key: Alt+q does not quit. A
 //! lone `ESC` at the end of a read is held until a wait times out at
 //! least [`ESC_WAIT`] after it arrived, so an arrow split across two reads
 //! is still an arrow — even when the next poll, as the frame loop's does,
@@ -94,8 +95,9 @@ impl KeyParser {
                             i = j + 1;
                         }
                         Some(&next) if (0x20..0x7f).contains(&next) => {
-                            // Alt+key (ESC and the key in one read): no
-                            // key of ours, so neither Esc nor the key.
+                            // Alt+key (the key within ESC_WAIT of the
+                            // ESC): no key of ours, so neither Esc nor
+                            // the key.
                             i += 2;
                         }
                         Some(_) => {

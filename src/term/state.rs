@@ -149,12 +149,14 @@ impl State {
         s
     }
 
-    /// Advance the spin by `dt` seconds, at most [`MAX_STEP`] (a stall —
-    /// a stopped job, a slow frame — does not jump the picture), and not
-    /// while paused.
-    pub fn tick(&mut self, dt: f64) {
+    /// Advance the spin by `dt` seconds, at most `max_step` (a stall — a
+    /// slow frame, a lost second — does not jump the picture; the session
+    /// passes [`MAX_STEP`] or 1.5 frame intervals, whichever is longer,
+    /// so a low `--fps` still spins at the scene's speed), and not while
+    /// paused.
+    pub fn tick(&mut self, dt: f64, max_step: f64) {
         if !self.paused && dt.is_finite() && dt > 0.0 {
-            self.spin_time += dt.min(MAX_STEP);
+            self.spin_time += dt.min(max_step);
         }
     }
 
@@ -246,21 +248,24 @@ mod tests {
     #[test]
     fn space_pauses_the_spin_clock() {
         let mut s = start();
-        s.tick(0.02);
-        s.tick(0.03);
+        s.tick(0.02, MAX_STEP);
+        s.tick(0.03, MAX_STEP);
         s = s.on_key(Key::Char(' '));
-        s.tick(0.1);
+        s.tick(0.1, MAX_STEP);
         assert_eq!(s.spin_time, 0.05);
         s = s.on_key(Key::Char(' '));
-        s.tick(0.01);
+        s.tick(0.01, MAX_STEP);
         assert!((s.time() - 0.06).abs() < 1e-6);
         // A stall counts as one short step; a clock gone wrong as none.
-        s.tick(30.0);
+        s.tick(30.0, MAX_STEP);
         assert!((s.time() - 0.31).abs() < 1e-6);
         for bad in [f64::NAN, -1.0, f64::INFINITY] {
-            s.tick(bad);
+            s.tick(bad, MAX_STEP);
         }
         assert!((s.time() - 0.31).abs() < 1e-6);
+        // At one frame a second, a second is a step.
+        s.tick(1.0, MAX_STEP.max(1.5));
+        assert!((s.time() - 1.31).abs() < 1e-6);
     }
 
     #[test]

@@ -36,10 +36,11 @@ pub fn line(s: &State, stats: Option<&Stats>, color: ColorMode, t: &Timings, wid
     let (drawn, culled, clipped) = stats.map_or((0, 0, 0), |i| (i.drawn, i.culled, i.clipped));
     let total = stats.map_or(0, |i| i.triangles);
     let n = total.max(drawn + culled + clipped).to_string().len();
-    let bytes = if t.bytes >= 10_000 {
-        format!("{:>4.1} kB", t.bytes as f64 / 1000.0)
-    } else {
-        format!("{:>4} B", t.bytes)
+    // Eight characters from 0 B to 999.99 MB.
+    let bytes = match t.bytes {
+        b if b >= 1_000_000 => format!("{:>5.2} MB", b as f64 / 1e6),
+        b if b >= 10_000 => format!("{:>5.1} kB", b as f64 / 1e3),
+        b => format!("{b:>6} B"),
     };
     let fps = match t.fps {
         None => "  – fps".to_string(),
@@ -71,8 +72,8 @@ pub fn line(s: &State, stats: Option<&Stats>, color: ColorMode, t: &Timings, wid
             3,
         ),
         (
-            format!("render {r:.2} ms encode {e:.2} ms"),
-            Some(format!("r {r:.2} e {e:.2} ms")),
+            format!("render {r:>5.2} ms encode {e:>5.2} ms"),
+            Some(format!("r {r:>5.2} e {e:>5.2} ms")),
             2,
         ),
         (bytes, None, 5),
@@ -198,12 +199,12 @@ mod tests {
         let wide = line(&s, None, ColorMode::C256, &t, 200);
         assert_eq!(
             wide,
-            " phong ramp 256 │ drawn 0 culled 0 clipped 0 │ render 0.06 ms encode 0.03 ms │ 12.3 kB │  60 fps │ ? keys"
+            " phong ramp 256 │ drawn 0 culled 0 clipped 0 │ render  0.06 ms encode  0.03 ms │  12.3 kB │  60 fps │ ? keys"
         );
         let at80 = line(&s, None, ColorMode::C256, &t, 80);
         assert_eq!(
             at80,
-            " phong ramp 256 │ drawn 0 culled 0 │ r 0.06 e 0.03 ms │ 12.3 kB │  60 fps │ ?"
+            " phong ramp 256 │ drawn 0 culled 0 │ r  0.06 e  0.03 ms │  12.3 kB │  60 fps │ ?"
         );
         let s = s
             .on_key(Key::Char('3'))
@@ -211,19 +212,19 @@ mod tests {
             .on_key(Key::Char(' '));
         let busy = line(&s, None, ColorMode::C256, &t, 80);
         assert!(busy.chars().count() <= 80, "{busy}");
-        for want in ["[ambient,diffuse]", "r 0.06 e 0.03 ms", "paused"] {
+        for want in ["[ambient,diffuse]", "r  0.06 e  0.03 ms", "paused"] {
             assert!(busy.contains(want), "{want} in {busy}");
         }
         let s = State::new(&RenderOptions::default()).on_key(Key::Char(' '));
-        let narrow = line(&s, None, ColorMode::C256, &t, 62);
+        let narrow = line(&s, None, ColorMode::C256, &t, 64);
         assert_eq!(
             narrow,
-            " phong ramp 256 │ drawn 0 culled 0 │ r 0.06 e 0.03 ms │ paused"
+            " phong ramp 256 │ drawn 0 culled 0 │ r  0.06 e  0.03 ms │ paused"
         );
         // Without the counts, the frame rate and the key hint would fit
         // again; being less needed, they stay out.
-        let narrower = line(&s, None, ColorMode::C256, &t, 61);
-        assert_eq!(narrower, " phong ramp 256 │ r 0.06 e 0.03 ms │ paused");
+        let narrower = line(&s, None, ColorMode::C256, &t, 63);
+        assert_eq!(narrower, " phong ramp 256 │ r  0.06 e  0.03 ms │ paused");
         // Then the times give way to "paused", and the mode is cut last.
         assert_eq!(
             line(&s, None, ColorMode::C256, &t, 30),
@@ -235,8 +236,8 @@ mod tests {
     /// The layout at a width does not depend on how many digits this
     /// frame's numbers have: a byte count of 99 or 9,999, a frame rate of
     /// 0.2, 5 or 60, counts of 6 or 10,000 of a mesh's 39,600 triangles
-    /// keep the same fields, at the same columns (times under 10 ms are
-    /// four characters anyway).
+    /// keep the same fields, at the same columns, and so do 9,999 B, 12.3
+    /// kB and 1.23 MB, and times of 0.06 and 99.99 ms.
     #[test]
     fn the_status_line_keeps_one_layout_at_one_width() {
         let s = State::new(&RenderOptions::default());
@@ -247,10 +248,22 @@ mod tests {
             ..Stats::default()
         };
         for width in 1..=140 {
-            let lines: Vec<String> = [(99, 60.0, 6), (9_999, 5.0, 10_000), (116, 0.2, 999)]
-                .iter()
-                .map(|&(b, f, d)| line(&s, Some(&info(d)), ColorMode::C256, &timings(b, f), width))
-                .collect();
+            let lines: Vec<String> = [
+                (99, 60.0, 6, 0.06),
+                (9_999, 5.0, 10_000, 12.5),
+                (116, 0.2, 999, 0.1),
+                (12_345, 60.0, 6, 99.99),
+                (1_234_567, 60.0, 6, 3.0),
+            ]
+            .iter()
+            .map(|&(b, f, d, r)| {
+                let t = Timings {
+                    render_ms: r,
+                    ..timings(b, f)
+                };
+                line(&s, Some(&info(d)), ColorMode::C256, &t, width)
+            })
+            .collect();
             let bars = |l: &String| {
                 l.char_indices()
                     .filter(|&(_, c)| c == '│')

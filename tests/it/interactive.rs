@@ -179,30 +179,50 @@ fn signals_that_would_kill_it_restore_the_terminal_first() {
 
 /// Ctrl-Z gives the terminal back before the process stops (a shell job's
 /// prompt would land in raw mode on the alternate screen otherwise), and
-/// SIGCONT takes it again and redraws: `q` then quits as usual.
+/// SIGCONT takes it again and redraws: `q` then quits as usual. Under a
+/// job-control shell (`set -m`: the job has its own process group) the
+/// shell runs `stty` while the job is stopped, then `fg`. Without job
+/// control (the group is orphaned, as under `exec` or a tmux pane's
+/// command) nothing could resume it, so Ctrl-Z is ignored, as the kernel
+/// ignores a terminal stop there.
 #[test]
 fn ctrl_z_suspends_with_the_terminal_restored_and_resumes() {
     let bin = env!("CARGO_BIN_EXE_cellrast");
-    let dir = std::env::temp_dir().join(format!("cellrast-tstp-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let (pid, seen) = (dir.join("pid"), dir.join("seen"));
-    let (pf, sf) = (pid.display(), seen.display());
-    // The watcher waits for the stop, records the terminal's mode while
-    // stopped, and continues the process.
-    let run = format!(
-        "( while [ ! -s {pf} ]; do sleep 0.05; done; p=$(cat {pf}); \
-           while [ -e /proc/$p ] && ! grep -q '^State:.*T' /proc/$p/status; do sleep 0.05; done; \
-           stty -a < /dev/tty | grep -o -- '-\\?icanon' > {sf}; kill -CONT $p ) & \
-         sh -c 'echo $$ > {pf}; exec {bin}'"
-    );
-    let out = text(&shell(&run, &[(1500, "\x1a"), (2500, "q")]));
+    let dir = crate::common::temp_dir("tstp");
+    let seen = dir.join("seen");
+    let _ = std::fs::remove_file(&seen);
+    let script = dir.join("job.sh");
+    std::fs::write(
+        &script,
+        format!(
+            "set -m\n{bin}\nstty -a < /dev/tty | grep -o -- '-\\?icanon' > {}\nfg\n",
+            seen.display()
+        ),
+    )
+    .unwrap();
+    let out = text(&shell(
+        &format!("bash {}", script.display()),
+        &[(1500, "\x1a"), (2500, "q")],
+    ));
     let mode = std::fs::read_to_string(&seen).unwrap_or_default();
-    let _ = std::fs::remove_dir_all(&dir);
-    assert_eq!(mode.trim(), "icanon", "the terminal was restored while stopped");
+    assert_eq!(
+        mode.trim(),
+        "icanon",
+        "the terminal was restored while stopped: {out:?}"
+    );
     let first = out.find("\x1b[?1049h").expect("entered");
     let left = first + out[first..].find("\x1b[?1049l").expect("left before the stop");
     assert!(out[left..].contains("\x1b[?1049h"), "entered again on SIGCONT");
+    restored(&out);
+    assert!(out.contains("EXIT=0"), "{out:?}");
+
+    // Orphaned: Ctrl-Z is no stop, and the session runs on to `q`.
+    let out = text(&session("", "", &[(1500, "\x1a"), (800, "q")]));
+    assert_eq!(
+        out.matches("\x1b[?1049h").count(),
+        1,
+        "entered once: no stop and resume"
+    );
     restored(&out);
     assert!(out.contains("EXIT=0"), "{out:?}");
 }
