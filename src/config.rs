@@ -174,14 +174,7 @@ pub fn resolve(args: &SceneArgs, env: &Env, interactive: bool) -> Result<Resolve
     }
     crate::camera::validate(&scene.camera)?;
     let meshes = scene.load_meshes()?;
-    let objs = scene
-        .objects
-        .iter()
-        .filter_map(|o| match scene::MeshSpec::parse(&o.mesh) {
-            Ok(scene::MeshSpec::Obj(p)) => Some(scene.base_dir.join(p)),
-            _ => None,
-        });
-    let inputs = args.scene.iter().cloned().chain(objs).collect();
+    let inputs = args.scene.iter().cloned().chain(scene.obj_paths()).collect();
     let color = color_mode(args.color.unwrap_or(ColorChoice::Auto), env);
     let blit = args
         .blit
@@ -231,6 +224,26 @@ pub fn check_aa(n: u32) -> Result<u32, Error> {
     } else {
         Err(Error::invalid("--aa", format!("must be 1, 2 or 4, got {n}")))
     }
+}
+
+/// The lowest frame rate `render` and `spin` take: one frame in 1,000 s,
+/// so frame i's time i / fps stays finite for every frame count (a rate
+/// of 1e-45 made it ∞, and the frames blank).
+pub const MIN_FPS: f32 = 0.001;
+
+/// Validate `--fps`: finite, at least [`MIN_FPS`], and at most `max`
+/// where the command has one (`spin`: 1000).
+pub fn check_fps(fps: f32, max: Option<f32>) -> Result<f32, Error> {
+    let ok = fps.is_finite() && fps >= MIN_FPS && max.is_none_or(|m| fps <= m);
+    let why = match max {
+        _ if ok => return Ok(fps),
+        Some(m) => format!("must be a number from {MIN_FPS} to {m}, got {}", show_f32(fps)),
+        None => format!(
+            "must be a finite number of at least {MIN_FPS}, got {}",
+            show_f32(fps)
+        ),
+    };
+    Err(Error::invalid("--fps", why))
 }
 
 /// Validate `--frames`.

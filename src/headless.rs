@@ -38,9 +38,6 @@ pub fn encode_frame(
     }
 }
 
-/// The lowest frame rate `render` and `spin` take: one frame in 1,000 s.
-pub const MIN_FPS: f32 = 0.001;
-
 /// Render `frames` frames of `width × height` cells to `out`; returns the
 /// plan of the first frame (for `--explain`). With `record`, the frames
 /// are also written there as asciicast v2: the bytes the interactive
@@ -55,18 +52,7 @@ pub fn render(
     record: Option<&Path>,
 ) -> Result<Option<Plan>, Error> {
     crate::config::check_frames(frames)?;
-    // At least one frame in 1,000 s: frame i's time i / fps then stays
-    // finite for every frame count (a rate of 1e-45 made it ∞, and the
-    // frames blank).
-    if !(fps.is_finite() && fps >= MIN_FPS) {
-        return Err(Error::invalid(
-            "--fps",
-            format!(
-                "must be a finite number of at least {MIN_FPS}, got {}",
-                crate::config::show_f32(fps)
-            ),
-        ));
-    }
+    crate::config::check_fps(fps, None)?;
     let mut renderer = Renderer::new(width, height, &r.opts)?;
     let mut cast = match record {
         Some(p) => Some((

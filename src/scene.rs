@@ -365,8 +365,8 @@ impl MeshSpec {
     pub fn triangles(&self) -> Option<u64> {
         match *self {
             MeshSpec::Cube => Some(12),
-            MeshSpec::Sphere(a, b) => Some(2 * u64::from(a) * u64::from(b.saturating_sub(1))),
-            MeshSpec::Torus(a, b) => Some(2 * u64::from(a) * u64::from(b)),
+            MeshSpec::Sphere(a, b) => Some(builtin::triangles(false, a, b)),
+            MeshSpec::Torus(a, b) => Some(builtin::triangles(true, a, b)),
             MeshSpec::Obj(_) => None,
         }
     }
@@ -414,6 +414,19 @@ pub(crate) struct Missing {
 }
 
 impl Scene {
+    /// The OBJ files the objects name, resolved against the base
+    /// directory as [`Scene::load_meshes`] resolves them.
+    #[must_use]
+    pub fn obj_paths(&self) -> Vec<PathBuf> {
+        let specs = self.objects.iter().map(|o| MeshSpec::parse(&o.mesh));
+        specs
+            .filter_map(|spec| match spec {
+                Ok(MeshSpec::Obj(p)) => Some(self.base_dir.join(p)),
+                _ => None,
+            })
+            .collect()
+    }
+
     /// Load every object's mesh, applying its `smooth` setting. At most
     /// [`MAX_OBJECTS`] objects and [`MAX_SCENE_TRIANGLES`] triangles in
     /// all: the built-ins' counts are known before anything is built (and

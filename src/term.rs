@@ -89,16 +89,7 @@ pub fn run(r: &Resolved, fps: f32, record: Option<&Path>) -> Result<Option<i32>,
             "needs a terminal on stdin and stdout; for frames in a pipe or file use `cellrast render`",
         ));
     }
-    let min = crate::headless::MIN_FPS;
-    if !(fps.is_finite() && (min..=1000.0).contains(&fps)) {
-        return Err(Error::invalid(
-            "--fps",
-            format!(
-                "must be a number from {min} to 1000, got {}",
-                crate::config::show_f32(fps)
-            ),
-        ));
-    }
+    crate::config::check_fps(fps, Some(1000.0))?;
     let size = crossterm::terminal::size()?;
     let mut cast = match record {
         Some(p) => Some(crate::encode::cast::create(

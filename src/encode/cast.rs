@@ -56,12 +56,17 @@ pub struct CastFile {
     path: std::path::PathBuf,
 }
 
+/// A failure to write the recording at `path`.
+fn failed(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> crate::Error + '_ {
+    move |source| crate::Error::Recording {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
 impl CastFile {
     fn named<T>(&self, r: std::io::Result<T>) -> Result<T, crate::Error> {
-        r.map_err(|source| crate::Error::Recording {
-            path: self.path.clone(),
-            source,
-        })
+        r.map_err(failed(&self.path))
     }
 
     /// [`CastWriter::frame`].
@@ -78,11 +83,7 @@ impl CastFile {
 
     /// Flush the file.
     pub fn finish(self) -> Result<(), crate::Error> {
-        let path = self.path;
-        self.writer
-            .finish()
-            .map(drop)
-            .map_err(|source| crate::Error::Recording { path, source })
+        self.writer.finish().map(drop).map_err(failed(&self.path))
     }
 }
 
@@ -108,12 +109,7 @@ pub fn create(
         )));
     }
     let f = std::fs::File::create(path).map_err(|e| refuse(format!("cannot create recording: {e}")))?;
-    let writer = CastWriter::new(std::io::BufWriter::new(f), width, height, term).map_err(|source| {
-        crate::Error::Recording {
-            path: path.to_path_buf(),
-            source,
-        }
-    })?;
+    let writer = CastWriter::new(std::io::BufWriter::new(f), width, height, term).map_err(failed(path))?;
     Ok(CastFile {
         writer,
         path: path.to_path_buf(),

@@ -60,15 +60,19 @@ pub fn cube() -> Mesh {
 /// Check that a sphere (`torus == false`) or torus of `a × b` segments can
 /// be built: enough segments for a closed surface, few enough to fit.
 pub fn check(torus: bool, a: u32, b: u32) -> Result<(), Error> {
-    if torus {
-        let tris = 2u64.saturating_mul(u64::from(a)).saturating_mul(u64::from(b));
-        check_segments("torus", a, b, (3, 3), tris)
-    } else {
-        let tris = 2u64
-            .saturating_mul(u64::from(a))
-            .saturating_mul(u64::from(b.max(1) - 1));
-        check_segments("sphere", a, b, (3, 2), tris)
+    let tris = triangles(torus, a, b);
+    match torus {
+        true => check_segments("torus", a, b, (3, 3), tris),
+        false => check_segments("sphere", a, b, (3, 2), tris),
     }
+}
+
+/// The triangles of a torus (`2·a·b`) or a sphere (`2·a·(b − 1)`) of
+/// `a × b` segments, saturating.
+#[must_use]
+pub fn triangles(torus: bool, a: u32, b: u32) -> u64 {
+    let rings = if torus { b } else { b.max(1) - 1 };
+    2u64.saturating_mul(u64::from(a)).saturating_mul(u64::from(rings))
 }
 
 fn check_segments(what: &str, a: u32, b: u32, min: (u32, u32), triangles: u64) -> Result<(), Error> {
@@ -93,7 +97,7 @@ fn check_segments(what: &str, a: u32, b: u32, min: (u32, u32), triangles: u64) -
 /// `2·slices·(stacks − 1)` triangles.
 pub fn sphere(slices: u32, stacks: u32) -> Result<Mesh, Error> {
     check(false, slices, stacks)?;
-    let tris = 2 * u64::from(slices) * u64::from(stacks - 1);
+    let tris = triangles(false, slices, stacks);
     let (s, t) = (slices as usize, stacks as usize);
     let mut positions = Vec::with_capacity((s + 1) * (t + 1));
     for i in 0..=t {
@@ -140,7 +144,7 @@ pub const TORUS_MINOR: f32 = 0.3;
 /// `2·major·minor` triangles.
 pub fn torus(major: u32, minor: u32) -> Result<Mesh, Error> {
     check(true, major, minor)?;
-    let tris = 2 * u64::from(major) * u64::from(minor);
+    let tris = triangles(true, major, minor);
     let (m, n) = (major as usize, minor as usize);
     let mut positions = Vec::with_capacity((m + 1) * (n + 1));
     let mut normals = Vec::with_capacity((m + 1) * (n + 1));
