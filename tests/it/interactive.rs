@@ -8,36 +8,96 @@ use std::time::Duration;
 use crate::vt::Vt;
 
 /// Run `cellrast ARGS` on an 80×24 pty, typing `keys` (each after its
-/// delay); returns everything the pty printed.
+/// delay, counted from the first frame on); returns everything the pty
+/// printed.
 fn session(args: &str, env: &str, keys: &[(u64, &str)]) -> Vec<u8> {
     let bin = env!("CARGO_BIN_EXE_cellrast");
     shell(&format!("{env} {bin} {args}"), keys)
 }
 
+/// The sequence that enters the alternate screen: a session has started
+/// (or resumed) drawing once the pty has printed it.
+const ENTER: &str = "\x1b[?1049h";
+
+/// What the test types, in order.
+enum Step<'a> {
+    /// Wait until the pty has printed [`ENTER`] this many times, and then
+    /// a little more (the first frame after it).
+    Entered(usize),
+    /// Wait this many milliseconds, then type the text.
+    Key(u64, &'a str),
+}
+
 /// Run the shell command `run` as [`session`] runs cellrast, then print
-/// `EXIT=` its status and whether the pty is in canonical mode.
+/// `EXIT=` its status and whether the pty is in canonical mode. The
+/// delays count from the first frame: a loaded machine may take seconds
+/// to start the binary, and a key typed before that would be typed into
+/// the cooked terminal instead of the session.
 fn shell(run: &str, keys: &[(u64, &str)]) -> Vec<u8> {
-    let cmd =
-        format!("stty rows 24 cols 80; {run}; rc=$?; echo; echo EXIT=$rc; stty -a | grep -o -- '-\\?icanon'");
-    let mut child = Command::new("script")
-        .args(["-qefc", &cmd, "/dev/null"])
+    let mut steps = vec![Step::Entered(1)];
+    steps.extend(keys.iter().map(|&(delay, k)| Step::Key(delay, k)));
+    steps_in(run, &steps)
+}
+
+/// `script` running the shell command `cmd` on a new pty, its input and
+/// output piped to the test. `script` runs `$SHELL -c`: here always a
+/// POSIX shell without job control, whatever the caller's shell and
+/// options are. A job-control shell (a CI runner's bash with `monitor` in
+/// SHELLOPTS, say) puts cellrast in a process group of its own that the
+/// shell can resume, and a Ctrl-Z then stops it (exit 147 to the shell):
+/// the orphaned case of the Ctrl-Z test would not be orphaned.
+fn pty(cmd: &str) -> Command {
+    let mut c = Command::new("script");
+    c.args(["-qefc", cmd, "/dev/null"])
         .env("TERM", "xterm-256color")
+        .env("SHELL", "/bin/sh")
+        .env_remove("SHELLOPTS")
+        .env_remove("BASH_ENV")
+        .env_remove("ENV")
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("util-linux `script` runs the pty");
+        .stderr(Stdio::null());
+    c
+}
+
+/// [`shell`] with the waits spelled out.
+fn steps_in(run: &str, steps: &[Step]) -> Vec<u8> {
+    let cmd =
+        format!("stty rows 24 cols 80; {run}; rc=$?; echo; echo EXIT=$rc; stty -a | grep -o -- '-\\?icanon'");
+    let mut child = pty(&cmd).spawn().expect("util-linux `script` runs the pty");
     let mut stdin = child.stdin.take().unwrap();
     let mut stdout = child.stdout.take().unwrap();
+    let seen = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+    let sink = std::sync::Arc::clone(&seen);
     let reader = std::thread::spawn(move || {
-        let mut buf = Vec::new();
-        let _ = stdout.read_to_end(&mut buf);
-        buf
+        let mut buf = [0u8; 4096];
+        while let Ok(n) = stdout.read(&mut buf) {
+            if n == 0 {
+                break;
+            }
+            sink.lock().unwrap().extend_from_slice(&buf[..n]);
+        }
     });
-    for (delay, k) in keys {
-        std::thread::sleep(Duration::from_millis(*delay));
-        let _ = stdin.write_all(k.as_bytes());
-        let _ = stdin.flush();
+    for step in steps {
+        match *step {
+            Step::Entered(n) => {
+                // Up to 20 s: far more than any start, and a session that
+                // never draws fails its own assertions on the output.
+                for _ in 0..400 {
+                    let entered = text(&seen.lock().unwrap()).matches(ENTER).count();
+                    if entered >= n || child.try_wait().ok().flatten().is_some() {
+                        break;
+                    }
+                    std::thread::sleep(Duration::from_millis(50));
+                }
+                std::thread::sleep(Duration::from_millis(200));
+            }
+            Step::Key(delay, k) => {
+                std::thread::sleep(Duration::from_millis(delay));
+                let _ = stdin.write_all(k.as_bytes());
+                let _ = stdin.flush();
+            }
+        }
     }
     // Give it a moment to exit, then make sure it does.
     for _ in 0..50 {
@@ -49,7 +109,21 @@ fn shell(run: &str, keys: &[(u64, &str)]) -> Vec<u8> {
     let _ = child.kill();
     drop(stdin);
     let _ = child.wait();
-    reader.join().unwrap()
+    reader.join().unwrap();
+    std::sync::Arc::try_unwrap(seen).unwrap().into_inner().unwrap()
+}
+
+/// What the pty printed after the session last left the alternate screen
+/// (its error or panic message, and the `EXIT=` line), for a failing
+/// assertion's message: the whole output is too long to be read.
+fn ending(out: &str) -> String {
+    let from = out.rfind("\x1b[?1049l").unwrap_or(0);
+    out[from..]
+        .chars()
+        .take(600)
+        .collect::<String>()
+        .escape_debug()
+        .to_string()
 }
 
 fn text(out: &[u8]) -> String {
@@ -57,10 +131,16 @@ fn text(out: &[u8]) -> String {
 }
 
 fn restored(out: &str) {
-    let tail = &out[out.rfind("\x1b[?1049h").expect("entered the alternate screen")..];
+    let Some(at) = out.rfind(ENTER) else {
+        panic!("never entered the alternate screen: {}", ending(out));
+    };
+    let tail = &out[at..];
     assert!(tail.contains("\x1b[?1049l"), "left the alternate screen");
     assert!(tail.contains("\x1b[?25h"), "showed the cursor again");
-    let after = &tail[tail.rfind("EXIT=").unwrap()..];
+    let Some(exit) = tail.rfind("EXIT=") else {
+        panic!("the shell never printed the exit status: {}", ending(out));
+    };
+    let after = &tail[exit..];
     assert!(
         after.contains("icanon") && !after.contains("-icanon"),
         "raw mode is off: {after:?}"
@@ -84,7 +164,7 @@ fn it_spins_c_shows_culled_faces_and_q_quits_cleanly() {
         "status line: {}",
         last.row_text(23)
     );
-    assert!(s.contains("EXIT=0"), "{}", &s[s.len().saturating_sub(200)..]);
+    assert!(s.contains("EXIT=0"), "{}", ending(&s));
     restored(&s);
 }
 
@@ -108,12 +188,12 @@ fn keys_are_drawn_at_once_at_a_low_frame_rate() {
         "status after `s`: {}",
         last.row_text(23)
     );
-    assert!(s.contains("EXIT=0"));
+    assert!(s.contains("EXIT=0"), "{}", ending(&s));
     restored(&s);
     // A lone Esc is the Esc key after 50 ms, not at the next frame (ten
     // seconds away here; the session gives up after five).
     let s = text(&session("--fps 0.1", "", &[(900, "\x1b")]));
-    assert!(s.contains("EXIT=0"), "Esc quit at once");
+    assert!(s.contains("EXIT=0"), "Esc quit at once: {}", ending(&s));
     restored(&s);
 }
 
@@ -121,7 +201,7 @@ fn keys_are_drawn_at_once_at_a_low_frame_rate() {
 fn escape_and_ctrl_c_quit_too() {
     for key in ["\x1b", "\x03"] {
         let s = text(&session("", "", &[(800, key)]));
-        assert!(s.contains("EXIT=0"), "key {key:?}");
+        assert!(s.contains("EXIT=0"), "key {key:?}: {}", ending(&s));
         restored(&s);
     }
 }
@@ -129,7 +209,7 @@ fn escape_and_ctrl_c_quit_too() {
 #[test]
 fn a_panic_restores_the_terminal_before_its_message() {
     let s = text(&session("", "CELLRAST_TEST_PANIC_AFTER_FRAMES=3", &[(800, "")]));
-    assert!(s.contains("EXIT=101"), "{}", &s[s.len().saturating_sub(300)..]);
+    assert!(s.contains("EXIT=101"), "{}", ending(&s));
     let restore_at = s.rfind("\x1b[?1049l").expect("restored");
     let message_at = s
         .find("CELLRAST_TEST_PANIC_AFTER_FRAMES reached")
@@ -173,7 +253,11 @@ fn signals_that_would_kill_it_restore_the_terminal_first() {
         let _ = std::fs::remove_file(&pid_file);
         restored(&out);
         // And the process ends by the signal, as if it had not caught it.
-        assert!(out.contains(&format!("EXIT={}", 128 + n)), "{sig}: {out:?}");
+        assert!(
+            out.contains(&format!("EXIT={}", 128 + n)),
+            "{sig}: {}",
+            ending(&out)
+        );
     }
 }
 
@@ -200,9 +284,14 @@ fn ctrl_z_suspends_with_the_terminal_restored_and_resumes() {
         ),
     )
     .unwrap();
-    let out = text(&shell(
+    let out = text(&steps_in(
         &format!("bash {}", script.display()),
-        &[(1500, "\x1a"), (2500, "q")],
+        &[
+            Step::Entered(1),
+            Step::Key(300, "\x1a"),
+            Step::Entered(2),
+            Step::Key(300, "q"),
+        ],
     ));
     let mode = std::fs::read_to_string(&seen).unwrap_or_default();
     assert_eq!(
@@ -210,21 +299,18 @@ fn ctrl_z_suspends_with_the_terminal_restored_and_resumes() {
         "icanon",
         "the terminal was restored while stopped: {out:?}"
     );
-    let first = out.find("\x1b[?1049h").expect("entered");
+    let first = out.find(ENTER).expect("entered");
     let left = first + out[first..].find("\x1b[?1049l").expect("left before the stop");
-    assert!(out[left..].contains("\x1b[?1049h"), "entered again on SIGCONT");
+    assert!(out[left..].contains(ENTER), "entered again on SIGCONT");
     restored(&out);
-    assert!(out.contains("EXIT=0"), "{out:?}");
+    assert!(out.contains("EXIT=0"), "{}", ending(&out));
 
-    // Orphaned: Ctrl-Z is no stop, and the session runs on to `q`.
-    let out = text(&session("", "", &[(1500, "\x1a"), (800, "q")]));
-    assert_eq!(
-        out.matches("\x1b[?1049h").count(),
-        1,
-        "entered once: no stop and resume"
-    );
+    // Orphaned: Ctrl-Z is no stop, and the session runs on to `q`. (`set
+    // +m`: the shell that runs it has no job control, see [`pty`].)
+    let out = text(&shell(&format!("set +m; {bin}"), &[(300, "\x1a"), (800, "q")]));
+    assert_eq!(out.matches(ENTER).count(), 1, "entered once: no stop and resume");
     restored(&out);
-    assert!(out.contains("EXIT=0"), "{out:?}");
+    assert!(out.contains("EXIT=0"), "{}", ending(&out));
 }
 
 #[test]
@@ -233,13 +319,7 @@ fn a_terminal_that_goes_away_ends_the_session() {
     // pty, which must end the session instead of leaving it spinning.
     let bin = env!("CARGO_BIN_EXE_cellrast");
     let cmd = format!("stty rows 24 cols 80; echo PID=$$; exec {bin}");
-    let mut child = Command::new("script")
-        .args(["-qefc", &cmd, "/dev/null"])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut child = pty(&cmd).spawn().unwrap();
     let mut out = child.stdout.take().unwrap();
     let mut buf = vec![0u8; 4096];
     let mut seen = Vec::new();
@@ -257,7 +337,7 @@ fn a_terminal_that_goes_away_ends_the_session() {
     };
     // It must be up and drawing before the hang-up, or the test below
     // would pass on a cellrast that never ran.
-    while !String::from_utf8_lossy(&seen).contains("\x1b[?1049h") {
+    while !String::from_utf8_lossy(&seen).contains(ENTER) {
         let n = out.read(&mut buf).unwrap();
         assert!(
             n > 0,
