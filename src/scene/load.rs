@@ -139,10 +139,15 @@ fn writes_key(text: &str, key: &str) -> bool {
 }
 
 /// A parse message in the file's terms rather than Rust's: TOML has
-/// numbers and arrays, not `f32` and sequences.
+/// numbers and arrays, not `f32` and sequences, and an integer past 64
+/// bits (which the parser holds as `i128`) is one no number field takes.
 fn plain(message: &str) -> String {
     [
         ("expected f32", "expected a number"),
+        (
+            " as i128,",
+            " (past TOML's 64-bit integers; a float such as 1e23 is read),",
+        ),
         ("expected u32", "expected a whole number"),
         ("expected a sequence", "expected an array"),
         ("floating point", "number"),
@@ -353,6 +358,14 @@ mod tests {
             Err(Error::Input { line, why, .. }) => (line, why),
             other => panic!("expected an input error, got {other:?}"),
         }
+    }
+
+    #[test]
+    fn an_integer_past_64_bits_is_explained_in_toml_terms() {
+        let (line, why) = err("[camera]\nfov_y = 100000000000000000000000\n");
+        assert_eq!(line, Some(2));
+        assert!(!why.contains("i128"), "{why}");
+        assert!(why.contains("64-bit integers"), "{why}");
     }
 
     #[test]
