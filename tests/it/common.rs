@@ -2,8 +2,9 @@
 
 #![allow(dead_code)]
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+use std::sync::OnceLock;
 
 use cellrast::raster::{RasterMode, Rasterizer};
 use glam::Vec2;
@@ -44,10 +45,32 @@ pub fn golden(name: &str, actual: &str) {
     }
 }
 
-/// A scratch directory for this test process, `cellrast-TAG-PID` (one
-/// tag per test module, so parallel tests never share a file name).
+/// This test process's scratch directory, `cellrast-test-PID-N` in the
+/// temporary directory: made new on first use, never one an earlier run
+/// left behind. A PID comes round again (a run in a fresh PID namespace,
+/// a container's, gets the same one each time), and a reused directory
+/// may hold a file made unreadable (`0o000`) or be another user's, which
+/// a test then cannot write.
+fn scratch() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let base = std::env::temp_dir();
+        let pid = std::process::id();
+        (0u32..)
+            .map(|n| base.join(format!("cellrast-test-{pid}-{n}")))
+            .find(|dir| match std::fs::create_dir(dir) {
+                Ok(()) => true,
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => false,
+                Err(e) => panic!("cannot make {}: {e}", dir.display()),
+            })
+            .unwrap()
+    })
+}
+
+/// A scratch directory `TAG` in this process's own [`scratch`] directory
+/// (one tag per test module, so parallel tests never share a file name).
 pub fn temp_dir(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cellrast-{tag}-{}", std::process::id()));
+    let dir = scratch().join(tag);
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }

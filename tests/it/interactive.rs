@@ -11,8 +11,15 @@ use crate::vt::Vt;
 /// delay, counted from the first frame on); returns everything the pty
 /// printed.
 fn session(args: &str, env: &str, keys: &[(u64, &str)]) -> Vec<u8> {
-    let bin = env!("CARGO_BIN_EXE_cellrast");
+    let bin = sh_quote(env!("CARGO_BIN_EXE_cellrast"));
     shell(&format!("{env} {bin} {args}"), keys)
+}
+
+/// `word` as one word of a shell command, whatever it holds: a path to
+/// the binary or a scratch file has a space in it where the checkout,
+/// target or temporary directory has one.
+fn sh_quote(word: impl std::fmt::Display) -> String {
+    format!("'{}'", word.to_string().replace('\'', r"'\''"))
 }
 
 /// The sequence that enters the alternate screen: a session has started
@@ -232,12 +239,13 @@ fn not_a_terminal_is_exit_2_pointing_to_render() {
 /// and the alternate screen behind) end the session through its restore.
 #[test]
 fn signals_that_would_kill_it_restore_the_terminal_first() {
-    let bin = env!("CARGO_BIN_EXE_cellrast");
+    let bin = sh_quote(env!("CARGO_BIN_EXE_cellrast"));
     // Linux signal numbers: the SigCgt bit of signal n is bit n − 1.
     for (sig, n) in [("QUIT", 3), ("TERM", 15), ("USR1", 10)] {
-        let pid_file = std::env::temp_dir().join(format!("cellrast-sig-{sig}-{}", std::process::id()));
-        let f = pid_file.display();
+        let pid_file = crate::common::temp_dir("sig").join(sig);
+        let f = sh_quote(pid_file.display());
         let _ = std::fs::remove_file(&pid_file);
+        let start = sh_quote(format!("echo $$ > {f}; exec {bin}"));
         // The killer waits for the PID, then for the process to catch the
         // signal (its bit in /proc's SigCgt mask: on a slow machine a
         // fixed delay could signal before the handler is in place), then
@@ -247,7 +255,7 @@ fn signals_that_would_kill_it_restore_the_terminal_first() {
             "( while [ ! -s {f} ]; do sleep 0.05; done; p=$(cat {f}); \
                while [ $(( 0x$(awk '/SigCgt/ {{print $2}}' /proc/$p/status) >> {bit} & 1 )) -eq 0 ]; \
                do sleep 0.05; done; sleep 0.3; kill -{sig} $p ) & \
-             sh -c 'echo $$ > {f}; exec {bin}'"
+             sh -c {start}"
         );
         let out = text(&shell(&run, &[]));
         let _ = std::fs::remove_file(&pid_file);
@@ -271,7 +279,7 @@ fn signals_that_would_kill_it_restore_the_terminal_first() {
 /// ignores a terminal stop there.
 #[test]
 fn ctrl_z_suspends_with_the_terminal_restored_and_resumes() {
-    let bin = env!("CARGO_BIN_EXE_cellrast");
+    let bin = sh_quote(env!("CARGO_BIN_EXE_cellrast"));
     let dir = crate::common::temp_dir("tstp");
     let seen = dir.join("seen");
     let _ = std::fs::remove_file(&seen);
@@ -280,12 +288,12 @@ fn ctrl_z_suspends_with_the_terminal_restored_and_resumes() {
         &script,
         format!(
             "set -m\n{bin}\nstty -a < /dev/tty | grep -o -- '-\\?icanon' > {}\nfg\n",
-            seen.display()
+            sh_quote(seen.display())
         ),
     )
     .unwrap();
     let out = text(&steps_in(
-        &format!("bash {}", script.display()),
+        &format!("bash {}", sh_quote(script.display())),
         &[
             Step::Entered(1),
             Step::Key(300, "\x1a"),
@@ -317,7 +325,7 @@ fn ctrl_z_suspends_with_the_terminal_restored_and_resumes() {
 fn a_terminal_that_goes_away_ends_the_session() {
     // `exec` makes the shell's PID cellrast's; killing `script` closes the
     // pty, which must end the session instead of leaving it spinning.
-    let bin = env!("CARGO_BIN_EXE_cellrast");
+    let bin = sh_quote(env!("CARGO_BIN_EXE_cellrast"));
     let cmd = format!("stty rows 24 cols 80; echo PID=$$; exec {bin}");
     let mut child = pty(&cmd).spawn().unwrap();
     let mut out = child.stdout.take().unwrap();
