@@ -3,8 +3,9 @@
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Command, Output, Stdio};
 use std::sync::OnceLock;
+use std::time::Duration;
 
 use cellrast::raster::{RasterMode, Rasterizer};
 use glam::Vec2;
@@ -91,6 +92,54 @@ pub fn run(args: &[&str]) -> Output {
         .env_remove("FORCE_COLOR")
         .output()
         .expect("run cellrast")
+}
+
+/// [`run`], with the CPU time (user and system) the process used. A bound
+/// on that holds on a loaded machine, where one on wall time does not:
+/// starved of the CPU, a refusal that takes 0.07 s of it took over 20 s.
+pub fn run_cpu_timed(args: &[&str]) -> (Output, Duration) {
+    use rustix::process::{Pid, WaitId, WaitIdOptions, waitid};
+    use std::io::Read;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cellrast"))
+        .args(args)
+        .env_remove("NO_COLOR")
+        .env_remove("CLICOLOR_FORCE")
+        .env_remove("FORCE_COLOR")
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run cellrast");
+    let drain = |mut r: Box<dyn Read + Send>| {
+        std::thread::spawn(move || {
+            let mut v = Vec::new();
+            r.read_to_end(&mut v).map(|_| v)
+        })
+    };
+    let stdout = drain(Box::new(child.stdout.take().unwrap()));
+    let stderr = drain(Box::new(child.stderr.take().unwrap()));
+    // Wait for it to end without reaping it: until then its /proc stat
+    // keeps its times (utime and stime, the 12th and 13th fields after
+    // the command name, in the kernel's USER_HZ = 100 ticks a second).
+    waitid(
+        WaitId::Pid(Pid::from_child(&child)),
+        WaitIdOptions::EXITED | WaitIdOptions::NOWAIT,
+    )
+    .unwrap();
+    let stat = std::fs::read_to_string(format!("/proc/{}/stat", child.id())).unwrap();
+    let ticks: u64 = stat[stat.rfind(')').unwrap() + 1..]
+        .split_whitespace()
+        .skip(11)
+        .take(2)
+        .map(|t| t.parse::<u64>().unwrap())
+        .sum();
+    let status = child.wait().unwrap();
+    let out = Output {
+        status,
+        stdout: stdout.join().unwrap().unwrap(),
+        stderr: stderr.join().unwrap().unwrap(),
+    };
+    (out, Duration::from_millis(ticks * 10))
 }
 
 /// Stdout of a run that must succeed.

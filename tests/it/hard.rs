@@ -11,7 +11,7 @@ use cellrast::shade::Shading;
 use glam::{Vec2, Vec3};
 use proptest::prelude::*;
 
-use crate::common::{cases, coverage, run, stdout_ok, temp};
+use crate::common::{cases, coverage, run, run_cpu_timed, stdout_ok, temp};
 
 fn scene_of(n: usize) -> Scene {
     Scene {
@@ -448,12 +448,11 @@ fn hard_tiny_and_huge_grids() {
         }
     }
     for (size, aa) in [("40000x40000", "1"), ("8000x8000", "4"), ("32768x1", "4")] {
-        let t = std::time::Instant::now();
-        let out = run(&["render", "--size", size, "--aa", aa, "--blit", "half"]);
+        let (out, cpu) = run_cpu_timed(&["render", "--size", size, "--aa", aa, "--blit", "half"]);
         assert_eq!(out.status.code(), Some(2), "{size} aa {aa}");
         assert!(
-            t.elapsed().as_secs() < 5,
-            "refused up front, not after allocating"
+            cpu.as_secs() < 5,
+            "refused up front, not after allocating: {cpu:?} of CPU"
         );
     }
     for aa in ["0", "3", "8", "-1", "x"] {
@@ -776,11 +775,13 @@ fn the_seam_of_a_sphere_is_watertight() {
 fn hard_scenes_too_large_for_memory_are_refused_before_building() {
     let refused = |name: &str, text: &str, at: &str, part: &str| {
         let f = scene_file(name, text);
-        let t = std::time::Instant::now();
-        let out = run(&["render", "--scene", &f, "--size", "8x4"]);
+        let (out, cpu) = run_cpu_timed(&["render", "--scene", &f, "--size", "8x4"]);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{name}: {err}");
-        assert!(t.elapsed().as_secs() < 20, "{name}: refused up front");
+        assert!(
+            cpu.as_secs() < 20,
+            "{name}: refused up front, not after {cpu:?} of CPU"
+        );
         assert!(
             err.contains(&format!("{name}:{at}")) && err.contains(part),
             "{name}: {err}"
