@@ -51,12 +51,16 @@ pub fn golden(name: &str, actual: &str) {
 /// left behind. A PID comes round again (a run in a fresh PID namespace,
 /// a container's, gets the same one each time), and a reused directory
 /// may hold a file made unreadable (`0o000`) or be another user's, which
-/// a test then cannot write.
+/// a test then cannot write. The directories of test processes that have
+/// ended (their PID gone from `/proc`) are removed first, so that runs do
+/// not pile them up; one whose PID is alive may be a run in progress, and
+/// stays.
 fn scratch() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
         let base = std::env::temp_dir();
         let pid = std::process::id();
+        sweep(&base);
         (0u32..)
             .map(|n| base.join(format!("cellrast-test-{pid}-{n}")))
             .find(|dir| match std::fs::create_dir(dir) {
@@ -66,6 +70,27 @@ fn scratch() -> &'static Path {
             })
             .unwrap()
     })
+}
+
+/// Remove the `cellrast-test-PID-N` directories in `base` of processes
+/// that have ended. Best effort: another user's, or one another run is
+/// removing at the same moment, is left as it is.
+fn sweep(base: &Path) {
+    let Ok(entries) = std::fs::read_dir(base) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(rest) = name.to_str().and_then(|n| n.strip_prefix("cellrast-test-")) else {
+            continue;
+        };
+        let Some(Ok(pid)) = rest.split('-').next().map(str::parse::<u32>) else {
+            continue;
+        };
+        if !Path::new(&format!("/proc/{pid}")).exists() {
+            let _ = std::fs::remove_dir_all(entry.path());
+        }
+    }
 }
 
 /// A scratch directory `TAG` in this process's own [`scratch`] directory
