@@ -265,13 +265,15 @@ pub fn parse_dims(s: &str) -> Result<(u32, u32), DimsError> {
     }
 }
 
-/// `--aa`: 1, 2 or 4, with one message for every other value (clap's own
-/// said "-1 is not in 0..=4294967295" for a negative one).
+/// `--aa`: what [`crate::config::check_aa`] takes, with its message for
+/// every other value, a number or not (clap's own said "-1 is not in
+/// 0..=4294967295" for a negative one).
 fn parse_aa(s: &str) -> Result<u32, String> {
-    match s.trim().parse::<u32>() {
-        Ok(n @ (1 | 2 | 4)) => Ok(n),
-        _ => Err(format!("must be 1, 2 or 4, got {s}")),
-    }
+    s.trim()
+        .parse::<u32>()
+        .ok()
+        .and_then(|n| crate::config::check_aa(n).ok())
+        .ok_or_else(|| crate::config::aa_why(s))
 }
 
 #[cfg(test)]

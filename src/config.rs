@@ -222,8 +222,14 @@ pub fn check_aa(n: u32) -> Result<u32, Error> {
     if matches!(n, 1 | 2 | 4) {
         Ok(n)
     } else {
-        Err(Error::invalid("--aa", format!("must be 1, 2 or 4, got {n}")))
+        Err(Error::invalid("--aa", aa_why(&n.to_string())))
     }
+}
+
+/// Why an `--aa` value, `got` as written, is refused.
+#[must_use]
+pub fn aa_why(got: &str) -> String {
+    format!("must be 1, 2 or 4, got {got}")
 }
 
 /// The lowest frame rate `render` and `spin` take: one frame in 1,000 s,
@@ -234,9 +240,10 @@ pub const MIN_FPS: f32 = 0.001;
 /// Validate `--fps`: finite, at least [`MIN_FPS`], and at most `max`
 /// where the command has one (`spin`: 1000).
 pub fn check_fps(fps: f32, max: Option<f32>) -> Result<f32, Error> {
-    let ok = fps.is_finite() && fps >= MIN_FPS && max.is_none_or(|m| fps <= m);
+    if fps.is_finite() && fps >= MIN_FPS && max.is_none_or(|m| fps <= m) {
+        return Ok(fps);
+    }
     let why = match max {
-        _ if ok => return Ok(fps),
         Some(m) => format!("must be a number from {MIN_FPS} to {m}, got {}", show_f32(fps)),
         None => format!(
             "must be a finite number of at least {MIN_FPS}, got {}",

@@ -439,7 +439,7 @@ impl Scene {
             .iter()
             .map(|o| MeshSpec::parse(&o.mesh))
             .collect::<Result<Vec<_>, _>>()?;
-        check_totals(specs.iter().map(MeshSpec::triangles)).map_err(|(i, why)| self.object_error(i, why))?;
+        check_totals(specs.iter().map(MeshSpec::triangles)).map_err(|why| self.scene_error(why))?;
         // The built-ins' triangles are reserved first, so an OBJ file
         // before them cannot take what they need.
         let builtin: u64 = specs.iter().filter_map(MeshSpec::triangles).sum();
@@ -456,9 +456,9 @@ impl Scene {
                     // base directory may be relative); a `--mesh` path as
                     // it was given.
                     let full = self.base_dir.join(p);
-                    let full = match self.origin.0.as_ref().is_some_and(|o| self.read_as(o)) {
-                        true => std::path::absolute(&full).unwrap_or(full),
-                        false => full,
+                    let full = match self.read_from() {
+                        Some(_) => std::path::absolute(&full).unwrap_or(full),
+                        None => full,
                     };
                     let note = match left < crate::mesh::MAX_TRIANGLES {
                         true => {
@@ -470,7 +470,7 @@ impl Scene {
                         Some(_) => spec.load(&self.base_dir),
                         None => obj::load_limited(&full, left.min(crate::mesh::MAX_TRIANGLES), &note),
                     };
-                    loaded.map_err(|e| {
+                    let m = loaded.map_err(|e| {
                         let text = e.to_string();
                         let why = match !note.is_empty() && text.ends_with(&note) {
                             true => format!(
@@ -480,13 +480,12 @@ impl Scene {
                             false => text,
                         };
                         self.object_failure(i, why, e)
-                    })?
+                    })?;
+                    total += m.len();
+                    m
                 }
                 spec => spec.load(&self.base_dir)?,
             };
-            if spec.triangles().is_none() {
-                total += m.len();
-            }
             match o.smooth {
                 Some(true) if !m.smooth => m.average_normals(),
                 Some(false) => m.smooth = false,
@@ -497,14 +496,11 @@ impl Scene {
         Ok(meshes)
     }
 
-    /// An error about object `i`: at its line in the scene file while
-    /// the scene is the one read from it, else the bare message.
-    pub(crate) fn object_error(&self, i: usize, why: String) -> Error {
-        let why = match why.starts_with("object[") {
-            true => why,
-            false => format!("object[{i}].mesh: {why}"),
-        };
-        match self.origin.0.as_ref().filter(|o| self.read_as(o)) {
+    /// An error about the objects, `why` naming one first (`object[i]…`):
+    /// at its line in the scene file while the scene is the one read from
+    /// it, else the bare message.
+    fn scene_error(&self, why: String) -> Error {
+        match self.read_from() {
             Some(o) => Error::Input {
                 path: o.path.clone(),
                 line: load::key_line(&o.text, &why),
@@ -518,38 +514,38 @@ impl Scene {
     /// (`why` at the object's line) while the scene is the one read from
     /// its file; else `e` itself (a `--mesh` path names itself).
     fn object_failure(&self, i: usize, why: String, e: Error) -> Error {
-        match self.origin.0.as_ref().is_some_and(|o| self.read_as(o)) {
-            true => self.object_error(i, why),
-            false => e,
+        match self.read_from() {
+            Some(_) => self.scene_error(format!("object[{i}].mesh: {why}")),
+            None => e,
         }
     }
 
-    /// Whether the scene still has the objects and base directory it was
-    /// read with (`--mesh` replaces both).
-    fn read_as(&self, o: &Read) -> bool {
-        o.base_dir == self.base_dir
-            && o.meshes.len() == self.objects.len()
-            && o.meshes.iter().zip(&self.objects).all(|(m, obj)| *m == obj.mesh)
+    /// The file the scene was read from, while the scene still has the
+    /// objects and base directory it was read with (`--mesh` replaces
+    /// both).
+    fn read_from(&self) -> Option<&Read> {
+        self.origin.0.as_ref().filter(|o| {
+            o.base_dir == self.base_dir
+                && o.meshes.len() == self.objects.len()
+                && o.meshes.iter().zip(&self.objects).all(|(m, obj)| *m == obj.mesh)
+        })
     }
 }
 
 /// Check the object count and the built-in meshes' triangles against the
-/// scene's caps; an OBJ (`None`) counts nothing yet. On failure, the index
-/// of the object that crosses a cap and why.
-pub(crate) fn check_totals(triangles: impl Iterator<Item = Option<u64>>) -> Result<(), (usize, String)> {
+/// scene's caps; an OBJ (`None`) counts nothing yet. On failure, why,
+/// naming the object that crosses a cap first (`object[i]…`).
+pub(crate) fn check_totals(triangles: impl Iterator<Item = Option<u64>>) -> Result<(), String> {
     let mut total = 0u64;
     for (i, t) in triangles.enumerate() {
         if i >= MAX_OBJECTS {
-            return Err((i, too_many_objects(i)));
+            return Err(too_many_objects(i));
         }
         total = total.saturating_add(t.unwrap_or(0));
         if total > MAX_SCENE_TRIANGLES as u64 {
-            return Err((
-                i,
-                format!(
-                    "with this object the scene's meshes would have {total} triangles; \
-                     the limit for a scene is {MAX_SCENE_TRIANGLES}"
-                ),
+            return Err(format!(
+                "object[{i}].mesh: with this object the scene's meshes would have {total} \
+                 triangles; the limit for a scene is {MAX_SCENE_TRIANGLES}"
             ));
         }
     }

@@ -123,6 +123,8 @@ fn frame_loop(
     mut cast: Option<&mut crate::encode::cast::CastFile>,
 ) -> Result<(), Error> {
     let interval = Duration::from_secs_f64(1.0 / f64::from(fps));
+    // The spin clock's longest step: a stall, or 1.5 frames at a low rate.
+    let longest = state::MAX_STEP.max(1.5 / f64::from(fps));
     let mut state = State::new(&r.opts);
     let mut screen = Screen::new(size);
     let mut encoder = DiffEncoder::new(r.color, TOLERANCE);
@@ -220,7 +222,6 @@ fn frame_loop(
             second = (Instant::now(), 0);
         }
         if timed {
-            let longest = state::MAX_STEP.max(1.5 / f64::from(fps));
             state.tick((t0 - last_timed).as_secs_f64(), longest);
             last_timed = t0;
             frame += 1;

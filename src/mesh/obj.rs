@@ -235,18 +235,12 @@ pub const MAX_COORDINATE: f32 = 1e16;
 fn vec3<'a>(tokens: &mut impl Iterator<Item = &'a str>) -> Result<Vec3, String> {
     let mut xyz = [0.0f32; 3];
     for (c, axis) in xyz.iter_mut().zip(["x", "y", "z"]) {
-        let token = tokens
-            .next()
-            .ok_or_else(|| format!("expected a number for the {axis} coordinate, got nothing"))?;
-        *c = token
-            .parse()
-            .map_err(|_| format!("expected a number for the {axis} coordinate, got {token:?}"))?;
-        if !c.is_finite() {
-            return Err(format!("{axis} coordinate is not finite: {token:?}"));
-        }
+        let token = tokens.next();
+        *c = number(token, axis, "coordinate")?;
         if c.abs() > MAX_COORDINATE {
             return Err(format!(
-                "{axis} coordinate {token} is beyond ±1e16, where products of coordinates overflow f32; rescale the model"
+                "{axis} coordinate {} is beyond ±1e16, where products of coordinates overflow f32; rescale the model",
+                token.unwrap_or_default()
             ));
         }
     }
@@ -256,24 +250,31 @@ fn vec3<'a>(tokens: &mut impl Iterator<Item = &'a str>) -> Result<Vec3, String> 
 /// A `vt` line's numbers: `u`, and optionally `v` and `w`, finite; more
 /// than three is an error, as are none.
 fn texture<'a>(tokens: &mut impl Iterator<Item = &'a str>) -> Result<(), String> {
-    let mut n = 0;
-    for (token, axis) in tokens.zip(["u", "v", "w", ""]) {
-        if axis.is_empty() {
-            return Err(format!(
-                "expected at most 3 texture coordinates (u v w), got more: {token:?}"
-            ));
-        }
-        let c: f32 = token
-            .parse()
-            .map_err(|_| format!("expected a number for the {axis} texture coordinate, got {token:?}"))?;
-        if !c.is_finite() {
-            return Err(format!("{axis} texture coordinate is not finite: {token:?}"));
-        }
-        n += 1;
+    number(tokens.next(), "u", "texture coordinate")?;
+    for axis in ["v", "w"] {
+        match tokens.next() {
+            Some(token) => number(Some(token), axis, "texture coordinate")?,
+            None => return Ok(()),
+        };
     }
-    match n {
-        0 => Err("expected a number for the u texture coordinate, got nothing".into()),
-        _ => Ok(()),
+    match tokens.next() {
+        Some(token) => Err(format!(
+            "expected at most 3 texture coordinates (u v w), got more: {token:?}"
+        )),
+        None => Ok(()),
+    }
+}
+
+/// A finite number, the `axis` `what` of its line (`x` `coordinate`):
+/// a missing, malformed or non-finite token is refused in those words.
+fn number(token: Option<&str>, axis: &str, what: &str) -> Result<f32, String> {
+    let token = token.ok_or_else(|| format!("expected a number for the {axis} {what}, got nothing"))?;
+    let c: f32 = token
+        .parse()
+        .map_err(|_| format!("expected a number for the {axis} {what}, got {token:?}"))?;
+    match c.is_finite() {
+        true => Ok(c),
+        false => Err(format!("{axis} {what} is not finite: {token:?}")),
     }
 }
 

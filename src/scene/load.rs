@@ -297,11 +297,7 @@ fn validate(s: &Scene) -> Result<(), String> {
         s.objects
             .iter()
             .map(|o| super::MeshSpec::parse(&o.mesh).ok().and_then(|m| m.triangles())),
-    )
-    .map_err(|(i, why)| match why.starts_with("object[") {
-        true => why,
-        false => format!("object[{i}].mesh: {why}"),
-    })?;
+    )?;
     for (i, o) in s.objects.iter().enumerate() {
         let at = |k: &str| format!("object[{i}].{k}");
         for (k, v) in [

@@ -108,15 +108,20 @@ pub fn temp(tag: &str, name: &str, contents: impl AsRef<[u8]>) -> PathBuf {
     p
 }
 
-/// Run the cellrast binary with `args`.
-pub fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cellrast"))
-        .args(args)
+/// The cellrast binary with `args`, in an environment that forces no
+/// colour choice (the caller's `NO_COLOR` and the like removed).
+fn cellrast(args: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_cellrast"));
+    c.args(args)
         .env_remove("NO_COLOR")
         .env_remove("CLICOLOR_FORCE")
-        .env_remove("FORCE_COLOR")
-        .output()
-        .expect("run cellrast")
+        .env_remove("FORCE_COLOR");
+    c
+}
+
+/// Run the cellrast binary with `args`.
+pub fn run(args: &[&str]) -> Output {
+    cellrast(args).output().expect("run cellrast")
 }
 
 /// [`run`], with the CPU time (user and system) the process used. A bound
@@ -125,24 +130,20 @@ pub fn run(args: &[&str]) -> Output {
 pub fn run_cpu_timed(args: &[&str]) -> (Output, Duration) {
     use rustix::process::{Pid, WaitId, WaitIdOptions, waitid};
     use std::io::Read;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_cellrast"))
-        .args(args)
-        .env_remove("NO_COLOR")
-        .env_remove("CLICOLOR_FORCE")
-        .env_remove("FORCE_COLOR")
+    fn drain(mut r: impl Read + Send + 'static) -> std::thread::JoinHandle<std::io::Result<Vec<u8>>> {
+        std::thread::spawn(move || {
+            let mut v = Vec::new();
+            r.read_to_end(&mut v).map(|_| v)
+        })
+    }
+    let mut child = cellrast(args)
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .expect("run cellrast");
-    let drain = |mut r: Box<dyn Read + Send>| {
-        std::thread::spawn(move || {
-            let mut v = Vec::new();
-            r.read_to_end(&mut v).map(|_| v)
-        })
-    };
-    let stdout = drain(Box::new(child.stdout.take().unwrap()));
-    let stderr = drain(Box::new(child.stderr.take().unwrap()));
+    let stdout = drain(child.stdout.take().unwrap());
+    let stderr = drain(child.stderr.take().unwrap());
     // Wait for it to end without reaping it: until then its /proc stat
     // keeps its times (utime and stime, the 12th and 13th fields after
     // the command name, in the kernel's USER_HZ = 100 ticks a second).

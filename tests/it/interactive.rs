@@ -11,8 +11,13 @@ use crate::vt::Vt;
 /// delay, counted from the first frame on); returns everything the pty
 /// printed.
 fn session(args: &str, env: &str, keys: &[(u64, &str)]) -> Vec<u8> {
-    let bin = sh_quote(env!("CARGO_BIN_EXE_cellrast"));
+    let bin = bin();
     shell(&format!("{env} {bin} {args}"), keys)
+}
+
+/// The cellrast binary's path as one word of a shell command.
+fn bin() -> String {
+    sh_quote(env!("CARGO_BIN_EXE_cellrast"))
 }
 
 /// `word` as one word of a shell command, whatever it holds: a path to
@@ -239,7 +244,7 @@ fn not_a_terminal_is_exit_2_pointing_to_render() {
 /// and the alternate screen behind) end the session through its restore.
 #[test]
 fn signals_that_would_kill_it_restore_the_terminal_first() {
-    let bin = sh_quote(env!("CARGO_BIN_EXE_cellrast"));
+    let bin = bin();
     // Linux signal numbers: the SigCgt bit of signal n is bit n − 1.
     for (sig, n) in [("QUIT", 3), ("TERM", 15), ("USR1", 10)] {
         let pid_file = crate::common::temp_dir("sig").join(sig);
@@ -279,7 +284,7 @@ fn signals_that_would_kill_it_restore_the_terminal_first() {
 /// ignores a terminal stop there.
 #[test]
 fn ctrl_z_suspends_with_the_terminal_restored_and_resumes() {
-    let bin = sh_quote(env!("CARGO_BIN_EXE_cellrast"));
+    let bin = bin();
     let dir = crate::common::temp_dir("tstp");
     let seen = dir.join("seen");
     let _ = std::fs::remove_file(&seen);
@@ -325,7 +330,7 @@ fn ctrl_z_suspends_with_the_terminal_restored_and_resumes() {
 fn a_terminal_that_goes_away_ends_the_session() {
     // `exec` makes the shell's PID cellrast's; killing `script` closes the
     // pty, which must end the session instead of leaving it spinning.
-    let bin = sh_quote(env!("CARGO_BIN_EXE_cellrast"));
+    let bin = bin();
     let cmd = format!("stty rows 24 cols 80; echo PID=$$; exec {bin}");
     let mut child = pty(&cmd).spawn().unwrap();
     let mut out = child.stdout.take().unwrap();
