@@ -11,6 +11,7 @@
 
 pub mod guard;
 pub mod input;
+pub mod job;
 pub mod state;
 pub mod status;
 

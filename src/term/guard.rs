@@ -84,41 +84,16 @@ pub struct Guard {
 /// stop until SIGCONT (the caller then [`resume`]s). The terminal is in
 /// its own modes while the job is stopped. As the kernel does for a
 /// terminal stop, nothing happens where no job control could resume the
-/// process ([`resumable`]): a session started by `exec`, `ssh -t host
+/// process ([`super::job::resumable`]): a session started by `exec`, `ssh -t host
 /// cellrast` or as a tmux pane's command would stay stopped for good.
 /// Returns whether it stopped.
 pub fn suspend() -> bool {
-    if !resumable() {
+    if !super::job::resumable() {
         return false;
     }
     restore();
     let _ = signal_hook::low_level::emulate_default_handler(signal_hook::consts::SIGTSTP);
     true
-}
-
-/// Whether our process group is not orphaned: some ancestor outside it,
-/// in our session, is there to continue it (a job-control shell). The
-/// ancestors are walked through `/proc` while they are in our group.
-#[must_use]
-pub fn resumable() -> bool {
-    use rustix::process::{Pid, getpgid, getpgrp, getsid};
-    let (group, session) = (getpgrp(), getsid(None).ok());
-    let parent_of = |pid: Pid| -> Option<Pid> {
-        let stat = std::fs::read_to_string(format!("/proc/{}/stat", pid.as_raw_nonzero())).ok()?;
-        // The fields after the command name, which ends at the last ')'.
-        let rest = &stat[stat.rfind(')')? + 1..];
-        Pid::from_raw(rest.split_whitespace().nth(1)?.parse().ok()?)
-    };
-    let mut pid = rustix::process::getppid();
-    for _ in 0..64 {
-        let Some(p) = pid else { return false };
-        match getpgid(Some(p)) {
-            Ok(g) if g == group => pid = parent_of(p),
-            Ok(_) => return getsid(Some(p)).ok() == session,
-            Err(_) => return false,
-        }
-    }
-    false
 }
 
 /// End the process by `signal`'s default action, as if the session had

@@ -1,0 +1,154 @@
+//! Job control: whether a stopped session could be continued.
+//!
+//! Input: the process table as `/proc/PID/stat` shows it (parent, process
+//! group, session of each process). Output: whether our process group is
+//! orphaned. A group is orphaned when no member's parent is in another
+//! group of the same session: then no job-control shell is there to `fg`
+//! it, and a session that stopped would stay stopped for good.
+//!
+//! Every number comes from `/proc`, none from `getpgid`/`getsid`, so all of
+//! them are counted in one PID namespace. In a container or under
+//! `unshare --pid` a process group or parent that lives outside our
+//! namespace reads as 0 there (rustix's wrappers assert non-zero and
+//! would panic). Any 0 or unreadable entry answers "orphaned", which only
+//! makes Ctrl-Z do nothing: the safe side. Cost: one small file read per
+//! ancestor, only when Ctrl-Z is pressed. Without `/proc` (not Linux) every
+//! group reads as orphaned, so there Ctrl-Z is ignored.
+
+/// One process's parent, process group and session (0: not visible in
+/// the namespace that `/proc` counts in).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Ids {
+    /// The parent's process ID.
+    pub parent: i32,
+    /// The process group ID.
+    pub group: i32,
+    /// The session ID.
+    pub session: i32,
+}
+
+/// Ancestors walked before giving up (a loop in a corrupt table ends).
+const MAX_DEPTH: usize = 64;
+
+/// Reads `/proc/<pid>/stat` (`pid` is a number or `self`).
+#[must_use]
+pub fn read(pid: &str) -> Option<Ids> {
+    parse(&std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?)
+}
+
+/// Parses a `/proc/PID/stat` line: after the command name, which ends at
+/// the last `)` (the name may hold spaces and parentheses), come the state,
+/// the parent, the group and the session.
+#[must_use]
+pub fn parse(stat: &str) -> Option<Ids> {
+    let mut fields = stat[stat.rfind(')')? + 1..].split_whitespace().skip(1);
+    let mut next = || fields.next()?.parse::<i32>().ok();
+    Some(Ids {
+        parent: next()?,
+        group: next()?,
+        session: next()?,
+    })
+}
+
+/// Whether our process group is not orphaned, in this machine's table.
+#[must_use]
+pub fn resumable() -> bool {
+    read("self").is_some_and(|me| resumable_in(me, |pid| read(&pid.to_string())))
+}
+
+/// Whether the group of the process `me` is not orphaned, with `lookup`
+/// giving any process's ids: walk up through ancestors in our group; the
+/// first outside it decides, by being in our session.
+#[must_use]
+pub fn resumable_in(me: Ids, lookup: impl Fn(i32) -> Option<Ids>) -> bool {
+    if me.group <= 0 || me.session <= 0 {
+        return false;
+    }
+    let mut pid = me.parent;
+    for _ in 0..MAX_DEPTH {
+        let Some(p) = (pid > 0).then(|| lookup(pid)).flatten() else {
+            return false;
+        };
+        if p.group != me.group {
+            return p.session == me.session;
+        }
+        pid = p.parent;
+    }
+    false
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ids(parent: i32, group: i32, session: i32) -> Ids {
+        Ids {
+            parent,
+            group,
+            session,
+        }
+    }
+
+    /// A process table: (pid, ids).
+    fn table(rows: &[(i32, Ids)]) -> impl Fn(i32) -> Option<Ids> + '_ {
+        move |pid| rows.iter().find(|(p, _)| *p == pid).map(|(_, i)| *i)
+    }
+
+    #[test]
+    fn parses_a_name_with_spaces_and_parentheses() {
+        let stat = "4242 (a b) c)) S 17 4242 9 34816 4242 4194560 100 0";
+        assert_eq!(parse(stat), Some(ids(17, 4242, 9)));
+        assert_eq!(parse("4242 (x) S 17 4242"), None, "too few fields");
+        assert_eq!(parse("no parenthesis"), None);
+        assert_eq!(parse("1 (x) S - 1 1"), None, "not a number");
+    }
+
+    #[test]
+    fn reads_this_process() {
+        let me = read("self").expect("/proc/self/stat");
+        assert!(me.parent >= 0 && me.group >= 0 && me.session >= 0, "{me:?}");
+    }
+
+    #[test]
+    fn a_job_control_shell_in_the_session_can_resume() {
+        // bash (10, its own group 10, session 10) runs cellrast in group 20.
+        let rows = [(10, ids(1, 10, 10))];
+        assert!(resumable_in(ids(10, 20, 10), table(&rows)));
+        // Through a wrapper in our group: `sh -c cellrast` as one job.
+        let rows = [(21, ids(10, 20, 10)), (10, ids(1, 10, 10))];
+        assert!(resumable_in(ids(21, 20, 10), table(&rows)));
+    }
+
+    #[test]
+    fn orphaned_groups_cannot() {
+        // `script`'s child: the session leader's group is ours, and its
+        // parent is in another session.
+        let rows = [(30, ids(5, 30, 30)), (5, ids(1, 5, 5))];
+        assert!(!resumable_in(ids(30, 30, 30), table(&rows)));
+        // Our parent is gone (reparented to init, in another session).
+        assert!(!resumable_in(ids(1, 40, 40), table(&[(1, ids(0, 1, 1))])));
+        // An unreadable ancestor.
+        assert!(!resumable_in(ids(99, 40, 40), table(&[])));
+    }
+
+    /// What CI's container showed: under a PID namespace, ids outside it
+    /// read as 0. None may count as a match.
+    #[test]
+    fn ids_outside_our_namespace_are_not_a_shell() {
+        let zero = ids(0, 0, 0);
+        // Our own group is not visible: never resumable.
+        assert!(!resumable_in(ids(10, 0, 10), table(&[(10, ids(1, 10, 10))])));
+        assert!(!resumable_in(ids(10, 20, 0), table(&[(10, ids(1, 10, 0))])));
+        // The parent is not visible (getppid gives 0).
+        assert!(!resumable_in(ids(0, 20, 20), table(&[(0, ids(1, 1, 20))])));
+        // An ancestor's group and session are not visible.
+        let rows = [(10, ids(20, 30, 30)), (20, zero)];
+        assert!(!resumable_in(ids(10, 30, 30), table(&rows)));
+    }
+
+    #[test]
+    fn a_loop_in_the_table_ends() {
+        let rows = [(10, ids(11, 20, 20)), (11, ids(10, 20, 20))];
+        assert!(!resumable_in(ids(10, 20, 20), table(&rows)));
+    }
+}
