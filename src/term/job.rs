@@ -8,12 +8,17 @@
 //!
 //! Every number comes from `/proc`, none from `getpgid`/`getsid`, so all of
 //! them are counted in one PID namespace. In a container or under
-//! `unshare --pid` a process group or parent that lives outside our
-//! namespace reads as 0 there (rustix's wrappers assert non-zero and
-//! would panic). Any 0 or unreadable entry answers "orphaned", which only
-//! makes Ctrl-Z do nothing: the safe side. Cost: one small file read per
-//! ancestor, only when Ctrl-Z is pressed. Without `/proc` (not Linux) every
-//! group reads as orphaned, so there Ctrl-Z is ignored.
+//! `unshare --pid`, a process group or session whose leader lives outside
+//! that namespace reads as 0 (rustix's wrappers assert non-zero and
+//! would panic). Such a 0 is still compared as a number, which is right
+//! along a parent chain: from inside, an unseen group or session can only
+//! be inherited (the ones a process makes are seen, it cannot name unseen
+//! ones), so a parent and child that both read 0 share it. So a shell
+//! started by `unshare --pid --fork bash` still resumes its jobs. A
+//! parent that is not seen (0) or not readable answers "orphaned", which
+//! only makes Ctrl-Z do nothing: the safe side. Without `/proc` (not
+//! Linux) every group reads as orphaned, so there Ctrl-Z is ignored.
+//! Cost: one small file read per ancestor, only when Ctrl-Z is pressed.
 
 /// One process's parent, process group and session (0: not visible in
 /// the namespace that `/proc` counts in).
@@ -61,9 +66,6 @@ pub fn resumable() -> bool {
 /// first outside it decides, by being in our session.
 #[must_use]
 pub fn resumable_in(me: Ids, lookup: impl Fn(i32) -> Option<Ids>) -> bool {
-    if me.group <= 0 || me.session <= 0 {
-        return false;
-    }
     let mut pid = me.parent;
     for _ in 0..MAX_DEPTH {
         let Some(p) = (pid > 0).then(|| lookup(pid)).flatten() else {
@@ -131,19 +133,26 @@ mod tests {
         assert!(!resumable_in(ids(99, 40, 40), table(&[])));
     }
 
-    /// What CI's container showed: under a PID namespace, ids outside it
-    /// read as 0. None may count as a match.
+    /// What CI's container showed: under a PID namespace, groups and
+    /// sessions led from outside it read as 0.
     #[test]
-    fn ids_outside_our_namespace_are_not_a_shell() {
-        let zero = ids(0, 0, 0);
-        // Our own group is not visible: never resumable.
-        assert!(!resumable_in(ids(10, 0, 10), table(&[(10, ids(1, 10, 10))])));
-        assert!(!resumable_in(ids(10, 20, 0), table(&[(10, ids(1, 10, 0))])));
-        // The parent is not visible (getppid gives 0).
+    fn ids_outside_our_namespace() {
+        // `unshare --pid --fork bash -i`: the shell is PID 1 in its own
+        // group, the session's leader is outside. The shell can resume us.
+        let rows = [(1, ids(0, 1, 0))];
+        assert!(resumable_in(ids(1, 20, 0), table(&rows)));
+        // Our group is led from outside, as is our parent's: one group
+        // (it can only have been inherited), so the walk goes on up.
+        let rows = [(5, ids(1, 0, 0)), (1, ids(0, 1, 0))];
+        assert!(resumable_in(ids(5, 0, 0), table(&rows)));
+        // The parent is not seen (getppid gives 0): nothing to go on.
         assert!(!resumable_in(ids(0, 20, 20), table(&[(0, ids(1, 1, 20))])));
-        // An ancestor's group and session are not visible.
-        let rows = [(10, ids(20, 30, 30)), (20, zero)];
-        assert!(!resumable_in(ids(10, 30, 30), table(&rows)));
+        let rows = [(5, ids(0, 0, 0))];
+        assert!(!resumable_in(ids(5, 0, 0), table(&rows)));
+        // `script`'s child under the namespace: its own session, seen; the
+        // parent's session is led from outside, so not ours.
+        let rows = [(30, ids(5, 30, 30)), (5, ids(1, 0, 0))];
+        assert!(!resumable_in(ids(30, 30, 30), table(&rows)));
     }
 
     #[test]
