@@ -6,7 +6,7 @@
 //! group of the same session: then no job-control shell is there to `fg`
 //! it, and a session that stopped would stay stopped for good.
 //!
-//! Every number comes from `/proc`, none from `getpgid`/`getsid`, so all of
+//! On Linux every number comes from `/proc`, none from `getpgid`/`getsid`, so all of
 //! them are counted in one PID namespace. In a container or under
 //! `unshare --pid`, a process group or session whose leader lives outside
 //! that namespace reads as 0 (rustix's wrappers assert non-zero and
@@ -16,8 +16,8 @@
 //! ones), so a parent and child that both read 0 share it. So a shell
 //! started by `unshare --pid --fork bash` still resumes its jobs. A
 //! parent that is not seen (0) or not readable answers "orphaned", which
-//! only makes Ctrl-Z do nothing: the safe side. Without `/proc` (not
-//! Linux) every group reads as orphaned, so there Ctrl-Z is ignored.
+//! only makes Ctrl-Z do nothing: the safe side. Without `/proc` (other
+//! Unixes, which have no PID namespaces) the system calls give the ids.
 //! Cost: one small file read per ancestor, only when Ctrl-Z is pressed.
 
 /// One process's parent, process group and session (0: not visible in
@@ -36,6 +36,7 @@ pub struct Ids {
 const MAX_DEPTH: usize = 64;
 
 /// Reads `/proc/<pid>/stat` (`pid` is a number or `self`).
+#[cfg(target_os = "linux")]
 #[must_use]
 pub fn read(pid: &str) -> Option<Ids> {
     parse(&std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?)
@@ -56,9 +57,37 @@ pub fn parse(stat: &str) -> Option<Ids> {
 }
 
 /// Whether our process group is not orphaned, in this machine's table.
+#[cfg(target_os = "linux")]
 #[must_use]
 pub fn resumable() -> bool {
     read("self").is_some_and(|me| resumable_in(me, |pid| read(&pid.to_string())))
+}
+
+/// Whether our process group is not orphaned. Without `/proc` (and
+/// without PID namespaces), from the system calls, which do not give a
+/// process's parent: the walk ends at our parent (a shell that runs us as
+/// a job: the common case).
+#[cfg(not(target_os = "linux"))]
+#[must_use]
+pub fn resumable() -> bool {
+    use rustix::process::{Pid, getpgid, getpgrp, getppid, getsid};
+    let raw = |pid: Pid| pid.as_raw_nonzero().get();
+    let lookup = |pid: i32| {
+        let pid = Pid::from_raw(pid)?;
+        Some(Ids {
+            parent: 0,
+            group: raw(getpgid(Some(pid)).ok()?),
+            session: raw(getsid(Some(pid)).ok()?),
+        })
+    };
+    let me = || {
+        Some(Ids {
+            parent: raw(getppid()?),
+            group: raw(getpgrp()),
+            session: raw(getsid(None).ok()?),
+        })
+    };
+    me().is_some_and(|me| resumable_in(me, lookup))
 }
 
 /// Whether the group of the process `me` is not orphaned, with `lookup`
@@ -105,6 +134,7 @@ mod tests {
         assert_eq!(parse("1 (x) S - 1 1"), None, "not a number");
     }
 
+    #[cfg(target_os = "linux")]
     #[test]
     fn reads_this_process() {
         let me = read("self").expect("/proc/self/stat");
