@@ -65,7 +65,10 @@ impl Env {
 }
 
 /// The default headless grid when there is no terminal to measure.
-pub const DEFAULT_SIZE: (u32, u32) = (80, 24);
+pub const DEFAULT_SIZE: (u32, u32) = (DEFAULT_TERMINAL.0 as u32, DEFAULT_TERMINAL.1 as u32);
+
+/// The terminal size assumed where none is known (columns, rows).
+pub const DEFAULT_TERMINAL: (u16, u16) = (80, 24);
 
 /// A grid size: the explicit one, else the terminal's (one row short, so
 /// printing it does not scroll), else 80×24. Returns the size and whether
@@ -79,6 +82,31 @@ pub fn resolve_size(explicit: Option<(u32, u32)>, env: &Env) -> ((u32, u32), boo
         Some((w, h)) if env.stdout_tty && w > 0 && h > 1 => ((u32::from(w), u32::from(h) - 1), false),
         _ => (DEFAULT_SIZE, false),
     }
+}
+
+/// The interactive session's grid, from the size the terminal reports
+/// and what `fallback` gives: a dimension reported as 0 (a serial line, a
+/// pseudo-terminal nobody sized) is taken from `fallback`, so the session
+/// draws instead of showing an empty screen.
+#[must_use]
+pub fn session_size(reported: (u16, u16), fallback: (u16, u16)) -> (u16, u16) {
+    let pick = |r: u16, f: u16| if r > 0 { r } else { f };
+    (pick(reported.0, fallback.0), pick(reported.1, fallback.1))
+}
+
+/// The size a terminal that reports none is taken to have: `COLUMNS` and
+/// `LINES` where they are set to whole numbers from 1 to 65,535, else
+/// 80×24.
+#[must_use]
+pub fn unsized_terminal(env: &Env) -> (u16, u16) {
+    let var = |name: &str, default: u16| {
+        env.var(name)
+            .and_then(|v| v.trim().parse::<u16>().ok())
+            .filter(|&n| n > 0)
+            .unwrap_or(default)
+    };
+    let (w, h) = DEFAULT_TERMINAL;
+    (var("COLUMNS", w), var("LINES", h))
 }
 
 /// Whether the terminal `TERM` names can run the interactive session,
@@ -310,6 +338,24 @@ mod tests {
         assert_eq!(resolve_size(Some((10, 5)), &env), ((10, 5), true));
         env.term_size = Some((1, 1));
         assert_eq!(resolve_size(None, &env), ((80, 24), false));
+    }
+
+    #[test]
+    fn a_terminal_reporting_no_size_is_taken_as_columns_and_lines_or_80x24() {
+        let mut env = Env::default();
+        assert_eq!(unsized_terminal(&env), (80, 24));
+        env.vars.insert("COLUMNS".into(), "132".into());
+        env.vars.insert("LINES".into(), " 43 ".into());
+        assert_eq!(unsized_terminal(&env), (132, 43));
+        for bad in ["0", "-5", "abc", "65536", ""] {
+            env.vars.insert("LINES".into(), bad.into());
+            assert_eq!(unsized_terminal(&env), (132, 24), "LINES={bad:?}");
+        }
+        let fallback = (132, 43);
+        assert_eq!(session_size((0, 0), fallback), (132, 43));
+        assert_eq!(session_size((100, 0), fallback), (100, 43));
+        assert_eq!(session_size((0, 30), fallback), (132, 30));
+        assert_eq!(session_size((1, 1), fallback), (1, 1), "a real 1x1 stays");
     }
 
     #[test]

@@ -144,7 +144,12 @@ fn run_demo(args: &DemoArgs, env: &Env) -> anyhow::Result<()> {
 fn run_spin(args: &SpinArgs, env: &Env) -> anyhow::Result<()> {
     config::check_interactive_term(env)?;
     let resolved = config::resolve(&args.scene, env, true)?;
-    if let Some(signal) = cellrast::term::run(&resolved, args.fps, args.record.as_deref())? {
+    if let Some(signal) = cellrast::term::run(
+        &resolved,
+        args.fps,
+        args.record.as_deref(),
+        config::unsized_terminal(env),
+    )? {
         cellrast::term::guard::end_by(signal);
     }
     Ok(())

@@ -82,8 +82,10 @@ impl Screen {
 
 /// Run the interactive session until quit. Returns the signal that ended
 /// it, if one did: the caller ends the process by it
-/// ([`guard::end_by`]) once everything is written.
-pub fn run(r: &Resolved, fps: f32, record: Option<&Path>) -> Result<Option<i32>, Error> {
+/// ([`guard::end_by`]) once everything is written. A terminal that reports
+/// 0 columns or rows is taken to have `no_size`'s
+/// ([`crate::config::session_size`]).
+pub fn run(r: &Resolved, fps: f32, record: Option<&Path>, no_size: (u16, u16)) -> Result<Option<i32>, Error> {
     if !std::io::stdin().is_terminal() || !std::io::stdout().is_terminal() {
         return Err(Error::invalid(
             "spin",
@@ -91,7 +93,7 @@ pub fn run(r: &Resolved, fps: f32, record: Option<&Path>) -> Result<Option<i32>,
         ));
     }
     crate::config::check_fps(fps, Some(1000.0))?;
-    let size = crossterm::terminal::size()?;
+    let size = crate::config::session_size(crossterm::terminal::size()?, no_size);
     let mut cast = match record {
         Some(p) => Some(crate::encode::cast::create(
             p,
@@ -102,7 +104,7 @@ pub fn run(r: &Resolved, fps: f32, record: Option<&Path>) -> Result<Option<i32>,
         None => None,
     };
     let guard = guard::Guard::enter()?;
-    let result = frame_loop(r, fps, size, &guard, cast.as_mut());
+    let result = frame_loop(r, fps, (size, no_size), &guard, cast.as_mut());
     let signal = guard.signalled.load(Ordering::SeqCst);
     drop(guard);
     if let Some(c) = cast {
@@ -119,7 +121,7 @@ pub fn run(r: &Resolved, fps: f32, record: Option<&Path>) -> Result<Option<i32>,
 fn frame_loop(
     r: &Resolved,
     fps: f32,
-    size: (u16, u16),
+    (size, no_size): ((u16, u16), (u16, u16)),
     guard: &guard::Guard,
     mut cast: Option<&mut crate::encode::cast::CastFile>,
 ) -> Result<(), Error> {
@@ -181,7 +183,7 @@ fn frame_loop(
             guard.resized.store(true, Ordering::SeqCst);
         }
         if guard.resized.swap(false, Ordering::SeqCst) {
-            let size = crossterm::terminal::size()?;
+            let size = crate::config::session_size(crossterm::terminal::size()?, no_size);
             screen = Screen::new(size);
             encoder.invalidate();
             if let Some(c) = cast.as_deref_mut() {

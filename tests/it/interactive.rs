@@ -180,6 +180,38 @@ fn it_spins_c_shows_culled_faces_and_q_quits_cleanly() {
     restored(&s);
 }
 
+/// A pty that reports 0×0 (nobody sized it, as on a serial line) is drawn
+/// at `COLUMNS`×`LINES` where they are set, else at 80×24: not an empty
+/// screen.
+#[test]
+fn a_terminal_that_reports_no_size_is_drawn_at_columns_by_lines_or_80x24() {
+    for (vars, (w, h)) in [
+        ("-u COLUMNS -u LINES", (80, 24)),
+        ("COLUMNS=60 LINES=20", (60, 20)),
+    ] {
+        let run = format!("stty rows 0 cols 0; env {vars} {}", bin());
+        let out = shell(&run, &[(600, "q")]);
+        let s = text(&out);
+        let mut vt = Vt::new(80, 24);
+        vt.feed(&out);
+        let last = vt
+            .frames
+            .last()
+            .unwrap_or_else(|| panic!("{vars}: no frame: {}", ending(&s)));
+        let status = last.row_text(h - 1);
+        assert!(
+            status.contains("drawn"),
+            "{vars}: the status line on row {h}: {status:?}"
+        );
+        assert!(
+            status.trim_end().chars().count() <= w,
+            "{vars}: {w} columns: {status:?}"
+        );
+        assert!(s.contains("EXIT=0"), "{vars}: {}", ending(&s));
+        restored(&s);
+    }
+}
+
 /// A key is drawn when it is pressed, not at the next frame of the clock:
 /// at `--fps 0.2` that would be five seconds away.
 #[test]
