@@ -51,24 +51,28 @@ impl Screen {
             size,
             renderer: None,
             blit: crate::cells::blit::Blit::Ramp,
-            grid: Grid::new(u32::from(size.0), u32::from(size.1)),
+            // Made by `render`, once the renderer has accepted the size.
+            grid: Grid::new(0, 0),
         }
     }
 
     /// Render the scene part (all rows but the status line).
     fn render(&mut self, r: &Resolved, s: &State) -> Result<Option<FrameInfo>, Error> {
         let (w, h) = (u32::from(self.size.0), u32::from(self.size.1));
-        self.grid = Grid::new(w, h);
         let scene_h = h.saturating_sub(1);
         if w == 0 || scene_h == 0 {
+            self.grid = Grid::new(w, h);
             return Ok(None);
         }
         let opts = s.options(&r.opts);
         if self.renderer.is_none() || self.blit != opts.blit {
-            // The terminal encoder reads only the cells.
+            // The terminal encoder reads only the cells. A terminal past
+            // the target's limits is refused here, before its cells are
+            // allocated (65535×65535 cells would be 51 GB).
             self.renderer = Some(Renderer::new(w, scene_h, &opts)?.without_cell_values());
             self.blit = opts.blit;
         }
+        self.grid = Grid::new(w, h);
         let mut scene = r.scene.clone();
         scene.camera = s.camera(&r.scene.camera);
         let Some(renderer) = self.renderer.as_mut() else {

@@ -212,6 +212,18 @@ fn a_terminal_that_reports_no_size_is_drawn_at_columns_by_lines_or_80x24() {
     }
 }
 
+/// A terminal too large to render (65535×65535 cells would be 51 GB of
+/// cells alone) is refused with the limit, exit 2, and the terminal
+/// restored: not an allocation failure that aborts in raw mode.
+#[test]
+fn a_terminal_too_large_to_render_is_refused_and_restored() {
+    let out = shell(&format!("stty rows 65535 cols 65535; {}", bin()), &[]);
+    let s = text(&out);
+    assert!(s.contains("each side is at most 32768 samples"), "{}", ending(&s));
+    assert!(s.contains("EXIT=2"), "{}", ending(&s));
+    restored(&s);
+}
+
 /// A key is drawn when it is pressed, not at the next frame of the clock:
 /// at `--fps 0.2` that would be five seconds away.
 #[test]
