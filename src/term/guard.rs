@@ -92,7 +92,13 @@ pub fn suspend() -> bool {
         return false;
     }
     restore();
-    let _ = signal_hook::low_level::emulate_default_handler(signal_hook::consts::SIGTSTP);
+    // The whole group, as the terminal's Ctrl-Z stops it: a wrapper in our
+    // job (`sh -c 'cellrast; …'`, `make`, `timeout --foreground`) must stop
+    // too, or the shell, waiting on the wrapper, never sees the job stop.
+    // SIGSTOP, since our own SIGTSTP handler would catch a SIGTSTP.
+    if rustix::process::kill_current_process_group(rustix::process::Signal::STOP).is_err() {
+        let _ = signal_hook::low_level::raise(signal_hook::consts::SIGSTOP);
+    }
     true
 }
 

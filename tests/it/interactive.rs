@@ -370,6 +370,57 @@ fn ctrl_z_suspends_with_the_terminal_restored_and_resumes() {
     assert!(out.contains("EXIT=0"), "{}", ending(&out));
 }
 
+/// A wrapper in the job (`sh -c 'cellrast; echo AFTER'`: the job shell
+/// waits on `sh`, not on cellrast) stops with it, so the shell sees the job
+/// stop, and `fg` resumes both: cellrast stops its whole process group, as
+/// the terminal's Ctrl-Z does.
+#[test]
+fn ctrl_z_stops_the_whole_job_when_a_wrapper_runs_it() {
+    let bin = bin();
+    let dir = crate::common::temp_dir("tstp-wrap");
+    let seen = dir.join("seen");
+    let _ = std::fs::remove_file(&seen);
+    let script = dir.join("job.sh");
+    std::fs::write(
+        &script,
+        format!(
+            "set -m\nsh -c \"{bin}; echo AFTER\"\nstty -a < /dev/tty | grep -o -- '-\\?icanon' > {}\nfg\n",
+            sh_quote(seen.display())
+        ),
+    )
+    .unwrap();
+    let out = text(&steps_in(
+        &format!("bash {}", sh_quote(script.display())),
+        &[
+            Step::Entered(1),
+            Step::Key(300, "\x1a"),
+            Step::Entered(2),
+            Step::Key(300, "q"),
+        ],
+    ));
+    let mode = std::fs::read_to_string(&seen).unwrap_or_default();
+    assert_eq!(
+        mode.trim(),
+        "icanon",
+        "the job stopped, the terminal restored: {}",
+        ending(&out)
+    );
+    assert_eq!(
+        out.matches(ENTER).count(),
+        2,
+        "entered again on `fg`: {}",
+        ending(&out)
+    );
+    restored(&out);
+    let last = out.rfind(ENTER).unwrap();
+    assert!(
+        out[last..].contains("AFTER"),
+        "the wrapper went on: {}",
+        ending(&out)
+    );
+    assert!(out.contains("EXIT=0"), "{}", ending(&out));
+}
+
 #[test]
 fn a_terminal_that_goes_away_ends_the_session() {
     // `exec` makes the shell's PID cellrast's; killing `script` closes the
