@@ -45,7 +45,12 @@ fn parse_error(e: &clap::Error) -> ExitCode {
             _ => ExitCode::SUCCESS,
         };
     }
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    // `args_os`: `args` panics on an argument that is not UTF-8, which
+    // clap has just reported as an error.
+    let args: Vec<String> = std::env::args_os()
+        .skip(1)
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect();
     let cmd = <Cli as clap::CommandFactory>::command();
     let sub = args
         .iter()

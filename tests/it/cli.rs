@@ -112,6 +112,28 @@ fn flags_before_a_subcommand_get_a_hint() {
     assert_eq!(run(&["--help"]).status.code(), Some(0));
 }
 
+/// An argument that is not UTF-8 is a usage error like any other: clap's
+/// message and exit 2, not a panic where the hint reads the arguments.
+#[test]
+fn arguments_that_are_not_utf8_are_usage_errors() {
+    use std::os::unix::ffi::OsStrExt;
+    let bad = std::ffi::OsStr::from_bytes(b"\xff.obj");
+    for args in [
+        vec![bad],
+        vec!["render".as_ref(), "--mesh".as_ref(), bad],
+        vec!["demo".as_ref(), bad],
+    ] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_cellrast"))
+            .args(&args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(err.contains("error:"), "{args:?}: {err}");
+    }
+}
+
 /// Help that cannot be written is a failure; to a closed pipe it is not.
 #[test]
 fn help_to_a_full_disk_fails() {
