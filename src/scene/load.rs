@@ -60,6 +60,13 @@ pub const BUILT_IN: &str = "(cube, sphere[:SxT], torus[:MxN])";
 
 /// Parse scene text; `path` names it in errors.
 pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
+    if let Some((why, at)) = misshapen_table(text) {
+        return Err(Error::Input {
+            path: path.to_path_buf(),
+            line: Some(crate::error::line_at(text.as_bytes(), at)),
+            why,
+        });
+    }
     let mut scene: Scene = toml::from_str(text).map_err(|e| {
         let mut why = plain(e.message().trim());
         // The object past the cap names itself (its line is not the
@@ -113,8 +120,10 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
 }
 
 /// A light key the file writes that the light's kind does not read:
-/// `direction` on a point light, `position` on a directional one. Either
-/// was ignored, which hid a missing or wrong `kind`.
+/// `direction` on a point light, `position` or `attenuation` on a
+/// directional one. Each was ignored, which hid a missing or wrong `kind`.
+/// (The camera's `fov_y` and `height` may both be written, as DESIGN §7's
+/// example of the defaults does.)
 fn inapplicable_light_key(text: &str, kind: LightKind) -> Option<String> {
     let doc = toml::de::DeTable::parse(text).ok()?;
     let written = |key: &str| locate(doc.get_ref(), key).1;
@@ -129,8 +138,63 @@ fn inapplicable_light_key(text: &str, kind: LightKind) -> Option<String> {
              light.direction; write kind = \"point\", or remove it"
                 .into(),
         ),
+        LightKind::Directional if written("light.attenuation") => Some(
+            "light.attenuation does not apply to a directional light, which has no distance to \
+             fall off with (f_att = 1); write kind = \"point\", or remove it"
+                .into(),
+        ),
         _ => None,
     }
+}
+
+/// A section written as something other than a table: `camera`, `light`,
+/// each `object` and its `material` must be tables. serde would also read
+/// a table's keys from an array, by position (`camera = ["orthographic"]`,
+/// extra values dropped), which gets past the checks of unknown and
+/// inapplicable keys. Returns the message and the value's byte offset.
+fn misshapen_table(text: &str) -> Option<(String, usize)> {
+    use toml::de::DeValue;
+    let doc = toml::de::DeTable::parse(text).ok()?;
+    let kind = |v: &DeValue<'_>| match v {
+        DeValue::Table(_) => None,
+        DeValue::Array(_) => Some("an array; write its keys by name"),
+        _ => Some("a single value"),
+    };
+    let refuse = |key: &str, how: &str, got: &str, at: usize| {
+        Some((format!("{key}: expected a table ({how}), got {got}"), at))
+    };
+    for (k, v) in doc.get_ref() {
+        let name: &str = k.get_ref();
+        match (name, v.get_ref()) {
+            ("camera" | "light", value) => {
+                if let Some(got) = kind(value) {
+                    return refuse(name, &format!("a [{name}] section"), got, v.span().start);
+                }
+            }
+            ("object", DeValue::Array(items)) => {
+                for (i, item) in items.iter().enumerate() {
+                    let DeValue::Table(object) = item.get_ref() else {
+                        let got = kind(item.get_ref()).unwrap_or("a single value");
+                        return refuse(
+                            &format!("object[{i}]"),
+                            "an [[object]] section",
+                            got,
+                            item.span().start,
+                        );
+                    };
+                    let material = object.iter().find(|(mk, _)| mk.get_ref() == "material");
+                    if let Some((_, m)) = material
+                        && let Some(got) = kind(m.get_ref())
+                    {
+                        let key = format!("object[{i}].material");
+                        return refuse(&key, "an [object.material] section", got, m.span().start);
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    None
 }
 
 /// Whether the document has a top-level `key` (it parsed already).
@@ -364,6 +428,52 @@ mod tests {
         assert!(why.contains("64-bit integers"), "{why}");
     }
 
+    /// serde reads a struct from an array by position; a scene's sections
+    /// must be tables, so that every key is written by name and checked.
+    #[test]
+    fn sections_written_as_arrays_are_refused_at_their_line() {
+        for (text, line, key, got) in [
+            ("camera = [\"orthographic\"]\n", 1, "camera", "an array"),
+            (
+                "# x\n\nlight = [\"directional\", [1.0, 1.0, 1.0]]\n",
+                3,
+                "light",
+                "an array",
+            ),
+            ("object = [[\"sphere\"]]\n", 1, "object[0]", "an array"),
+            (
+                "[[object]]\nmaterial = [[1.0, 0.0, 0.0]]\n",
+                2,
+                "object[0].material",
+                "an array",
+            ),
+            (
+                "[[object]]\n[[object.material]]\ncolor = [1.0, 0.0, 0.0]\n",
+                2,
+                "object[0].material",
+                "an array",
+            ),
+            ("camera = 5\n", 1, "camera", "a single value"),
+        ] {
+            let (at, why) = err(text);
+            assert_eq!(at, Some(line), "{text:?}: {why}");
+            assert!(
+                why.starts_with(&format!("{key}: expected a table")),
+                "{text:?}: {why}"
+            );
+            assert!(why.contains(got), "{text:?}: {why}");
+        }
+        // Tables, inline or not, are read as before.
+        for text in [
+            "[camera]\nfov_y = 50.0\n[[object]]\nmesh = \"sphere\"\n[object.material]\ncolor = [1.0, 0.5, 0.5]\n",
+            "camera = { fov_y = 50.0 }\nobject = [{ mesh = \"torus\", material = { color = [1.0, 0.0, 0.0] } }]\n",
+        ] {
+            let scene = parse(text, Path::new("s.toml")).unwrap();
+            assert_eq!(scene.camera.fov_y, 50.0);
+            assert_eq!(scene.objects[0].material.color[0], 1.0);
+        }
+    }
+
     #[test]
     fn the_design_example_parses_to_the_defaults() {
         let text = r#"
@@ -443,6 +553,17 @@ shininess = 32.0
             why.starts_with("light.position does not apply to a directional light"),
             "{why}"
         );
+        let text = "[light]\nkind = \"directional\"\n\nattenuation = [1.0, 0.5, 0.0]\n";
+        let (line, why) = err(text);
+        assert_eq!(line, Some(4), "{why}");
+        assert!(
+            why.starts_with("light.attenuation does not apply to a directional light"),
+            "{why}"
+        );
+        // A point light reads it; the camera may write both of its views'
+        // keys, as DESIGN §7's defaults do.
+        let text = "[camera]\nfov_y = 45.0\nheight = 4.0\n[light]\nattenuation = [1.0, 0.5, 0.0]\n";
+        assert!(parse(text, Path::new("s.toml")).is_ok());
         let (_, why) = err("[[object]]\nmesh = \"sphere:2x1\"\n");
         assert!(why.contains("sphere"), "{why}");
     }
