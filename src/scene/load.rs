@@ -33,7 +33,7 @@ pub fn load(path: &Path) -> Result<Scene, Error> {
 /// An OBJ file the scene at `path` names but that is not there: the
 /// scene's error, at the line that names it (the OBJ's own errors name
 /// the OBJ). Called where the scene's meshes are used — not when `--mesh`
-/// replaces them — and only reading the file again when one is missing.
+/// replaces them.
 pub fn check_obj_paths(path: &Path, scene: &Scene) -> Result<(), Error> {
     let missing = scene.objects.iter().enumerate().find_map(|(i, o)| {
         let m = super::MeshSpec::parse(&o.mesh).ok()?.missing(&scene.base_dir)?;
@@ -47,10 +47,14 @@ pub fn check_obj_paths(path: &Path, scene: &Scene) -> Result<(), Error> {
         })
     });
     let Some(why) = missing else { return Ok(()) };
-    let text = std::fs::read_to_string(path).unwrap_or_default();
+    // The text as read: a scene from a pipe cannot be read again.
+    let line = match &scene.origin.0 {
+        Some(read) => key_line(&read.text, &why),
+        None => key_line(&std::fs::read_to_string(path).unwrap_or_default(), &why),
+    };
     Err(Error::Input {
         path: path.to_path_buf(),
-        line: key_line(&text, &why),
+        line,
         why,
     })
 }

@@ -937,6 +937,25 @@ fn hard_scene_mesh_errors_name_the_scene_line_and_the_path_tried() {
         assert_eq!(err.lines().count(), 1, "{name}: {err}");
         assert!(!err.trim_end().chars().any(char::is_control), "{name}: {err:?}");
     }
+    // A scene from a pipe, which cannot be read a second time, gets its
+    // line too.
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_cellrast"))
+        .args(["render", "--scene", "/dev/stdin", "--size", "8x4"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    std::io::Write::write_all(&mut stdin, b"\n\n[[object]]\nmesh = \"gone.obj\"\n").unwrap();
+    drop(stdin);
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("/dev/stdin:4: object[0].mesh: no such file"),
+        "{err}"
+    );
     // Not as root, an unreadable file too.
     let unread = temp("hard", "unread.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
     use std::os::unix::fs::PermissionsExt;
