@@ -56,10 +56,10 @@ pub struct BenchArgs {
     #[arg(long, value_enum, default_value_t = BenchFormat::Table)]
     pub format: BenchFormat,
     /// Grid size in cells, WxH.
-    #[arg(long, value_parser = parse_size, default_value = "80x24")]
+    #[arg(long, value_parser = parse_size, default_value = "80x24", allow_hyphen_values = true)]
     pub size: (u32, u32),
     /// Time this one setup over N frames instead of running the grid.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub frames: Option<u32>,
 }
 
@@ -97,7 +97,7 @@ pub struct SceneArgs {
     #[arg(long, value_enum)]
     pub color: Option<ColorChoice>,
     /// Cell height / width of your terminal's font.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub cell_aspect: Option<f32>,
     /// Extra rotation of the objects, degrees X,Y,Z (applied X then Y then Z).
     #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true, value_name = "X,Y,Z")]
@@ -154,10 +154,10 @@ pub struct RenderArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
     /// Grid size in cells, WxH.
-    #[arg(long, value_parser = parse_size, default_value = "80x24")]
+    #[arg(long, value_parser = parse_size, default_value = "80x24", allow_hyphen_values = true)]
     pub size: (u32, u32),
     /// Number of frames; frame i is drawn at time i / fps.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub frames: u32,
     /// Animation frames per second (sets the time step between frames).
     #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
@@ -182,7 +182,7 @@ pub struct DemoArgs {
     pub name: Demo,
     /// Grid size in cells, WxH (default: the terminal, or 80x24). An
     /// explicit size stretches the 2D figures to fill it.
-    #[arg(long, value_parser = parse_size)]
+    #[arg(long, value_parser = parse_size, allow_hyphen_values = true)]
     pub size: Option<(u32, u32)>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
@@ -191,7 +191,7 @@ pub struct DemoArgs {
     #[arg(long, value_enum, default_value_t = ColorChoice::Auto)]
     pub color: ColorChoice,
     /// Cell height / width of your terminal's font.
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
     pub cell_aspect: f32,
 }
 
@@ -230,7 +230,10 @@ pub fn parse_vec3(s: &str) -> Result<[f32; 3], String> {
 pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
     parse_dims(s).map_err(|e| match e {
         DimsError::Malformed => format!("expected WxH with whole numbers ≥ 1, like 80x24, got {s:?}"),
-        DimsError::TooLarge => too_large(s),
+        DimsError::TooLarge => format!(
+            "{s:?} is too large: a grid is at most {} samples a side",
+            crate::target::MAX_SIDE
+        ),
     })
 }
 

@@ -134,6 +134,43 @@ fn arguments_that_are_not_utf8_are_usage_errors() {
     }
 }
 
+/// A negative number is a bad value for its flag, not an unknown flag
+/// (clap takes `-1` for one unless told otherwise), and a size past `u32`
+/// names the real limit.
+#[test]
+fn negative_and_huge_values_are_refused_by_their_flag() {
+    for (args, says) in [
+        (
+            &["render", "--size", "-1x5"][..],
+            "for '--size <SIZE>': expected WxH",
+        ),
+        (
+            &["demo", "fill-rules", "--size", "-3x3"][..],
+            "for '--size <SIZE>': expected WxH",
+        ),
+        (
+            &["bench", "--size", "-1x1"][..],
+            "for '--size <SIZE>': expected WxH",
+        ),
+        (&["render", "--frames", "-1"][..], "for '--frames <FRAMES>'"),
+        (&["bench", "--frames", "-2"][..], "for '--frames <FRAMES>'"),
+        (
+            &["render", "--cell-aspect", "-1"][..],
+            "--cell-aspect: expected a number from 0.1 to 10",
+        ),
+        (
+            &["render", "--size", "4294967296x1"][..],
+            "at most 32768 samples a side",
+        ),
+    ] {
+        let out = run(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+        assert!(!err.contains("unexpected argument"), "{args:?}: {err}");
+    }
+}
+
 /// Help that cannot be written is a failure; to a closed pipe it is not.
 #[test]
 fn help_to_a_full_disk_fails() {
