@@ -101,8 +101,9 @@ fn report(e: &anyhow::Error) -> ExitCode {
 
 fn write_out(s: &str) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
-    out.write_all(s.as_bytes())?;
-    out.flush()?;
+    out.write_all(s.as_bytes())
+        .and_then(|()| out.flush())
+        .map_err(cellrast::Error::Io)?;
     Ok(())
 }
 

@@ -88,15 +88,23 @@ fn an_unwritable_stderr_changes_only_what_is_seen() {
     assert_eq!(missing.status.code(), Some(2));
 }
 
-/// An output error names its cause once.
+/// An output error names its cause once, in the same words whichever
+/// command wrote the output.
 #[test]
 fn a_write_error_names_its_cause_once() {
-    let Some(out) = on_full(&["render", "--size", "8x4"], Full::Stdout) else {
-        return;
-    };
-    assert_eq!(out.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(err.matches("os error 28").count(), 1, "{err}");
+    for args in [
+        &["render", "--size", "8x4"][..],
+        &["demo", "fill-rules", "--size", "16x8"][..],
+        &["bench", "--frames", "1", "--size", "8x4"][..],
+    ] {
+        let Some(out) = on_full(args, Full::Stdout) else {
+            return;
+        };
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.matches("os error 28").count(), 1, "{args:?}: {err}");
+        assert!(err.starts_with("cellrast: writing output: "), "{args:?}: {err}");
+    }
 }
 
 /// Flags before a subcommand are refused with where they go instead.
