@@ -241,7 +241,26 @@ impl Renderer {
             u32::try_from(tw).unwrap_or(u32::MAX),
             u32::try_from(th).unwrap_or(u32::MAX),
         );
-        let target = Target::new(tw, th)?;
+        // Past the limits in samples, not in cells: say so in the cells
+        // asked for.
+        let target = Target::new(tw, th).map_err(|e| match e {
+            Error::Size { why, .. } if (sx * opts.aa, sy * opts.aa) != (1, 1) => Error::Size {
+                width,
+                height,
+                why: format!(
+                    "{tw}x{th} samples ({}x{} a cell with the {} blitter{}): {why}",
+                    sx * opts.aa,
+                    sy * opts.aa,
+                    opts.blit.name(),
+                    if opts.aa > 1 {
+                        format!(" and --aa {}", opts.aa)
+                    } else {
+                        String::new()
+                    },
+                ),
+            },
+            other => other,
+        })?;
         Ok(Renderer {
             raster: Rasterizer::new(opts.raster, tw, th),
             target,

@@ -79,6 +79,15 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
             true => key_line(text, &why),
             false => e.span().map(|s| crate::error::line_at(text.as_bytes(), s.start)),
         };
+        // A date-time is handed to serde as a map: name it as TOML does.
+        // (A real table there starts with `{`, or is a section.)
+        if why.contains("invalid type: map")
+            && e.span()
+                .and_then(|s| text.get(s))
+                .is_some_and(|v| v.trim_start().starts_with(|c: char| c.is_ascii_digit()))
+        {
+            why = why.replace("invalid type: map", "invalid type: date-time");
+        }
         // The parser names a duplicate's place, not the key: take it from
         // the text there.
         if why == "duplicate key"
@@ -422,6 +431,20 @@ mod tests {
             Err(Error::Input { line, why, .. }) => (line, why),
             other => panic!("expected an input error, got {other:?}"),
         }
+    }
+
+    #[test]
+    fn a_date_where_a_number_goes_is_called_a_date_time() {
+        for value in ["1979-05-27", "1979-05-27T07:32:00Z", "07:32:00"] {
+            let (line, why) = err(&format!("[camera]\nfov_y = {value}\n"));
+            assert_eq!(line, Some(2), "{value}: {why}");
+            assert!(
+                why.contains("invalid type: date-time, expected a number"),
+                "{value}: {why}"
+            );
+        }
+        let (_, why) = err("[camera]\nfov_y = { a = 1 }\n");
+        assert!(why.contains("invalid type: map"), "a table stays a map: {why}");
     }
 
     #[test]

@@ -143,8 +143,8 @@ fn arguments_that_are_not_utf8_are_usage_errors() {
 }
 
 /// A negative number is a bad value for its flag, not an unknown flag
-/// (clap takes `-1` for one unless told otherwise), and a size past `u32`
-/// names the real limit.
+/// (clap takes `-1` for one unless told otherwise), and a size past the
+/// limits names the real limit, in the cells asked for.
 #[test]
 fn negative_and_huge_values_are_refused_by_their_flag() {
     for (args, says) in [
@@ -169,6 +169,15 @@ fn negative_and_huge_values_are_refused_by_their_flag() {
         (
             &["render", "--size", "4294967296x1"][..],
             "at most 32768 samples a side",
+        ),
+        // The grid's limits are in samples; the message starts from cells.
+        (
+            &["render", "--blit", "half", "--size", "1x32768"][..],
+            "grid 1x32768 is not usable: 1x65536 samples (1x2 a cell with the half blitter): each side",
+        ),
+        (
+            &["render", "--aa", "4", "--size", "8192x4096"][..],
+            "32768x16384 samples (4x4 a cell with the ramp blitter and --aa 4): at most",
         ),
     ] {
         let out = run(args);
