@@ -293,8 +293,8 @@ pub fn check_frames(n: u32) -> Result<u32, Error> {
 /// Resolve `--color` against the environment (DESIGN §3): `NO_COLOR`
 /// (non-empty) → none; `CLICOLOR_FORCE` / `FORCE_COLOR` (non-empty, not
 /// `0`) force colour even off a terminal; otherwise no terminal or
-/// `TERM=dumb` → none; then `COLORTERM=truecolor|24bit` → truecolor,
-/// `TERM` containing `256` → 256, else 16.
+/// `TERM=dumb` → none; then `COLORTERM=truecolor|24bit` or `FORCE_COLOR=3`
+/// → truecolor, `TERM` containing `256` or `FORCE_COLOR=2` → 256, else 16.
 #[must_use]
 pub fn color_mode(choice: ColorChoice, env: &Env) -> ColorMode {
     match choice {
@@ -315,9 +315,15 @@ pub fn color_mode(choice: ColorChoice, env: &Env) -> ColorMode {
         return ColorMode::None;
     }
     let colorterm = env.var("COLORTERM").unwrap_or("").to_ascii_lowercase();
-    if colorterm == "truecolor" || colorterm == "24bit" {
+    // `FORCE_COLOR=2` and `3` also name a depth, as Node's tools read them.
+    let level = env.var("FORCE_COLOR").map_or(0, |v| match v.trim() {
+        "3" => 3,
+        "2" => 2,
+        _ => 0,
+    });
+    if colorterm == "truecolor" || colorterm == "24bit" || level == 3 {
         ColorMode::Truecolor
-    } else if term.contains("256") {
+    } else if term.contains("256") || level == 2 {
         ColorMode::C256
     } else {
         ColorMode::C16
@@ -438,6 +444,14 @@ mod tests {
             ColorMode::C16
         );
         assert_eq!(auto(&env(false, &[("FORCE_COLOR", "0")])), ColorMode::None);
+        // FORCE_COLOR's levels name a depth; a terminal's own is not lowered.
+        assert_eq!(auto(&env(false, &[("FORCE_COLOR", "2")])), ColorMode::C256);
+        assert_eq!(auto(&env(false, &[("FORCE_COLOR", "3")])), ColorMode::Truecolor);
+        assert_eq!(
+            auto(&env(true, &[("FORCE_COLOR", "2"), tc[0]])),
+            ColorMode::Truecolor
+        );
+        assert_eq!(auto(&env(true, &[("FORCE_COLOR", "true")])), ColorMode::C16);
         // An explicit choice ignores the environment.
         assert_eq!(
             color_mode(ColorChoice::C256, &env(false, &[("NO_COLOR", "1")])),

@@ -66,6 +66,10 @@ fn pty(cmd: &str) -> Command {
         .env_remove("SHELLOPTS")
         .env_remove("BASH_ENV")
         .env_remove("ENV")
+        // Colour as each test asks for it, not as the caller's environment.
+        .env_remove("FORCE_COLOR")
+        .env_remove("CLICOLOR_FORCE")
+        .env_remove("NO_COLOR")
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::null());
@@ -199,8 +203,9 @@ fn a_terminal_that_reports_no_size_is_drawn_at_columns_by_lines_or_80x24() {
             .last()
             .unwrap_or_else(|| panic!("{vars}: no frame: {}", ending(&s)));
         let status = last.row_text(h - 1);
+        // Its first field (the shading) is there at any width.
         assert!(
-            status.contains("drawn"),
+            status.starts_with(" phong "),
             "{vars}: the status line on row {h}: {status:?}"
         );
         assert!(
