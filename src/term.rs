@@ -146,21 +146,20 @@ fn frame_loop(
     // Whether this pass draws the frame the clock is due for (then the
     // spin advances after it) or redraws at once for a key.
     let mut timed = true;
-    // When the last timed frame was drawn, so that a recording places the
-    // redraws after it where they happened (the frame clock gives the
-    // timed frames their times; a redraw falls between two of them).
+    // When the last timed frame was drawn: the spin advances by the time
+    // since.
     let mut last_timed = Instant::now();
+    // A recording's times are the session's, less the time it was stopped:
+    // played back, it runs as it ran, however far the frame rate fell
+    // short of `--fps` (it once stamped frame / fps, and a session that
+    // reached 31 of 60 fps played back twice as fast).
+    let started = Instant::now();
+    let mut stopped = Duration::ZERO;
     loop {
         if panic_after.is_some_and(|n| frame >= n) {
             panic!("{PANIC_HOOK_VAR} reached");
         }
-        let stamp = match timed {
-            true => frame as f64 / f64::from(fps),
-            false => {
-                let step = 1.0 / f64::from(fps);
-                frame.saturating_sub(1) as f64 * step + last_timed.elapsed().as_secs_f64().min(0.999 * step)
-            }
-        };
+        let stamp = started.elapsed().saturating_sub(stopped).as_secs_f64();
         // Read what input is pending (one read), without blocking.
         if apply(reader.wait(Duration::ZERO)?, &mut state).is_none() {
             return Ok(()); // the terminal is gone
@@ -172,7 +171,9 @@ fn frame_loop(
         // (ours, or after a SIGSTOP we could not see) enters our modes
         // again and redraws every cell, whatever the shell left there.
         let stop = std::mem::take(&mut state.suspend) | guard.stop.swap(false, Ordering::SeqCst);
+        let stop_began = Instant::now();
         if stop && guard::suspend() {
+            stopped += stop_began.elapsed();
             // Ended while stopped (a hang-up, SIGTERM): end now, by that
             // signal, without drawing again.
             if guard.signalled.load(Ordering::SeqCst) != 0 {
@@ -210,7 +211,9 @@ fn frame_loop(
                 screen.grid.width(),
             );
             let grey = Some([200, 200, 200]);
-            screen.grid.text(0, h - 1, &text, grey);
+            // The whole row: the help overlay may have drawn on it.
+            let w = screen.grid.width() as usize;
+            screen.grid.text(0, h - 1, &format!("{text:<w$}"), grey);
         }
         let bytes = encoder.encode(&screen.grid);
         let t2 = Instant::now();

@@ -4,8 +4,10 @@
 //! clock's time. Output: a header line (`version`, `width`, `height`, the
 //! `TERM` it was made for) and one `[time, "o", data]` event per frame —
 //! with a `[time, "r", "COLSxROWS"]` event where the terminal was resized
-//! — as `asciinema cat` and `asciinema play` read them. Times come from the frame clock, never the
-//! wall clock, so a recording of `render` is reproducible.
+//! — as `asciinema cat` and `asciinema play` read them. `render`'s times come from the frame
+//! clock, never the wall clock, so its recording is reproducible; the
+//! interactive session's are the time it has run (less any time stopped),
+//! so that it plays back as it ran.
 
 use std::io::Write;
 

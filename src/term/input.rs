@@ -16,7 +16,6 @@
 //! is still an arrow — even when the next poll, as the frame loop's does,
 //! has a zero timeout.
 
-use std::io::Read;
 use std::os::fd::AsFd;
 use std::time::{Duration, Instant};
 
@@ -115,6 +114,14 @@ impl KeyParser {
                         0xf0..=0xf7 => 4,
                         _ => 1,
                     };
+                    // A lead byte not followed by continuation bytes (a
+                    // Latin-1 `é`, pasted binary) is skipped alone: the
+                    // keys after it are keys.
+                    let rest = &buf[i + 1..buf.len().min(i + len)];
+                    if rest.iter().any(|&c| !(0x80..=0xbf).contains(&c)) {
+                        i += 1;
+                        continue;
+                    }
                     if i + len > buf.len() {
                         self.pending = buf[i..].to_vec();
                         return;
@@ -181,11 +188,15 @@ impl Reader {
             return Ok(Input::Keys(keys));
         }
         let flags = fds[0].revents();
-        let mut buf = [0u8; 1024];
+        let mut buf = [0u8; 4096];
+        // From the descriptor, not `Stdin`: its buffer would take in more
+        // than one read hands back, and `poll` cannot see bytes held there
+        // (a paste over 1 KiB left keys unread until the next key, and a
+        // lone ESC so cut off from its `[A` quit the session).
         let n = if flags.contains(rustix::event::PollFlags::IN) {
-            match stdin.lock().read(&mut buf) {
+            match rustix::io::read(fd, &mut buf) {
                 Ok(n) => n,
-                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => return Ok(Input::Keys(keys)),
+                Err(rustix::io::Errno::INTR | rustix::io::Errno::AGAIN) => return Ok(Input::Keys(keys)),
                 Err(_) => 0,
             }
         } else {
@@ -230,6 +241,24 @@ mod tests {
             }
         }
         out
+    }
+
+    /// A byte that starts a UTF-8 character but is not followed by its
+    /// continuation bytes is skipped alone: the keys after it count.
+    #[test]
+    fn a_stray_lead_byte_does_not_swallow_the_keys_after_it() {
+        assert_eq!(
+            keys(&[b"\xe9 q"]),
+            [Key::Char(' '), Key::Char('q')],
+            "Latin-1 e-acute"
+        );
+        assert_eq!(keys(&[b"\xe2q"]), [Key::Char('q')]);
+        assert_eq!(keys(&[b"\xe2", b"q"]), [Key::Char('q')], "across reads");
+        assert_eq!(keys(&[b"\xf0\x9f", b"s"]), [Key::Char('s')]);
+        assert_eq!(keys(&[b"\xff\xfeq"]), [Key::Char('q')]);
+        // A character split across reads is still one.
+        assert_eq!(keys(&[b"\xc3", b"\xa9q"]), [Key::Char('é'), Key::Char('q')]);
+        assert_eq!(keys(&["é€".as_bytes()]), [Key::Char('é'), Key::Char('€')]);
     }
 
     #[test]

@@ -103,6 +103,11 @@ impl State {
     #[must_use]
     pub fn on_key(&self, key: Key) -> State {
         let mut s = self.clone();
+        // Caps Lock on: `Q` quits, `S` shades, as their lower case does.
+        let key = match key {
+            Key::Char(c) if c.is_ascii_uppercase() => Key::Char(c.to_ascii_lowercase()),
+            other => other,
+        };
         match key {
             Key::Left => s.yaw -= STEP_DEG,
             Key::Right => s.yaw += STEP_DEG,
@@ -199,7 +204,10 @@ impl State {
         let fov = (2.0 * half.atan()).to_degrees();
         Camera {
             fov_y: fov.clamp(base.fov_y.min(1e-3), base.fov_y.max(179.0)),
-            height: base.height / self.zoom,
+            // Finite and positive, as the scene's own is: a tiny height
+            // zoomed in does not reach 0, nor a huge one ∞.
+            height: (base.height / self.zoom)
+                .clamp(base.height.min(f32::MIN_POSITIVE), base.height.max(f32::MAX)),
             ..base.clone()
         }
     }
@@ -316,5 +324,33 @@ mod tests {
             assert!(start().on_key(k).quit);
         }
         assert!(!start().on_key(Key::Char('z')).quit);
+        // With Caps Lock on too.
+        assert!(start().on_key(Key::Char('Q')).quit);
+        assert_eq!(start().on_key(Key::Char('S')), start().on_key(Key::Char('s')));
+    }
+
+    /// An orthographic height the scene accepts stays one zoomed: finite
+    /// and positive (a subnormal one zoomed in once reached 0, and the
+    /// session ended on an invalid camera).
+    #[test]
+    fn zoom_keeps_tiny_and_huge_heights_valid() {
+        let near = press(&start(), &[Key::Char('+'); 40]);
+        let far = press(&start(), &[Key::Char('-'); 40]);
+        for height in [1e-45, f32::MIN_POSITIVE, 3e38, f32::MAX] {
+            let base = Camera {
+                projection: crate::scene::Projection::Orthographic,
+                height,
+                ..Camera::default()
+            };
+            assert!(crate::camera::validate(&base).is_ok(), "{height}");
+            for s in [&near, &far] {
+                let c = s.camera(&base);
+                assert!(
+                    crate::camera::validate(&c).is_ok(),
+                    "{height} at {}: {c:?}",
+                    s.zoom
+                );
+            }
+        }
     }
 }

@@ -229,6 +229,87 @@ fn a_terminal_too_large_to_render_is_refused_and_restored() {
     restored(&s);
 }
 
+/// A paste longer than one read of the session's buffer is read to its
+/// end: an arrow cut off at the 1 KiB mark is an arrow, not Esc (which
+/// quit the session), and a key at the end of 2000 bytes is seen without
+/// waiting for another.
+#[test]
+fn a_long_paste_is_read_to_its_end() {
+    let arrow = format!("{}\x1b[A", "x".repeat(1023));
+    let space = format!("{} ", "x".repeat(2000));
+    let out = text(&session("", "", &[(300, &arrow), (600, &space), (900, "q")]));
+    let mut vt = Vt::new(80, 24);
+    vt.feed(out.as_bytes());
+    let status: Vec<String> = vt.frames.iter().map(|f| f.row_text(23)).collect();
+    assert!(
+        status.iter().any(|s| s.contains("paused")),
+        "the space after the paste paused the spin before `q`: {}",
+        ending(&out)
+    );
+    assert_eq!(out.matches(ENTER).count(), 1);
+    assert!(out.contains("EXIT=0"), "{}", ending(&out));
+    restored(&out);
+}
+
+/// The help overlay is drawn over the scene, and the status row shows
+/// the status only (the overlay's border and text once showed through
+/// after the status line's end).
+#[test]
+fn the_help_overlay_leaves_the_status_row_to_the_status() {
+    let out = text(&shell(
+        &format!("stty rows 10 cols 60; {}", bin()),
+        &[(300, "?"), (300, " "), (600, "q")],
+    ));
+    let mut vt = Vt::new(60, 10);
+    vt.feed(out.as_bytes());
+    let last = vt.frames.last().expect("frames");
+    assert!(last.lines().concat().contains("keys"), "the overlay is shown");
+    let status = last.row_text(9);
+    assert!(status.contains("paused"), "{status:?}");
+    assert!(
+        !status.contains(['|', '+', '-']),
+        "nothing of the overlay: {status:?}"
+    );
+    assert!(out.contains("EXIT=0"), "{}", ending(&out));
+}
+
+/// A recording plays back as the session ran: its times are the time
+/// the session ran, not frame / `--fps`, which ran ahead (played back
+/// too fast) when the session could not reach `--fps`.
+#[test]
+fn a_recording_of_the_session_keeps_its_times() {
+    let dir = crate::common::temp_dir("cast");
+    let cast = dir.join("spin.cast");
+    let _ = std::fs::remove_file(&cast);
+    // A mesh no build draws at 1000 fps at 80x24.
+    let args = format!(
+        "--fps 1000 --mesh sphere:400x200 --record {}",
+        sh_quote(cast.display())
+    );
+    let begun = std::time::Instant::now();
+    let out = text(&session(&args, "", &[(1500, "q")]));
+    let ran = begun.elapsed().as_secs_f64();
+    assert!(out.contains("EXIT=0"), "{}", ending(&out));
+    let lines = std::fs::read_to_string(&cast).unwrap();
+    let times: Vec<f64> = lines
+        .lines()
+        .skip(1)
+        .map(|l| {
+            serde_json::from_str::<serde_json::Value>(l).unwrap()[0]
+                .as_f64()
+                .unwrap()
+        })
+        .collect();
+    assert!(times.windows(2).all(|w| w[0] <= w[1]), "monotonic");
+    let last = *times.last().unwrap();
+    // The keys went 1.5 s after the first frame; the whole run took `ran`.
+    assert!(
+        last >= 1.2 && last <= ran,
+        "last event at {last} s of a {ran:.2} s run, {} events",
+        times.len()
+    );
+}
+
 /// A key is drawn when it is pressed, not at the next frame of the clock:
 /// at `--fps 0.2` that would be five seconds away.
 #[test]
