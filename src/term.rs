@@ -137,7 +137,7 @@ fn frame_loop(
     let mut encoder = DiffEncoder::new(r.color, TOLERANCE);
     let mut timings = Timings::default();
     let mut frame: u64 = 0;
-    let mut second = (Instant::now(), 0u32);
+    let mut rate = status::Rate::default();
     let mut deadline = Instant::now();
     let mut out = std::io::stdout();
     let mut reader = Reader::default();
@@ -174,6 +174,7 @@ fn frame_loop(
         let stop_began = Instant::now();
         if stop && guard::suspend() {
             stopped += stop_began.elapsed();
+            rate.restart();
             // Ended while stopped (a hang-up, SIGTERM): end now, by that
             // signal, without drawing again.
             if guard.signalled.load(Ordering::SeqCst) != 0 {
@@ -226,10 +227,8 @@ fn frame_loop(
         timings.encode_ms = (t2 - t1).as_secs_f64() * 1e3;
         timings.bytes = bytes.len();
         // The frame rate counts the clock's frames, not redraws for keys.
-        second.1 += u32::from(timed);
-        if second.0.elapsed() >= Duration::from_secs(1) {
-            timings.fps = Some(f64::from(second.1) / second.0.elapsed().as_secs_f64());
-            second = (Instant::now(), 0);
+        if timed && let Some(fps) = rate.frame(t0) {
+            timings.fps = Some(fps);
         }
         if timed {
             state.tick((t0 - last_timed).as_secs_f64(), longest);

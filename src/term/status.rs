@@ -23,6 +23,40 @@ pub struct Timings {
     pub fps: Option<f64>,
 }
 
+/// The frame rate's window: from a timed frame, the timed frames drawn
+/// after it, over at least a second. The frame that opens a window is not
+/// counted in it (counting it read 61 fps at 60, and 1.0 at 0.5), and a
+/// stop opens a new one (else the stopped time counted as frames not
+/// drawn).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Rate {
+    window: Option<(std::time::Instant, u32)>,
+}
+
+impl Rate {
+    /// A timed frame drawn at `now`: the rate over the window it closes,
+    /// if it closes one.
+    pub fn frame(&mut self, now: std::time::Instant) -> Option<f64> {
+        let Some((since, n)) = &mut self.window else {
+            self.window = Some((now, 0));
+            return None;
+        };
+        *n += 1;
+        let span = now.saturating_duration_since(*since);
+        if span < std::time::Duration::from_secs(1) {
+            return None;
+        }
+        let fps = f64::from(*n) / span.as_secs_f64();
+        self.window = Some((now, 0));
+        Some(fps)
+    }
+
+    /// Forget the open window (the session was stopped).
+    pub fn restart(&mut self) {
+        self.window = None;
+    }
+}
+
 /// The status line text for a grid `width` wide: every field in full
 /// where it fits; else each in its short form; else, still short, without
 /// the least needed fields, as few as it takes — the key hint, the bytes,
@@ -166,6 +200,25 @@ pub fn overlay(g: &mut Grid) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_rate_counts_the_frames_after_the_first() {
+        let t0 = std::time::Instant::now();
+        let at = |s: f64| t0 + std::time::Duration::from_secs_f64(s);
+        let mut r = Rate::default();
+        let rates: Vec<f64> = (0..=120)
+            .filter_map(|i| r.frame(at(f64::from(i) / 60.0)))
+            .collect();
+        assert_eq!(rates.len(), 2);
+        assert!(rates.iter().all(|&f| (f - 60.0).abs() < 1e-6), "{rates:?}");
+        let mut slow = Rate::default();
+        assert_eq!(slow.frame(at(0.0)), None);
+        assert_eq!(slow.frame(at(2.0)), Some(0.5));
+        // A stop of 10 s between two frames is no frame rate.
+        slow.restart();
+        assert_eq!(slow.frame(at(12.0)), None);
+        assert_eq!(slow.frame(at(14.0)), Some(0.5));
+    }
     use crate::pipeline::RenderOptions;
     use crate::term::state::Key;
 
