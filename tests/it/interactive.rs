@@ -404,25 +404,19 @@ fn signals_that_would_kill_it_restore_the_terminal_first() {
     }
 }
 
-/// Ctrl-Z gives the terminal back before the process stops (a shell job's
-/// prompt would land in raw mode on the alternate screen otherwise), and
-/// SIGCONT takes it again and redraws: `q` then quits as usual. Under a
-/// job-control shell (`set -m`: the job has its own process group) the
-/// shell runs `stty` while the job is stopped, then `fg`. Without job
-/// control (the group is orphaned, as under `exec` or a tmux pane's
-/// command) nothing could resume it, so Ctrl-Z is ignored, as the kernel
-/// ignores a terminal stop there.
-#[test]
-fn ctrl_z_suspends_with_the_terminal_restored_and_resumes() {
-    let bin = bin();
-    let dir = crate::common::temp_dir("tstp");
+/// Run `job` in a job-control shell script (`set -m`), type Ctrl-Z once
+/// it draws, and `q` once `fg` has brought it back; the script writes the
+/// terminal's mode while the job is stopped. Returns that mode and the
+/// pty's output.
+fn stopped_and_continued(tag: &str, job: &str) -> (String, String) {
+    let dir = crate::common::temp_dir(tag);
     let seen = dir.join("seen");
     let _ = std::fs::remove_file(&seen);
     let script = dir.join("job.sh");
     std::fs::write(
         &script,
         format!(
-            "set -m\n{bin}\nstty -a < /dev/tty | grep -o -- '-\\?icanon' > {}\nfg\n",
+            "set -m\n{job}\nstty -a < /dev/tty | grep -o -- '-\\?icanon' > {}\nfg\n",
             sh_quote(seen.display())
         ),
     )
@@ -436,11 +430,26 @@ fn ctrl_z_suspends_with_the_terminal_restored_and_resumes() {
             Step::Key(300, "q"),
         ],
     ));
-    let mode = std::fs::read_to_string(&seen).unwrap_or_default();
+    (std::fs::read_to_string(&seen).unwrap_or_default(), out)
+}
+
+/// Ctrl-Z gives the terminal back before the process stops (a shell job's
+/// prompt would land in raw mode on the alternate screen otherwise), and
+/// SIGCONT takes it again and redraws: `q` then quits as usual. Under a
+/// job-control shell (`set -m`: the job has its own process group) the
+/// shell runs `stty` while the job is stopped, then `fg`. Without job
+/// control (the group is orphaned, as under `exec` or a tmux pane's
+/// command) nothing could resume it, so Ctrl-Z is ignored, as the kernel
+/// ignores a terminal stop there.
+#[test]
+fn ctrl_z_suspends_with_the_terminal_restored_and_resumes() {
+    let bin = bin();
+    let (mode, out) = stopped_and_continued("tstp", &bin);
     assert_eq!(
         mode.trim(),
         "icanon",
-        "the terminal was restored while stopped: {out:?}"
+        "the terminal was restored while stopped: {}",
+        ending(&out)
     );
     let first = out.find(ENTER).expect("entered");
     let left = first + out[first..].find("\x1b[?1049l").expect("left before the stop");
@@ -462,29 +471,7 @@ fn ctrl_z_suspends_with_the_terminal_restored_and_resumes() {
 /// the terminal's Ctrl-Z does.
 #[test]
 fn ctrl_z_stops_the_whole_job_when_a_wrapper_runs_it() {
-    let bin = bin();
-    let dir = crate::common::temp_dir("tstp-wrap");
-    let seen = dir.join("seen");
-    let _ = std::fs::remove_file(&seen);
-    let script = dir.join("job.sh");
-    std::fs::write(
-        &script,
-        format!(
-            "set -m\nsh -c \"{bin}; echo AFTER\"\nstty -a < /dev/tty | grep -o -- '-\\?icanon' > {}\nfg\n",
-            sh_quote(seen.display())
-        ),
-    )
-    .unwrap();
-    let out = text(&steps_in(
-        &format!("bash {}", sh_quote(script.display())),
-        &[
-            Step::Entered(1),
-            Step::Key(300, "\x1a"),
-            Step::Entered(2),
-            Step::Key(300, "q"),
-        ],
-    ));
-    let mode = std::fs::read_to_string(&seen).unwrap_or_default();
+    let (mode, out) = stopped_and_continued("tstp-wrap", &format!("sh -c \"{}; echo AFTER\"", bin()));
     assert_eq!(
         mode.trim(),
         "icanon",
