@@ -56,7 +56,7 @@ pub struct BenchArgs {
     #[arg(long, value_enum, default_value_t = BenchFormat::Table)]
     pub format: BenchFormat,
     /// Grid size in cells, WxH.
-    #[arg(long, value_parser = parse_size, default_value = "80x24", allow_hyphen_values = true)]
+    #[arg(long, value_parser = parse_size, default_value = "80x24")]
     pub size: (u32, u32),
     /// Time this one setup over N frames instead of running the grid.
     #[arg(long, allow_negative_numbers = true)]
@@ -154,7 +154,7 @@ pub struct RenderArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
     /// Grid size in cells, WxH.
-    #[arg(long, value_parser = parse_size, default_value = "80x24", allow_hyphen_values = true)]
+    #[arg(long, value_parser = parse_size, default_value = "80x24")]
     pub size: (u32, u32),
     /// Number of frames; frame i is drawn at time i / fps.
     #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
@@ -182,7 +182,7 @@ pub struct DemoArgs {
     pub name: Demo,
     /// Grid size in cells, WxH (default: the terminal, or 80x24). An
     /// explicit size stretches the 2D figures to fill it.
-    #[arg(long, value_parser = parse_size, allow_hyphen_values = true)]
+    #[arg(long, value_parser = parse_size)]
     pub size: Option<(u32, u32)>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
@@ -246,7 +246,8 @@ pub enum DimsError {
     TooLarge,
 }
 
-/// The message for a size or segment count past `u32`.
+/// The message for a mesh's segment count past `u32` (a grid size names
+/// the grid's own limit: [`parse_size`]).
 #[must_use]
 pub fn too_large(s: &str) -> String {
     format!("{s:?} is too large (at most {} each)", u32::MAX)

@@ -144,22 +144,13 @@ fn arguments_that_are_not_utf8_are_usage_errors() {
 
 /// A negative number is a bad value for its flag, not an unknown flag
 /// (clap takes `-1` for one unless told otherwise), and a size past the
-/// limits names the real limit, in the cells asked for.
+/// limits names the real limit, in the cells asked for. (`--size -1x5`
+/// stays clap's "unexpected argument": taking any value that starts with
+/// `-` would take `--size --frames 3`'s `--frames` as the size, and then
+/// report the `3`.)
 #[test]
 fn negative_and_huge_values_are_refused_by_their_flag() {
     for (args, says) in [
-        (
-            &["render", "--size", "-1x5"][..],
-            "for '--size <SIZE>': expected WxH",
-        ),
-        (
-            &["demo", "fill-rules", "--size", "-3x3"][..],
-            "for '--size <SIZE>': expected WxH",
-        ),
-        (
-            &["bench", "--size", "-1x1"][..],
-            "for '--size <SIZE>': expected WxH",
-        ),
         (&["render", "--frames", "-1"][..], "for '--frames <FRAMES>'"),
         (&["bench", "--frames", "-2"][..], "for '--frames <FRAMES>'"),
         (
