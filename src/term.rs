@@ -155,11 +155,13 @@ fn frame_loop(
     // reached 31 of 60 fps played back twice as fast).
     let started = Instant::now();
     let mut stopped = Duration::ZERO;
+    let mut this_pass = Instant::now();
     loop {
         if panic_after.is_some_and(|n| frame >= n) {
             panic!("{PANIC_HOOK_VAR} reached");
         }
-        let stamp = started.elapsed().saturating_sub(stopped).as_secs_f64();
+        // When the last pass began (a stop from outside fell after it).
+        let pass_began = std::mem::replace(&mut this_pass, Instant::now());
         // Read what input is pending (one read), without blocking.
         if apply(reader.wait(Duration::ZERO)?, &mut state).is_none() {
             return Ok(()); // the terminal is gone
@@ -170,9 +172,12 @@ fn frame_loop(
         // Ctrl-Z or SIGTSTP: give the terminal back and stop; SIGCONT
         // (ours, or after a SIGSTOP we could not see) enters our modes
         // again and redraws every cell, whatever the shell left there.
-        let stop = std::mem::take(&mut state.suspend) | guard.stop.swap(false, Ordering::SeqCst);
+        let key = std::mem::take(&mut state.suspend);
+        let stop = key | guard.stop.swap(false, Ordering::SeqCst);
         let stop_began = Instant::now();
-        if stop && guard::suspend() {
+        if stop && guard::suspend(key) {
+            // Our own SIGTSTP (the group's) set the flag again.
+            guard.stop.store(false, Ordering::SeqCst);
             stopped += stop_began.elapsed();
             rate.restart();
             // Ended while stopped (a hang-up, SIGTERM): end now, by that
@@ -185,9 +190,15 @@ fn frame_loop(
             guard.resized.store(true, Ordering::SeqCst);
             last_timed = Instant::now();
         } else if guard.continued.swap(false, Ordering::SeqCst) {
+            // Stopped from outside (SIGSTOP, then SIGCONT): the time since
+            // the last pass, less a frame's wait, was stopped.
+            stopped += pass_began.elapsed().saturating_sub(interval);
+            rate.restart();
+            last_timed = Instant::now();
             guard::resume()?;
             guard.resized.store(true, Ordering::SeqCst);
         }
+        let stamp = started.elapsed().saturating_sub(stopped).as_secs_f64();
         if guard.resized.swap(false, Ordering::SeqCst) {
             let size = crate::config::session_size(crossterm::terminal::size()?, no_size);
             screen = Screen::new(size);

@@ -84,21 +84,25 @@ pub struct Guard {
 /// stop until SIGCONT (the caller then [`resume`]s). The terminal is in
 /// its own modes while the job is stopped. As the kernel does for a
 /// terminal stop, nothing happens where no job control could resume the
-/// process ([`super::job::resumable`]): a session started by `exec`, `ssh -t host
-/// cellrast` or as a tmux pane's command would stay stopped for good.
-/// Returns whether it stopped.
-pub fn suspend() -> bool {
+/// process ([`super::job::resumable`]): a session started by `exec`, `ssh
+/// -t host cellrast` or as a tmux pane's command would stay stopped for
+/// good. `job`: the stop is the Ctrl-Z key, which in raw mode the
+/// terminal does not signal, so SIGTSTP goes to the whole process group
+/// as the terminal's would (a wrapper in the job, `sh -c 'cellrast; …'`,
+/// `make`, stops too, or the shell waiting on it would never see the job
+/// stop); a SIGTSTP sent to this process alone stops it alone. Either
+/// way the process itself stops by SIGSTOP, since it catches SIGTSTP:
+/// the caller clears the stop flag its own SIGTSTP set. Returns whether
+/// it stopped.
+pub fn suspend(job: bool) -> bool {
     if !super::job::resumable() {
         return false;
     }
     restore();
-    // The whole group, as the terminal's Ctrl-Z stops it: a wrapper in our
-    // job (`sh -c 'cellrast; …'`, `make`, `timeout --foreground`) must stop
-    // too, or the shell, waiting on the wrapper, never sees the job stop.
-    // SIGSTOP, since our own SIGTSTP handler would catch a SIGTSTP.
-    if rustix::process::kill_current_process_group(rustix::process::Signal::STOP).is_err() {
-        let _ = signal_hook::low_level::raise(signal_hook::consts::SIGSTOP);
+    if job {
+        let _ = rustix::process::kill_current_process_group(rustix::process::Signal::TSTP);
     }
+    let _ = signal_hook::low_level::raise(signal_hook::consts::SIGSTOP);
     true
 }
 

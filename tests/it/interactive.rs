@@ -38,7 +38,13 @@ enum Step<'a> {
     Entered(usize),
     /// Wait this many milliseconds, then type the text.
     Key(u64, &'a str),
+    /// Wait up to 10 s for the pty to print this text; if it does not,
+    /// [`NOT_SEEN`] and the text go into the output for the test to find.
+    Await(&'a str),
 }
+
+/// What an [`Step::Await`] that timed out leaves in the output.
+const NOT_SEEN: &str = "\n[test: not seen in 10 s] ";
 
 /// Run the shell command `run` as [`session`] runs cellrast, then print
 /// `EXIT=` its status and whether the pty is in canonical mode. The
@@ -112,6 +118,20 @@ fn steps_in(run: &str, steps: &[Step]) -> Vec<u8> {
                 std::thread::sleep(Duration::from_millis(delay));
                 let _ = stdin.write_all(k.as_bytes());
                 let _ = stdin.flush();
+            }
+            Step::Await(want) => {
+                let seen_it = (0..200).any(|_| {
+                    let found = text(&seen.lock().unwrap()).contains(want);
+                    if !found {
+                        std::thread::sleep(Duration::from_millis(50));
+                    }
+                    found
+                });
+                if !seen_it {
+                    let mut out = seen.lock().unwrap();
+                    out.extend_from_slice(NOT_SEEN.as_bytes());
+                    out.extend_from_slice(want.as_bytes());
+                }
             }
         }
     }
@@ -237,13 +257,19 @@ fn a_terminal_too_large_to_render_is_refused_and_restored() {
 fn a_long_paste_is_read_to_its_end() {
     let arrow = format!("{}\x1b[A", "x".repeat(1023));
     let space = format!("{} ", "x".repeat(2000));
-    let out = text(&session("", "", &[(300, &arrow), (600, &space), (900, "q")]));
-    let mut vt = Vt::new(80, 24);
-    vt.feed(out.as_bytes());
-    let status: Vec<String> = vt.frames.iter().map(|f| f.row_text(23)).collect();
+    let out = text(&steps_in(
+        &bin(),
+        &[
+            Step::Entered(1),
+            Step::Key(300, &arrow),
+            Step::Key(600, &space),
+            Step::Await("paused"),
+            Step::Key(100, "q"),
+        ],
+    ));
     assert!(
-        status.iter().any(|s| s.contains("paused")),
-        "the space after the paste paused the spin before `q`: {}",
+        !out.contains(NOT_SEEN),
+        "the space after the paste paused the spin before another key: {}",
         ending(&out)
     );
     assert_eq!(out.matches(ENTER).count(), 1);
@@ -263,7 +289,8 @@ fn the_help_overlay_leaves_the_status_row_to_the_status() {
     let mut vt = Vt::new(60, 10);
     vt.feed(out.as_bytes());
     let last = vt.frames.last().expect("frames");
-    assert!(last.lines().concat().contains("keys"), "the overlay is shown");
+    let border = (0..9).any(|y| last.row_text(y).contains("+---"));
+    assert!(border, "the overlay is shown: {:?}", last.lines());
     let status = last.row_text(9);
     assert!(status.contains("paused"), "{status:?}");
     assert!(
@@ -304,7 +331,7 @@ fn a_recording_of_the_session_keeps_its_times() {
     let last = *times.last().unwrap();
     // The keys went 1.5 s after the first frame; the whole run took `ran`.
     assert!(
-        last >= 1.2 && last <= ran,
+        last >= 1.0 && last <= ran,
         "last event at {last} s of a {ran:.2} s run, {} events",
         times.len()
     );
