@@ -189,8 +189,8 @@ pub fn resolve(args: &SceneArgs, env: &Env, interactive: bool) -> Result<Resolve
         }];
         // A --mesh path is relative to where the user is, not the scene.
         scene.base_dir = std::path::PathBuf::new();
-    } else if let Some(p) = &args.scene {
-        scene::load::check_obj_paths(p, &scene)?;
+    } else if args.scene.is_some() {
+        scene::load::check_obj_paths(&scene)?;
     }
     if let Some(d) = args.view_dir {
         let d = crate::camera::direction(glam::Vec3::from(d))

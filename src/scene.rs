@@ -499,7 +499,7 @@ impl Scene {
     /// An error about the objects, `why` naming one first (`object[i]…`):
     /// at its line in the scene file while the scene is the one read from
     /// it, else the bare message.
-    fn scene_error(&self, why: String) -> Error {
+    pub(crate) fn scene_error(&self, why: String) -> Error {
         match self.read_from() {
             Some(o) => Error::Input {
                 path: o.path.clone(),

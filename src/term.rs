@@ -1,7 +1,7 @@
 //! `cellrast spin`: the interactive session.
 //!
 //! Input: a resolved scene and options, the frame rate, an optional
-//! recording path. Output: frames on the terminal until a quit key or a
+//! recording path, the size to take where the terminal reports none. Output: frames on the terminal until a quit key or a
 //! signal. Each frame: drain input (pure [`state::State::on_key`]), render
 //! at the spin clock's time (wall-clock seconds spun, so the scene turns at
 //! its speed whatever frame rate is reached), compose the status line, encode

@@ -30,11 +30,11 @@ pub fn load(path: &Path) -> Result<Scene, Error> {
     Ok(scene)
 }
 
-/// An OBJ file the scene at `path` names but that is not there: the
+/// An OBJ file the scene names but that is not there: the
 /// scene's error, at the line that names it (the OBJ's own errors name
 /// the OBJ). Called where the scene's meshes are used — not when `--mesh`
 /// replaces them.
-pub fn check_obj_paths(path: &Path, scene: &Scene) -> Result<(), Error> {
+pub fn check_obj_paths(scene: &Scene) -> Result<(), Error> {
     let missing = scene.objects.iter().enumerate().find_map(|(i, o)| {
         let m = super::MeshSpec::parse(&o.mesh).ok()?.missing(&scene.base_dir)?;
         let tried = crate::error::shown(&std::path::absolute(&m.full).unwrap_or(m.full));
@@ -46,17 +46,9 @@ pub fn check_obj_paths(path: &Path, scene: &Scene) -> Result<(), Error> {
             false => format!("object[{i}].mesh: no such file {tried}"),
         })
     });
-    let Some(why) = missing else { return Ok(()) };
-    // The text as read: a scene from a pipe cannot be read again.
-    let line = match &scene.origin.0 {
-        Some(read) => key_line(&read.text, &why),
-        None => key_line(&std::fs::read_to_string(path).unwrap_or_default(), &why),
-    };
-    Err(Error::Input {
-        path: path.to_path_buf(),
-        line,
-        why,
-    })
+    // At its line in the text as read (a scene from a pipe cannot be read
+    // again).
+    missing.map_or(Ok(()), |why| Err(scene.scene_error(why)))
 }
 
 /// The built-in meshes, as a refusal of another name lists them.
@@ -170,6 +162,12 @@ fn misshapen_table(text: &str) -> Option<(String, usize)> {
     let doc = toml::de::DeTable::parse(text).ok()?;
     let kind = |v: &DeValue<'_>| match v {
         DeValue::Table(_) => None,
+        // `[[camera]]`: the keys are named, there is one table too many.
+        DeValue::Array(items)
+            if !items.is_empty() && items.iter().all(|i| matches!(i.get_ref(), DeValue::Table(_))) =>
+        {
+            Some("an array of tables (a [[…]] section); write one [section]")
+        }
         DeValue::Array(_) => Some("an array; write its keys by name"),
         _ => Some("a single value"),
     };
@@ -481,6 +479,7 @@ mod tests {
                 "an array",
             ),
             ("camera = 5\n", 1, "camera", "a single value"),
+            ("[[camera]]\nfov_y = 50.0\n", 1, "camera", "an array of tables"),
         ] {
             let (at, why) = err(text);
             assert_eq!(at, Some(line), "{text:?}: {why}");
