@@ -43,6 +43,8 @@ struct Screen {
     renderer: Option<Renderer>,
     blit: crate::cells::blit::Blit,
     grid: Grid,
+    /// The scene, copied once; each frame sets its camera.
+    scene: Option<crate::scene::Scene>,
 }
 
 impl Screen {
@@ -53,6 +55,16 @@ impl Screen {
             blit: crate::cells::blit::Blit::Ramp,
             // Made by `render`, once the renderer has accepted the size.
             grid: Grid::new(0, 0),
+            scene: None,
+        }
+    }
+
+    /// The composed grid at `w × h`, kept from frame to frame (every cell
+    /// is written again: the scene's rows by the paste, the status row
+    /// whole).
+    fn grid_of(&mut self, w: u32, h: u32) {
+        if (self.grid.width(), self.grid.height()) != (w, h) {
+            self.grid = Grid::new(w, h);
         }
     }
 
@@ -61,7 +73,7 @@ impl Screen {
         let (w, h) = (u32::from(self.size.0), u32::from(self.size.1));
         let scene_h = h.saturating_sub(1);
         if w == 0 || scene_h == 0 {
-            self.grid = Grid::new(w, h);
+            self.grid_of(w, h);
             return Ok(None);
         }
         let opts = s.options(&r.opts);
@@ -72,13 +84,13 @@ impl Screen {
             self.renderer = Some(Renderer::new(w, scene_h, &opts)?.without_cell_values());
             self.blit = opts.blit;
         }
-        self.grid = Grid::new(w, h);
-        let mut scene = r.scene.clone();
+        self.grid_of(w, h);
+        let scene = self.scene.get_or_insert_with(|| r.scene.clone());
         scene.camera = s.camera(&r.scene.camera);
         let Some(renderer) = self.renderer.as_mut() else {
             return Ok(None);
         };
-        let info = renderer.render(&scene, &r.meshes, s.time(), &opts)?;
+        let info = renderer.render(scene, &r.meshes, s.time(), &opts)?;
         self.grid.paste(0, 0, renderer.grid());
         Ok(Some(info))
     }
