@@ -227,16 +227,13 @@ pub fn model_matrix(o: &Object, t: f32, extra: [f32; 3]) -> Mat4 {
 impl Renderer {
     /// A renderer for `width × height` cells.
     pub fn new(width: u32, height: u32, opts: &RenderOptions) -> Result<Self, Error> {
-        if !matches!(opts.aa, 1 | 2 | 4) {
-            return Err(Error::invalid(
-                "--aa",
-                format!("must be 1, 2 or 4, got {}", opts.aa),
-            ));
-        }
+        crate::config::check_aa(opts.aa)?;
         crate::target::check_size(width, height)?;
         let (sx, sy) = opts.blit.samples_per_cell();
-        let tw = u64::from(width) * u64::from(sx * opts.aa);
-        let th = u64::from(height) * u64::from(sy * opts.aa);
+        // Samples per cell.
+        let (cx, cy) = (sx * opts.aa, sy * opts.aa);
+        let tw = u64::from(width) * u64::from(cx);
+        let th = u64::from(height) * u64::from(cy);
         let (tw, th) = (
             u32::try_from(tw).unwrap_or(u32::MAX),
             u32::try_from(th).unwrap_or(u32::MAX),
@@ -244,13 +241,11 @@ impl Renderer {
         // Past the limits in samples, not in cells: say so in the cells
         // asked for.
         let target = Target::new(tw, th).map_err(|e| match e {
-            Error::Size { why, .. } if (sx * opts.aa, sy * opts.aa) != (1, 1) => Error::Size {
+            Error::Size { why, .. } if (cx, cy) != (1, 1) => Error::Size {
                 width,
                 height,
                 why: format!(
-                    "{tw}x{th} samples ({}x{} a cell with the {} blitter{}): {why}",
-                    sx * opts.aa,
-                    sy * opts.aa,
+                    "{tw}x{th} samples ({cx}x{cy} a cell with the {} blitter{}): {why}",
                     opts.blit.name(),
                     if opts.aa > 1 {
                         format!(" and --aa {}", opts.aa)

@@ -96,6 +96,12 @@ impl Screen {
     }
 }
 
+/// The terminal's size, `no_size`'s where it reports none
+/// ([`crate::config::session_size`]).
+fn terminal_size(no_size: (u16, u16)) -> std::io::Result<(u16, u16)> {
+    Ok(crate::config::session_size(crossterm::terminal::size()?, no_size))
+}
+
 /// Run the interactive session until quit. Returns the signal that ended
 /// it, if one did: the caller ends the process by it
 /// ([`guard::end_by`]) once everything is written. A terminal that reports
@@ -109,7 +115,7 @@ pub fn run(r: &Resolved, fps: f32, record: Option<&Path>, no_size: (u16, u16)) -
         ));
     }
     crate::config::check_fps(fps, Some(1000.0))?;
-    let size = crate::config::session_size(crossterm::terminal::size()?, no_size);
+    let size = terminal_size(no_size)?;
     let mut cast = match record {
         Some(p) => Some(crate::encode::cast::create(
             p,
@@ -187,24 +193,26 @@ fn frame_loop(
         let key = std::mem::take(&mut state.suspend);
         let stop = key | guard.stop.swap(false, Ordering::SeqCst);
         let stop_began = Instant::now();
-        if stop && guard::suspend(key) {
+        // How long the session was stopped, if it was.
+        let was_stopped = if stop && guard::suspend(key) {
             // Our own SIGTSTP (the group's) set the flag again.
             guard.stop.store(false, Ordering::SeqCst);
-            stopped += stop_began.elapsed();
-            rate.restart();
             // Ended while stopped (a hang-up, SIGTERM): end now, by that
             // signal, without drawing again.
             if guard.signalled.load(Ordering::SeqCst) != 0 {
                 return Ok(());
             }
-            guard::resume()?;
             guard.continued.store(false, Ordering::SeqCst);
-            guard.resized.store(true, Ordering::SeqCst);
-            last_timed = Instant::now();
+            Some(stop_began.elapsed())
         } else if guard.continued.swap(false, Ordering::SeqCst) {
             // Stopped from outside (SIGSTOP, then SIGCONT): the time since
             // the last pass, less a frame's wait, was stopped.
-            stopped += pass_began.elapsed().saturating_sub(interval);
+            Some(pass_began.elapsed().saturating_sub(interval))
+        } else {
+            None
+        };
+        if let Some(gap) = was_stopped {
+            stopped += gap;
             rate.restart();
             last_timed = Instant::now();
             guard::resume()?;
@@ -212,7 +220,7 @@ fn frame_loop(
         }
         let stamp = started.elapsed().saturating_sub(stopped).as_secs_f64();
         if guard.resized.swap(false, Ordering::SeqCst) {
-            let size = crate::config::session_size(crossterm::terminal::size()?, no_size);
+            let size = terminal_size(no_size)?;
             screen = Screen::new(size);
             encoder.invalidate();
             if let Some(c) = cast.as_deref_mut() {

@@ -56,12 +56,17 @@ pub const BUILT_IN: &str = "(cube, sphere[:SxT], torus[:MxN])";
 
 /// Parse scene text; `path` names it in errors.
 pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
-    if let Some((why, at)) = misshapen_table(text) {
-        return Err(Error::Input {
-            path: path.to_path_buf(),
-            line: Some(crate::error::line_at(text.as_bytes(), at)),
-            why,
-        });
+    let input = |line: Option<usize>, why: String| Error::Input {
+        path: path.to_path_buf(),
+        line,
+        why,
+    };
+    // The document with its spans, parsed once for the checks serde's
+    // derive cannot make (`None`: a syntax error, which serde reports).
+    let doc = toml::de::DeTable::parse(text).ok();
+    let doc = doc.as_ref().map(|d| d.get_ref());
+    if let Some((why, at)) = doc.and_then(misshapen_table) {
+        return Err(input(Some(crate::error::line_at(text.as_bytes(), at)), why));
     }
     let mut scene: Scene = toml::from_str(text).map_err(|e| {
         let mut why = plain(e.message().trim());
@@ -91,28 +96,18 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
         {
             why = format!("duplicate key `{key}`");
         }
-        Error::Input {
-            path: path.to_path_buf(),
-            line,
-            why,
-        }
+        input(line, why)
     })?;
     // A file that writes no object gets the classic cube; one that writes
     // `object = []` asked for none, and gets an empty scene.
-    if scene.objects.is_empty() && !writes_key(text, "object") {
+    let writes_objects = doc.is_some_and(|d| d.iter().any(|(k, _)| k.get_ref() == "object"));
+    if scene.objects.is_empty() && !writes_objects {
         scene.objects = Scene::default().objects;
     }
-    validate(&scene).map_err(|why| Error::Input {
-        path: path.to_path_buf(),
-        line: key_line(text, &why),
-        why,
-    })?;
-    if let Some(why) = inapplicable_light_key(text, scene.light.kind) {
-        return Err(Error::Input {
-            path: path.to_path_buf(),
-            line: key_line(text, &why),
-            why,
-        });
+    let at_key = |why: String| input(key_line(text, &why), why);
+    validate(&scene).map_err(at_key)?;
+    if let Some(why) = doc.and_then(|d| inapplicable_light_key(d, scene.light.kind)) {
+        return Err(at_key(why));
     }
     scene.light.direction = reduced(scene.light.direction);
     scene.origin = super::Origin(Some(super::Read {
@@ -129,9 +124,8 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, Error> {
 /// directional one. Each was ignored, which hid a missing or wrong `kind`.
 /// (The camera's `fov_y` and `height` may both be written, as DESIGN §7's
 /// example of the defaults does.)
-fn inapplicable_light_key(text: &str, kind: LightKind) -> Option<String> {
-    let doc = toml::de::DeTable::parse(text).ok()?;
-    let written = |key: &str| locate(doc.get_ref(), key).1;
+fn inapplicable_light_key(doc: &toml::de::DeTable<'_>, kind: LightKind) -> Option<String> {
+    let written = |key: &str| locate(doc, key).1;
     match kind {
         LightKind::Point if written("light.direction") => Some(
             "light.direction does not apply to a point light (kind = \"point\", the default): \
@@ -157,9 +151,8 @@ fn inapplicable_light_key(text: &str, kind: LightKind) -> Option<String> {
 /// a table's keys from an array, by position (`camera = ["orthographic"]`,
 /// extra values dropped), which gets past the checks of unknown and
 /// inapplicable keys. Returns the message and the value's byte offset.
-fn misshapen_table(text: &str) -> Option<(String, usize)> {
+fn misshapen_table(doc: &toml::de::DeTable<'_>) -> Option<(String, usize)> {
     use toml::de::DeValue;
-    let doc = toml::de::DeTable::parse(text).ok()?;
     let kind = |v: &DeValue<'_>| match v {
         DeValue::Table(_) => None,
         // `[[camera]]`: the keys are named, there is one table too many.
@@ -174,7 +167,7 @@ fn misshapen_table(text: &str) -> Option<(String, usize)> {
     let refuse = |key: &str, how: &str, got: &str, at: usize| {
         Some((format!("{key}: expected a table ({how}), got {got}"), at))
     };
-    for (k, v) in doc.get_ref() {
+    for (k, v) in doc {
         let name: &str = k.get_ref();
         match (name, v.get_ref()) {
             ("camera" | "light", value) => {
@@ -206,11 +199,6 @@ fn misshapen_table(text: &str) -> Option<(String, usize)> {
         }
     }
     None
-}
-
-/// Whether the document has a top-level `key` (it parsed already).
-fn writes_key(text: &str, key: &str) -> bool {
-    toml::de::DeTable::parse(text).is_ok_and(|doc| doc.get_ref().iter().any(|(k, _)| k.get_ref() == key))
 }
 
 /// A parse message in the file's terms rather than Rust's: TOML has

@@ -81,7 +81,7 @@ pub fn resumable() -> bool {
 #[cfg(not(any(target_os = "linux", target_os = "android")))]
 #[must_use]
 pub fn resumable() -> bool {
-    use rustix::process::{Pid, getpgid, getpgrp, getppid, getsid};
+    use rustix::process::{Pid, getpgid, getppid, getsid};
     let raw = |pid: Pid| pid.as_raw_nonzero().get();
     let lookup = |pid: i32| {
         let pid = Pid::from_raw(pid)?;
@@ -95,9 +95,7 @@ pub fn resumable() -> bool {
     let me = || {
         Some(Ids {
             parent: raw(getppid()?),
-            group: raw(getpgrp()),
-            session: raw(getsid(None).ok()?),
-            tty: 0,
+            ..lookup(raw(rustix::process::getpid()))?
         })
     };
     me().is_some_and(|me| resumable_in(me, lookup))
