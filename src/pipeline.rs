@@ -163,6 +163,8 @@ pub struct Renderer {
     spans: Vec<Span>,
     /// Per four triangles of a run: those triage passed on (bits).
     rest: Vec<u8>,
+    /// What triage found covering the one centre of a box, in order.
+    hits: triage::Hits,
     /// The kept clusters' triangles: runs of consecutive tiny clusters,
     /// triaged (`true`), and single clusters that are not tiny.
     runs: Vec<(std::ops::Range<usize>, bool)>,
@@ -271,6 +273,7 @@ impl Renderer {
             xy: vertex::Lanes::default(),
             spans: Vec::new(),
             rest: Vec::new(),
+            hits: triage::Hits::default(),
             runs: Vec::new(),
             cluster_culled: Vec::new(),
             needed: Vec::new(),

@@ -1,17 +1,18 @@
 //! The filled pass: the triangle loop for the exact rasterizer without
 //! overlays, the common case.
 //!
-//! Input: a mesh's triangles, the frame's [`Snapped`]
-//! vertices and triage lanes, and its clusters. Output: triangles culled
-//! (whole clusters, four at a time by `triage`, or one by one), counted as
-//! drawn with no sample, or handed with what was already rasterized of
-//! them ([`Found`]) to the object's
-//! [`PhongDraw`](super::shading::PhongDraw), or their samples queued
-//! when they are one-sample or one sample a row and the object defers
-//! (`fragment::defer`) — or, without a `PhongDraw`, or where a corner is
-//! outside the clip volume, to [`Renderer::triangle`]. The option checks of the general
-//! path are out of the loop, and its two most frequent counters stay in
-//! registers. Cost: per cluster ~100 flops (`cull::cluster`); per triangle
+//! Input: a mesh's triangles, the frame's [`Snapped`] vertices and
+//! triage lanes, and its clusters. Output: triangles culled (whole
+//! clusters, four at a time by `triage`, or one by one), counted as drawn
+//! with no sample, or handed with what was already rasterized of them
+//! ([`Found`]) to the object's [`PhongDraw`](super::shading::PhongDraw),
+//! or their samples queued when they are one-sample or one sample a row
+//! and the object defers (`fragment::defer`; a one-sample triangle of a
+//! tiny cluster with its span found by triage, `triage::Hits`) — or,
+//! without a `PhongDraw`, or where a corner is outside the clip volume, to
+//! [`Renderer::triangle`]. The option checks of the general path are out
+//! of the loop, and its two most frequent counters stay in registers.
+//! Cost: per cluster ~100 flops (`cull::cluster`); per triangle
 //! ~34 instructions in a tiny cluster's triage, 50–150 one by one.
 
 use glam::Mat4;
@@ -129,9 +130,16 @@ impl Renderer {
             return;
         }
         // Tiny triangles are mostly settled four at a time (`triage`), the
-        // rest one by one.
-        let mut rest = std::mem::take(&mut self.rest);
-        let t = triage::triage(&self.xy, tris, w, h, &mut rest);
+        // rest one by one. Where the object defers one-sample triangles,
+        // triage also hands over those it finds covering the one centre
+        // of their box (`triage::Hits`): the exact path would find the
+        // same sample and weights, after a second facing test, an `i64`
+        // box and an edge setup.
+        let (mut rest, mut hits) = (std::mem::take(&mut self.rest), std::mem::take(&mut self.hits));
+        let t = match ctx.defer.is_some() && ctx.object_draw().is_some() {
+            true => triage::triage::<true>(&self.xy, tris, (w, h), &mut rest, &mut hits),
+            false => triage::triage::<false>(&self.xy, tris, (w, h), &mut rest, &mut hits),
+        };
         (*culled, *empty) = (*culled + t.culled, *empty + t.empty);
         // Eight fours' masks a word, so that the many fours with nothing
         // passed on are skipped eight at a time.
@@ -139,16 +147,24 @@ impl Renderer {
         rest.resize(rest.len().max(8 * words), 0);
         rest[t.groups..8 * words].fill(0);
         for (j, eight) in rest[..8 * words].chunks_exact(8).enumerate() {
-            let mut m = u64::from_le_bytes(eight.try_into().expect("eight bytes"));
+            let word = u64::from_le_bytes(eight.try_into().expect("eight bytes"));
+            // Bit `8g + l`: lane l of four g of the eight passed on; bit
+            // `8g + 4 + l`: a hit.
+            let mut m = (word | word >> 4) & 0x0f0f_0f0f_0f0f_0f0f;
             while m != 0 {
-                // Bit `8g + l`: lane l of four g of the eight.
                 let b = m.trailing_zeros() as usize;
                 m &= m - 1;
                 let tri = tris[32 * j + (b >> 3 << 2) + (b & 7)];
-                self.one_by_one::<true>(ctx, tri, (culled, empty), stats, counters);
+                match word >> (b + 4) & 1 == 1 {
+                    true => {
+                        let span = hits.span(8 * j + (b >> 3), b & 7);
+                        self.unclipped_one::<true>(ctx, tri, span, stats, counters);
+                    }
+                    false => self.one_by_one::<true>(ctx, tri, (culled, empty), stats, counters),
+                }
             }
         }
-        self.rest = rest;
+        (self.rest, self.hits) = (rest, hits);
     }
 
     /// One triangle of [`Self::filled_range`]: clipped, culled on its

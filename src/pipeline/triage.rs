@@ -7,7 +7,9 @@
 //! certainly culled, how many are certainly visible and cover no sample
 //! centre (none in their bounding box, or one which they miss), and a bit
 //! mask per four of the rest, which the caller takes in order through the
-//! exact per-triangle tests.
+//! exact per-triangle tests — or, for a triangle found covering the one
+//! centre of its box, to the one-sample writer with the span the exact
+//! path would have found ([`Hits`]), when the caller asks for hits.
 //!
 //! On a dense mesh at terminal sizes most triangles stop here: a sphere of
 //! 40,000 triangles at 160×96 samples covers 2,700 samples, so nine in ten
@@ -47,10 +49,24 @@
 //! the torus's.
 //! The passed-on ones pay both, which is why only clusters of tiny
 //! triangles are triaged ([`Tiny`]).
+//!
+//! Hits. A triangle whose one centre the lanes find covered was passed on
+//! too, and the exact path then found the same sample after a second
+//! facing test, an `i64` box and an edge setup (~150 instructions). The
+//! lanes already hold what its span needs: the centre, the three edge
+//! values there and the area, integers under 2²² and so exact. They are
+//! stored a vector at a time ([`HitFour`], 96 bytes a four), for every
+//! four with a visible lane, the index moved on only past fours with a
+//! hit: a branch on which lanes hit mispredicted more than the writes
+//! cost. The weights are computed, as the exact path computes them, only
+//! for the hits (`Hits::span`). The sphere at 160×96: 3.29 → 3.17 M
+//! instructions a frame (−3.6%) and 6.6% fewer mispredicted branches; the
+//! torus −3.1% and −13%; the 640×480 frames ±0.1%.
 
-use glam::{BVec4A, Vec4};
+use glam::{BVec4A, Vec3A, Vec4};
 
 use super::vertex::Lanes;
+use crate::raster::Span;
 
 /// What triage found in a run of triangles.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -61,18 +77,32 @@ pub struct Triaged {
     pub empty: u64,
     /// How many masks (one per four triangles) were written.
     pub groups: usize,
+    /// How many fours have a hit.
+    pub hits: usize,
 }
 
 /// Triage `tris` (whose corners index `xy`) for a `width × height` sample
 /// grid. Per four triangles, a mask of those passed on is written to the
 /// start of `rest` (grown if shorter): bit t for triangle `4k + t`. A
-/// run's last one to three triangles are passed on as they are.
+/// run's last one to three triangles are passed on as they are. With
+/// `HITS`, a triangle found covering the one centre of its box sets bit
+/// `4 + t` instead, and its span is kept in `hits` ([`Hits::span`]).
 #[must_use]
-pub fn triage(xy: &Lanes, tris: &[[u32; 3]], width: u32, height: u32, rest: &mut Vec<u8>) -> Triaged {
+pub fn triage<const HITS: bool>(
+    xy: &Lanes,
+    tris: &[[u32; 3]],
+    (width, height): (u32, u32),
+    rest: &mut Vec<u8>,
+    hits: &mut Hits,
+) -> Triaged {
     let groups = tris.len().div_ceil(4);
     if rest.len() < groups {
         rest.resize(groups, 0);
     }
+    if HITS {
+        hits.ensure(groups);
+    }
+    let mut found = 0usize;
     let grid = (Vec4::splat(width as f32 - 1.0), Vec4::splat(height as f32 - 1.0));
     // Indices are below the vertex count, which the lanes' power-of-two
     // length covers: masked, they need no bounds check.
@@ -86,7 +116,7 @@ pub fn triage(xy: &Lanes, tris: &[[u32; 3]], width: u32, height: u32, rest: &mut
     let mut missed = 0u64;
     let quads = tris.chunks_exact(4);
     let tail = quads.remainder().len();
-    for (four, out) in quads.zip(rest.iter_mut()) {
+    for (g, (four, out)) in quads.zip(rest.iter_mut()).enumerate() {
         let corner = |c| gather(four, c, pts, mask);
         let p = [corner(0), corner(1), corner(2)];
         let v = classify(&p, grid);
@@ -101,12 +131,25 @@ pub fn triage(xy: &Lanes, tris: &[[u32; 3]], width: u32, height: u32, rest: &mut
         empty += Vec4::select(v.empty, Vec4::ONE, Vec4::ZERO);
         let mut passed = (!(v.culled | v.empty)).bitmask();
         let open = v.open.bitmask();
+        let mut hit = 0;
         if open != 0 {
-            let m = one_centre_missed(&p, &v) & open;
+            let (missed_one, covered_one, t) = one_centre(&p, &v);
+            let m = missed_one & open;
             missed += u64::from(m.count_ones());
             passed &= !m;
+            if HITS {
+                // Written for every four with a visible lane, kept (the
+                // index moved on) where one hit: which do is data, and a
+                // branch on it cost more than the writes.
+                hit = covered_one & open;
+                passed &= !hit;
+                hits.fours[found].lanes =
+                    [v.cols.last, v.rows.last, t.to_1, t.to_2, t.to_0, -t.area].map(|v| v.to_array());
+                hits.at[g] = found as u32;
+                found += usize::from(hit != 0);
+            }
         }
-        *out = passed as u8;
+        *out = (passed | hit << 4) as u8;
     }
     if tail > 0 {
         rest[groups - 1] = (1u8 << tail) - 1;
@@ -116,12 +159,70 @@ pub fn triage(xy: &Lanes, tris: &[[u32; 3]], width: u32, height: u32, rest: &mut
         culled: sum(culled),
         empty: sum(empty) + missed,
         groups,
+        hits: found,
     }
 }
 
-/// The most triangles the pipeline triages in one call (its counts in
-/// lanes are exact below 2²⁶).
-pub const MAX_RUN: usize = 1 << 24;
+/// The visible triangles of a four that cover the one sample centre of
+/// their box, found by triage: per lane, the sample, the edge values there
+/// and the area, from which [`Hits::span`] weighs it as the exact path
+/// does. Written a vector at a time for every four that has one.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct HitFour {
+    /// Per lane: column, row, the edge functions opposite corners 0, 1 and
+    /// 2 at the sample centre (each admits it) and twice the area
+    /// (positive), integers under 2²², exact in `f32`.
+    lanes: [[f32; 4]; 6],
+}
+
+/// What triage found covering the one centre of a box: a [`HitFour`] per
+/// four with a hit, and for each four of the run the index of its own
+/// (read only for the fours with a hit).
+#[derive(Clone, Debug, Default)]
+pub struct Hits {
+    fours: Vec<HitFour>,
+    at: Vec<u32>,
+}
+
+impl Hits {
+    /// Room for a run of `groups` fours.
+    fn ensure(&mut self, groups: usize) {
+        if self.at.len() < groups {
+            self.at.resize(groups, 0);
+            self.fours.resize(groups + 1, HitFour::default());
+        }
+    }
+
+    /// The one-sample span of the hit in lane `l` of four `g`:
+    /// `exact::candidates`' `Candidates::One`, bit for bit. `Setup` swaps a
+    /// visible triangle's corners 1 and 2 into positive area `A`, and
+    /// weighs corner k by the edge opposite it, `(E as f64 · (1 / A as
+    /// f64)) as f32`; these are the same integers. Its `dbary` is zero: a
+    /// one-sample span's weights are read at its first sample only
+    /// (`fragment::defer`).
+    #[must_use]
+    #[inline(always)]
+    pub fn span(&self, g: usize, l: usize) -> Span {
+        let [x, y, e0, e1, e2, area] = self.fours[self.at[g] as usize].lanes.map(|v| v[l & 3]);
+        let inv_area = 1.0 / f64::from(area);
+        let w = |e: f32| (f64::from(e) * inv_area) as f32;
+        Span {
+            y: y as u32,
+            x0: x as u32,
+            len: 1,
+            bary: Vec3A::new(w(e0), w(e1), w(e2)),
+            dbary: Vec3A::ZERO,
+        }
+    }
+}
+
+/// The most triangles the pipeline triages in one call. Its counts in
+/// lanes would stay exact up to 2²⁶; the bound is what keeps [`Hits`]
+/// small (96 bytes a four of the run: 96 KiB) whatever the mesh. (With
+/// runs of up to 2²⁴, the million-triangle sphere's frame took 44.3 M
+/// instructions, 44.0 M with this bound: its records no longer fit a
+/// cache.)
+pub const MAX_RUN: usize = 1 << 12;
 
 /// Which clusters are tiny enough on a `w × h` sample grid under one
 /// object's clip matrix for triage to pay: at most [`TINY`] samples per
@@ -192,7 +293,7 @@ struct Verdict {
     culled: BVec4A,
     /// Certainly visible with no sample centre in the box.
     empty: BVec4A,
-    /// Visible, with some (for [`one_centre_missed`]).
+    /// Visible, with some (for [`one_centre`]).
     open: BVec4A,
     /// The box's sample columns and rows.
     cols: Centres,
@@ -230,14 +331,29 @@ fn classify(p: &[(Vec4, Vec4); 3], (last_x, last_y): (Vec4, Vec4)) -> Verdict {
 
 /// Lanes of four triangles (corners `p`, their [`classify`] verdict `v`)
 /// whose box holds exactly one sample centre, within [`SMALL`], and which
-/// miss it; read only for visible lanes. (Out of line it cost more: every
-/// vector register is the caller's to save.)
+/// miss it, and those which cover it, with the edge values at it; read
+/// only for visible lanes. (Out of line it cost more: every vector
+/// register is the caller's to save.)
 #[inline(always)]
-fn one_centre_missed(p: &[(Vec4, Vec4); 3], v: &Verdict) -> u32 {
+fn one_centre(p: &[(Vec4, Vec4); 3], v: &Verdict) -> (u32, u32, EdgeValues) {
     let small = v.size.0.cmple(Vec4::splat(SMALL)) & v.size.1.cmple(Vec4::splat(SMALL));
     let one = v.cols.one & v.rows.one & small;
     let centre = (v.cols.last * 256.0 + 128.0, v.rows.last * 256.0 + 128.0);
-    (one & !covers(p, centre)).bitmask()
+    let (inside, t) = covers(p, centre);
+    ((one & !inside).bitmask(), (one & inside).bitmask(), t)
+}
+
+/// Four triangles' edge functions at a sample centre (see [`covers`]) and
+/// their signed areas, each an integer under 2²² where [`SMALL`] holds.
+struct EdgeValues {
+    /// The edge from corner 1 to corner 0.
+    to_0: Vec4,
+    /// From corner 2 to corner 1.
+    to_1: Vec4,
+    /// From corner 0 to corner 2.
+    to_2: Vec4,
+    /// `cross(p₁ − p₀, p₂ − p₀)`, negative for a visible triangle.
+    area: Vec4,
 }
 
 /// Boxes at most this many fixed-point units (four samples) wide and tall
@@ -281,7 +397,7 @@ fn centres(lo: Vec4, hi: Vec4, last: Vec4) -> Centres {
 /// the fill's edges in its counter-clockwise order (corners 0, 2, 1) and
 /// its top-left rule — in `f32`, exact for boxes within [`SMALL`].
 #[inline(always)]
-fn covers(p: &[(Vec4, Vec4); 3], c: (Vec4, Vec4)) -> BVec4A {
+fn covers(p: &[(Vec4, Vec4); 3], c: (Vec4, Vec4)) -> (BVec4A, EdgeValues) {
     let [(x0, y0), (x1, y1), (x2, y2)] = *p;
     let (e1x, e1y, e2x, e2y) = (x1 - x0, y1 - y0, x2 - x0, y2 - y0);
     let area = e1x * e2y - e1y * e2x;
@@ -302,13 +418,22 @@ fn covers(p: &[(Vec4, Vec4); 3], c: (Vec4, Vec4)) -> BVec4A {
     let (k1, k2) = (key(e1x, e1y), key(e2x, e2y));
     let s = Vec4::splat(4_194_304.0);
     let order = (to_2 * s - k2).min(to_0 * s + k1).min(to_1 * s - (k1 - k2));
-    order.cmpgt(Vec4::ZERO)
+    (
+        order.cmpgt(Vec4::ZERO),
+        EdgeValues {
+            to_0,
+            to_1,
+            to_2,
+            area,
+        },
+    )
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::cull;
+    use crate::raster::Span;
     use crate::raster::exact::{self, lcg};
     use glam::I64Vec2;
 
@@ -344,7 +469,7 @@ mod tests {
         // Stale masks, as a reused buffer holds them: every four's must be
         // written (a four of culled lanes too, which stops early).
         let mut rest = vec![0b1111; tris.len().div_ceil(4)];
-        let got = triage(&lanes(pts), tris, w, h, &mut rest);
+        let got = triage::<false>(&lanes(pts), tris, (w, h), &mut rest, &mut Hits::default());
         let passed = passed_on(&rest[..got.groups], tris.len()).collect();
         (got, passed)
     }
@@ -432,6 +557,56 @@ mod tests {
         assert!(
             ties > 500 && one_box_decided > 1500,
             "{ties} ties, {one_box_decided} decided"
+        );
+    }
+
+    /// Every hit is a visible triangle the exact path finds covering one
+    /// sample (`Candidates::One`), with the same sample and the same
+    /// weights bit for bit; a triangle with a hit is neither counted nor
+    /// passed on; and without `HITS` the same triangles are passed on
+    /// instead. Corners on a lattice of quarter
+    /// samples around the centres (edges through them: the top-left
+    /// rule's ties), both windings, and boxes up to and past [`SMALL`].
+    #[test]
+    fn a_hit_is_the_exact_paths_one_sample_bit_for_bit() {
+        let mut next = lcg(0x7a3d_c8e1_42b6_f905);
+        let (w, h) = (12u32, 10u32);
+        let (mut hits_seen, mut ties) = (0, 0);
+        for round in 0..8000 {
+            let base = I64Vec2::new(next(10), next(8)) * 256 + 128;
+            let reach = [4, 9, 17][round % 3];
+            let pts: Vec<I64Vec2> = (0..12)
+                .map(|_| base + I64Vec2::new(next(reach) - reach / 2, next(reach) - reach / 2) * 64)
+                .collect();
+            let tris = four();
+            let xy = lanes(&pts);
+            let (mut rest, mut hits) = (vec![0b1111_1111; 1], Hits::default());
+            let with = triage::<true>(&xy, &tris, (w, h), &mut rest, &mut hits);
+            let (without, passed) = run(&pts, &tris, w, h);
+            assert_eq!((with.culled, with.empty), (without.culled, without.empty));
+            assert_eq!(with.hits, usize::from(rest[0] >> 4 != 0));
+            for (t, tri) in tris.iter().enumerate() {
+                let p = tri.map(|i| pts[i as usize]);
+                let (hit, on) = (rest[0] >> (4 + t) & 1 == 1, rest[0] >> t & 1 == 1);
+                assert!(!(hit && on), "{p:?} both a hit and passed on");
+                assert_eq!(passed.contains(&t), hit || on, "{p:?}");
+                if !hit {
+                    continue;
+                }
+                let got = hits.span(0, t);
+                let exact::Candidates::One(want) = exact::candidates(p, w, h) else {
+                    panic!("{p:?} is a hit, but the exact path does not find one sample");
+                };
+                let bits = |s: &Span| (s.x0, s.y, s.len, s.bary.to_array().map(f32::to_bits));
+                assert_eq!(bits(&got), bits(&want), "{p:?}");
+                let c = I64Vec2::new(i64::from(want.x0), i64::from(want.y)) * 256 + 128;
+                ties += usize::from((0..3).any(|k| exact::cross(p[(k + 1) % 3] - p[k], c - p[k]) == 0));
+                hits_seen += 1;
+            }
+        }
+        assert!(
+            hits_seen > 1000 && ties > 300,
+            "{hits_seen} hits, {ties} on an edge"
         );
     }
 
@@ -595,13 +770,14 @@ mod tests {
             [0, 2, 1], // the tail: passed on
         ];
         let mut rest = Vec::new();
-        let t = triage(&xy, &tris, 8, 8, &mut rest);
+        let t = triage::<false>(&xy, &tris, (8, 8), &mut rest, &mut Hits::default());
         assert_eq!(
             t,
             Triaged {
                 culled: 1,
                 empty: 1,
-                groups: 2
+                groups: 2,
+                hits: 0
             }
         );
         assert_eq!(passed_on(&rest[..2], 5).collect::<Vec<_>>(), [2, 3, 4]);
