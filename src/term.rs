@@ -219,6 +219,9 @@ fn frame_loop(
             guard.resized.store(true, Ordering::SeqCst);
         }
         let stamp = started.elapsed().saturating_sub(stopped).as_secs_f64();
+        if std::mem::take(&mut state.repaint) {
+            encoder.invalidate();
+        }
         if guard.resized.swap(false, Ordering::SeqCst) {
             let size = terminal_size(no_size)?;
             screen = Screen::new(size);

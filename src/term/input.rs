@@ -6,7 +6,7 @@
 //! whose terminal went away would never notice. Here [`Reader::wait`] polls
 //! stdin with a timeout and reports end of file as [`Input::Closed`], and
 //! [`KeyParser`] — pure, tested without a terminal — turns bytes into keys:
-//! printable characters, Ctrl-C, Ctrl-Z, Esc, and the arrow keys in both
+//! printable characters, Ctrl-C, Ctrl-Z, Ctrl-L, Esc, and the arrow keys in both
 //! cursor modes (`ESC [ A` and `ESC O A`). Other escape sequences are
 //! skipped, and so is Alt+key (`ESC` then a printable byte, in one read
 //! or within [`ESC_WAIT`] of the `ESC`, as terminals send it), which is
@@ -65,6 +65,10 @@ impl KeyParser {
                 }
                 0x1a => {
                     out.push(Key::CtrlZ);
+                    i += 1;
+                }
+                0x0c => {
+                    out.push(Key::CtrlL);
                     i += 1;
                 }
                 0x1b => {
@@ -311,6 +315,7 @@ mod tests {
         assert_eq!(keys(&[b"\x1b\x1b"]), [Key::Esc, Key::Esc]);
         assert_eq!(keys(&[b"\x1b\x03"]), [Key::Esc, Key::CtrlC]);
         assert_eq!(keys(&[b"\x1a"]), [Key::CtrlZ]);
+        assert_eq!(keys(&[b"\x0c"]), [Key::CtrlL]);
         assert_eq!(keys(&["é".as_bytes()]), [Key::Char('é')]);
     }
 

@@ -24,6 +24,8 @@ pub enum Key {
     CtrlC,
     /// Ctrl-Z (likewise a key in raw mode): suspend, as a shell job.
     CtrlZ,
+    /// Ctrl-L: redraw every cell (the screen's contents are not trusted).
+    CtrlL,
     /// A printable character.
     Char(char),
 }
@@ -60,6 +62,10 @@ pub struct State {
     pub quit: bool,
     /// Suspend requested (Ctrl-Z); the session clears it once back.
     pub suspend: bool,
+    /// A redraw of every cell requested (Ctrl-L): another program wrote
+    /// over the screen, which the encoder, sending only what changed,
+    /// would never mend. The session clears it.
+    pub repaint: bool,
     /// Seconds the spin has run (the animation time), advanced by the
     /// wall clock between frames, so the scene spins at its speed
     /// whatever the frame rate reached.
@@ -90,6 +96,7 @@ impl State {
             help: false,
             quit: false,
             suspend: false,
+            repaint: false,
             spin_time: 0.0,
             initial: Box::new(None),
         };
@@ -115,6 +122,7 @@ impl State {
             Key::Down => s.pitch += STEP_DEG,
             Key::Esc | Key::CtrlC | Key::Char('q') => s.quit = true,
             Key::CtrlZ => s.suspend = true,
+            Key::CtrlL => s.repaint = true,
             Key::Char('[') => s.roll -= STEP_DEG,
             Key::Char(']') => s.roll += STEP_DEG,
             Key::Char(' ') => s.paused = !s.paused,
@@ -280,6 +288,13 @@ mod tests {
     fn ctrl_z_asks_to_suspend() {
         let s = start().on_key(Key::CtrlZ);
         assert!(s.suspend && !s.quit);
+    }
+
+    #[test]
+    fn ctrl_l_asks_for_a_redraw_and_changes_nothing_else() {
+        let s = start().on_key(Key::CtrlL);
+        assert!(s.repaint);
+        assert_eq!(State { repaint: false, ..s }, start());
     }
 
     #[test]

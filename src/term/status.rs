@@ -149,7 +149,7 @@ pub fn line(s: &State, stats: Option<&Stats>, color: ColorMode, t: &Timings, wid
 }
 
 /// The keys, as the overlay and the README list them.
-pub const KEYS: [(&str, &str); 14] = [
+pub const KEYS: [(&str, &str); 15] = [
     ("← →", "yaw"),
     ("↑ ↓", "pitch"),
     ("[ ]", "roll"),
@@ -164,6 +164,7 @@ pub const KEYS: [(&str, &str); 14] = [
     ("q Esc", "quit"),
     ("Ctrl-C", "quit"),
     ("Ctrl-Z", "suspend (fg resumes)"),
+    ("Ctrl-L", "redraw the whole screen"),
 ];
 
 /// Draw the key overlay centred on `g` (clipped to what fits).

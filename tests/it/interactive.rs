@@ -366,6 +366,39 @@ fn keys_are_drawn_at_once_at_a_low_frame_rate() {
     restored(&s);
 }
 
+/// Another program writing over the screen (a background job, `wall`):
+/// the session sends only the cells that change, so what it wrote over
+/// cells that stay the same would stay; Ctrl-L redraws every cell. The
+/// job waits for the session's recording to start, then writes at row 3,
+/// column 2 (blank background there: the cube is in the middle), once
+/// the spin is paused.
+#[test]
+fn ctrl_l_redraws_what_another_program_wrote_over_the_screen() {
+    let dir = crate::common::temp_dir("ctrl-l");
+    let rec = sh_quote(dir.join("rec.cast").display());
+    let run = format!(
+        "(while [ ! -s {rec} ]; do sleep 0.05; done; sleep 1; printf '\\033[3;2HGARBAGE' >/dev/tty) & {} --record {rec}",
+        bin()
+    );
+    let steps = [
+        Step::Entered(1),
+        Step::Key(200, " "),
+        Step::Await("GARBAGE"),
+        Step::Key(400, "\x0c"),
+        Step::Key(400, "q"),
+    ];
+    let out = text(&steps_in(&run, &steps));
+    assert!(!out.contains(NOT_SEEN), "the job wrote: {}", ending(&out));
+    let mut vt = Vt::new(80, 24);
+    vt.feed(out.as_bytes());
+    let shows = |g: &cellrast::cells::Grid| (0..24).any(|y| g.row_text(y).contains("GARBAGE"));
+    assert!(vt.frames.iter().any(shows), "the job's text was on the screen");
+    let last = vt.frames.last().expect("frames");
+    assert!(!shows(last), "after Ctrl-L: {:?}", last.lines());
+    assert!(out.contains("EXIT=0"), "{}", ending(&out));
+    restored(&out);
+}
+
 #[test]
 fn escape_and_ctrl_c_quit_too() {
     for key in ["\x1b", "\x03"] {
