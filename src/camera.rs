@@ -96,7 +96,10 @@ pub fn validate(c: &Camera) -> Result<(), Error> {
         ("camera.up", c.up),
     ] {
         if !v.iter().all(|x| x.is_finite()) {
-            return Err(Error::invalid(k, format!("must be finite, got {v:?}")));
+            return Err(Error::invalid(
+                k,
+                format!("must be finite, got {v:?}{}", crate::error::inf_note(&v)),
+            ));
         }
     }
     if c.up == [0.0; 3] {

@@ -274,8 +274,9 @@ pub fn check_fps(fps: f32, max: Option<f32>) -> Result<f32, Error> {
     let why = match max {
         Some(m) => format!("must be a number from {MIN_FPS} to {m}, got {}", show_f32(fps)),
         None => format!(
-            "must be a finite number of at least {MIN_FPS}, got {}",
-            show_f32(fps)
+            "must be a finite number of at least {MIN_FPS}, got {}{}",
+            show_f32(fps),
+            crate::error::inf_note(&[fps])
         ),
     };
     Err(Error::invalid("--fps", why))
@@ -291,8 +292,8 @@ pub fn check_frames(n: u32) -> Result<u32, Error> {
 }
 
 /// Resolve `--color` against the environment (DESIGN §3): `NO_COLOR`
-/// (non-empty) → none; `CLICOLOR_FORCE` / `FORCE_COLOR` (non-empty, not
-/// `0`) force colour even off a terminal; otherwise no terminal or
+/// (non-empty) or `FORCE_COLOR=0|false` → none; `CLICOLOR_FORCE` /
+/// `FORCE_COLOR` (non-empty, not `0`) force colour even off a terminal; otherwise no terminal or
 /// `TERM=dumb` → none; then `COLORTERM=truecolor|24bit` or `FORCE_COLOR=3`
 /// → truecolor, `TERM` containing `256` or `FORCE_COLOR=2` → 256, else 16.
 #[must_use]
@@ -305,6 +306,14 @@ pub fn color_mode(choice: ColorChoice, env: &Env) -> ColorMode {
         ColorChoice::Auto => {}
     }
     if env.var("NO_COLOR").is_some() {
+        return ColorMode::None;
+    }
+    // `FORCE_COLOR=0` (or `false`) asks for no colour, on a terminal too,
+    // as Node's tools read it.
+    if env
+        .var("FORCE_COLOR")
+        .is_some_and(|v| matches!(v.trim(), "0" | "false"))
+    {
         return ColorMode::None;
     }
     let forced = ["CLICOLOR_FORCE", "FORCE_COLOR"]
@@ -333,6 +342,16 @@ pub fn color_mode(choice: ColorChoice, env: &Env) -> ColorMode {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `--fps 1e300` parses as `inf`: the message says why it shows `inf`.
+    #[test]
+    fn fps_past_f32_is_said_to_read_as_inf() {
+        let why = check_fps(f32::INFINITY, None).unwrap_err().to_string();
+        assert!(why.contains("got inf (a number past ±3.4e38"), "{why}");
+        let why = check_fps(0.0, None).unwrap_err().to_string();
+        assert!(!why.contains("reads as inf"), "{why}");
+        assert_eq!(check_fps(30.0, Some(1000.0)).unwrap(), 30.0);
+    }
 
     #[test]
     fn size_comes_from_flag_then_terminal_then_default() {
@@ -444,6 +463,9 @@ mod tests {
             ColorMode::C16
         );
         assert_eq!(auto(&env(false, &[("FORCE_COLOR", "0")])), ColorMode::None);
+        // `FORCE_COLOR=0` turns colour off on a terminal too.
+        assert_eq!(auto(&env(true, &[("FORCE_COLOR", "0"), tc[0]])), ColorMode::None);
+        assert_eq!(auto(&env(true, &[("FORCE_COLOR", "false")])), ColorMode::None);
         // FORCE_COLOR's levels name a depth; a terminal's own is not lowered.
         assert_eq!(auto(&env(false, &[("FORCE_COLOR", "2")])), ColorMode::C256);
         assert_eq!(auto(&env(false, &[("FORCE_COLOR", "3")])), ColorMode::Truecolor);

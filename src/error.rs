@@ -66,6 +66,16 @@ pub fn shown(path: &std::path::Path) -> String {
 
 /// The 1-based line of byte `offset` of `text` (clamped to its end): how
 /// loaders place a parse error or the first byte that is not UTF-8.
+/// What to add to a "must be finite" message about `v`: a number past
+/// f32's range (±3.4e38, say `1e39`) was read as infinity, and the message
+/// shows `inf` where the file wrote a number.
+pub(crate) fn inf_note(v: &[f32]) -> &'static str {
+    match v.iter().any(|x| x.is_infinite()) {
+        true => " (a number past ±3.4e38, f32's range, reads as inf)",
+        false => "",
+    }
+}
+
 pub(crate) fn line_at(text: &[u8], offset: usize) -> usize {
     1 + text[..offset.min(text.len())]
         .iter()

@@ -335,7 +335,11 @@ impl MeshSpec {
                     let why = match e {
                         crate::cli::DimsError::TooLarge => crate::cli::too_large(d),
                         crate::cli::DimsError::Malformed => {
-                            format!("expected {name}:AxB with whole numbers ≥ 1, got {s:?}")
+                            let (least, like) = match name {
+                                "torus" => ("3x3", "torus:64x32"),
+                                _ => ("3x2", "sphere:48x24"),
+                            };
+                            format!("expected {name}:AxB, at least {least}, like {like}, got {s:?}")
                         }
                     };
                     Error::invalid("mesh", why)
@@ -568,7 +572,8 @@ mod tests {
             why("sphere:0x0")
         );
         assert!(why("torus:0x5").contains("at least 3x3"));
-        assert!(why("sphere:ax2").contains("expected sphere:AxB"));
+        assert!(why("sphere:ax2").contains("expected sphere:AxB, at least 3x2"));
+        assert!(why("torus:-1x5").contains("expected torus:AxB, at least 3x3"));
         assert!(why("sphere:99999999999x2").contains("too large"));
         assert_eq!(MeshSpec::parse("sphere:3x2").unwrap(), MeshSpec::Sphere(3, 2));
     }

@@ -9,7 +9,7 @@
 use std::path::Path;
 
 use super::{LightKind, Scene};
-use crate::error::Error;
+use crate::error::{Error, inf_note};
 
 /// The largest scene file read (16 MiB; a scene is a few hundred bytes).
 pub const MAX_SCENE_BYTES: u64 = 16 << 20;
@@ -324,7 +324,7 @@ fn validate(s: &Scene) -> Result<(), String> {
         ("light.attenuation", l.attenuation),
     ] {
         if !finite(&v) {
-            return Err(format!("{k} must be finite, got {v:?}"));
+            return Err(format!("{k} must be finite, got {v:?}{}", inf_note(&v)));
         }
     }
     for (k, v) in [
@@ -347,8 +347,12 @@ fn validate(s: &Scene) -> Result<(), String> {
         return Err(format!(
             "light.position must be within ±{MAX_LIGHT_COORDINATE:e} on each axis (beyond it squared \
              distances overflow f32), got {:?}; a light that far lights the scene as a directional \
-             one: kind = \"directional\", direction = [{:e}, {:e}, {:e}]",
-            l.position, -x, -y, -z
+             one: kind = \"directional\", direction = [{:?}, {:?}, {:?}]",
+            // `0 − x`, not `−x`: no `-0.0` in the suggestion.
+            l.position,
+            0.0 - x,
+            0.0 - y,
+            0.0 - z
         ));
     }
     if l.kind == LightKind::Directional && l.direction.iter().all(|&x| x == 0.0) {
@@ -369,14 +373,15 @@ fn validate(s: &Scene) -> Result<(), String> {
             ("spin", o.spin),
         ] {
             if !finite(&v) {
-                return Err(format!("{} must be finite, got {v:?}", at(k)));
+                return Err(format!("{} must be finite, got {v:?}{}", at(k), inf_note(&v)));
             }
         }
         if !(o.scale.is_finite() && o.scale >= 0.0) {
             return Err(format!(
-                "{} must be a finite number ≥ 0, got {}",
+                "{} must be a finite number ≥ 0, got {}{}",
                 at("scale"),
-                o.scale
+                o.scale,
+                inf_note(&[o.scale])
             ));
         }
         let m = &o.material;
@@ -388,16 +393,18 @@ fn validate(s: &Scene) -> Result<(), String> {
         ] {
             if !finite(&v) || v.iter().any(|&x| x < 0.0) {
                 return Err(format!(
-                    "{} must be finite and ≥ 0, got {v:?}",
-                    at(&format!("material.{k}"))
+                    "{} must be finite and ≥ 0, got {v:?}{}",
+                    at(&format!("material.{k}")),
+                    inf_note(&v)
                 ));
             }
         }
         if !(m.shininess.is_finite() && m.shininess >= 0.0) {
             return Err(format!(
-                "{} must be finite and ≥ 0, got {}",
+                "{} must be finite and ≥ 0, got {}{}",
                 at("material.shininess"),
-                m.shininess
+                m.shininess,
+                inf_note(&[m.shininess])
             ));
         }
         super::MeshSpec::parse(&o.mesh).map_err(|e| match e {
@@ -417,6 +424,29 @@ mod tests {
             Err(Error::Input { line, why, .. }) => (line, why),
             other => panic!("expected an input error, got {other:?}"),
         }
+    }
+
+    /// A number past f32's range reads as `inf`: the message shows `inf`
+    /// where the file wrote `1e39`, and says why; a written `inf` is told
+    /// the same.
+    #[test]
+    fn a_number_past_f32_is_said_to_read_as_inf() {
+        for text in [
+            "[camera]\nposition = [1e39, 0.0, 6.0]\n",
+            "[light]\nambient = [1e39, 0.0, 0.0]\n",
+            "[[object]]\nposition = [0.0, -1e40, 0.0]\n",
+            "[[object]]\nscale = 1e39\n",
+            "[[object]]\n[object.material]\nshininess = 1e39\n",
+        ] {
+            let (line, why) = err(text);
+            assert!(line.is_some(), "{text}");
+            assert!(
+                why.contains("past ±3.4e38, f32's range, reads as inf"),
+                "{text}: {why}"
+            );
+        }
+        let (_, why) = err("[camera]\nposition = [nan, 0.0, 6.0]\n");
+        assert!(!why.contains("reads as inf"), "NaN is not a large number: {why}");
     }
 
     #[test]

@@ -876,6 +876,10 @@ fn hard_light_vectors_of_huge_and_tiny_components() {
             && err.contains("direction = [-4e19, -5e19, -6e19]"),
         "{err}"
     );
+    // The suggestion is TOML to paste: a zero coordinate is `0.0`, not `-0e0`.
+    let f = scene_file("axis.toml", "[light]\nposition = [1e19, 0.0, 0.0]\n");
+    let err = String::from_utf8_lossy(&run(&["render", "--scene", &f]).stderr).into_owned();
+    assert!(err.contains("direction = [-1e19, 0.0, 0.0]"), "{err}");
     let near = rows_of(
         "near.toml",
         "[light]\nposition = [4e17, 5e17, 6e17]\n[[object]]\nspin = [0.0, 0.0, 0.0]\n",
