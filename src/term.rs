@@ -86,7 +86,10 @@ impl Screen {
         }
         self.grid_of(w, h);
         let scene = self.scene.get_or_insert_with(|| r.scene.clone());
-        scene.camera = s.camera(&r.scene.camera);
+        // Fitted to the pane: a portrait pane widens the field of view to
+        // span its width (`state::fit_to_pane`).
+        let aspect = w as f32 / (scene_h as f32 * opts.cell_aspect);
+        scene.camera = state::fit_to_pane(s.camera(&r.scene.camera), aspect);
         let Some(renderer) = self.renderer.as_mut() else {
             return Ok(None);
         };

@@ -221,9 +221,70 @@ impl State {
     }
 }
 
+/// The camera `c` fitted to a pane `image_aspect` wide for each unit of
+/// height (cells × their aspect): in a portrait pane (under 1) the
+/// field of view — `fov_y`, or an orthographic `height` — is widened so
+/// that it spans the pane's width instead of its height, and the scene
+/// fits across as it fits up and down in a landscape one (the session
+/// only: `render` keeps DESIGN's vertical field of view). A landscape or
+/// square pane, or an aspect that is not a positive number, keeps `c` bit
+/// for bit.
+#[must_use]
+pub fn fit_to_pane(c: Camera, image_aspect: f32) -> Camera {
+    if !(image_aspect > 0.0 && image_aspect < 1.0) {
+        return c;
+    }
+    let half = (c.fov_y.to_radians() / 2.0).tan() / image_aspect;
+    let fov = (2.0 * half.atan()).to_degrees();
+    Camera {
+        // Never narrower than it was, nor 180° (a half-angle of 90°).
+        fov_y: fov.clamp(c.fov_y, c.fov_y.max(179.0)),
+        height: (c.height / image_aspect).clamp(c.height, c.height.max(f32::MAX)),
+        ..c
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A portrait pane widens the field of view so that it spans the
+    /// width: the horizontal half-angle's tangent there is the vertical
+    /// one's of a landscape pane; landscape panes keep the camera bit for
+    /// bit, and extreme aspects stay finite and under 180°.
+    #[test]
+    fn a_portrait_pane_fits_the_scene_across() {
+        let base = Camera::default();
+        let tan = |fov: f32| (fov.to_radians() / 2.0).tan();
+        for aspect in [1.0, 1.7, 4.0, f32::NAN, 0.0, -1.0, f32::INFINITY] {
+            assert_eq!(fit_to_pane(base.clone(), aspect), base, "{aspect}");
+        }
+        for aspect in [0.9, 0.5, 0.2] {
+            let c = fit_to_pane(base.clone(), aspect);
+            // Horizontal half-angle = atan(tan(vertical) · aspect).
+            assert!((tan(c.fov_y) * aspect - tan(base.fov_y)).abs() < 1e-5, "{aspect}");
+            assert!((c.height * aspect - base.height).abs() < 1e-5, "{aspect}");
+            assert_eq!(
+                Camera {
+                    fov_y: base.fov_y,
+                    height: base.height,
+                    ..c
+                },
+                base
+            );
+        }
+        for aspect in [1e-30, f32::MIN_POSITIVE] {
+            let c = fit_to_pane(
+                Camera {
+                    height: 1e30,
+                    ..base.clone()
+                },
+                aspect,
+            );
+            assert!(c.fov_y < 180.0 && c.fov_y >= base.fov_y, "{}", c.fov_y);
+            assert!(c.height.is_finite() && c.height >= 1e30, "{}", c.height);
+        }
+    }
 
     fn start() -> State {
         State::new(&RenderOptions::default())

@@ -399,6 +399,28 @@ fn ctrl_l_redraws_what_another_program_wrote_over_the_screen() {
     restored(&out);
 }
 
+/// In a portrait pane (a side-by-side split) the cube fits across: the
+/// field of view spans the pane's width there, so its first and last
+/// columns stay blank, as the top and bottom rows do in a landscape pane.
+#[test]
+fn a_portrait_pane_shows_the_whole_cube() {
+    let out = text(&shell(
+        &format!("stty rows 50 cols 40; {}", bin()),
+        &[(300, " "), (300, "q")],
+    ));
+    let mut vt = Vt::new(40, 50);
+    vt.feed(out.as_bytes());
+    let last = vt.frames.last().expect("frames");
+    let rows: Vec<String> = (0..49).map(|y| last.row_text(y)).collect();
+    assert!(
+        rows.iter().any(|r| r.trim().len() > 10),
+        "the cube is drawn: {rows:?}"
+    );
+    let edge = |r: &String| r.starts_with(' ') && r.ends_with(' ');
+    assert!(rows.iter().all(edge), "its edges are inside the pane: {rows:?}");
+    assert!(out.contains("EXIT=0"), "{}", ending(&out));
+}
+
 #[test]
 fn escape_and_ctrl_c_quit_too() {
     for key in ["\x1b", "\x03"] {
