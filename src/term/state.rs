@@ -120,6 +120,9 @@ impl State {
             Key::Right => s.yaw += STEP_DEG,
             Key::Up => s.pitch -= STEP_DEG,
             Key::Down => s.pitch += STEP_DEG,
+            // Esc closes the key overlay where it is shown, as a dialog's;
+            // elsewhere it quits.
+            Key::Esc if s.help => s.help = false,
             Key::Esc | Key::CtrlC | Key::Char('q') => s.quit = true,
             Key::CtrlZ => s.suspend = true,
             Key::CtrlL => s.repaint = true,
@@ -349,6 +352,15 @@ mod tests {
     fn ctrl_z_asks_to_suspend() {
         let s = start().on_key(Key::CtrlZ);
         assert!(s.suspend && !s.quit);
+    }
+
+    #[test]
+    fn esc_closes_the_help_and_quits_elsewhere() {
+        let s = start().on_key(Key::Char('?'));
+        let s = s.on_key(Key::Esc);
+        assert!(!s.help && !s.quit);
+        assert!(s.on_key(Key::Esc).quit);
+        assert!(start().on_key(Key::Char('?')).on_key(Key::Char('q')).quit);
     }
 
     #[test]

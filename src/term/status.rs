@@ -160,19 +160,42 @@ pub const KEYS: [(&str, &str); 15] = [
     ("b", "blitter: ramp, half, braille, overdraw"),
     ("1 2 3", "ambient, diffuse, specular on/off"),
     ("r", "reset"),
-    ("? h", "this help"),
+    ("? h", "this help (Esc closes it)"),
     ("q Esc", "quit"),
     ("Ctrl-C", "quit"),
     ("Ctrl-Z", "suspend (fg resumes)"),
     ("Ctrl-L", "redraw the whole screen"),
 ];
 
-/// Draw the key overlay centred on `g` (clipped to what fits).
+/// Draw the key overlay centred on `g`, above its last row (the status
+/// line's). Where it does not fit, it gives way: first its title, then
+/// keys from the end of the list (the quit line stays, moved up to the
+/// last one shown), and descriptions are cut with `…` to the width.
 pub fn overlay(g: &mut Grid) {
-    let inner = KEYS.iter().map(|(_, v)| 8 + v.chars().count()).max().unwrap_or(0) as u32;
-    let (bw, bh) = (inner + 4, KEYS.len() as u32 + 4);
-    let x0 = g.width().saturating_sub(bw) / 2;
-    let y0 = g.height().saturating_sub(bh) / 2;
+    let rows = g.height().saturating_sub(1);
+    let width = g.width();
+    if rows < 3 || width < 8 {
+        return;
+    }
+    // Title and a blank line, if there is room for them and every key.
+    let titled = KEYS.len() as u32 + 4 <= rows;
+    let room = (rows - 2 - if titled { 2 } else { 0 }) as usize;
+    let mut shown: Vec<(&str, &str)> = KEYS.to_vec();
+    if shown.len() > room {
+        let quit = shown
+            .iter()
+            .position(|(k, _)| k.starts_with('q'))
+            .expect("a quit key");
+        let quit = shown.remove(quit);
+        shown.truncate(room.saturating_sub(1));
+        shown.push(quit);
+    }
+    let line = |(k, v): &(&str, &str)| format!("{k:<7} {v}");
+    let inner = shown.iter().map(|e| line(e).chars().count()).max().unwrap_or(0) as u32;
+    let bw = (inner + 4).min(width);
+    let bh = shown.len() as u32 + 2 + if titled { 2 } else { 0 };
+    let x0 = (width - bw) / 2;
+    let y0 = (rows - bh) / 2;
     let fg = Some([255, 255, 255]);
     let bg = Some([30, 30, 46]);
     for y in 0..bh {
@@ -187,20 +210,74 @@ pub fn overlay(g: &mut Grid) {
             g.set((x0 + x) as i32, (y0 + y) as i32, Cell { ch, fg, bg });
         }
     }
-    let put = |g: &mut Grid, x: u32, y: u32, s: &str| {
-        for (k, ch) in s.chars().enumerate() {
-            g.set((x + k as u32) as i32, y as i32, Cell { ch, fg, bg });
+    // Text within the border and a space each side; cut with `…`.
+    let fits = bw.saturating_sub(4) as usize;
+    let put = |g: &mut Grid, y: u32, s: &str| {
+        let n = s.chars().count();
+        let text: String = match n > fits {
+            true => s.chars().take(fits.saturating_sub(1)).chain(['…']).collect(),
+            false => s.to_string(),
+        };
+        for (k, ch) in text.chars().enumerate() {
+            g.set((x0 + 2 + k as u32) as i32, y as i32, Cell { ch, fg, bg });
         }
     };
-    put(g, x0 + 2, y0 + 1, "keys");
-    for (i, (k, v)) in KEYS.iter().enumerate() {
-        put(g, x0 + 2, y0 + 3 + i as u32, &format!("{k:<7} {v}"));
+    let first = match titled {
+        true => {
+            put(g, y0 + 1, "keys");
+            y0 + 3
+        }
+        false => y0 + 1,
+    };
+    for (i, e) in shown.iter().enumerate() {
+        put(g, first + i as u32, &line(e));
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The overlay at pane sizes from roomy to tiny: inside the pane and
+    /// above its status row, the quit line always shown, and text cut
+    /// with `…` rather than mid-word at the border.
+    #[test]
+    fn the_overlay_gives_way_in_small_panes_and_keeps_the_quit_line() {
+        let text = |g: &Grid, y: u32| g.row_text(y);
+        for (w, h) in [(80, 24), (60, 20), (50, 15), (30, 10), (20, 6)] {
+            let mut g = Grid::new(w, h);
+            overlay(&mut g);
+            let rows: Vec<String> = (0..h).map(|y| text(&g, y)).collect();
+            assert!(
+                rows.iter().any(|r| r.contains("q Esc   quit")),
+                "{w}x{h}: {rows:#?}"
+            );
+            assert_eq!(
+                rows[h as usize - 1].trim(),
+                "",
+                "{w}x{h}: the status row is left alone"
+            );
+            let top = rows.iter().position(|r| r.contains("+-")).expect("a border");
+            let bottom = rows.iter().rposition(|r| r.contains("+-")).expect("a border");
+            assert!(top < bottom, "{w}x{h}: {rows:#?}");
+            for r in &rows[top..=bottom] {
+                let t = r.trim();
+                assert!(
+                    t.starts_with(['+', '|']) && t.ends_with(['+', '|']),
+                    "{w}x{h}: {r:?}"
+                );
+            }
+            let all = rows.len() > KEYS.len() + 4;
+            assert_eq!(rows.iter().any(|r| r.contains("| keys")), all, "{w}x{h}");
+        }
+        let mut g = Grid::new(30, 10);
+        overlay(&mut g);
+        assert!((0..10).any(|y| text(&g, y).contains("pause / resume th…")));
+        // Too small for a box: nothing.
+        let mut g = Grid::new(6, 3);
+        overlay(&mut g);
+        assert!((0..3).all(|y| text(&g, y).trim().is_empty()));
+    }
 
     #[test]
     fn the_rate_counts_the_frames_after_the_first() {
