@@ -21,6 +21,12 @@
 //! closed mesh cannot crack along its silhouette because two float
 //! computations disagreed. Triangles that cross a clip plane
 //! (where the projected area means nothing) use [`visible`].
+//!
+//! Two shortcuts take the same decision for many triangles at once, and
+//! decide nothing this rule would decide otherwise: [`cluster`] culls a
+//! run of triangles whose every member is certainly back-facing on the
+//! snapped coordinates, and `pipeline::triage` tests the snapped area's
+//! sign of four triangles at a time in `f32` lanes (exact in sign).
 
 pub mod cluster;
 
@@ -107,7 +113,7 @@ mod tests {
         // whose normal points at −x, towards the eye's side... but also
         // along the view direction: a constant view vector (0, 0, −1)
         // gives n·v = 0.6 > 0 (back-facing), while the face does face the
-        // eye: n · (eye − p) = 2.4 − 0.8 > 0.
+        // eye: n · (eye − p) = 2.4 − 0.6 = 1.8 > 0.
         let n = Vec3::new(-0.8, 0.0, -0.6);
         let p = Vec3::new(3.0, 0.0, -1.0);
         assert!(

@@ -6,11 +6,13 @@
 //! The pipeline is the textbook chain:
 //!
 //! ```text
-//! transform → outcode → clip → divide → viewport → cull → rasterize → shade → blit → encode
+//! transform → outcode → cull → clip → divide → viewport → rasterize → shade → blit → encode
 //! ```
 //!
 //! Transform, outcode, divide and viewport are [`pipeline::vertex`] (with
-//! [`clip::outcode`]); clip is [`clip`], cull [`cull`], rasterize
+//! [`clip::outcode`]); cull is [`cull`] — on the snapped screen area where
+//! no plane cuts the triangle, in world space before clipping where one
+//! does —, clip [`clip`], rasterize
 //! [`raster`]; shade (with the depth test) is [`pipeline::fragment`] calling
 //! [`shade`]; blit is [`cells::blit`], encode [`encode`]. The fast paths —
 //! triage, clusters culled whole, deferred one-sample triangles, candidate

@@ -1,4 +1,6 @@
-//! The Phong illumination model and the shading modes.
+//! The Phong illumination model, and the names of the shading modes
+//! ([`Shading`]: flat, Gouraud and Phong are drawn by `pipeline::shading`
+//! and the shaders of `pipeline::fragment`, which evaluate this model).
 //!
 //! Input: a unit normal `N`, unit vectors to the light `L` and to the eye
 //! `V`, the attenuation factor, and a [`Lighting`] of per-object constants.

@@ -16,7 +16,8 @@
 //! faces: unculled, each centre inside is covered twice.)
 //!
 //! Per row, each edge bounds the span by one exact integer division (the
-//! first and last sample with `E ≥ 0`) rather than by testing every sample
+//! first and last sample the edge admits: `E ≥ 0` on a top or left edge,
+//! `E > 0` on the others, by the bias) rather than by testing every sample
 //! of the bounding box; in a box of at most 8 columns, where a division
 //! costs more than a few tests, a row's samples are tested four at a time
 //! in exact `f32` lanes (`exact/lanes.rs`: no branch per sample), or,
