@@ -167,7 +167,7 @@ pub struct Renderer {
     hits: triage::Hits,
     /// The kept clusters' triangles: runs of consecutive tiny clusters,
     /// triaged (`true`), and single clusters that are not tiny.
-    runs: Vec<(std::ops::Range<usize>, bool)>,
+    runs: Vec<(std::ops::Range<usize>, bool, bool)>,
     /// Per cluster of the current mesh: culled whole this frame.
     cluster_culled: Vec<bool>,
     /// Per run of four vertices: used by a cluster that is not culled

@@ -75,7 +75,14 @@ impl Renderer {
         let (mut culled, mut empty) = (0u64, 0u64);
         let all = &ctx.mesh.triangles();
         match clusters {
-            None => self.filled_range(ctx, all, false, (&mut culled, &mut empty), stats, counters),
+            None => self.filled_range(
+                ctx,
+                all,
+                (false, false),
+                (&mut culled, &mut empty),
+                stats,
+                counters,
+            ),
             Some(cl) => {
                 let tiny = triage::Tiny::new(&ctx.vp, (self.target.width(), self.target.height()));
                 let gone = std::mem::take(&mut self.cluster_culled);
@@ -91,17 +98,18 @@ impl Renderer {
                         self.cluster_culled_tris += (end - start) as u64;
                         continue;
                     }
-                    let tiny = tiny.holds(c);
+                    let (tiny, pairs) = tiny.holds(c);
                     match runs.last_mut() {
-                        Some((r, true)) if tiny && r.end == start && end - r.start <= triage::MAX_RUN => {
-                            r.end = end
+                        Some((r, true, p)) if tiny && r.end == start && end - r.start <= triage::MAX_RUN => {
+                            r.end = end;
+                            *p |= pairs;
                         }
-                        _ => runs.push((start..end, tiny)),
+                        _ => runs.push((start..end, tiny, pairs)),
                     }
                 }
-                for (r, tiny) in runs.drain(..) {
+                for (r, tiny, pairs) in runs.drain(..) {
                     let counts = (&mut culled, &mut empty);
-                    self.filled_range(ctx, &all[r], tiny, counts, stats, counters);
+                    self.filled_range(ctx, &all[r], (tiny, pairs), counts, stats, counters);
                 }
                 self.runs = runs;
                 self.cluster_culled = gone;
@@ -117,7 +125,7 @@ impl Renderer {
         &mut self,
         ctx: &TriContext,
         tris: &[[u32; 3]],
-        tiny: bool,
+        (tiny, pairs): (bool, bool),
         (culled, empty): (&mut u64, &mut u64),
         stats: &mut Stats,
         counters: &mut Counters,
@@ -137,8 +145,8 @@ impl Renderer {
         // box and an edge setup.
         let (mut rest, mut hits) = (std::mem::take(&mut self.rest), std::mem::take(&mut self.hits));
         let t = match ctx.defer.is_some() && ctx.object_draw().is_some() {
-            true => triage::triage::<true>(&self.xy, tris, (w, h), &mut rest, &mut hits),
-            false => triage::triage::<false>(&self.xy, tris, (w, h), &mut rest, &mut hits),
+            true => triage::triage::<true>(&self.xy, tris, (w, h), &mut rest, &mut hits, pairs),
+            false => triage::triage::<false>(&self.xy, tris, (w, h), &mut rest, &mut hits, pairs),
         };
         (*culled, *empty) = (*culled + t.culled, *empty + t.empty);
         // Eight fours' masks a word, so that the many fours with nothing

@@ -5,11 +5,13 @@
 //! fixed-point positions as `f32`, NaN outside the clip volume or beyond
 //! 2²²) and a run of mesh triangles. Output ([`Triaged`]): how many are
 //! certainly culled, how many are certainly visible and cover no sample
-//! centre (none in their bounding box, or one which they miss), and a bit
+//! centre (none in their bounding box, or the one or two there, which they
+//! miss), and a bit
 //! mask per four of the rest, which the caller takes in order through the
-//! exact per-triangle tests — or, for a triangle found covering the one
-//! centre of its box, to the one-sample writer with the span the exact
-//! path would have found ([`Hits`]), when the caller asks for hits.
+//! exact per-triangle tests — or, for a triangle found covering one
+//! sample, the one or one of the two centres of its box, to the
+//! one-sample writer with the span the exact path would have found
+//! ([`Hits`]), when the caller asks for hits.
 //!
 //! On a dense mesh at terminal sizes most triangles stop here: a sphere of
 //! 40,000 triangles at 160×96 samples covers 2,700 samples, so nine in ten
@@ -62,6 +64,17 @@
 //! for the hits (`Hits::span`). The sphere at 160×96: 3.29 → 3.17 M
 //! instructions a frame (−3.6%) and 6.6% fewer mispredicted branches; the
 //! torus −3.1% and −13%; the 640×480 frames ±0.1%.
+//!
+//! Boxes of two centres (side by side, or one above the other), in runs
+//! of clusters of a sample a triangle or more ([`PAIRS`]): the second
+//! centre is tested as the first, and a triangle that covers neither is
+//! settled, one that covers one is a hit. On the sphere at 160×96 such
+//! boxes were about 580 triangles a frame through the fill (~430
+//! instructions each), 97% of them covering one sample or none: 3.17 → 3.04 M
+//! instructions and 17% fewer mispredicted branches. The torus at 160×96,
+//! whose triangles are a fifth of a sample, has few such boxes and runs
+//! without the test; the extra code still costs it +1.5% instructions
+//! (and no time: −2 to −3% CPU time, with the hits above).
 
 use glam::{BVec4A, Vec3A, Vec4};
 
@@ -94,6 +107,7 @@ pub fn triage<const HITS: bool>(
     (width, height): (u32, u32),
     rest: &mut Vec<u8>,
     hits: &mut Hits,
+    pairs: bool,
 ) -> Triaged {
     let groups = tris.len().div_ceil(4);
     if rest.len() < groups {
@@ -133,18 +147,18 @@ pub fn triage<const HITS: bool>(
         let open = v.open.bitmask();
         let mut hit = 0;
         if open != 0 {
-            let (missed_one, covered_one, t) = one_centre(&p, &v);
-            let m = missed_one & open;
+            let few = few_centres(&p, &v, pairs);
+            let m = few.missed & open;
             missed += u64::from(m.count_ones());
             passed &= !m;
             if HITS {
                 // Written for every four with a visible lane, kept (the
                 // index moved on) where one hit: which do is data, and a
                 // branch on it cost more than the writes.
-                hit = covered_one & open;
+                hit = few.covered & open;
                 passed &= !hit;
-                hits.fours[found].lanes =
-                    [v.cols.last, v.rows.last, t.to_1, t.to_2, t.to_0, -t.area].map(|v| v.to_array());
+                let (t, (x, y)) = (&few.t, few.at);
+                hits.fours[found].lanes = [x, y, t.to_1, t.to_2, t.to_0, -t.area].map(|v| v.to_array());
                 hits.at[g] = found as u32;
                 found += usize::from(hit != 0);
             }
@@ -251,20 +265,27 @@ impl Tiny {
         }
     }
 
-    /// Whether cluster `c` is triaged.
+    /// Whether cluster `c` is triaged, and whether its boxes of two
+    /// sample centres are worth testing there too (at least [`PAIRS`]
+    /// samples a triangle: on smaller ones such boxes are rare, and the
+    /// test's mask cost every four more than it saved).
     #[must_use]
-    pub fn holds(&self, c: &crate::mesh::cluster::Cluster) -> bool {
+    pub fn holds(&self, c: &crate::mesh::cluster::Cluster) -> (bool, bool) {
         let r = c.radius as f32;
         // The nearest depth of the sphere.
         let depth = (self.m * c.centre.as_vec3().extend(1.0)).w - r * self.w_rate;
         let radius = r * self.scale / depth;
-        let n = (c.end - c.start) as f32;
-        depth > 0.0 && std::f32::consts::PI * radius * radius <= TINY * n
+        let per_triangle = std::f32::consts::PI * radius * radius / (c.end - c.start) as f32;
+        (depth > 0.0 && per_triangle <= TINY, per_triangle >= PAIRS)
     }
 }
 
 /// Samples per triangle up to which a cluster is triaged ([`Tiny`]).
 pub const TINY: f32 = 3.0;
+
+/// Samples per triangle from which triage tests boxes of two centres
+/// ([`Tiny::holds`]).
+pub const PAIRS: f32 = 1.0;
 
 /// The indices of the triangles `masks` (from [`triage`], over a run of
 /// `len`) passed on, in order (the pipeline walks the bits itself).
@@ -293,7 +314,7 @@ struct Verdict {
     culled: BVec4A,
     /// Certainly visible with no sample centre in the box.
     empty: BVec4A,
-    /// Visible, with some (for [`one_centre`]).
+    /// Visible, with some (for [`few_centres`]).
     open: BVec4A,
     /// The box's sample columns and rows.
     cols: Centres,
@@ -330,17 +351,68 @@ fn classify(p: &[(Vec4, Vec4); 3], (last_x, last_y): (Vec4, Vec4)) -> Verdict {
 }
 
 /// Lanes of four triangles (corners `p`, their [`classify`] verdict `v`)
-/// whose box holds exactly one sample centre, within [`SMALL`], and which
-/// miss it, and those which cover it, with the edge values at it; read
-/// only for visible lanes. (Out of line it cost more: every vector
-/// register is the caller's to save.)
+/// whose box, within [`SMALL`], holds one or two sample centres: those
+/// that cover none of them (`missed`), and those that cover exactly one
+/// (`covered`), with that centre (`at`: column and row) and the edge
+/// values there; read only for visible lanes. A box of two covered at
+/// both is neither: the exact path draws it. (Out of line it cost more:
+/// every vector register is the caller's to save.)
 #[inline(always)]
-fn one_centre(p: &[(Vec4, Vec4); 3], v: &Verdict) -> (u32, u32, EdgeValues) {
+fn few_centres(p: &[(Vec4, Vec4); 3], v: &Verdict, pairs: bool) -> Few {
     let small = v.size.0.cmple(Vec4::splat(SMALL)) & v.size.1.cmple(Vec4::splat(SMALL));
     let one = v.cols.one & v.rows.one & small;
-    let centre = (v.cols.last * 256.0 + 128.0, v.rows.last * 256.0 + 128.0);
-    let (inside, t) = covers(p, centre);
-    ((one & !inside).bitmask(), (one & inside).bitmask(), t)
+    let centre = |(x, y): (Vec4, Vec4)| (x * 256.0 + 128.0, y * 256.0 + 128.0);
+    let a = (v.cols.last, v.rows.last);
+    let (in_a, t_a) = covers(p, centre(a));
+    let alone = |t_a| Few {
+        missed: (one & !in_a).bitmask(),
+        covered: (one & in_a).bitmask(),
+        at: a,
+        t: t_a,
+    };
+    if !pairs {
+        return alone(t_a);
+    }
+    // Two centres side by side or one above the other: the other is the
+    // box's last but one column or row. (Visible lanes only: back-facing
+    // ones would take the second test for nothing.)
+    let (wide, tall) = (
+        v.cols.two() & v.rows.one & small & v.open,
+        v.cols.one & v.rows.two() & small & v.open,
+    );
+    let two = wide | tall;
+    if !two.any() {
+        return alone(t_a);
+    }
+    let step = |m: BVec4A| Vec4::select(m, Vec4::ONE, Vec4::ZERO);
+    let b = (a.0 - step(wide), a.1 - step(tall));
+    let (in_b, t_b) = covers(p, centre(b));
+    // Where a box of two is covered at its other centre alone, that one.
+    let at_b = two & in_b & !in_a;
+    let pick = |x: Vec4, y: Vec4| Vec4::select(at_b, y, x);
+    Few {
+        missed: ((one & !in_a) | (two & !in_a & !in_b)).bitmask(),
+        covered: ((one & in_a) | (two & (in_a ^ in_b))).bitmask(),
+        at: (pick(a.0, b.0), pick(a.1, b.1)),
+        t: EdgeValues {
+            to_0: pick(t_a.to_0, t_b.to_0),
+            to_1: pick(t_a.to_1, t_b.to_1),
+            to_2: pick(t_a.to_2, t_b.to_2),
+            area: t_a.area,
+        },
+    }
+}
+
+/// What [`few_centres`] finds.
+struct Few {
+    /// Lanes that cover none of their box's one or two centres.
+    missed: u32,
+    /// Lanes that cover exactly one of them,
+    covered: u32,
+    /// its column and row,
+    at: (Vec4, Vec4),
+    /// and the edge values there.
+    t: EdgeValues,
 }
 
 /// Four triangles' edge functions at a sample centre (see [`covers`]) and
@@ -368,8 +440,20 @@ struct Centres {
     some: BVec4A,
     /// Exactly one `k` (read where `some`).
     one: BVec4A,
+    /// The least `k` as a bound, not rounded (for [`Centres::two`]).
+    from: Vec4,
     /// The largest `k` (read where `some`).
     last: Vec4,
+}
+
+impl Centres {
+    /// Exactly two `k` where not [`Centres::one`] (read where `some`):
+    /// none in `[a, top − 2]`. Computed only where asked, for the fours
+    /// with a visible lane.
+    #[inline(always)]
+    fn two(&self) -> BVec4A {
+        !self.one & (self.last - Vec4::splat(2.0)).cmplt(self.from)
+    }
 }
 
 /// The `k` of [`Centres`] for fixed-point integers `lo ≤ hi` under 2²²:
@@ -388,6 +472,7 @@ fn centres(lo: Vec4, hi: Vec4, last: Vec4) -> Centres {
         some: top.cmpge(a),
         // No integer in [a, top − 1].
         one: (top - Vec4::ONE).cmplt(a),
+        from: a,
         last: top,
     }
 }
@@ -466,10 +551,15 @@ mod tests {
     /// Triage `tris` over points `pts` on a `w × h` grid: the counts, and
     /// the triangles passed on.
     fn run(pts: &[I64Vec2], tris: &[[u32; 3]], w: u32, h: u32) -> (Triaged, Vec<usize>) {
+        run_pairs(pts, tris, w, h, true)
+    }
+
+    /// [`run`], boxes of two centres tested or not (`pairs`).
+    fn run_pairs(pts: &[I64Vec2], tris: &[[u32; 3]], w: u32, h: u32, pairs: bool) -> (Triaged, Vec<usize>) {
         // Stale masks, as a reused buffer holds them: every four's must be
         // written (a four of culled lanes too, which stops early).
         let mut rest = vec![0b1111; tris.len().div_ceil(4)];
-        let got = triage::<false>(&lanes(pts), tris, (w, h), &mut rest, &mut Hits::default());
+        let got = triage::<false>(&lanes(pts), tris, (w, h), &mut rest, &mut Hits::default(), pairs);
         let passed = passed_on(&rest[..got.groups], tris.len()).collect();
         (got, passed)
     }
@@ -521,13 +611,14 @@ mod tests {
     #[test]
     fn a_centre_on_an_edge_is_decided_by_the_top_left_rule() {
         // Corners on a lattice of quarter samples around the centres
-        // (256·k + 128), so that edges often pass exactly through the one
-        // candidate centre: the ties the top-left rule settles. Triage
-        // must settle every one-candidate triangle exactly as the fill's
-        // edges do, and it must settle many (its test of the one centre).
+        // (256·k + 128), so that edges often pass exactly through the
+        // candidate centres: the ties the top-left rule settles. Triage
+        // must settle every triangle of one or (testing pairs) two
+        // candidates that covers none exactly as the fill's edges do, and
+        // it must settle many; without pairs it passes boxes of two on.
         let mut next = lcg(0x9e37_79b9_7f4a_7c15);
         let (w, h) = (12u32, 10u32);
-        let (mut ties, mut one_box_decided) = (0, 0);
+        let (mut ties, mut one_box_decided, mut two_box_decided) = (0, 0, 0);
         for _ in 0..6000 {
             let base = I64Vec2::new(next(10), next(8)) * 256 + 128;
             let pts: Vec<I64Vec2> = (0..12)
@@ -535,13 +626,20 @@ mod tests {
                 .collect();
             let tris = four();
             let (got, passed) = run(&pts, &tris, w, h);
-            let mut empty = 0;
+            let (single, _) = run_pairs(&pts, &tris, w, h, false);
+            let (mut empty, mut empty_single) = (0, 0);
             for (t, tri) in tris.iter().enumerate() {
                 let p = tri.map(|i| pts[i as usize]);
                 let (culled, is_empty) = exact_verdict(p, w, h);
-                // Triage decides boxes of one candidate or none; the exact
-                // path also settles boxes of two, which triage passes on.
-                empty += u64::from(is_empty && centres(p, w, h) <= 1);
+                // Triage decides boxes of one or two candidates or none;
+                // the exact path decides the rest.
+                let n = centres(p, w, h);
+                empty += u64::from(is_empty && n <= 2);
+                empty_single += u64::from(is_empty && n <= 1);
+                if !culled && n == 2 {
+                    assert_eq!(passed.contains(&t), !is_empty, "{p:?}");
+                    two_box_decided += usize::from(is_empty);
+                }
                 let Some(c) = one_centre(p, w, h).filter(|_| !culled) else {
                     continue;
                 };
@@ -553,10 +651,11 @@ mod tests {
                 one_box_decided += usize::from(is_empty);
             }
             assert_eq!(got.empty, empty, "{pts:?}");
+            assert_eq!(single.empty, empty_single, "{pts:?}");
         }
         assert!(
-            ties > 500 && one_box_decided > 1500,
-            "{ties} ties, {one_box_decided} decided"
+            ties > 500 && one_box_decided > 1500 && two_box_decided > 500,
+            "{ties} ties, {one_box_decided} and {two_box_decided} decided"
         );
     }
 
@@ -571,7 +670,7 @@ mod tests {
     fn a_hit_is_the_exact_paths_one_sample_bit_for_bit() {
         let mut next = lcg(0x7a3d_c8e1_42b6_f905);
         let (w, h) = (12u32, 10u32);
-        let (mut hits_seen, mut ties) = (0, 0);
+        let (mut hits_seen, mut ties, mut of_two) = (0, 0, 0);
         for round in 0..8000 {
             let base = I64Vec2::new(next(10), next(8)) * 256 + 128;
             let reach = [4, 9, 17][round % 3];
@@ -581,7 +680,7 @@ mod tests {
             let tris = four();
             let xy = lanes(&pts);
             let (mut rest, mut hits) = (vec![0b1111_1111; 1], Hits::default());
-            let with = triage::<true>(&xy, &tris, (w, h), &mut rest, &mut hits);
+            let with = triage::<true>(&xy, &tris, (w, h), &mut rest, &mut hits, true);
             let (without, passed) = run(&pts, &tris, w, h);
             assert_eq!((with.culled, with.empty), (without.culled, without.empty));
             assert_eq!(with.hits, usize::from(rest[0] >> 4 != 0));
@@ -602,11 +701,12 @@ mod tests {
                 let c = I64Vec2::new(i64::from(want.x0), i64::from(want.y)) * 256 + 128;
                 ties += usize::from((0..3).any(|k| exact::cross(p[(k + 1) % 3] - p[k], c - p[k]) == 0));
                 hits_seen += 1;
+                of_two += usize::from(centres(p, w, h) == 2);
             }
         }
         assert!(
-            hits_seen > 1000 && ties > 300,
-            "{hits_seen} hits, {ties} on an edge"
+            hits_seen > 1000 && ties > 300 && of_two > 300,
+            "{hits_seen} hits ({of_two} in a box of two), {ties} on an edge"
         );
     }
 
@@ -770,7 +870,7 @@ mod tests {
             [0, 2, 1], // the tail: passed on
         ];
         let mut rest = Vec::new();
-        let t = triage::<false>(&xy, &tris, (8, 8), &mut rest, &mut Hits::default());
+        let t = triage::<false>(&xy, &tris, (8, 8), &mut rest, &mut Hits::default(), true);
         assert_eq!(
             t,
             Triaged {
