@@ -280,8 +280,12 @@ impl Tiny {
     }
 }
 
-/// Samples per triangle up to which a cluster is triaged ([`Tiny`]).
-pub const TINY: f32 = 3.0;
+/// Samples per triangle up to which a cluster is triaged ([`Tiny`]): 6
+/// since triage settles one-sample triangles and boxes of two itself (3
+/// before; 6 took the sphere at 160×96 another −4.1% instructions and
+/// −38% mispredicted branches, the torus at 640×480 −0.5% and −8%; 10
+/// cost that torus +3.9%).
+pub const TINY: f32 = 6.0;
 
 /// Samples per triangle from which triage tests boxes of two centres
 /// ([`Tiny::holds`]).
