@@ -139,10 +139,11 @@ impl Renderer {
         }
         // Tiny triangles are mostly settled four at a time (`triage`), the
         // rest one by one. Where the object defers one-sample triangles,
-        // triage also hands over those it finds covering the one centre
-        // of their box (`triage::Hits`): the exact path would find the
-        // same sample and weights, after a second facing test, an `i64`
-        // box and an edge setup.
+        // triage also hands over those it finds covering one sample, the
+        // one centre of their box or one of its two (`triage::Hits`): the
+        // exact path would find the same sample and weights, after a
+        // second facing test, an `i64` box and an edge setup (or the
+        // fill's, for a box of two).
         let (mut rest, mut hits) = (std::mem::take(&mut self.rest), std::mem::take(&mut self.hits));
         let t = match ctx.defer.is_some() && ctx.object_draw().is_some() {
             true => triage::triage::<true>(&self.xy, tris, (w, h), &mut rest, &mut hits, pairs),
