@@ -98,8 +98,10 @@ pub struct Triaged {
 /// grid. Per four triangles, a mask of those passed on is written to the
 /// start of `rest` (grown if shorter): bit t for triangle `4k + t`. A
 /// run's last one to three triangles are passed on as they are. With
-/// `HITS`, a triangle found covering the one centre of its box sets bit
-/// `4 + t` instead, and its span is kept in `hits` ([`Hits::span`]).
+/// `HITS`, a triangle found covering one sample — the one centre of its
+/// box, or (with `pairs`) one of its two — sets bit `4 + t` instead, and
+/// its span is kept in `hits` ([`Hits::span`]). `pairs`: test boxes of
+/// two centres ([`Tiny::holds`]).
 #[must_use]
 pub fn triage<const HITS: bool>(
     xy: &Lanes,
@@ -177,10 +179,10 @@ pub fn triage<const HITS: bool>(
     }
 }
 
-/// The visible triangles of a four that cover the one sample centre of
-/// their box, found by triage: per lane, the sample, the edge values there
+/// The visible triangles of a four that cover one sample centre of their
+/// box alone, found by triage: per lane, the sample, the edge values there
 /// and the area, from which [`Hits::span`] weighs it as the exact path
-/// does. Written a vector at a time for every four that has one.
+/// does. Written a vector at a time for every four with a visible lane.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct HitFour {
     /// Per lane: column, row, the edge functions opposite corners 0, 1 and
@@ -189,8 +191,8 @@ pub struct HitFour {
     lanes: [[f32; 4]; 6],
 }
 
-/// What triage found covering the one centre of a box: a [`HitFour`] per
-/// four with a hit, and for each four of the run the index of its own
+/// What triage found covering one sample: a [`HitFour`] per four with a
+/// hit, and for each four of the run the index of its own
 /// (read only for the fours with a hit).
 #[derive(Clone, Debug, Default)]
 pub struct Hits {
@@ -624,10 +626,7 @@ mod tests {
         let (w, h) = (12u32, 10u32);
         let (mut ties, mut one_box_decided, mut two_box_decided) = (0, 0, 0);
         for _ in 0..6000 {
-            let base = I64Vec2::new(next(10), next(8)) * 256 + 128;
-            let pts: Vec<I64Vec2> = (0..12)
-                .map(|_| base + I64Vec2::new(next(9) - 4, next(9) - 4) * 64)
-                .collect();
+            let pts = lattice(&mut next, 9);
             let tris = four();
             let (got, passed) = run(&pts, &tris, w, h);
             let (single, _) = run_pairs(&pts, &tris, w, h, false);
@@ -647,8 +646,7 @@ mod tests {
                 let Some(c) = one_centre(p, w, h).filter(|_| !culled) else {
                     continue;
                 };
-                let on_edge = (0..3).any(|k| exact::cross(p[(k + 1) % 3] - p[k], c - p[k]) == 0);
-                ties += usize::from(on_edge);
+                ties += usize::from(on_an_edge(p, c));
                 // One candidate, and the triangle is visible: triage
                 // decides it (within its size limit, which these meet).
                 assert_eq!(passed.contains(&t), !is_empty, "{p:?} around {c:?}");
@@ -676,11 +674,7 @@ mod tests {
         let (w, h) = (12u32, 10u32);
         let (mut hits_seen, mut ties, mut of_two) = (0, 0, 0);
         for round in 0..8000 {
-            let base = I64Vec2::new(next(10), next(8)) * 256 + 128;
-            let reach = [4, 9, 17][round % 3];
-            let pts: Vec<I64Vec2> = (0..12)
-                .map(|_| base + I64Vec2::new(next(reach) - reach / 2, next(reach) - reach / 2) * 64)
-                .collect();
+            let pts = lattice(&mut next, [4, 9, 17][round % 3]);
             let tris = four();
             let xy = lanes(&pts);
             let (mut rest, mut hits) = (vec![0b1111_1111; 1], Hits::default());
@@ -703,7 +697,7 @@ mod tests {
                 let bits = |s: &Span| (s.x0, s.y, s.len, s.bary.to_array().map(f32::to_bits));
                 assert_eq!(bits(&got), bits(&want), "{p:?}");
                 let c = I64Vec2::new(i64::from(want.x0), i64::from(want.y)) * 256 + 128;
-                ties += usize::from((0..3).any(|k| exact::cross(p[(k + 1) % 3] - p[k], c - p[k]) == 0));
+                ties += usize::from(on_an_edge(p, c));
                 hits_seen += 1;
                 of_two += usize::from(centres(p, w, h) == 2);
             }
@@ -712,6 +706,22 @@ mod tests {
             hits_seen > 1000 && ties > 300 && of_two > 300,
             "{hits_seen} hits ({of_two} in a box of two), {ties} on an edge"
         );
+    }
+
+    /// Twelve corners (four triangles' worth) around a sample centre of a
+    /// 12×10 grid, on a lattice of quarter samples, within `reach / 2`
+    /// quarters of it each way: edges often pass exactly through the
+    /// centres, where the top-left rule decides.
+    fn lattice(next: &mut impl FnMut(i64) -> i64, reach: i64) -> Vec<I64Vec2> {
+        let base = I64Vec2::new(next(10), next(8)) * 256 + 128;
+        (0..12)
+            .map(|_| base + I64Vec2::new(next(reach) - reach / 2, next(reach) - reach / 2) * 64)
+            .collect()
+    }
+
+    /// Whether point `c` lies on an edge of triangle `p`.
+    fn on_an_edge(p: [I64Vec2; 3], c: I64Vec2) -> bool {
+        (0..3).any(|k| exact::cross(p[(k + 1) % 3] - p[k], c - p[k]) == 0)
     }
 
     /// The columns and rows of the sample centres the triangle's box holds

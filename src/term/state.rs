@@ -205,22 +205,28 @@ impl State {
     /// the picture went blank, or broke into near-plane fragments.)
     #[must_use]
     pub fn camera(&self, base: &Camera) -> Camera {
-        if self.zoom == 1.0 {
-            // Unzoomed, the scene's own camera, bit for bit (the round
-            // trip through tan and atan moves 60° to 60.000004°).
-            return base.clone();
-        }
-        let half = (base.fov_y.to_radians() / 2.0).tan() / self.zoom;
-        // Within (0°, 180°), and never past the scene's own extremes.
-        let fov = (2.0 * half.atan()).to_degrees();
-        Camera {
-            fov_y: fov.clamp(base.fov_y.min(1e-3), base.fov_y.max(179.0)),
-            // Finite and positive, as the scene's own is: a tiny height
-            // zoomed in does not reach 0, nor a huge one ∞.
-            height: (base.height / self.zoom)
-                .clamp(base.height.min(f32::MIN_POSITIVE), base.height.max(f32::MAX)),
-            ..base.clone()
-        }
+        narrowed(base.clone(), self.zoom)
+    }
+}
+
+/// Camera `c` with its field of view narrowed by `k`: the tangent of half
+/// `fov_y` and an orthographic `height` divided by it (`k` under 1
+/// widens). The zoom and the fit to a portrait pane are this one rule.
+/// `k = 1` keeps `c` bit for bit (the round trip through tan and atan
+/// moves 60° to 60.000004°).
+fn narrowed(c: Camera, k: f32) -> Camera {
+    if k == 1.0 {
+        return c;
+    }
+    let half = (c.fov_y.to_radians() / 2.0).tan() / k;
+    // Within (0°, 180°), and never past the scene's own extremes.
+    let fov = (2.0 * half.atan()).to_degrees();
+    Camera {
+        fov_y: fov.clamp(c.fov_y.min(1e-3), c.fov_y.max(179.0)),
+        // Finite and positive, as the scene's own is: a tiny height zoomed
+        // in does not reach 0, nor a huge one widened ∞.
+        height: (c.height / k).clamp(c.height.min(f32::MIN_POSITIVE), c.height.max(f32::MAX)),
+        ..c
     }
 }
 
@@ -234,16 +240,9 @@ impl State {
 /// for bit.
 #[must_use]
 pub fn fit_to_pane(c: Camera, image_aspect: f32) -> Camera {
-    if !(image_aspect > 0.0 && image_aspect < 1.0) {
-        return c;
-    }
-    let half = (c.fov_y.to_radians() / 2.0).tan() / image_aspect;
-    let fov = (2.0 * half.atan()).to_degrees();
-    Camera {
-        // Never narrower than it was, nor 180° (a half-angle of 90°).
-        fov_y: fov.clamp(c.fov_y, c.fov_y.max(179.0)),
-        height: (c.height / image_aspect).clamp(c.height, c.height.max(f32::MAX)),
-        ..c
+    match image_aspect > 0.0 && image_aspect < 1.0 {
+        true => narrowed(c, image_aspect),
+        false => c,
     }
 }
 
