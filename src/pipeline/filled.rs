@@ -15,7 +15,7 @@
 //! Cost: per cluster ~100 flops (`cull::cluster`); per triangle
 //! ~34 instructions in a tiny cluster's triage, 50–150 one by one.
 
-use glam::Mat4;
+use glam::{Mat4, Vec4};
 
 use super::shading::{Found, TriContext, corners};
 use super::vertex::Snapped;
@@ -25,6 +25,7 @@ use crate::mesh::Mesh;
 use crate::mesh::cluster::Clusters;
 use crate::pipeline::counters::Counters;
 use crate::raster::{Span, exact};
+use crate::target::Rect;
 
 impl Renderer {
     /// Test `mesh`'s clusters for this frame (when the filled pass draws
@@ -152,6 +153,9 @@ impl Renderer {
         (*culled, *empty) = (*culled + t.culled, *empty + t.empty);
         // Eight fours' masks a word, so that the many fours with nothing
         // passed on are skipped eight at a time.
+        // The hits' samples' least and greatest column and row, marked
+        // dirty once for the run (a mark per hit was 20 instructions).
+        let mut least = Vec4::INFINITY;
         let words = t.groups.div_ceil(8);
         rest.resize(rest.len().max(8 * words), 0);
         rest[t.groups..8 * words].fill(0);
@@ -166,12 +170,22 @@ impl Renderer {
                 let tri = tris[32 * j + (b >> 3 << 2) + (b & 7)];
                 match word >> (b + 4) & 1 == 1 {
                     true => {
-                        let span = hits.span(8 * j + (b >> 3), b & 7);
-                        self.unclipped_one::<true>(ctx, tri, span, stats, counters);
+                        let (span, at) = hits.span(8 * j + (b >> 3), b & 7);
+                        least = least.min(at);
+                        self.unclipped_one::<true, false>(ctx, tri, span, stats, counters);
                     }
                     false => self.one_by_one::<true>(ctx, tri, (culled, empty), stats, counters),
                 }
             }
+        }
+        if least.x.is_finite() {
+            // Integers under 2²² (sample positions), exact.
+            self.target.mark_rect(Rect {
+                x0: least.x as u32,
+                y0: least.y as u32,
+                x1: -least.z as u32 + 1,
+                y1: -least.w as u32 + 1,
+            });
         }
         (self.rest, self.hits) = (rest, hits);
     }
@@ -208,7 +222,9 @@ impl Renderer {
         };
         match candidates {
             exact::Candidates::None => *empty += 1,
-            exact::Candidates::One(span) => self.unclipped_one::<INLINE>(ctx, tri, span, stats, counters),
+            exact::Candidates::One(span) => {
+                self.unclipped_one::<INLINE, true>(ctx, tri, span, stats, counters)
+            }
             exact::Candidates::Row(span) => self.two(ctx, tri, &[span], stats, counters),
             exact::Candidates::Column(a, b) => self.two(ctx, tri, &[a, b], stats, counters),
             exact::Candidates::Many(b) => self.several(ctx, tri, b, stats, counters),
@@ -236,7 +252,7 @@ impl Renderer {
         exact::fill_in_box(p, b, |s| spans.push(*s));
         match spans[..] {
             [] => stats.drawn += 1,
-            [one] if one.len == 1 => self.unclipped_one::<false>(ctx, tri, one, stats, counters),
+            [one] if one.len == 1 => self.unclipped_one::<false, true>(ctx, tri, one, stats, counters),
             _ => self.unclipped_spans(ctx, tri, stats, counters),
         }
     }
@@ -292,7 +308,7 @@ impl Renderer {
     /// [`DrawOne`](super::shading::DrawOne) (inlined in every loop, it
     /// cost the 640×480 frames +0.6%).
     #[inline(always)]
-    fn unclipped_one<const INLINE: bool>(
+    fn unclipped_one<const INLINE: bool, const MARK: bool>(
         &mut self,
         ctx: &TriContext,
         tri: [u32; 3],
@@ -305,8 +321,8 @@ impl Renderer {
                 stats.drawn += 1;
                 match (INLINE, ctx.plan.depth_test) {
                     (false, _) => (d.one)(self, tri, span, counters),
-                    (true, true) => self.defer_one_as::<true>(tri, span, counters),
-                    (true, false) => self.defer_one_as::<false>(tri, span, counters),
+                    (true, true) => self.defer_one_as::<true, MARK>(tri, span, counters),
+                    (true, false) => self.defer_one_as::<false, MARK>(tri, span, counters),
                 }
             }
             _ => self.unclipped(ctx, tri, Found::One(span), stats, counters),

@@ -238,7 +238,7 @@ pub fn write_one<S: SampleShader, const DEPTH: bool>(
     shader: &S,
 ) -> SpanCounts {
     let tri = TriSetup::new(corners, s.dbary, shader);
-    let (i, mut n) = one_fragment(t, s);
+    let (i, mut n) = one_fragment::<true>(t, s);
     let depth = s.bary.dot(tri.z);
     if DEPTH && depth >= t.depth[i] {
         return n;
@@ -254,13 +254,16 @@ pub fn write_one<S: SampleShader, const DEPTH: bool>(
     n
 }
 
-/// The sample of a one-sample span: its index, marked dirty, its
-/// fragment counted (`write_one`'s and `defer::defer_one`'s start).
+/// The sample of a one-sample span: its index, marked dirty (with `MARK`;
+/// else the caller marks it), its fragment counted (`write_one`'s and
+/// `defer::defer_one`'s start).
 #[inline(always)]
-fn one_fragment(t: &mut Target, s: &Span) -> (usize, SpanCounts) {
+fn one_fragment<const MARK: bool>(t: &mut Target, s: &Span) -> (usize, SpanCounts) {
     debug_assert_eq!(s.len, 1);
     let i = t.index(s.x0, s.y);
-    t.mark(s.x0, 1, s.y);
+    if MARK {
+        t.mark(s.x0, 1, s.y);
+    }
     t.count_fragments(i..i + 1);
     let n = SpanCounts {
         fragments: 1,

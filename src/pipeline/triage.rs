@@ -78,7 +78,7 @@
 
 use glam::{BVec4A, Vec3A, Vec4};
 
-use super::vertex::Lanes;
+use super::vertex::{Lanes, ROUND_MAGIC};
 use crate::raster::Span;
 
 /// What triage found in a run of triangles.
@@ -215,20 +215,30 @@ impl Hits {
     /// weighs corner k by the edge opposite it, `(E as f64 · (1 / A as
     /// f64)) as f32`; these are the same integers. Its `dbary` is zero: a
     /// one-sample span's weights are read at its first sample only
-    /// (`fragment::defer`).
+    /// (`fragment::defer`). Beside it, the sample's column and row as
+    /// `f32` and negated, `[x, y, −x, −y]`, for the caller's dirty
+    /// rectangle: one `minps` (integer minima take six instructions in
+    /// SSE2).
     #[must_use]
     #[inline(always)]
-    pub fn span(&self, g: usize, l: usize) -> Span {
-        let [x, y, e0, e1, e2, area] = self.fours[self.at[g] as usize].lanes.map(|v| v[l & 3]);
+    pub fn span(&self, g: usize, l: usize) -> (Span, Vec4) {
+        // Each value read where it lies (one scalar load), not its vector
+        // copied out first; the column and row, integers under 2²², by
+        // the bits of their sum with 1.5·2²³ (`vertex::lane_ints`), where
+        // `as u32` spends six instructions on saturation.
+        let (f, l) = (&self.fours[self.at[g] as usize].lanes, l & 3);
+        let [x, y, e0, e1, e2, area] = [0, 1, 2, 3, 4, 5].map(|k| f[k][l]);
+        let int = |v: f32| (v + ROUND_MAGIC).to_bits().wrapping_sub(ROUND_MAGIC.to_bits());
         let inv_area = 1.0 / f64::from(area);
         let w = |e: f32| (f64::from(e) * inv_area) as f32;
-        Span {
-            y: y as u32,
-            x0: x as u32,
+        let span = Span {
+            y: int(y),
+            x0: int(x),
             len: 1,
             bary: Vec3A::new(w(e0), w(e1), w(e2)),
             dbary: Vec3A::ZERO,
-        }
+        };
+        (span, Vec4::new(x, y, -x, -y))
     }
 }
 
@@ -472,7 +482,7 @@ impl Centres {
 fn centres(lo: Vec4, hi: Vec4, last: Vec4) -> Centres {
     let inv = Vec4::splat(1.0 / 256.0);
     let a = ((lo - Vec4::splat(128.0)) * inv).max(Vec4::ZERO);
-    let m = Vec4::splat(super::vertex::ROUND_MAGIC);
+    let m = Vec4::splat(ROUND_MAGIC);
     let top = ((((hi - Vec4::splat(255.5)) * inv) + m) - m).min(last);
     Centres {
         some: top.cmpge(a),
@@ -690,12 +700,14 @@ mod tests {
                 if !hit {
                     continue;
                 }
-                let got = hits.span(0, t);
+                let (got, at) = hits.span(0, t);
                 let exact::Candidates::One(want) = exact::candidates(p, w, h) else {
                     panic!("{p:?} is a hit, but the exact path does not find one sample");
                 };
                 let bits = |s: &Span| (s.x0, s.y, s.len, s.bary.to_array().map(f32::to_bits));
                 assert_eq!(bits(&got), bits(&want), "{p:?}");
+                let (x, y) = (want.x0 as f32, want.y as f32);
+                assert_eq!(at, Vec4::new(x, y, -x, -y), "{p:?}");
                 let c = I64Vec2::new(i64::from(want.x0), i64::from(want.y)) * 256 + 128;
                 ties += usize::from(on_an_edge(p, c));
                 hits_seen += 1;

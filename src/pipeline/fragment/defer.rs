@@ -81,7 +81,21 @@ pub fn defer_one<const DEPTH: bool>(
     proj: &[Projected; 3],
     tri: [u32; 3],
 ) -> SpanCounts {
-    let (i, mut n) = one_fragment(t, s);
+    defer_one_in::<DEPTH, true>(t, s, proj, tri)
+}
+
+/// [`defer_one`], the sample marked dirty with `MARK` only: without it,
+/// the caller marks a rectangle holding it before the frame is blitted
+/// (the tiny clusters' walk, once for all its hits: a mark is four loads,
+/// compares and stores).
+#[inline(always)]
+pub fn defer_one_in<const DEPTH: bool, const MARK: bool>(
+    t: &mut Target,
+    s: &Span,
+    proj: &[Projected; 3],
+    tri: [u32; 3],
+) -> SpanCounts {
+    let (i, mut n) = one_fragment::<MARK>(t, s);
     let depth = s.bary.dot(Vec3A::new(proj[0].z, proj[1].z, proj[2].z));
     if DEPTH && depth >= t.depth[i] {
         return n;
@@ -90,6 +104,12 @@ pub fn defer_one<const DEPTH: bool>(
     // steps times 0, which can change only the sign of a zero, never a
     // colour: see above).
     let inv_w = Vec3A::new(proj[0].inv_w, proj[1].inv_w, proj[2].inv_w);
+    // The push last: its growth path is a call, after which every array's
+    // pointer and length would be loaded and checked again.
+    t.covered[i] = false;
+    if DEPTH {
+        t.depth[i] = depth;
+    }
     let g = &mut t.gbuf;
     g.slot[i] = g.queue.len() as u32;
     g.queue.push(Deferred {
@@ -97,10 +117,6 @@ pub fn defer_one<const DEPTH: bool>(
         tri,
         at: i as u32,
     });
-    t.covered[i] = false;
-    if DEPTH {
-        t.depth[i] = depth;
-    }
     n.shaded = 1;
     n
 }
