@@ -167,13 +167,20 @@ impl ClusterCull {
             half * ((6.0 * U * t + m * ew) / w_min + 2.0 * U * m) + 3.0 * U * half * (m + 1.0)
         };
         let delta = 1.0 / 512.0 + err(hw, tx, u_max).max(err(hh, ty, v_max));
-        // The smallest |cross| per unit of |N|, against the largest change:
-        // half of it covers each term of the change. The bounds are
-        // evaluated in f64 from exact inputs (f32 positions and matrix
-        // entries), to about 1e-15; 1e-9 more covers that.
+        // The smallest |cross| per unit of |N| (`lhs`), against the largest
+        // change per unit of |N|: for a triangle of edges E₁, E₂,
+        // `2δ·edge·(|E₁| + |E₂|) + 8δ²` over |N|, at most
+        // `2δ·edge/thinness + 8δ²/min_normal` — both terms together, not
+        // each taking half of `lhs` (which asked twice the margin of the
+        // larger term: clusters of slivers, such as a UV sphere's near its
+        // poles, failed it for 20° past the silhouette). Multiplied out by
+        // the two positive measures. The bounds are evaluated in f64 from
+        // exact inputs (f32 positions and matrix entries), to about 1e-15;
+        // 1e-9 more covers that.
         let lhs = self.area * sigma * (dist - r) / (w_max * w_max * w_max);
         let slack = 1.0 + 1e-9;
-        lhs * c.thinness >= 4.0 * delta * edge * slack && lhs * c.min_normal >= 16.0 * delta * delta * slack
+        let change = 2.0 * delta * edge * c.min_normal + 8.0 * delta * delta * c.thinness;
+        lhs * c.thinness * c.min_normal >= change * slack
     }
 }
 
@@ -250,7 +257,8 @@ mod tests {
     #[test]
     fn nearly_edge_on_sub_sample_triangles_culled_whole_are_culled_one_by_one() {
         // The bound where it is tight: single triangles of 0.02 to 3
-        // samples, turned from 0.001° to 20° past edge-on, anywhere on a
+        // samples, slivers among them, turned from 0.001° to 20° past
+        // edge-on, anywhere on a
         // grid; whenever the cluster test culls one, the per-triangle test
         // on the vertex stage's own snapped positions must cull it too.
         let mut r = rng(29);
@@ -280,7 +288,10 @@ mod tests {
             let size = 10f32.powf(-3.2 + 2.3 * r() as f32);
             let spin = r() as f32 * std::f32::consts::TAU;
             let (a, b) = (u * spin.cos() + v * spin.sin(), v * spin.cos() - u * spin.sin());
-            let mut p = [centre, centre + a * size, centre + (a * 0.3 + b) * size];
+            // Slivers down to a hundredth as wide as long: where the
+            // change a snap can make is nearly all its edges' term.
+            let thin = 10f32.powf(-2.0 * r() as f32);
+            let mut p = [centre, centre + a * size, centre + (a * 0.3 + b * thin) * size];
             if (p[1] - p[0]).cross(p[2] - p[0]).dot(normal) < 0.0 {
                 p.swap(1, 2);
             }
@@ -387,5 +398,45 @@ mod tests {
             }
         }
         assert!(checked > 500, "{checked}");
+    }
+
+    /// A sliver `len` long and `wid` wide, 2 units straight ahead of an eye
+    /// at the origin looking down −z, its normal turned `beta` degrees
+    /// past edge-on, away from the eye.
+    fn sliver(len: f32, wid: f32, beta: f32) -> Cluster {
+        let beta = beta.to_radians();
+        let normal = Vec3::new(beta.cos(), 0.0, -beta.sin());
+        let (a, c) = (Vec3::Y, Vec3::new(0.0, 0.0, -2.0));
+        let b = normal.cross(a).normalize();
+        let mut p = [c, c + a * len, c + b * wid];
+        if (p[1] - p[0]).cross(p[2] - p[0]).dot(normal) < 0.0 {
+            p.swap(1, 2);
+        }
+        Mesh::new(p.to_vec(), Vec::new(), vec![[0, 1, 2]])
+            .clusters()
+            .unwrap()
+            .list[0]
+    }
+
+    #[test]
+    fn a_sliver_is_culled_whole_eleven_degrees_past_edge_on() {
+        // One sample long and a thirtieth wide at 160×96 (a UV sphere's
+        // triangles near its poles are such): nearly all the change a snap
+        // can make to its area is the term of its edges' lengths. With the
+        // two terms each given half the margin, it was culled only from
+        // 21.8° past edge-on; with both together, from 10.9°.
+        let cam = crate::scene::Camera {
+            position: [0.0; 3],
+            target: [0.0, 0.0, -1.0],
+            ..crate::scene::Camera::default()
+        };
+        let m = crate::camera::view(&cam, 160, 96, 1.0).unwrap().view_proj;
+        let cc = ClusterCull::new(&m, 160, 96).unwrap();
+        let (len, wid) = (0.024, 0.0008);
+        assert!(cc.culls(&sliver(len, wid, 11.0)));
+        assert!(cc.culls(&sliver(len, wid, 15.0)));
+        // Still a bound: nearer edge-on, a snap could turn it.
+        assert!(!cc.culls(&sliver(len, wid, 10.0)));
+        assert!(!cc.culls(&sliver(len, wid, 1.0)));
     }
 }
