@@ -22,7 +22,9 @@
 //!   vertex stage's `f32` error (bounded from the matrix and the
 //!   cluster's extent), which changes `cross` by at most
 //!   `2δ(‖e₁‖₁ + ‖e₂‖₁) + 8δ²`, the edges' screen lengths bounded by the
-//!   projection's derivative over the cluster.
+//!   projection's derivative over the cluster. `cross` is the same taken
+//!   from any corner, so e₁ and e₂ may be the two shortest edges
+//!   (`Cluster::thinness`).
 //! - The cluster is culled when the smallest possible `cross` exceeds the
 //!   largest possible change (σ less 1e-7, the rest with 1e-9 to spare for
 //!   the f64 evaluation of these bounds; the row terms under 1e30, where
@@ -400,15 +402,15 @@ mod tests {
         assert!(checked > 500, "{checked}");
     }
 
-    /// A sliver `len` long and `wid` wide, 2 units straight ahead of an eye
-    /// at the origin looking down −z, its normal turned `beta` degrees
-    /// past edge-on, away from the eye.
-    fn sliver(len: f32, wid: f32, beta: f32) -> Cluster {
+    /// A triangle of corners `uv` (in units, on two axes of its plane), 2
+    /// units straight ahead of an eye at the origin looking down −z, its
+    /// normal turned `beta` degrees past edge-on, away from the eye.
+    fn turned(uv: [(f32, f32); 3], beta: f32) -> Cluster {
         let beta = beta.to_radians();
         let normal = Vec3::new(beta.cos(), 0.0, -beta.sin());
         let (a, c) = (Vec3::Y, Vec3::new(0.0, 0.0, -2.0));
         let b = normal.cross(a).normalize();
-        let mut p = [c, c + a * len, c + b * wid];
+        let mut p = uv.map(|(u, v)| c + a * u + b * v);
         if (p[1] - p[0]).cross(p[2] - p[0]).dot(normal) < 0.0 {
             p.swap(1, 2);
         }
@@ -418,13 +420,22 @@ mod tests {
             .list[0]
     }
 
+    /// The first angle past edge-on, in tenths of a degree up to 30°, at
+    /// which `cc` culls the triangle `uv` whole.
+    fn first_culled(cc: &ClusterCull, uv: [(f32, f32); 3]) -> Option<u32> {
+        (1..300).find(|&k| cc.culls(&turned(uv, k as f32 / 10.0)))
+    }
+
     #[test]
-    fn a_sliver_is_culled_whole_eleven_degrees_past_edge_on() {
+    fn slivers_are_culled_whole_ten_degrees_past_edge_on_from_any_corner() {
         // One sample long and a thirtieth wide at 160×96 (a UV sphere's
         // triangles near its poles are such): nearly all the change a snap
         // can make to its area is the term of its edges' lengths. With the
-        // two terms each given half the margin, it was culled only from
-        // 21.8° past edge-on; with both together, from 10.9°.
+        // two terms of the change each given half the margin, and the edges
+        // taken from the first corner, the apex of an isosceles sliver, it
+        // was culled only from 21.8° past edge-on (a right-angled one from
+        // there too); with both terms together and the two shortest edges,
+        // from 10.9°, whichever corner comes first.
         let cam = crate::scene::Camera {
             position: [0.0; 3],
             target: [0.0, 0.0, -1.0],
@@ -433,10 +444,18 @@ mod tests {
         let m = crate::camera::view(&cam, 160, 96, 1.0).unwrap().view_proj;
         let cc = ClusterCull::new(&m, 160, 96).unwrap();
         let (len, wid) = (0.024, 0.0008);
-        assert!(cc.culls(&sliver(len, wid, 11.0)));
-        assert!(cc.culls(&sliver(len, wid, 15.0)));
-        // Still a bound: nearer edge-on, a snap could turn it.
-        assert!(!cc.culls(&sliver(len, wid, 10.0)));
-        assert!(!cc.culls(&sliver(len, wid, 1.0)));
+        let right = [(0.0, 0.0), (len, 0.0), (0.0, wid)];
+        let apex = [(0.0, 0.0), (len, -wid / 2.0), (len, wid / 2.0)];
+        let first = first_culled(&cc, right).expect("culled by 30°");
+        assert!((100..=115).contains(&first), "{first}");
+        for uv in [right, apex] {
+            for k in 0..3 {
+                let rotated = [uv[k], uv[(k + 1) % 3], uv[(k + 2) % 3]];
+                let at = first_culled(&cc, rotated).expect("culled by 30°");
+                assert!(at.abs_diff(first) <= 2, "{rotated:?}: {at} against {first}");
+            }
+        }
+        // Still a bound: near edge-on, a snap could turn it.
+        assert!(!cc.culls(&turned(right, 1.0)));
     }
 }

@@ -46,10 +46,12 @@ pub struct Cluster {
     pub axis: DVec3,
     /// cos θ.
     pub cos_cone: f64,
-    /// The least `|N| / (|p1 − p0| + |p2 − p0|)` over the triangles (`N`
-    /// the unnormalised face normal, edges from the first vertex as the
-    /// snapped cull test takes them): how far the thinnest is from a
-    /// sliver, as a length.
+    /// The least `|N|` over the sum of the two shortest edges' lengths,
+    /// over the triangles (`N` the unnormalised face normal): how far the
+    /// thinnest is from a sliver, as a length. The snapped area is the
+    /// same cross product from whichever corner it is taken, so the bound
+    /// on what a snap changes may take it from the corner between the two
+    /// shortest edges (for a sliver, half of what the two long ones give).
     pub thinness: f64,
     /// The least `|N|`: twice the smallest triangle's area.
     pub min_normal: f64,
@@ -141,10 +143,11 @@ impl Clusters {
         let mut sum = DVec3::ZERO;
         let (mut thinness, mut min_normal) = (f64::INFINITY, f64::INFINITY);
         for &t in tris {
-            let (e1, e2) = (pos(t[1]) - pos(t[0]), pos(t[2]) - pos(t[0]));
+            let p = t.map(pos);
+            let l = [p[1] - p[0], p[2] - p[0], p[2] - p[1]].map(DVec3::length);
             let n = face(mesh, t);
             sum += n.normalize_or_zero();
-            thinness = thinness.min(n.length() / (e1.length() + e2.length()));
+            thinness = thinness.min(n.length() / (l[0] + l[1] + l[2] - l[0].max(l[1]).max(l[2])));
             min_normal = min_normal.min(n.length());
         }
         let axis = sum.try_normalize().unwrap_or(DVec3::ZERO);
