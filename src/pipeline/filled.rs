@@ -151,11 +151,16 @@ impl Renderer {
             false => triage::triage::<false>(&self.xy, tris, (w, h), &mut rest, &mut hits, pairs),
         };
         (*culled, *empty) = (*culled + t.culled, *empty + t.empty);
+        // The hits' samples' least and greatest column and row, marked
+        // dirty once for the run (a mark per hit was 20 instructions), and
+        // the hits, counted drawn once for the run. A hit is a deferred
+        // one-sample triangle, as `unclipped_one` would draw it, with its
+        // tests of the object's deferral left out: there are hits only
+        // where it defers.
+        let (mut least, mut drawn) = (Vec4::INFINITY, 0);
+        let depth = ctx.plan.depth_test;
         // Eight fours' masks a word, so that the many fours with nothing
         // passed on are skipped eight at a time.
-        // The hits' samples' least and greatest column and row, marked
-        // dirty once for the run (a mark per hit was 20 instructions).
-        let mut least = Vec4::INFINITY;
         let words = t.groups.div_ceil(8);
         rest.resize(rest.len().max(8 * words), 0);
         rest[t.groups..8 * words].fill(0);
@@ -172,12 +177,17 @@ impl Renderer {
                     true => {
                         let (span, at) = hits.span(8 * j + (b >> 3), b & 7);
                         least = least.min(at);
-                        self.unclipped_one::<true, false>(ctx, tri, span, stats, counters);
+                        drawn += 1;
+                        match depth {
+                            true => self.defer_one_as::<true, false>(tri, span, counters),
+                            false => self.defer_one_as::<false, false>(tri, span, counters),
+                        }
                     }
                     false => self.one_by_one::<true>(ctx, tri, (culled, empty), stats, counters),
                 }
             }
         }
+        stats.drawn += drawn;
         if least.x.is_finite() {
             // Integers under 2²² (sample positions), exact.
             self.target.mark_rect(Rect {
@@ -222,9 +232,7 @@ impl Renderer {
         };
         match candidates {
             exact::Candidates::None => *empty += 1,
-            exact::Candidates::One(span) => {
-                self.unclipped_one::<INLINE, true>(ctx, tri, span, stats, counters)
-            }
+            exact::Candidates::One(span) => self.unclipped_one::<INLINE>(ctx, tri, span, stats, counters),
             exact::Candidates::Row(span) => self.two(ctx, tri, &[span], stats, counters),
             exact::Candidates::Column(a, b) => self.two(ctx, tri, &[a, b], stats, counters),
             exact::Candidates::Many(b) => self.several(ctx, tri, b, stats, counters),
@@ -252,7 +260,7 @@ impl Renderer {
         exact::fill_in_box(p, b, |s| spans.push(*s));
         match spans[..] {
             [] => stats.drawn += 1,
-            [one] if one.len == 1 => self.unclipped_one::<false, true>(ctx, tri, one, stats, counters),
+            [one] if one.len == 1 => self.unclipped_one::<false>(ctx, tri, one, stats, counters),
             _ => self.unclipped_spans(ctx, tri, stats, counters),
         }
     }
@@ -308,7 +316,7 @@ impl Renderer {
     /// [`DrawOne`](super::shading::DrawOne) (inlined in every loop, it
     /// cost the 640×480 frames +0.6%).
     #[inline(always)]
-    fn unclipped_one<const INLINE: bool, const MARK: bool>(
+    fn unclipped_one<const INLINE: bool>(
         &mut self,
         ctx: &TriContext,
         tri: [u32; 3],
@@ -321,8 +329,8 @@ impl Renderer {
                 stats.drawn += 1;
                 match (INLINE, ctx.plan.depth_test) {
                     (false, _) => (d.one)(self, tri, span, counters),
-                    (true, true) => self.defer_one_as::<true, MARK>(tri, span, counters),
-                    (true, false) => self.defer_one_as::<false, MARK>(tri, span, counters),
+                    (true, true) => self.defer_one_as::<true, true>(tri, span, counters),
+                    (true, false) => self.defer_one_as::<false, true>(tri, span, counters),
                 }
             }
             _ => self.unclipped(ctx, tri, Found::One(span), stats, counters),
