@@ -17,6 +17,7 @@
 
 use glam::{Mat4, Vec4};
 
+use super::fragment::{SpanCounts, defer};
 use super::shading::{Found, TriContext, corners};
 use super::vertex::Snapped;
 use super::{Renderer, Stats, triage};
@@ -153,11 +154,11 @@ impl Renderer {
         (*culled, *empty) = (*culled + t.culled, *empty + t.empty);
         // The hits' samples' least and greatest column and row, marked
         // dirty once for the run (a mark per hit was 20 instructions), and
-        // the hits, counted drawn once for the run. A hit is a deferred
-        // one-sample triangle, as `unclipped_one` would draw it, with its
-        // tests of the object's deferral left out: there are hits only
-        // where it defers.
-        let (mut least, mut drawn) = (Vec4::INFINITY, 0);
+        // the hits and the samples they wrote, counted once for the run. A
+        // hit is a deferred one-sample triangle, as `unclipped_one` would
+        // draw it, with its tests of the object's deferral left out: there
+        // are hits only where it defers.
+        let (mut least, mut drawn, mut shaded) = (Vec4::INFINITY, 0, 0);
         let depth = ctx.plan.depth_test;
         // Eight fours' masks a word, so that the many fours with nothing
         // passed on are skipped eight at a time.
@@ -177,17 +178,23 @@ impl Renderer {
                     true => {
                         let (span, at) = hits.span(8 * j + (b >> 3), b & 7);
                         least = least.min(at);
-                        drawn += 1;
-                        match depth {
-                            true => self.defer_one_as::<true, false>(tri, span, counters),
-                            false => self.defer_one_as::<false, false>(tri, span, counters),
-                        }
+                        let (t, proj) = (&mut self.target, corners(&self.proj, tri));
+                        let n = match depth {
+                            true => defer::defer_one_in::<true, false>(t, &span, &proj, tri),
+                            false => defer::defer_one_in::<false, false>(t, &span, &proj, tri),
+                        };
+                        (drawn, shaded) = (drawn + 1, shaded + n.shaded);
                     }
                     false => self.one_by_one::<true>(ctx, tri, (culled, empty), stats, counters),
                 }
             }
         }
         stats.drawn += drawn;
+        let hits_did = SpanCounts {
+            fragments: drawn,
+            shaded,
+        };
+        hits_did.record_work(depth, counters);
         if least.x.is_finite() {
             // Integers under 2²² (sample positions), exact.
             self.target.mark_rect(Rect {
@@ -329,8 +336,8 @@ impl Renderer {
                 stats.drawn += 1;
                 match (INLINE, ctx.plan.depth_test) {
                     (false, _) => (d.one)(self, tri, span, counters),
-                    (true, true) => self.defer_one_as::<true, true>(tri, span, counters),
-                    (true, false) => self.defer_one_as::<false, true>(tri, span, counters),
+                    (true, true) => self.defer_one_as::<true>(tri, span, counters),
+                    (true, false) => self.defer_one_as::<false>(tri, span, counters),
                 }
             }
             _ => self.unclipped(ctx, tri, Found::One(span), stats, counters),

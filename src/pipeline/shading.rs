@@ -193,17 +193,16 @@ impl Renderer {
     /// object under the geometries `NONE` and `VIEW`, no normal zero): the
     /// sample is queued for [`Self::resolve_as`] at the end of the object.
     /// Only the depth test varies: the terms and the geometry are the
-    /// resolve's. Without `MARK` the caller marks the sample dirty
-    /// (`defer::defer_one_in`).
+    /// resolve's.
     #[inline(always)]
-    pub(super) fn defer_one_as<const DEPTH: bool, const MARK: bool>(
+    pub(super) fn defer_one_as<const DEPTH: bool>(
         &mut self,
         tri: [u32; 3],
         sp: Span,
         counters: &mut Counters,
     ) {
         let proj = corners(&self.proj, tri);
-        let n = defer::defer_one_in::<DEPTH, MARK>(&mut self.target, &sp, &proj, tri);
+        let n = defer::defer_one::<DEPTH>(&mut self.target, &sp, &proj, tri);
         n.record_work(DEPTH, counters);
     }
 
@@ -311,7 +310,7 @@ pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh, c: &PhongConst) -> (PhongDraw
                 // immediate shader's stand-in for a zero one): one-sample
                 // triangles, and those of one sample a row, are deferred.
                 ($m && $g != geometry::ANY && no_zero_normal).then_some(Deferral {
-                    one: Renderer::defer_one_as::<$depth, true>,
+                    one: Renderer::defer_one_as::<$depth>,
                     rows: Renderer::defer_rows_as::<$depth>,
                     resolve: Renderer::resolve_as::<$d, $s, $g>,
                 }),
