@@ -47,9 +47,10 @@ use crate::mesh::cluster::Cluster;
 pub struct ClusterCull {
     /// Clip rows x, y, z, w as functions of object-space points.
     rows: [DVec4; 4],
-    /// The six plane functions of the outcode (near, far, the guard band's
-    /// four sides) and their gradients' lengths.
-    planes: [(DVec4, f64); 6],
+    /// The lengths of the gradients of the outcode's six plane functions
+    /// (near, far, the guard band's four sides: `z`, `w − z`, `g·w ± x`,
+    /// `g·w ± y`), whose values `culls` forms from the rows' values.
+    planes: [f64; 6],
     /// The eye in object space.
     eye: DVec3,
     /// −sign det Q: culled iff `k·(p₀ − e)·N ≥ 0`.
@@ -83,8 +84,7 @@ impl ClusterCull {
             return None;
         }
         let g = f64::from(GUARD);
-        let planes =
-            [z, w - z, w * g + x, w * g - x, w * g + y, w * g - y].map(|p| (p, p.truncate().length()));
+        let planes = [z, w - z, w * g + x, w * g - x, w * g + y, w * g - y].map(|p| p.truncate().length());
         let half = (f64::from(width) / 2.0, f64::from(height) / 2.0);
         Some(ClusterCull {
             rows,
@@ -150,18 +150,23 @@ impl ClusterCull {
             return false;
         }
         let slack = 1e-5 * (g * tw + tx + ty + tz + tw);
-        if !self.planes.iter().all(|&(p, n)| p.dot(at) - r * n > slack) {
+        // The planes' values at the centre from the rows' (four dot
+        // products, not nine; the two ways round differ by f64 roundings
+        // of these terms, far inside the slack).
+        let [xc, yc, zc, wc] = self.rows.map(|row| row.dot(at));
+        let gw = g * wc;
+        let values = [zc, wc - zc, gw + xc, gw - xc, gw + yc, gw - yc];
+        if !self.planes.iter().zip(values).all(|(&n, v)| v - r * n > slack) {
             return false;
         }
         let (nx, ny, nw) = self.norms;
-        let wc = self.rows[3].dot(at);
         let (w_min, w_max) = (wc - r * nw, wc + r * nw);
         if !(w_min > 1e-30) {
             return false;
         }
         // Screen edges per unit of object length, and δ.
-        let u_max = (self.rows[0].dot(at).abs() + r * nx) / w_min;
-        let v_max = (self.rows[1].dot(at).abs() + r * ny) / w_min;
+        let u_max = (xc.abs() + r * nx) / w_min;
+        let v_max = (yc.abs() + r * ny) / w_min;
         let (hw, hh) = self.half;
         let edge = (hw * (nx + u_max * nw) + hh * (ny + v_max * nw)) / w_min;
         let ew = 6.0 * U * tw;
