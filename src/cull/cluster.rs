@@ -226,15 +226,21 @@ mod tests {
         }
     }
 
-    #[test]
-    fn a_back_facing_patch_is_culled_only_inside_the_clip_volume() {
+    /// The test for an eye at the origin looking down −z (the default
+    /// camera's field of view and near plane) on a 160×96 grid.
+    fn looking_ahead() -> ClusterCull {
         let cam = crate::scene::Camera {
             position: [0.0; 3],
             target: [0.0, 0.0, -1.0],
             ..crate::scene::Camera::default()
         };
         let m = crate::camera::view(&cam, 160, 96, 1.0).unwrap().view_proj;
-        let cc = ClusterCull::new(&m, 160, 96).unwrap();
+        ClusterCull::new(&m, 160, 96).unwrap()
+    }
+
+    #[test]
+    fn a_back_facing_patch_is_culled_only_inside_the_clip_volume() {
+        let cc = looking_ahead();
         assert!(cc.culls(&patch(2.0, 0.1)));
         // Straddling the near plane, or beyond the far one: its vertices
         // may need clipping, so it is left to the per-triangle path.
@@ -441,13 +447,7 @@ mod tests {
         // was culled only from 21.8° past edge-on (a right-angled one from
         // there too); with both terms together and the two shortest edges,
         // from 10.9°, whichever corner comes first.
-        let cam = crate::scene::Camera {
-            position: [0.0; 3],
-            target: [0.0, 0.0, -1.0],
-            ..crate::scene::Camera::default()
-        };
-        let m = crate::camera::view(&cam, 160, 96, 1.0).unwrap().view_proj;
-        let cc = ClusterCull::new(&m, 160, 96).unwrap();
+        let cc = looking_ahead();
         let (len, wid) = (0.024, 0.0008);
         let right = [(0.0, 0.0), (len, 0.0), (0.0, wid)];
         let apex = [(0.0, 0.0), (len, -wid / 2.0), (len, wid / 2.0)];
