@@ -187,7 +187,12 @@ impl ClusterCull {
         let lhs = self.area * sigma * (dist - r) / (w_max * w_max * w_max);
         let slack = 1.0 + 1e-9;
         let change = 2.0 * delta * edge * c.min_normal + 8.0 * delta * delta * c.thinness;
-        lhs * c.thinness * c.min_normal >= change * slack
+        // Both measures positive and their product finite (as
+        // `Clusters::build` makes them, or zero; an infinite one would
+        // make this ∞ ≥ ∞). As `f64::is_finite` on each, LLVM's bit tests
+        // cost 35 instructions a cluster.
+        let tm = c.thinness * c.min_normal;
+        c.min_normal > 0.0 && tm < f64::MAX && lhs * tm >= change * slack
     }
 }
 
@@ -261,6 +266,20 @@ mod tests {
             thinness: 0.0,
             ..patch(2.0, 0.1)
         }));
+        // Measures no mesh has: never either.
+        for (thinness, min_normal) in [
+            (f64::INFINITY, 1e-3),
+            (0.02, f64::INFINITY),
+            (f64::NAN, 1e-3),
+            (0.02, -1e-3),
+        ] {
+            let c = Cluster {
+                thinness,
+                min_normal,
+                ..patch(2.0, 0.1)
+            };
+            assert!(!cc.culls(&c), "{thinness} {min_normal}");
+        }
         assert!(!cc.culls(&Cluster {
             min_normal: 1e-30,
             ..patch(2.0, 0.1)
@@ -362,8 +381,8 @@ mod tests {
                 tight += 1;
             }
         }
-        // It culls, and some of what it culls is within a quarter of a
-        // square sample of edge-on.
+        // It culls, and some of what it culls is within a sixteenth of a
+        // square sample of edge-on (its snapped cross product).
         assert!(culled > n / 20 && tight > 0, "{culled} culled, {tight} tight");
     }
 
