@@ -21,10 +21,12 @@
 //! - Snapping moves each screen coordinate by at most δ = 1/512 plus the
 //!   vertex stage's `f32` error (bounded from the matrix and the
 //!   cluster's extent), which changes `cross` by at most
-//!   `2δ(‖e₁‖₁ + ‖e₂‖₁) + 8δ²`, the edges' screen lengths bounded by the
-//!   projection's derivative over the cluster. `cross` is the same taken
-//!   from any corner, so e₁ and e₂ may be the two shortest edges
-//!   (`Cluster::thinness`).
+//!   `δ(‖e₁‖₁ + ‖e₂‖₁ + ‖e₃‖₁) + 4δ²`: a corner's move changes it by its
+//!   dot product with the opposite edge turned a right angle, and the
+//!   moves' own product is twice the area of a triangle inside a square
+//!   of side 2δ. The edges' screen lengths are bounded by the
+//!   projection's derivative over the cluster (`Cluster::thinness` holds
+//!   the perimeter).
 //! - The cluster is culled when the smallest possible `cross` exceeds the
 //!   largest possible change (σ less 1e-7, the rest with 1e-9 to spare for
 //!   the f64 evaluation of these bounds; the row terms under 1e30, where
@@ -175,18 +177,18 @@ impl ClusterCull {
         };
         let delta = 1.0 / 512.0 + err(hw, tx, u_max).max(err(hh, ty, v_max));
         // The smallest |cross| per unit of |N| (`lhs`), against the largest
-        // change per unit of |N|: for a triangle of edges E₁, E₂,
-        // `2δ·edge·(|E₁| + |E₂|) + 8δ²` over |N|, at most
-        // `2δ·edge/thinness + 8δ²/min_normal` — both terms together, not
-        // each taking half of `lhs` (which asked twice the margin of the
-        // larger term: clusters of slivers, such as a UV sphere's near its
-        // poles, failed it for 20° past the silhouette). Multiplied out by
-        // the two positive measures. The bounds are evaluated in f64 from
+        // change per unit of |N|: for a triangle of perimeter P,
+        // `δ·edge·P + 4δ²` over |N|, at most `2δ·edge/thinness +
+        // 4δ²/min_normal` — both terms together, not each taking half of
+        // `lhs` (which asked twice the margin of the larger term: clusters
+        // of slivers, such as a UV sphere's near its poles, failed it for
+        // 20° past the silhouette). Multiplied out by the two positive
+        // measures. The bounds are evaluated in f64 from
         // exact inputs (f32 positions and matrix entries), to about 1e-15;
         // 1e-9 more covers that.
         let lhs = self.area * sigma * (dist - r) / (w_max * w_max * w_max);
         let slack = 1.0 + 1e-9;
-        let change = 2.0 * delta * edge * c.min_normal + 8.0 * delta * delta * c.thinness;
+        let change = 2.0 * delta * edge * c.min_normal + 4.0 * delta * delta * c.thinness;
         // Both measures positive and their product finite (as
         // `Clusters::build` makes them, or zero; an infinite one would
         // make this ∞ ≥ ∞). As `f64::is_finite` on each, LLVM's bit tests
@@ -464,8 +466,8 @@ mod tests {
         // two terms of the change each given half the margin, and the edges
         // taken from the first corner, the apex of an isosceles sliver, it
         // was culled only from 21.8° past edge-on (a right-angled one from
-        // there too); with both terms together and the two shortest edges,
-        // from 10.9°, whichever corner comes first.
+        // there too); with both terms together and the perimeter (or the
+        // two shortest edges), from 10.9°, whichever corner comes first.
         let cc = looking_ahead();
         let (len, wid) = (0.024, 0.0008);
         let right = [(0.0, 0.0), (len, 0.0), (0.0, wid)];

@@ -46,12 +46,13 @@ pub struct Cluster {
     pub axis: DVec3,
     /// cos θ.
     pub cos_cone: f64,
-    /// The least `|N|` over the sum of the two shortest edges' lengths,
-    /// over the triangles (`N` the unnormalised face normal): how far the
-    /// thinnest is from a sliver, as a length. The snapped area is the
-    /// same cross product from whichever corner it is taken, so the bound
-    /// on what a snap changes may take it from the corner between the two
-    /// shortest edges (for a sliver, half of what the two long ones give).
+    /// The least `2|N|` over the perimeter, over the triangles (`N` the
+    /// unnormalised face normal): how far the thinnest is from a sliver,
+    /// as a length. A snap moves each corner's term of the cross product
+    /// by the opposite edge's length at most, so the perimeter is what
+    /// bounds it, whichever corner the cross product is taken from (the
+    /// two edges of the first corner, as it was, cost a sliver listed
+    /// from its apex twice the margin; see `cull::cluster`).
     pub thinness: f64,
     /// The least `|N|`: twice the smallest triangle's area.
     pub min_normal: f64,
@@ -147,7 +148,7 @@ impl Clusters {
             let l = [p[1] - p[0], p[2] - p[0], p[2] - p[1]].map(DVec3::length);
             let n = face(mesh, t);
             sum += n.normalize_or_zero();
-            thinness = thinness.min(n.length() / (l[0] + l[1] + l[2] - l[0].max(l[1]).max(l[2])));
+            thinness = thinness.min(2.0 * n.length() / (l[0] + l[1] + l[2]));
             min_normal = min_normal.min(n.length());
         }
         let axis = sum.try_normalize().unwrap_or(DVec3::ZERO);
