@@ -434,6 +434,35 @@ mod tests {
         assert!(checked > 500, "{checked}");
     }
 
+    #[test]
+    fn a_snap_moves_the_cross_product_by_at_most_delta_times_the_perimeter() {
+        // The bound the cluster test rests on, and that it is tight: over
+        // the 64 snaps of every corner by ±δ in x and y (the change is
+        // multilinear in them, so its extremes are there), the largest
+        // change of the cross product is within 4δ² of δ times the
+        // perimeter in the L1 norm: a corner's move meets the opposite
+        // edge turned a right angle, and the moves' own product is twice
+        // a triangle's area inside a square of side 2δ.
+        let mut r = rng(7);
+        let d = 1.0 / 512.0;
+        let cross = |q: [glam::DVec2; 3]| (q[1] - q[0]).perp_dot(q[2] - q[0]);
+        let l1 = |v: glam::DVec2| v.x.abs() + v.y.abs();
+        for _ in 0..2_000 {
+            let p = [(); 3].map(|_| glam::DVec2::new(r() * 4.0, r() * 0.5) * 10f64.powf(-2.0 * r()));
+            let perimeter = l1(p[1] - p[0]) + l1(p[2] - p[1]) + l1(p[0] - p[2]);
+            let worst = (0..64u32)
+                .map(|k| {
+                    let s = |i: u32| if k >> i & 1 == 1 { d } else { -d };
+                    let q = [0u32, 1, 2].map(|v| p[v as usize] + glam::DVec2::new(s(2 * v), s(2 * v + 1)));
+                    (cross(q) - cross(p)).abs()
+                })
+                .fold(0.0, f64::max);
+            let slack = 1e-12;
+            assert!(worst <= d * perimeter + 4.0 * d * d + slack, "{p:?}");
+            assert!(worst >= d * perimeter - 4.0 * d * d - slack, "{p:?}");
+        }
+    }
+
     /// A triangle of corners `uv` (in units, on two axes of its plane), 2
     /// units straight ahead of an eye at the origin looking down −z, its
     /// normal turned `beta` degrees past edge-on, away from the eye.

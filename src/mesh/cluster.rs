@@ -209,6 +209,24 @@ mod tests {
                 assert!(cl.end > cl.start && (cl.end - cl.start) as usize <= MAX_TRIANGLES);
                 next = cl.end;
                 let quads = &c.quads[cl.q_start as usize..cl.q_end as usize];
+                // The least over its triangles, as the cluster test's bound
+                // needs: never above a triangle's `2|N|` over its perimeter
+                // (what bounds a snap's change) or its `|N|`, and reached.
+                let (mut thinnest, mut smallest) = (f64::INFINITY, f64::INFINITY);
+                for t in &m.triangles[cl.start as usize..cl.end as usize] {
+                    let p = t.map(|i| m.positions[i as usize].as_dvec3());
+                    let n = (p[1] - p[0]).cross(p[2] - p[0]).length();
+                    let perimeter = p[0].distance(p[1]) + p[1].distance(p[2]) + p[2].distance(p[0]);
+                    assert!(cl.thinness <= 2.0 * n / perimeter * (1.0 + 1e-12));
+                    assert!(cl.min_normal <= n * (1.0 + 1e-12));
+                    (thinnest, smallest) = (thinnest.min(2.0 * n / perimeter), smallest.min(n));
+                }
+                assert!(
+                    cl.thinness >= thinnest * (1.0 - 1e-12),
+                    "{} {thinnest}",
+                    cl.thinness
+                );
+                assert!(cl.min_normal >= smallest * (1.0 - 1e-12));
                 for t in &m.triangles[cl.start as usize..cl.end as usize] {
                     for &v in t {
                         assert!(quads.binary_search(&(v / 4)).is_ok(), "vertex {v} missing");
