@@ -183,9 +183,9 @@ impl ClusterCull {
         // `lhs` (which asked twice the margin of the larger term: clusters
         // of slivers, such as a UV sphere's near its poles, failed it for
         // 20° past the silhouette). Multiplied out by the two positive
-        // measures. The bounds are evaluated in f64 from
-        // exact inputs (f32 positions and matrix entries), to about 1e-15;
-        // 1e-9 more covers that.
+        // measures. The bounds are evaluated in f64 from exact inputs (f32
+        // positions and matrix entries), to about 1e-15; 1e-9 more covers
+        // that.
         let lhs = self.area * sigma * (dist - r) / (w_max * w_max * w_max);
         let slack = 1.0 + 1e-9;
         let change = 2.0 * delta * edge * c.min_normal + 4.0 * delta * delta * c.thinness;

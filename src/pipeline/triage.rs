@@ -78,7 +78,7 @@
 
 use glam::{BVec4A, Vec3A, Vec4};
 
-use super::vertex::{Lanes, ROUND_MAGIC};
+use super::vertex::{Lanes, ROUND_MAGIC, from_magic_sum};
 use crate::raster::Span;
 
 /// What triage found in a run of triangles.
@@ -228,7 +228,8 @@ impl Hits {
         // `as u32` spends six instructions on saturation.
         let (f, l) = (&self.fours[self.at[g] as usize].lanes, l & 3);
         let [x, y, e0, e1, e2, area] = [0, 1, 2, 3, 4, 5].map(|k| f[k][l]);
-        let int = |v: f32| (v + ROUND_MAGIC).to_bits().wrapping_sub(ROUND_MAGIC.to_bits());
+        // Non-negative integers: the `i32` is the `u32`.
+        let int = |v: f32| from_magic_sum(v + ROUND_MAGIC) as u32;
         let inv_area = 1.0 / f64::from(area);
         let w = |e: f32| (f64::from(e) * inv_area) as f32;
         let span = Span {

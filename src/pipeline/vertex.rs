@@ -93,8 +93,8 @@ pub fn snap_lanes(c: Vec4) -> Vec4 {
 #[inline]
 pub fn lane_ints(v: Vec4) -> [i32; 4] {
     if v.abs().cmplt(Vec4::splat(TRIAGE_RANGE)).all() {
-        let bits: [u32; 4] = bytemuck::cast(v + Vec4::splat(ROUND_MAGIC));
-        bits.map(|b| b.wrapping_sub(ROUND_MAGIC.to_bits()) as i32)
+        let sums: [f32; 4] = (v + Vec4::splat(ROUND_MAGIC)).to_array();
+        sums.map(from_magic_sum)
     } else {
         v.to_array().map(|x| x as i32)
     }
@@ -171,6 +171,14 @@ pub const TRIAGE_RANGE: f32 = 4_194_304.0;
 /// 1.5·2²³: added to a float under 2²² in magnitude, it rounds it to an
 /// integer, which the sum's low mantissa bits then hold.
 pub const ROUND_MAGIC: f32 = 12_582_912.0;
+
+/// The integer a float under 2²² in magnitude rounded to, from `sum`, its
+/// sum with [`ROUND_MAGIC`]: the sum's bits less the constant's.
+#[must_use]
+#[inline(always)]
+pub fn from_magic_sum(sum: f32) -> i32 {
+    sum.to_bits().wrapping_sub(ROUND_MAGIC.to_bits()) as i32
+}
 
 /// Transform, classify, project and snap `positions` for a `w × h` sample
 /// grid into `snapped`, `codes` (outcodes), `proj` and `xy` (resized to
