@@ -24,9 +24,10 @@
 //!   `δ(‖e₁‖₁ + ‖e₂‖₁ + ‖e₃‖₁) + 4δ²`: a corner's move changes it by its
 //!   dot product with the opposite edge turned a right angle, and the
 //!   moves' own product is twice the area of a triangle inside a square
-//!   of side 2δ. The edges' screen lengths are bounded by the
-//!   projection's derivative over the cluster (`Cluster::thinness` holds
-//!   the perimeter).
+//!   of side 2δ. The edges' screen lengths (L1) are bounded by the
+//!   projection's derivative over the cluster, its x and y together
+//!   (`max |a ± b|` of their rows' gradients, not `|a| + |b|`: √2 less at
+//!   the screen's centre); `Cluster::thinness` holds the perimeter.
 //! - The cluster is culled when the smallest possible `cross` exceeds the
 //!   largest possible change (σ less 1e-7, the rest with 1e-9 to spare for
 //!   the f64 evaluation of these bounds; the row terms under 1e30, where
@@ -63,6 +64,10 @@ pub struct ClusterCull {
     half: (f64, f64),
     /// Lengths of the x, y, w rows' gradients.
     norms: (f64, f64, f64),
+    /// The largest L1 length a unit object-space step can have on the
+    /// screen where `x/w` and `y/w` are 0: `max |W/2·X ± H/2·Y|` over the
+    /// signs (see [`Self::culls`]).
+    screen_step: f64,
 }
 
 /// The unit roundoff of `f32`.
@@ -88,6 +93,7 @@ impl ClusterCull {
         let g = f64::from(GUARD);
         let planes = [z, w - z, w * g + x, w * g - x, w * g + y, w * g - y].map(|p| p.truncate().length());
         let half = (f64::from(width) / 2.0, f64::from(height) / 2.0);
+        let (sx, sy) = (x.truncate() * half.0, y.truncate() * half.1);
         Some(ClusterCull {
             rows,
             planes,
@@ -100,6 +106,7 @@ impl ClusterCull {
                 y.truncate().length(),
                 w.truncate().length(),
             ),
+            screen_step: (sx + sy).length().max((sx - sy).length()),
         })
     }
 
@@ -166,11 +173,18 @@ impl ClusterCull {
         if !(w_min > 1e-30) {
             return false;
         }
-        // Screen edges per unit of object length, and δ.
+        // Screen edges per unit of object length (L1), and δ. A step `d`
+        // moves the screen's x by `W/2·(X − u·W)·d / w` (rows X and W,
+        // u = x/w, both at some point of the step: the mean value
+        // theorem), and y likewise with `v` at another. With `a = W/2·X`
+        // and `b = H/2·Y`, `|a·d| + |b·d| = max |(a ± b)·d|`: the rows'
+        // own term is `screen_step`, √2 less than `|a| + |b|` for a camera's
+        // perpendicular rows; `u` and `v` add at most `(W/2·u_max +
+        // H/2·v_max)·|W·d|`.
         let u_max = (xc.abs() + r * nx) / w_min;
         let v_max = (yc.abs() + r * ny) / w_min;
         let (hw, hh) = self.half;
-        let edge = (hw * (nx + u_max * nw) + hh * (ny + v_max * nw)) / w_min;
+        let edge = (self.screen_step + (hw * u_max + hh * v_max) * nw) / w_min;
         let ew = 6.0 * U * tw;
         let err = |half: f64, t: f64, m: f64| {
             half * ((6.0 * U * t + m * ew) / w_min + 2.0 * U * m) + 3.0 * U * half * (m + 1.0)
@@ -488,7 +502,7 @@ mod tests {
     }
 
     #[test]
-    fn slivers_are_culled_whole_ten_degrees_past_edge_on_from_any_corner() {
+    fn slivers_are_culled_whole_eight_degrees_past_edge_on_from_any_corner() {
         // One sample long and a thirtieth wide at 160×96 (a UV sphere's
         // triangles near its poles are such): nearly all the change a snap
         // can make to its area is the term of its edges' lengths. With the
@@ -496,13 +510,16 @@ mod tests {
         // taken from the first corner, the apex of an isosceles sliver, it
         // was culled only from 21.8° past edge-on (a right-angled one from
         // there too); with both terms together and the perimeter (or the
-        // two shortest edges), from 10.9°, whichever corner comes first.
+        // two shortest edges), from 10.9°, whichever corner comes first;
+        // with the screen's x and y steps bounded together (`screen_step`,
+        // √2 less at the screen's centre than each bounded alone), from
+        // 7.7°.
         let cc = looking_ahead();
         let (len, wid) = (0.024, 0.0008);
         let right = [(0.0, 0.0), (len, 0.0), (0.0, wid)];
         let apex = [(0.0, 0.0), (len, -wid / 2.0), (len, wid / 2.0)];
         let first = first_culled(&cc, right).expect("culled by 30°");
-        assert!((100..=115).contains(&first), "{first}");
+        assert!((70..=85).contains(&first), "{first}");
         for uv in [right, apex] {
             for k in 0..3 {
                 let rotated = [uv[k], uv[(k + 1) % 3], uv[(k + 2) % 3]];
