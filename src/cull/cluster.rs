@@ -27,7 +27,9 @@
 //!   of side 2δ. The edges' screen lengths (L1) are bounded by the
 //!   projection's derivative over the cluster, its x and y together
 //!   (`max |a ± b|` of their rows' gradients, not `|a| + |b|`: √2 less at
-//!   the screen's centre); `Cluster::thinness` holds the perimeter.
+//!   the screen's centre, and `x/w`'s and `y/w`'s terms added in
+//!   quadrature for a camera's rows); `Cluster::thinness` holds the
+//!   perimeter.
 //! - The cluster is culled when the smallest possible `cross` exceeds the
 //!   largest possible change (σ less 1e-7, the rest with 1e-9 to spare for
 //!   the f64 evaluation of these bounds; the row terms under 1e30, where
@@ -64,10 +66,10 @@ pub struct ClusterCull {
     half: (f64, f64),
     /// Lengths of the x, y, w rows' gradients.
     norms: (f64, f64, f64),
-    /// The largest L1 length a unit object-space step can have on the
-    /// screen where `x/w` and `y/w` are 0: `max |W/2·X ± H/2·Y|` over the
-    /// signs (see [`Self::culls`]).
-    screen_step: f64,
+    /// For `c = W/2·X ± H/2·Y` (the x and y rows' gradients, W the w
+    /// row's), `|c|²` and `|c·W|`: what bounds a unit object-space step's
+    /// L1 length on the screen (see [`Self::culls`]).
+    steps: [(f64, f64); 2],
 }
 
 /// The unit roundoff of `f32`.
@@ -106,7 +108,7 @@ impl ClusterCull {
                 y.truncate().length(),
                 w.truncate().length(),
             ),
-            screen_step: (sx + sy).length().max((sx - sy).length()),
+            steps: [sx + sy, sx - sy].map(|c| (c.length_squared(), c.dot(w.truncate()).abs())),
         })
     }
 
@@ -168,23 +170,14 @@ impl ClusterCull {
         if !self.planes.iter().zip(values).all(|(&n, v)| v - r * n > slack) {
             return false;
         }
-        let (nx, ny, nw) = self.norms;
+        let nw = self.norms.2;
         let (w_min, w_max) = (wc - r * nw, wc + r * nw);
         if !(w_min > 1e-30) {
             return false;
         }
-        // Screen edges per unit of object length (L1), and δ. A step `d`
-        // moves the screen's x by `W/2·(X − u·W)·d / w` (rows X and W,
-        // u = x/w, both at some point of the step: the mean value
-        // theorem), and y likewise with `v` at another. With `a = W/2·X`
-        // and `b = H/2·Y`, `|a·d| + |b·d| = max |(a ± b)·d|`: the rows'
-        // own term is `screen_step`, √2 less than `|a| + |b|` for a camera's
-        // perpendicular rows; `u` and `v` add at most `(W/2·u_max +
-        // H/2·v_max)·|W·d|`.
-        let u_max = (xc.abs() + r * nx) / w_min;
-        let v_max = (yc.abs() + r * ny) / w_min;
+        // Screen edges per unit of object length (L1), and δ.
+        let (edge, u_max, v_max) = self.screen_edge(xc, yc, r, w_min);
         let (hw, hh) = self.half;
-        let edge = (self.screen_step + (hw * u_max + hh * v_max) * nw) / w_min;
         let ew = 6.0 * U * tw;
         let err = |half: f64, t: f64, m: f64| {
             half * ((6.0 * U * t + m * ew) / w_min + 2.0 * U * m) + 3.0 * U * half * (m + 1.0)
@@ -209,6 +202,32 @@ impl ClusterCull {
         // cost 35 instructions a cluster.
         let tm = c.thinness * c.min_normal;
         c.min_normal > 0.0 && tm < f64::MAX && lhs * tm >= change * slack
+    }
+
+    /// For a sphere of radius `r` whose centre has clip x and y `(xc, yc)`
+    /// and whose least w is `w_min > 0`: a bound on the screen length (L1,
+    /// in samples) of a step of unit object-space length between two of
+    /// its points, and the bounds on `|x/w|` and `|y/w|` it rests on.
+    ///
+    /// A step `d` moves the screen's x by `A·d / w` with `A = W/2·(X −
+    /// u·W)` (rows X and W, u = x/w and w at some point of the step: the
+    /// mean value theorem), and y by `B·d / w`, `B = H/2·(Y − v·W)` at
+    /// another point. `|A·d| + |B·d| = max |(A ± B)·d|`, and `A ± B = c −
+    /// s·W` with `c = W/2·X ± H/2·Y` and `|s| ≤ S = W/2·u_max + H/2·v_max`,
+    /// so `|A ± B|² ≤ |c|² + 2S·|c·W| + S²·|W|²`. For a camera's rows,
+    /// perpendicular, that is `√(|c|² + S²|W|²)`: at the screen's centre
+    /// √2 less than bounding x and y apart, `|a| + |b| + S|W|`.
+    #[must_use]
+    #[inline(always)]
+    fn screen_edge(&self, xc: f64, yc: f64, r: f64, w_min: f64) -> (f64, f64, f64) {
+        let (nx, ny, nw) = self.norms;
+        let u_max = (xc.abs() + r * nx) / w_min;
+        let v_max = (yc.abs() + r * ny) / w_min;
+        let (hw, hh) = self.half;
+        let big_s = hw * u_max + hh * v_max;
+        let step2 = |(c2, cw): (f64, f64)| c2 + big_s * (2.0 * cw + big_s * nw * nw);
+        let edge = step2(self.steps[0]).max(step2(self.steps[1])).sqrt() / w_min;
+        (edge, u_max, v_max)
     }
 }
 
@@ -475,6 +494,80 @@ mod tests {
             assert!(worst <= d * perimeter + 4.0 * d * d + slack, "{p:?}");
             assert!(worst >= d * perimeter - 4.0 * d * d - slack, "{p:?}");
         }
+    }
+
+    #[test]
+    fn a_step_inside_a_cluster_moves_on_the_screen_at_most_its_length_times_the_edge_bound() {
+        // The link from object-space edges to the screen's: for random
+        // cameras and models (a non-uniform scale makes the rows' gradients
+        // skew, so that `c·W` is not 0) and random spheres in front of the
+        // eye, every step between two points of the sphere moves at most
+        // `edge` times its length in the screen's L1 norm (exact f64
+        // projection); and the bound is reached to within a fifth, in the
+        // worst direction at the screen's centre.
+        let mut r = rng(5);
+        let (w, h) = (160u32, 96u32);
+        for _ in 0..400 {
+            let eye = Vec3::new(
+                r() as f32 * 6.0 - 3.0,
+                r() as f32 * 4.0 - 2.0,
+                2.0 + r() as f32 * 4.0,
+            );
+            let cam = crate::scene::Camera {
+                position: eye.into(),
+                target: [0.0; 3],
+                ..crate::scene::Camera::default()
+            };
+            let vp = crate::camera::view(&cam, w, h, 1.0).unwrap().view_proj;
+            let scale = Vec3::new(0.5 + r() as f32, 0.5 + r() as f32, 0.5 + r() as f32);
+            let turn = glam::Quat::from_euler(glam::EulerRot::XYZ, r() as f32 * 3.0, r() as f32 * 3.0, 0.0);
+            let m = vp * Mat4::from_scale_rotation_translation(scale, turn, Vec3::ZERO);
+            let cc = ClusterCull::new(&m, w, h).unwrap();
+            let md = m.as_dmat4();
+            let screen = |p: DVec3| {
+                let c = md * p.extend(1.0);
+                glam::DVec2::new(
+                    (c.x / c.w + 1.0) * f64::from(w) / 2.0,
+                    (1.0 - c.y / c.w) * f64::from(h) / 2.0,
+                )
+            };
+            let centre = DVec3::new(r() - 0.5, r() - 0.5, r() - 0.5) * 0.6;
+            let radius = 0.2 * r();
+            let [xc, yc, _, wc] = cc.rows.map(|row| row.dot(centre.extend(1.0)));
+            let w_min = wc - radius * cc.norms.2;
+            if w_min < 0.5 {
+                continue;
+            }
+            let (edge, _, _) = cc.screen_edge(xc, yc, radius, w_min);
+            let inside = |r: &mut dyn FnMut() -> f64| loop {
+                let v = DVec3::new(r() * 2.0 - 1.0, r() * 2.0 - 1.0, r() * 2.0 - 1.0);
+                if v.length() <= 1.0 {
+                    return centre + v * radius;
+                }
+            };
+            for _ in 0..50 {
+                let (p, q) = (inside(&mut r), inside(&mut r));
+                let moved = screen(q) - screen(p);
+                let bound = edge * (q - p).length();
+                assert!(moved.x.abs() + moved.y.abs() <= bound * (1.0 + 1e-9), "{p} {q}");
+            }
+        }
+        // Straight ahead of a camera, along `W/2·X ± H/2·Y`, a short step
+        // at the centre: nearly the bound.
+        let cc = looking_ahead();
+        let (c, r0) = (DVec3::new(0.0, 0.0, -2.0), 1e-3);
+        let [xc, yc, _, wc] = cc.rows.map(|row| row.dot(c.extend(1.0)));
+        let (edge, _, _) = cc.screen_edge(xc, yc, r0, wc - r0 * cc.norms.2);
+        let md = cc.rows;
+        let (sx, sy) = (md[0].truncate() * 80.0, md[1].truncate() * 48.0);
+        let d = (sx + sy).normalize() * r0;
+        let at = |p: DVec3| {
+            let [x, y, _, w] = md.map(|row| row.dot(p.extend(1.0)));
+            glam::DVec2::new(80.0 * x / w, 48.0 * y / w)
+        };
+        let moved = at(c + d) - at(c - d);
+        let worst = (moved.x.abs() + moved.y.abs()) / (edge * 2.0 * r0);
+        assert!(worst > 0.8 && worst <= 1.0, "{worst}");
     }
 
     /// A triangle of corners `uv` (in units, on two axes of its plane), 2
