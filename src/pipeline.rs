@@ -409,10 +409,6 @@ impl Renderer {
                 self.vcolor.resize(mesh.positions().len(), None);
             }
             stats.triangles += mesh.triangles().len() as u64;
-            if ctx.defer.is_some() {
-                let n = self.target.color.len();
-                self.target.gbuf.ensure(n);
-            }
             if fast {
                 self.filled_pass(&ctx, clusters, &mut stats, &mut counters);
             } else {

@@ -9,8 +9,8 @@
 //! target also keeps the rectangle its writes touched ([`Target::dirty`]),
 //! so the pipeline clears and blits only that: an object covering a
 //! quarter of the screen costs a quarter of a full clear and blit. Memory
-//! is 21 bytes per sample (and, once a frame defers lighting, 4 more and a
-//! 32-byte entry per queued sample: [`GBuffer`]); [`Target::new`] refuses
+//! is 21 bytes per sample (and, once a frame defers lighting, a 32-byte
+//! entry per queued sample: [`GBuffer`]); [`Target::new`] refuses
 //! grids that would not fit the limits in [`MAX_SIDE`] and [`MAX_SAMPLES`]
 //! instead of aborting.
 

@@ -3,11 +3,10 @@
 //!
 //! Input: what a deferred write ([`crate::pipeline::fragment::defer`])
 //! leaves for a sample instead of a colour — its perspective weights and
-//! the writing triangle — as one [`Deferred`] entry, and in `slot` which
-//! entry last wrote each sample. Output: the same, read once by the
-//! resolve at the end of the object. Memory: 32 bytes per deferred
-//! sample, and 4 per sample of the target (allocated only once a frame
-//! defers).
+//! the writing triangle — as one [`Deferred`] entry. Output: the same,
+//! read once by the resolve at the end of the object, from the last entry
+//! back (which of a sample's entries is live, the target's `covered`
+//! says). Memory: 32 bytes per deferred sample.
 
 use glam::Vec3A;
 
@@ -28,16 +27,4 @@ pub struct Deferred {
 pub struct GBuffer {
     /// The samples deferred since the last resolve, in write order.
     pub queue: Vec<Deferred>,
-    /// Per sample: the index in `queue` of its last deferred write (valid
-    /// only where that entry's `at` is the sample).
-    pub slot: Vec<u32>,
-}
-
-impl GBuffer {
-    /// Room for a target of `n` samples, allocated on first use.
-    pub fn ensure(&mut self, n: usize) {
-        if self.slot.len() < n {
-            self.slot.resize(n, u32::MAX);
-        }
-    }
 }

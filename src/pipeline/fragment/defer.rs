@@ -21,8 +21,7 @@
 //!
 //! Cost (the sphere at 160×96): ~200 instructions per queued triangle
 //! and ~130 per entry in the resolve, against ~420 for a one-sample
-//! triangle shaded at once; 32 bytes per queued sample, and 4 per sample
-//! of the target once a frame defers. Counters count the evaluations as
+//! triangle shaded at once; 32 bytes per queued sample. Counters count the evaluations as
 //! they happen, once per live entry (see [`Counters`]).
 //!
 //! Why. On a dense mesh at terminal sizes most drawn triangles cover one
@@ -110,9 +109,7 @@ pub fn defer_one_in<const DEPTH: bool, const MARK: bool>(
     if DEPTH {
         t.depth[i] = depth;
     }
-    let g = &mut t.gbuf;
-    g.slot[i] = g.queue.len() as u32;
-    g.queue.push(Deferred {
+    t.gbuf.queue.push(Deferred {
         q: s.bary * inv_w,
         tri,
         at: i as u32,
@@ -130,6 +127,14 @@ pub fn defer_one_in<const DEPTH: bool, const MARK: bool>(
 /// overlap; a dead entry's corners are read but unused). The
 /// face normal stands in only where an interpolated normal has no
 /// direction (the immediate shader's fallback).
+///
+/// Liveness from `covered` alone, the queue walked from its end: a
+/// deferred write clears its sample's `covered` and an immediate one sets
+/// it, so the last entry at a sample finds it clear exactly when no
+/// immediate write came after it; taking it sets `covered`, so every
+/// earlier entry there finds it set. (No per-sample index of the last
+/// entry is kept or checked: 4 bytes a sample, and a store per deferred
+/// write, fewer.)
 pub fn resolve<const D: bool, const S: bool, const G: u8>(
     t: &mut Target,
     c: &PhongConst,
@@ -138,25 +143,26 @@ pub fn resolve<const D: bool, const S: bool, const G: u8>(
     counters: &mut Counters,
 ) {
     let mut queue = std::mem::take(&mut t.gbuf.queue);
-    // Whole fours: the last one padded with copies of the first entry,
-    // dead at their positions (no sample's slot names an index past the
-    // queue's end).
-    if let Some(&first) = queue.first() {
+    // Whole fours: the last one padded with copies of the last entry. Walked
+    // back, the last copy stands for it (the same sample, weights and
+    // triangle: the same colour, counted once) and the others find its
+    // sample taken.
+    if let Some(&last) = queue.last() {
         while !queue.len().is_multiple_of(4) {
-            queue.push(first);
+            queue.push(last);
         }
     }
     // The per-sample arrays cut to one length, so that an entry's index
     // is checked against it once, not once per array.
     let n = t.covered.len();
-    let (slot, covered, color) = (&t.gbuf.slot[..n], &mut t.covered[..n], &mut t.color[..n]);
+    let (covered, color) = (&mut t.covered[..n], &mut t.color[..n]);
     let mut done = 0u64;
-    for (k, four) in queue.chunks_exact(4).enumerate() {
+    for four in queue.chunks_exact(4).rev() {
         let mut live = 0u32;
-        for (j, d) in four.iter().enumerate() {
+        for (j, d) in four.iter().enumerate().rev() {
             let at = d.at as usize;
-            let last = slot[at] as usize == 4 * k + j;
-            live |= u32::from(last && !covered[at]) << j;
+            live |= u32::from(!covered[at]) << j;
+            covered[at] = true;
         }
         if live == 0 {
             continue;
@@ -188,7 +194,6 @@ pub fn resolve<const D: bool, const S: bool, const G: u8>(
         let col = quad::smooth_lanes::<D, S, G>(c, normal, Lanes3::from_vectors(e));
         for (j, d) in d.iter().enumerate().filter(|(j, _)| live >> j & 1 == 1) {
             color[d.at as usize] = col.lane(j);
-            covered[d.at as usize] = true;
         }
         done += u64::from(live.count_ones());
     }
@@ -251,7 +256,6 @@ mod tests {
                     dbary: Vec3A::new(f(), f(), f()) * 0.2,
                 };
                 let (mut a, mut b) = (Target::new(2, 2).unwrap(), Target::new(2, 2).unwrap());
-                b.gbuf.ensure(4);
                 // Every fourth case mirrored: the immediate shader gets the
                 // normals negated, the resolve the sign.
                 let sign = if case % 4 == 3 { -1.0 } else { 1.0 };
@@ -328,7 +332,6 @@ mod tests {
                 .collect();
             let shader = Phong::<true, true, true, { geometry::VIEW }>::new(&c, normals, Vec3A::ZERO, world);
             let (mut a, mut b) = (Target::new(10, 4).unwrap(), Target::new(10, 4).unwrap());
-            b.gbuf.ensure(40);
             let (mut ca, mut cb) = (Counters::default(), Counters::default());
             write_spans::<_, true>(&mut a, &spans, &proj, &shader).record(&shader, true, &mut ca);
             for s in &spans {
@@ -390,7 +393,6 @@ mod tests {
         };
         // Far, then near: the near one's colour, one evaluation.
         let mut t = Target::new(3, 1).unwrap();
-        t.gbuf.ensure(3);
         let mut n = Counters::default();
         queue(&mut t, 0.7, tilted);
         queue(&mut t, 0.5, up);
@@ -407,10 +409,39 @@ mod tests {
         write_one::<_, true>(&mut t, &span, &at(0.3), &shader);
         resolve::<true, true, { geometry::VIEW }>(&mut t, &c, 1.0, corners, &mut n);
         assert_eq!((t.color[1], t.depth[1], n.illuminations), (lit(up), 0.3, 0));
+        // Across fours, and into the padded last one: sample 1 queued far
+        // (tilted), samples 0 and 2, sample 0 again, then sample 1 near
+        // (upright), the fifth entry. The last entry at each sample is lit,
+        // once: three evaluations, sample 1 upright. (Padded with copies
+        // of the first entry, as a queue walked forward may be, the walk
+        // back would take a copy of the far write at sample 1.)
+        let (mut t, mut n) = (Target::new(3, 1).unwrap(), Counters::default());
+        let at_x = |x: u32| Span { x0: x, ..span };
+        for (x, z, normal) in [
+            (1, 0.7, tilted),
+            (0, 0.5, up),
+            (2, 0.5, up),
+            (0, 0.4, tilted),
+            (1, 0.5, up),
+        ] {
+            let tri = if normal == tilted { [0, 1, 2] } else { [3, 4, 5] };
+            let _ = defer_one::<true>(&mut t, &at_x(x), &at(z), tri);
+        }
+        assert_eq!(t.gbuf.queue.len(), 5);
+        resolve::<true, true, { geometry::VIEW }>(&mut t, &c, 1.0, corners, &mut n);
+        let lit_at = |x: usize, normal: Vec3A| {
+            let mut t = Target::new(3, 1).unwrap();
+            let shader =
+                Phong::<true, true, true, { geometry::VIEW }>::new(&c, [normal; 3], Vec3A::ZERO, world);
+            write_one::<_, true>(&mut t, &at_x(x as u32), &at(0.5), &shader);
+            t.color[x]
+        };
+        assert_eq!(n.illuminations, 3);
+        assert_eq!(t.color, [lit_at(0, tilted), lit_at(1, up), lit_at(2, up)]);
+        assert!(t.covered.iter().all(|&c| c));
         // A queue of one live entry, padded to four with copies of it: lit
         // once, the copies dead.
         let (mut t, mut n) = (Target::new(3, 1).unwrap(), Counters::default());
-        t.gbuf.ensure(3);
         queue(&mut t, 0.5, tilted);
         resolve::<true, true, { geometry::VIEW }>(&mut t, &c, 1.0, corners, &mut n);
         assert_eq!(
