@@ -135,12 +135,16 @@ impl ClusterCull {
             return false;
         }
         let dist = dist2.sqrt();
-        let cos_a = along / dist;
+        // One division, not four (the divider is shared by every lane:
+        // ~5 cycles each on this machine); the products round within 1e-15
+        // of the quotients, far inside the 1e-7 below.
+        let inv_dist = 1.0 / dist;
+        let cos_a = along * inv_dist;
         // From the cross product, not √(1 − cos²), which cancels to 0
         // when α is tiny.
-        let sin_a = (c.axis.cross(d).length() / dist).min(1.0);
-        let (sin_p, cos_t) = (r / dist, c.cos_cone - 1e-9);
-        let cos_p = ((dist - r) * (dist + r)).sqrt() / dist;
+        let sin_a = (c.axis.cross(d).length() * inv_dist).min(1.0);
+        let (sin_p, cos_t) = (r * inv_dist, c.cos_cone - 1e-9);
+        let cos_p = ((dist - r) * (dist + r)).sqrt() * inv_dist;
         let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
         let (cos_tp, sin_tp) = (cos_t * cos_p - sin_t * sin_p, sin_t * cos_p + cos_t * sin_p);
         // Less an absolute 1e-7 for the rounding of the terms above.
@@ -175,12 +179,14 @@ impl ClusterCull {
         if !(w_min > 1e-30) {
             return false;
         }
-        // Screen edges per unit of object length (L1), and δ.
-        let (edge, u_max, v_max) = self.screen_edge(xc, yc, r, w_min);
+        // Screen edges per unit of object length (L1), and δ. (1/w_min
+        // once: products, not five divisions, within 1e-15 of them.)
+        let inv_w = 1.0 / w_min;
+        let (edge, u_max, v_max) = self.screen_edge(xc, yc, r, inv_w);
         let (hw, hh) = self.half;
         let ew = 6.0 * U * tw;
         let err = |half: f64, t: f64, m: f64| {
-            half * ((6.0 * U * t + m * ew) / w_min + 2.0 * U * m) + 3.0 * U * half * (m + 1.0)
+            half * ((6.0 * U * t + m * ew) * inv_w + 2.0 * U * m) + 3.0 * U * half * (m + 1.0)
         };
         let delta = 1.0 / 512.0 + err(hw, tx, u_max).max(err(hh, ty, v_max));
         // The smallest |cross| per unit of |N| (`lhs`), against the largest
@@ -205,7 +211,7 @@ impl ClusterCull {
     }
 
     /// For a sphere of radius `r` whose centre has clip x and y `(xc, yc)`
-    /// and whose least w is `w_min > 0`: a bound on the screen length (L1,
+    /// and whose least w is `1 / inv_w > 0`: a bound on the screen length (L1,
     /// in samples) of a step of unit object-space length between two of
     /// its points, and the bounds on `|x/w|` and `|y/w|` it rests on.
     ///
@@ -219,14 +225,14 @@ impl ClusterCull {
     /// √2 less than bounding x and y apart, `|a| + |b| + S|W|`.
     #[must_use]
     #[inline(always)]
-    fn screen_edge(&self, xc: f64, yc: f64, r: f64, w_min: f64) -> (f64, f64, f64) {
+    fn screen_edge(&self, xc: f64, yc: f64, r: f64, inv_w: f64) -> (f64, f64, f64) {
         let (nx, ny, nw) = self.norms;
-        let u_max = (xc.abs() + r * nx) / w_min;
-        let v_max = (yc.abs() + r * ny) / w_min;
+        let u_max = (xc.abs() + r * nx) * inv_w;
+        let v_max = (yc.abs() + r * ny) * inv_w;
         let (hw, hh) = self.half;
         let big_s = hw * u_max + hh * v_max;
         let step2 = |(c2, cw): (f64, f64)| c2 + big_s * (2.0 * cw + big_s * nw * nw);
-        let edge = step2(self.steps[0]).max(step2(self.steps[1])).sqrt() / w_min;
+        let edge = step2(self.steps[0]).max(step2(self.steps[1])).sqrt() * inv_w;
         (edge, u_max, v_max)
     }
 }
@@ -538,7 +544,7 @@ mod tests {
             if w_min < 0.5 {
                 continue;
             }
-            let (edge, _, _) = cc.screen_edge(xc, yc, radius, w_min);
+            let (edge, _, _) = cc.screen_edge(xc, yc, radius, 1.0 / w_min);
             let inside = |r: &mut dyn FnMut() -> f64| loop {
                 let v = DVec3::new(r() * 2.0 - 1.0, r() * 2.0 - 1.0, r() * 2.0 - 1.0);
                 if v.length() <= 1.0 {
@@ -557,7 +563,7 @@ mod tests {
         let cc = looking_ahead();
         let (c, r0) = (DVec3::new(0.0, 0.0, -2.0), 1e-3);
         let [xc, yc, _, wc] = cc.rows.map(|row| row.dot(c.extend(1.0)));
-        let (edge, _, _) = cc.screen_edge(xc, yc, r0, wc - r0 * cc.norms.2);
+        let (edge, _, _) = cc.screen_edge(xc, yc, r0, 1.0 / (wc - r0 * cc.norms.2));
         let md = cc.rows;
         let (sx, sy) = (md[0].truncate() * 80.0, md[1].truncate() * 48.0);
         let d = (sx + sy).normalize() * r0;
