@@ -13,11 +13,16 @@
 //!   `cross = −(W·H/4)·det Q·(p₀ − e)·N / (w₀w₁w₂)`, `N` its unnormalised
 //!   normal (`(x, y, w)(p) = Q(p − e)`, and a determinant of three points
 //!   so mapped is `det Q` times theirs). It is culled when `cross ≥ 0`.
-//! - Every vertex is within `radius` of the centre and every unit normal
-//!   within θ of the axis, so the angle between `k·N` (k = −sign det Q)
-//!   and `p₀ − e` is at most `α + θ + φ` — α the axis's angle to the
-//!   centre's direction, φ the radius's from the eye — and its cosine σ
-//!   bounds `k·(p₀ − e)·N ≥ σ·|p₀ − e|·|N|` from below.
+//! - `(p₀ − e)·N` is the same from any point of the triangle's plane, so
+//!   with `c` the cluster's centre it is `|N|·(N̂·(p₀ − c) + N̂·(c − e))`.
+//!   The first term lies in `Cluster::planes` (the planes' offsets from
+//!   the centre, once per mesh); every unit normal is within θ of the
+//!   axis, and the axis at α from `k·(c − e)` (k = −sign det Q), so the
+//!   second is at least `|c − e|·cos(α + θ)` for `k·N̂`. Their sum,
+//!   `behind`, bounds `k·(p₀ − e)·N ≥ reach·|N|` from below: exact for the
+//!   cone, where bounding the angle to `p₀ − e` by `α + θ + φ` (φ the
+//!   sphere's angular radius, as this test did) also paid for the
+//!   sphere's extent twice, in φ and in `|p₀ − e| ≥ |c − e| − r`.
 //! - Snapping moves each screen coordinate by at most δ = 1/512 plus the
 //!   vertex stage's `f32` error (bounded from the matrix and the
 //!   cluster's extent), which changes `cross` by at most
@@ -31,7 +36,7 @@
 //!   quadrature for a camera's rows); `Cluster::thinness` holds the
 //!   perimeter.
 //! - The cluster is culled when the smallest possible `cross` exceeds the
-//!   largest possible change (σ less 1e-7, the rest with 1e-9 to spare for
+//!   largest possible change (`cos(α + θ)` less 1e-7, the rest with 1e-9 to spare for
 //!   the f64 evaluation of these bounds; the row terms under 1e30, where
 //!   the vertex stage's `f32` neither overflows nor underflows), and its
 //!   bounding sphere lies inside the guard-band clip volume with a margin
@@ -122,9 +127,11 @@ impl ClusterCull {
             return false;
         }
         let (centre, r) = (c.centre, c.radius);
-        // Angles first (most clusters face the eye and leave here): α
-        // (axis to the centre's direction), θ (the cone), φ (the sphere
-        // seen from the eye); σ = cos(α + θ + φ) when that is under 90°.
+        // The angles first (most clusters face the eye and leave here):
+        // α (the axis to the centre's direction), θ (the cone). The least
+        // `k·N̂ᵢ·(pᵢ − e)` over the triangles is at least `behind`: the
+        // planes' least offset from the centre (`k·N̂ᵢ·(pᵢ − c)`), plus the
+        // least `k·N̂·(c − e)` over the cone, `dist·cos(α + θ)`.
         let d = centre - self.eye;
         let along = self.k * c.axis.dot(d);
         if !(along > 0.0) {
@@ -135,7 +142,7 @@ impl ClusterCull {
             return false;
         }
         let dist = dist2.sqrt();
-        // One division, not four (the divider is shared by every lane:
+        // One division, not two (the divider is shared by every lane:
         // ~5 cycles each on this machine); the products round within 1e-15
         // of the quotients, far inside the 1e-7 below.
         let inv_dist = 1.0 / dist;
@@ -143,13 +150,14 @@ impl ClusterCull {
         // From the cross product, not √(1 − cos²), which cancels to 0
         // when α is tiny.
         let sin_a = (c.axis.cross(d).length() * inv_dist).min(1.0);
-        let (sin_p, cos_t) = (r * inv_dist, c.cos_cone - 1e-9);
-        let cos_p = ((dist - r) * (dist + r)).sqrt() * inv_dist;
+        let cos_t = c.cos_cone - 1e-9;
         let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
-        let (cos_tp, sin_tp) = (cos_t * cos_p - sin_t * sin_p, sin_t * cos_p + cos_t * sin_p);
-        // Less an absolute 1e-7 for the rounding of the terms above.
-        let sigma = cos_a * cos_tp - sin_a * sin_tp - 1e-7;
-        if !(cos_tp > 0.0 && sigma > 0.0) {
+        // Less an absolute 1e-7 for the rounding of the terms above, and
+        // 1e-9 of the lengths for that of the offsets and the eye.
+        let cos_at = cos_a * cos_t - sin_a * sin_t - 1e-7;
+        let offset = if self.k > 0.0 { c.planes.0 } else { -c.planes.1 };
+        let behind = offset + dist * cos_at - 1e-9 * (dist + r);
+        if !(behind > 0.0) {
             return false;
         }
         // Inside the clip volume, with a margin for the vertex stage's
@@ -199,7 +207,7 @@ impl ClusterCull {
         // measures. The bounds are evaluated in f64 from exact inputs (f32
         // positions and matrix entries), to about 1e-15; 1e-9 more covers
         // that.
-        let lhs = self.area * sigma * (dist - r) / (w_max * w_max * w_max);
+        let lhs = self.area * behind / (w_max * w_max * w_max);
         let slack = 1.0 + 1e-9;
         let change = 2.0 * delta * edge * c.min_normal + 4.0 * delta * delta * c.thinness;
         // Both measures positive and their product finite (as
@@ -267,6 +275,8 @@ mod tests {
             radius,
             axis: DVec3::NEG_Z,
             cos_cone: 1.0,
+            // Flat, through the centre.
+            planes: (0.0, 0.0),
             thinness: radius * 0.2,
             min_normal: radius * radius * 0.1,
         }
@@ -576,6 +586,88 @@ mod tests {
         assert!(worst > 0.8 && worst <= 1.0, "{worst}");
     }
 
+    #[test]
+    fn clusters_culled_whole_of_curved_meshes_hold_only_triangles_culled_one_by_one() {
+        // Whole meshes, whose clusters' planes lie off their centres: a
+        // sphere's outward (every offset positive), a torus's both ways
+        // (its inner half is saddle-shaped). From random eyes and turns,
+        // every triangle of a cluster culled whole is culled by the
+        // per-triangle test on the vertex stage's own snapped positions;
+        // and the test culls clusters that reach within a degree of the
+        // silhouette (the cone's edge past edge-on by less than that).
+        let mut r = rng(17);
+        let (w, h) = (160u32, 96u32);
+        // And a bumpy sheet, slopes up to ~14°: clusters whose planes'
+        // offsets differ from triangle to triangle, ridges and valleys.
+        let n = 24;
+        let mut bump = rng(3);
+        let sheet: Vec<Vec3> = (0..=n * n + 2 * n)
+            .map(|k| {
+                let (i, j) = (k / (n + 1), k % (n + 1));
+                let at = |v: usize| v as f32 / n as f32 * 2.0 - 1.0;
+                Vec3::new(at(j), at(i), 0.02 * bump() as f32)
+            })
+            .collect();
+        let quads = (0..n * n).map(|k| (k / n * (n + 1) + k % n) as u32);
+        let tris = quads
+            .flat_map(|a| {
+                [
+                    [a, a + 1, a + n as u32 + 2],
+                    [a, a + n as u32 + 2, a + n as u32 + 1],
+                ]
+            })
+            .collect();
+        let meshes = [
+            crate::mesh::builtin::sphere(64, 32).unwrap(),
+            crate::mesh::builtin::torus(64, 32).unwrap(),
+            Mesh::new(sheet, Vec::new(), tris),
+        ];
+        let (mut culled, mut close) = (0, 0);
+        for _ in 0..60 {
+            let dir = Vec3::new(r() as f32 - 0.5, r() as f32 - 0.5, r() as f32 - 0.5).normalize_or(Vec3::Z);
+            let cam = crate::scene::Camera {
+                position: (dir * (2.2 + 2.0 * r() as f32)).into(),
+                target: [0.0; 3],
+                ..crate::scene::Camera::default()
+            };
+            let vp = crate::camera::view(&cam, w, h, 1.0).unwrap().view_proj;
+            let turn = glam::Quat::from_euler(glam::EulerRot::YXZ, r() as f32 * 6.3, r() as f32 * 6.3, 0.0);
+            let m = vp * Mat4::from_quat(turn);
+            let cc = ClusterCull::new(&m, w, h).unwrap();
+            for mesh in &meshes {
+                let (mut s, mut codes, mut q) = (Vec::new(), Vec::new(), Vec::new());
+                let mut xy = vertex::Lanes::default();
+                vertex::transform(
+                    &m,
+                    mesh.position_lanes(),
+                    (w as f32, h as f32),
+                    (&mut s, &mut codes),
+                    &mut q,
+                    &mut xy,
+                    None,
+                );
+                for c in &mesh.clusters().unwrap().list {
+                    if !cc.culls(c) {
+                        continue;
+                    }
+                    culled += 1;
+                    for &t in &mesh.triangles()[c.start as usize..c.end as usize] {
+                        assert!(t.iter().all(|&v| codes[v as usize] == 0));
+                        let f = t.map(|v| s[v as usize].fixed());
+                        assert!(!visible_fixed(f[0], f[1], f[2]), "{t:?} of {c:?}");
+                    }
+                    // How far the cone's nearest normal is past edge-on.
+                    let d = (c.centre - cc.eye).normalize();
+                    let past = (cc.k * c.axis.dot(d)).acos() + c.cos_cone.acos();
+                    if past > std::f64::consts::FRAC_PI_2 - 1f64.to_radians() {
+                        close += 1;
+                    }
+                }
+            }
+        }
+        assert!(culled > 2_000 && close > 20, "{culled} culled, {close} close");
+    }
+
     /// A triangle of corners `uv` (in units, on two axes of its plane), 2
     /// units straight ahead of an eye at the origin looking down −z, its
     /// normal turned `beta` degrees past edge-on, away from the eye.
@@ -612,7 +704,8 @@ mod tests {
         // two shortest edges), from 10.9°, whichever corner comes first;
         // with the screen's x and y steps bounded together (`screen_step`,
         // √2 less at the screen's centre than each bounded alone), from
-        // 7.7°.
+        // 7.7°; with the planes' offsets for the sphere's angular radius,
+        // from 7.3°.
         let cc = looking_ahead();
         let (len, wid) = (0.024, 0.0008);
         let right = [(0.0, 0.0), (len, 0.0), (0.0, wid)];

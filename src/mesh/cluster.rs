@@ -4,12 +4,13 @@
 //! Input: a [`Mesh`]. Output: [`Clusters`] — consecutive triangle ranges
 //! (the mesh's order is kept, so drawing order and every tie it decides
 //! stay as they were), each with a bounding sphere, a cone holding its unit
-//! face normals, two measures of how thin its thinnest triangle is, and the
+//! face normals, the range of its planes' offsets from the sphere's
+//! centre, two measures of how thin its thinnest triangle is, and the
 //! runs of four vertices (the vertex stage's unit) its triangles use. A
 //! run grows while its normals stay within [`MAX_SPREAD`] of its first
 //! one, up to [`MAX_TRIANGLES`]. Cost: one pass over the triangles and a
 //! sort of each run's vertex indices, once per mesh; about 4 bytes per
-//! triangle (a 96-byte record per run of up to 64, its list of runs of
+//! triangle (a 112-byte record per run of up to 64, its list of runs of
 //! four, a flag per run of four when drawn).
 //!
 //! Clusters are derived from positions and triangles, which a [`Mesh`]
@@ -46,6 +47,12 @@ pub struct Cluster {
     pub axis: DVec3,
     /// cos θ.
     pub cos_cone: f64,
+    /// The least and greatest `N̂ᵢ·(pᵢ − centre)` over the triangles (N̂ᵢ
+    /// the unit face normal, pᵢ a corner): where each triangle's plane
+    /// lies from the centre, so that `N̂ᵢ·(pᵢ − e)` for an eye `e` is
+    /// bounded from the cone without the sphere's extent
+    /// (`cull::cluster`).
+    pub planes: (f64, f64),
     /// The least `2|N|` over the perimeter, over the triangles (`N` the
     /// unnormalised face normal): how far the thinnest is from a sliver,
     /// as a length. A snap moves each corner's term of the cross product
@@ -143,6 +150,7 @@ impl Clusters {
         let radius = verts.iter().map(|&v| pos(v).distance(centre)).fold(0.0, f64::max);
         let mut sum = DVec3::ZERO;
         let (mut thinness, mut min_normal) = (f64::INFINITY, f64::INFINITY);
+        let mut planes = (f64::INFINITY, f64::NEG_INFINITY);
         for &t in tris {
             let p = t.map(pos);
             let l = [p[1] - p[0], p[2] - p[0], p[2] - p[1]].map(DVec3::length);
@@ -150,6 +158,8 @@ impl Clusters {
             sum += n.normalize_or_zero();
             thinness = thinness.min(2.0 * n.length() / (l[0] + l[1] + l[2]));
             min_normal = min_normal.min(n.length());
+            let offset = n.normalize_or_zero().dot(p[0] - centre);
+            planes = (planes.0.min(offset), planes.1.max(offset));
         }
         let axis = sum.try_normalize().unwrap_or(DVec3::ZERO);
         let cos_cone = tris
@@ -163,7 +173,12 @@ impl Clusters {
             && centre.is_finite()
             && radius.is_finite()
             && axis != DVec3::ZERO;
-        let usable = finite && cos_cone > 0.0 && thinness.is_finite() && min_normal > 0.0;
+        let usable = finite
+            && cos_cone > 0.0
+            && thinness.is_finite()
+            && min_normal > 0.0
+            && planes.0.is_finite()
+            && planes.1.is_finite();
         Cluster {
             start: start as u32,
             end: end as u32,
@@ -173,6 +188,7 @@ impl Clusters {
             radius: if finite { radius } else { 0.0 },
             axis,
             cos_cone,
+            planes: if usable { planes } else { (0.0, 0.0) },
             thinness: if usable { thinness } else { 0.0 },
             min_normal: if usable { min_normal } else { 0.0 },
         }
@@ -236,7 +252,25 @@ mod tests {
                     let p = t.map(|i| m.positions[i as usize].as_dvec3());
                     let n = (p[1] - p[0]).cross(p[2] - p[0]).normalize();
                     assert!(n.dot(cl.axis) >= cl.cos_cone - 1e-12);
+                    // The plane's offset from the centre, from any corner,
+                    // within the cluster's range.
+                    for q in p {
+                        let offset = n.dot(q - cl.centre);
+                        assert!((cl.planes.0 - 1e-12..=cl.planes.1 + 1e-12).contains(&offset));
+                    }
                 }
+                // Both ends reached.
+                let offsets: Vec<f64> = m.triangles[cl.start as usize..cl.end as usize]
+                    .iter()
+                    .map(|t| {
+                        let p = t.map(|i| m.positions[i as usize].as_dvec3());
+                        (p[1] - p[0]).cross(p[2] - p[0]).normalize().dot(p[0] - cl.centre)
+                    })
+                    .collect();
+                let (lo, hi) = offsets
+                    .iter()
+                    .fold((f64::MAX, f64::MIN), |(a, b), &o| (a.min(o), b.max(o)));
+                assert!((lo - cl.planes.0).abs() < 1e-12 && (hi - cl.planes.1).abs() < 1e-12);
                 assert!(quads.windows(2).all(|w| w[0] < w[1]));
             }
             assert_eq!(next as usize, m.triangles.len());
