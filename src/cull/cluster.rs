@@ -43,14 +43,23 @@
 //!   for rounding (so every vertex has outcode 0 and none of the skipped
 //!   vertices could have needed clipping).
 //!
-//! Cost: about 100 floating-point operations and three square roots per
-//! cluster per frame; a cluster of 16–64 triangles would cost the
+//! - The clip-volume and snap bounds come from a sphere holding the
+//!   cluster. The whole mesh's sphere ([`Bound`], taken once a frame by
+//!   [`ClusterCull::with_bound`]) holds every cluster's, and its bounds
+//!   hold for each: a cluster they cull needs no bounds of its own, and
+//!   one they do not is tested with its own, so the decisions are the
+//!   same either way (tested).
+//!
+//! Cost (callgrind, the sphere at 160×96): 25 instructions for a cluster
+//! facing the eye, 90 for one facing away that the angles keep, and
+//! about 115 for one culled with the mesh's bounds (307 of the frame's
+//! 400), 410 with its own; a cluster of 16–64 triangles would cost the
 //! per-triangle path 25–30 instructions per triangle and 56 per vertex.
 
 use glam::{DMat3, DVec3, DVec4, Mat4};
 
 use crate::clip::GUARD;
-use crate::mesh::cluster::Cluster;
+use crate::mesh::cluster::{Bound, Cluster};
 
 /// One object's constants for testing its clusters this frame.
 #[derive(Clone, Copy, Debug)]
@@ -75,6 +84,50 @@ pub struct ClusterCull {
     /// row's), `|c|²` and `|c·W|`: what bounds a unit object-space step's
     /// L1 length on the screen (see [`Self::culls`]).
     steps: [(f64, f64); 2],
+    /// The snap's bounds over the whole mesh's sphere, this frame
+    /// ([`Self::with_bound`]).
+    fast: Option<SnapBounds>,
+}
+
+/// What snapping can do to a cluster's triangles, from a sphere holding
+/// them: a triangle's cross product is at least `scale·behind·|N|`
+/// (`behind` the least `k·N̂ᵢ·(pᵢ − e)`), and a snap changes it by at most
+/// `edge·|N|/thinness + square·|N|/min_normal`.
+#[derive(Clone, Copy, Debug)]
+struct SnapBounds {
+    /// `W·H/4·|det Q| / w_max³`.
+    scale: f64,
+    /// `2δ·edge`: δ the snap's and the vertex stage's move, `edge` the
+    /// screen's L1 length per unit of object length.
+    edge: f64,
+    /// `4δ²`.
+    square: f64,
+}
+
+impl SnapBounds {
+    /// Whether no snap can turn a triangle of `c` to face the eye.
+    #[inline(always)]
+    fn culls(&self, c: &Cluster, behind: f64) -> bool {
+        // The smallest |cross| per unit of |N| (`lhs`), against the largest
+        // change per unit of |N|: for a triangle of perimeter P,
+        // `δ·edge·P + 4δ²` over |N|, at most `2δ·edge/thinness +
+        // 4δ²/min_normal` — both terms together, not each taking half of
+        // `lhs` (which asked twice the margin of the larger term: clusters
+        // of slivers, such as a UV sphere's near its poles, failed it for
+        // 20° past the silhouette). Multiplied out by the two positive
+        // measures. The bounds are evaluated in f64 from exact inputs (f32
+        // positions and matrix entries), to about 1e-15; 1e-9 more covers
+        // that.
+        let lhs = self.scale * behind;
+        let slack = 1.0 + 1e-9;
+        let change = self.edge * c.min_normal + self.square * c.thinness;
+        // Both measures positive and their product finite (as
+        // `Clusters::build` makes them, or zero; an infinite one would
+        // make this ∞ ≥ ∞). As `f64::is_finite` on each, LLVM's bit tests
+        // cost 35 instructions a cluster.
+        let tm = c.thinness * c.min_normal;
+        c.min_normal > 0.0 && tm < f64::MAX && lhs * tm >= change * slack
+    }
 }
 
 /// The unit roundoff of `f32`.
@@ -114,6 +167,7 @@ impl ClusterCull {
                 w.truncate().length(),
             ),
             steps: [sx + sy, sx - sy].map(|c| (c.length_squared(), c.dot(w.truncate()).abs())),
+            fast: None,
         })
     }
 
@@ -160,17 +214,39 @@ impl ClusterCull {
         if !(behind > 0.0) {
             return false;
         }
+        // The whole mesh's bounds first (one product and a compare, where
+        // the sphere's own take ~240 instructions): they hold for every
+        // cluster, and suffice for most of those culled.
+        if let Some(f) = &self.fast
+            && f.culls(c, behind)
+        {
+            return true;
+        }
+        let Some(s) = self.snap_bounds(centre, r, centre.abs() + DVec3::splat(r)) else {
+            return false;
+        };
+        s.culls(c, behind)
+    }
+
+    /// The test for `c` with bounds `s` taken from a sphere, of centre
+    /// `centre` and radius `r`, that holds it: inside the clip volume, and
+    /// what snapping can do there (`reach` bounds `|p| + r` per axis).
+    /// `None` where the sphere is not certainly inside.
+    #[must_use]
+    #[inline(always)]
+    // `!(x > 0)` on purpose: a NaN anywhere must fail the test.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    fn snap_bounds(&self, centre: DVec3, r: f64, reach: DVec3) -> Option<SnapBounds> {
         // Inside the clip volume, with a margin for the vertex stage's
         // rounding: |row|·(|centre| + r) + |translation| bounds a row's
         // terms, and so that rounding.
         let at = centre.extend(1.0);
-        let reach = centre.abs() + DVec3::splat(r);
         let [tx, ty, tz, tw] = self.rows.map(|row| row.truncate().abs().dot(reach) + row.w.abs());
         let g = f64::from(GUARD);
         // Far from f32 overflow and underflow, where the vertex stage's
         // rounding is what the error terms below assume.
         if !(tx.max(ty).max(tz).max(tw) < 1e30) {
-            return false;
+            return None;
         }
         let slack = 1e-5 * (g * tw + tx + ty + tz + tw);
         // The planes' values at the centre from the rows' (four dot
@@ -180,12 +256,12 @@ impl ClusterCull {
         let gw = g * wc;
         let values = [zc, wc - zc, gw + xc, gw - xc, gw + yc, gw - yc];
         if !self.planes.iter().zip(values).all(|(&n, v)| v - r * n > slack) {
-            return false;
+            return None;
         }
         let nw = self.norms.2;
         let (w_min, w_max) = (wc - r * nw, wc + r * nw);
         if !(w_min > 1e-30) {
-            return false;
+            return None;
         }
         // Screen edges per unit of object length (L1), and δ. (1/w_min
         // once: products, not five divisions, within 1e-15 of them.)
@@ -197,25 +273,24 @@ impl ClusterCull {
             half * ((6.0 * U * t + m * ew) * inv_w + 2.0 * U * m) + 3.0 * U * half * (m + 1.0)
         };
         let delta = 1.0 / 512.0 + err(hw, tx, u_max).max(err(hh, ty, v_max));
-        // The smallest |cross| per unit of |N| (`lhs`), against the largest
-        // change per unit of |N|: for a triangle of perimeter P,
-        // `δ·edge·P + 4δ²` over |N|, at most `2δ·edge/thinness +
-        // 4δ²/min_normal` — both terms together, not each taking half of
-        // `lhs` (which asked twice the margin of the larger term: clusters
-        // of slivers, such as a UV sphere's near its poles, failed it for
-        // 20° past the silhouette). Multiplied out by the two positive
-        // measures. The bounds are evaluated in f64 from exact inputs (f32
-        // positions and matrix entries), to about 1e-15; 1e-9 more covers
-        // that.
-        let lhs = self.area * behind / (w_max * w_max * w_max);
-        let slack = 1.0 + 1e-9;
-        let change = 2.0 * delta * edge * c.min_normal + 4.0 * delta * delta * c.thinness;
-        // Both measures positive and their product finite (as
-        // `Clusters::build` makes them, or zero; an infinite one would
-        // make this ∞ ≥ ∞). As `f64::is_finite` on each, LLVM's bit tests
-        // cost 35 instructions a cluster.
-        let tm = c.thinness * c.min_normal;
-        c.min_normal > 0.0 && tm < f64::MAX && lhs * tm >= change * slack
+        Some(SnapBounds {
+            scale: self.area / (w_max * w_max * w_max),
+            edge: 2.0 * delta * edge,
+            square: 4.0 * delta * delta,
+        })
+    }
+
+    /// The test with the mesh's [`Bound`] (its sphere holds every
+    /// cluster's), for this frame: clusters it culls, [`Self::culls`]
+    /// culls without their own bounds. A bound whose sphere is not
+    /// certainly inside the clip volume adds nothing.
+    #[must_use]
+    pub fn with_bound(self, b: &Bound) -> ClusterCull {
+        let fast = match b.radius > 0.0 {
+            true => self.snap_bounds(b.centre, b.radius, b.reach),
+            false => None,
+        };
+        ClusterCull { fast, ..self }
     }
 
     /// For a sphere of radius `r` whose centre has clip x and y `(xc, yc)`
@@ -594,7 +669,8 @@ mod tests {
         // every triangle of a cluster culled whole is culled by the
         // per-triangle test on the vertex stage's own snapped positions;
         // and the test culls clusters that reach within a degree of the
-        // silhouette (the cone's edge past edge-on by less than that).
+        // silhouette (the cone's edge past edge-on by less than that). With
+        // the mesh's bound (`with_bound`), every decision is the same.
         let mut r = rng(17);
         let (w, h) = (160u32, 96u32);
         // And a bumpy sheet, slopes up to ~14°: clusters whose planes'
@@ -622,7 +698,7 @@ mod tests {
             crate::mesh::builtin::torus(64, 32).unwrap(),
             Mesh::new(sheet, Vec::new(), tris),
         ];
-        let (mut culled, mut close) = (0, 0);
+        let (mut culled, mut close, mut with_bound) = (0, 0, 0);
         for _ in 0..60 {
             let dir = Vec3::new(r() as f32 - 0.5, r() as f32 - 0.5, r() as f32 - 0.5).normalize_or(Vec3::Z);
             let cam = crate::scene::Camera {
@@ -646,7 +722,12 @@ mod tests {
                     &mut xy,
                     None,
                 );
-                for c in &mesh.clusters().unwrap().list {
+                let cl = mesh.clusters().unwrap();
+                // The mesh's bound decides as each cluster's own would.
+                let fast = cc.with_bound(&cl.bound);
+                with_bound += usize::from(fast.fast.is_some());
+                for c in &cl.list {
+                    assert_eq!(fast.culls(c), cc.culls(c), "{c:?}");
                     if !cc.culls(c) {
                         continue;
                     }
@@ -666,6 +747,7 @@ mod tests {
             }
         }
         assert!(culled > 2_000 && close > 20, "{culled} culled, {close} close");
+        assert!(with_bound > 100, "{with_bound}");
     }
 
     /// A triangle of corners `uv` (in units, on two axes of its plane), 2

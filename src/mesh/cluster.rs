@@ -76,6 +76,51 @@ pub struct Clusters {
     /// vertex is in no cluster, and its outcode still says whether
     /// anything is outside the clip volume).
     pub unused: Vec<u32>,
+    /// A sphere holding every cluster's sphere, and the greatest
+    /// `|centre| + radius` of theirs, per axis: the whole mesh's bounds,
+    /// from which the cluster test takes its per-frame fast path
+    /// (`cull::cluster::ClusterCull::with_bound`).
+    pub bound: Bound,
+}
+
+/// A sphere around a mesh's clusters' spheres (see [`Clusters::bound`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Bound {
+    /// Centre (object space).
+    pub centre: DVec3,
+    /// Radius: every cluster's sphere is inside.
+    pub radius: f64,
+    /// Per axis, the greatest `|centre| + radius` over the clusters.
+    pub reach: DVec3,
+}
+
+impl Bound {
+    /// The bound of `list`; zero radius and reach when it is empty or not
+    /// finite (then no fast path applies: see `ClusterCull::with_bound`).
+    #[must_use]
+    fn of(list: &[Cluster]) -> Bound {
+        let (lo, hi) = list
+            .iter()
+            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), c| {
+                (lo.min(c.centre - c.radius), hi.max(c.centre + c.radius))
+            });
+        let centre = (lo + hi) * 0.5;
+        let radius = list
+            .iter()
+            .map(|c| c.centre.distance(centre) + c.radius)
+            .fold(0.0, f64::max);
+        let reach = list
+            .iter()
+            .fold(DVec3::ZERO, |m, c| m.max(c.centre.abs() + DVec3::splat(c.radius)));
+        match centre.is_finite() && radius.is_finite() && reach.is_finite() {
+            true => Bound {
+                centre,
+                radius,
+                reach,
+            },
+            false => Bound::default(),
+        }
+    }
 }
 
 /// Derived data: meshes with equal positions and triangles have equal
@@ -125,6 +170,7 @@ impl Clusters {
             .map(|v| v / 4)
             .collect();
         out.unused.dedup();
+        out.bound = Bound::of(&out.list);
         out
     }
 
@@ -274,6 +320,18 @@ mod tests {
                 assert!(quads.windows(2).all(|w| w[0] < w[1]));
             }
             assert_eq!(next as usize, m.triangles.len());
+            // The mesh's bound holds every cluster's sphere and reach, and
+            // is reached (by one sphere, and on each axis).
+            let b = c.bound;
+            let (mut touch, mut most) = (0.0f64, DVec3::ZERO);
+            for cl in &c.list {
+                let out = cl.centre.distance(b.centre) + cl.radius;
+                assert!(out <= b.radius * (1.0 + 1e-12));
+                let reach = cl.centre.abs() + DVec3::splat(cl.radius);
+                assert!(reach.cmple(b.reach).all());
+                (touch, most) = (touch.max(out), most.max(reach));
+            }
+            assert!(touch >= b.radius * (1.0 - 1e-12) && most == b.reach);
         }
     }
 

@@ -40,7 +40,7 @@ impl Renderer {
         fast: bool,
     ) -> Option<&'m Clusters> {
         let cl = mesh.clusters().filter(|_| fast)?;
-        let cc = ClusterCull::new(vp, self.target.width(), self.target.height())?;
+        let cc = ClusterCull::new(vp, self.target.width(), self.target.height())?.with_bound(&cl.bound);
         self.cluster_culled.clear();
         self.cluster_culled.extend(cl.list.iter().map(|c| cc.culls(c)));
         self.needed.clear();
