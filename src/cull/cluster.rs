@@ -338,6 +338,43 @@ mod tests {
         }
     }
 
+    /// The default camera at `eye`, looking at the origin, on a `w × h`
+    /// grid: its object → clip matrix.
+    fn looking_at_origin(eye: Vec3, (w, h): (u32, u32)) -> Mat4 {
+        let cam = crate::scene::Camera {
+            position: eye.into(),
+            target: [0.0; 3],
+            ..crate::scene::Camera::default()
+        };
+        crate::camera::view(&cam, w, h, 1.0).unwrap().view_proj
+    }
+
+    /// `p`'s exact sample coordinates under `m` on a `w × h` grid (f64).
+    fn exact_screen(m: &Mat4, p: DVec3, (w, h): (u32, u32)) -> glam::DVec2 {
+        let c = m.as_dmat4() * p.extend(1.0);
+        glam::DVec2::new(
+            (c.x / c.w + 1.0) * f64::from(w) / 2.0,
+            (1.0 - c.y / c.w) * f64::from(h) / 2.0,
+        )
+    }
+
+    /// The vertex stage's snapped positions and outcodes for `mesh` under
+    /// `m` on a `w × h` grid.
+    fn snapped(m: &Mat4, mesh: &Mesh, (w, h): (u32, u32)) -> (Vec<vertex::Snapped>, Vec<u8>) {
+        let (mut s, mut codes, mut q) = (Vec::new(), Vec::new(), Vec::new());
+        let mut xy = vertex::Lanes::default();
+        vertex::transform(
+            m,
+            mesh.position_lanes(),
+            (w as f32, h as f32),
+            (&mut s, &mut codes),
+            &mut q,
+            &mut xy,
+            None,
+        );
+        (s, codes)
+    }
+
     /// A back-facing patch of `radius` at distance `z` straight ahead of
     /// an eye at the origin looking down −z (near plane 0.1).
     fn patch(z: f64, radius: f64) -> Cluster {
@@ -421,14 +458,9 @@ mod tests {
         // on the vertex stage's own snapped positions must cull it too.
         let mut r = rng(29);
         let (w, h) = (160u32, 96u32);
-        let cam = crate::scene::Camera {
-            position: [0.3, -0.2, 3.0],
-            target: [0.0; 3],
-            ..crate::scene::Camera::default()
-        };
-        let m = crate::camera::view(&cam, w, h, 1.0).unwrap().view_proj;
+        let eye = Vec3::new(0.3, -0.2, 3.0);
+        let m = looking_at_origin(eye, (w, h));
         let cc = ClusterCull::new(&m, w, h).unwrap();
-        let eye = Vec3::from(cam.position);
         let (mut culled, mut tight) = (0, 0);
         let n = if cfg!(debug_assertions) { 20_000 } else { 200_000 };
         for _ in 0..n {
@@ -462,14 +494,7 @@ mod tests {
             // Exact screen positions, each moved by ±1/512 in x and y every
             // way (the snap's worst cases; the area is multilinear in them,
             // so its extremes are at these corners): never front-facing.
-            let md = m.as_dmat4();
-            let exact = p.map(|p| {
-                let c = md * p.as_dvec3().extend(1.0);
-                glam::DVec2::new(
-                    (c.x / c.w + 1.0) * f64::from(w) / 2.0,
-                    (1.0 - c.y / c.w) * f64::from(h) / 2.0,
-                )
-            });
+            let exact = p.map(|p| exact_screen(&m, p.as_dvec3(), (w, h)));
             for k in 0..64u32 {
                 let d = |i: u32| {
                     if k >> i & 1 == 1 {
@@ -485,17 +510,7 @@ mod tests {
                     "{p:?}: a snap could make it visible"
                 );
             }
-            let (mut s, mut codes, mut q) = (Vec::new(), Vec::new(), Vec::new());
-            let mut xy = vertex::Lanes::default();
-            vertex::transform(
-                &m,
-                mesh.position_lanes(),
-                (w as f32, h as f32),
-                (&mut s, &mut codes),
-                &mut q,
-                &mut xy,
-                None,
-            );
+            let (s, codes) = snapped(&m, &mesh, (w, h));
             assert!(codes.iter().all(|&c| c == 0));
             let f = [s[0].fixed(), s[1].fixed(), s[2].fixed()];
             assert!(
@@ -525,12 +540,7 @@ mod tests {
                 r() as f32 * 6.0 - 3.0,
                 2.0 + r() as f32 * 4.0,
             );
-            let cam = crate::scene::Camera {
-                position: eye.into(),
-                target: [0.0; 3],
-                ..crate::scene::Camera::default()
-            };
-            let m = crate::camera::view(&cam, w, h, 1.0).unwrap().view_proj;
+            let m = looking_at_origin(eye, (w, h));
             let cc = ClusterCull::new(&m, w, h).unwrap();
             let p = [0; 3].map(|_| Vec3::new(r() as f32 - 0.5, r() as f32 - 0.5, r() as f32 - 0.5));
             let clip = p.map(|p| vertex::clip_of(&m, p));
@@ -604,24 +614,12 @@ mod tests {
                 r() as f32 * 4.0 - 2.0,
                 2.0 + r() as f32 * 4.0,
             );
-            let cam = crate::scene::Camera {
-                position: eye.into(),
-                target: [0.0; 3],
-                ..crate::scene::Camera::default()
-            };
-            let vp = crate::camera::view(&cam, w, h, 1.0).unwrap().view_proj;
+            let vp = looking_at_origin(eye, (w, h));
             let scale = Vec3::new(0.5 + r() as f32, 0.5 + r() as f32, 0.5 + r() as f32);
             let turn = glam::Quat::from_euler(glam::EulerRot::XYZ, r() as f32 * 3.0, r() as f32 * 3.0, 0.0);
             let m = vp * Mat4::from_scale_rotation_translation(scale, turn, Vec3::ZERO);
             let cc = ClusterCull::new(&m, w, h).unwrap();
-            let md = m.as_dmat4();
-            let screen = |p: DVec3| {
-                let c = md * p.extend(1.0);
-                glam::DVec2::new(
-                    (c.x / c.w + 1.0) * f64::from(w) / 2.0,
-                    (1.0 - c.y / c.w) * f64::from(h) / 2.0,
-                )
-            };
+            let screen = |p: DVec3| exact_screen(&m, p, (w, h));
             let centre = DVec3::new(r() - 0.5, r() - 0.5, r() - 0.5) * 0.6;
             let radius = 0.2 * r();
             let [xc, yc, _, wc] = cc.rows.map(|row| row.dot(centre.extend(1.0)));
@@ -701,27 +699,12 @@ mod tests {
         let (mut culled, mut close, mut with_bound) = (0, 0, 0);
         for _ in 0..60 {
             let dir = Vec3::new(r() as f32 - 0.5, r() as f32 - 0.5, r() as f32 - 0.5).normalize_or(Vec3::Z);
-            let cam = crate::scene::Camera {
-                position: (dir * (2.2 + 2.0 * r() as f32)).into(),
-                target: [0.0; 3],
-                ..crate::scene::Camera::default()
-            };
-            let vp = crate::camera::view(&cam, w, h, 1.0).unwrap().view_proj;
+            let vp = looking_at_origin(dir * (2.2 + 2.0 * r() as f32), (w, h));
             let turn = glam::Quat::from_euler(glam::EulerRot::YXZ, r() as f32 * 6.3, r() as f32 * 6.3, 0.0);
             let m = vp * Mat4::from_quat(turn);
             let cc = ClusterCull::new(&m, w, h).unwrap();
             for mesh in &meshes {
-                let (mut s, mut codes, mut q) = (Vec::new(), Vec::new(), Vec::new());
-                let mut xy = vertex::Lanes::default();
-                vertex::transform(
-                    &m,
-                    mesh.position_lanes(),
-                    (w as f32, h as f32),
-                    (&mut s, &mut codes),
-                    &mut q,
-                    &mut xy,
-                    None,
-                );
+                let (s, codes) = snapped(&m, mesh, (w, h));
                 let cl = mesh.clusters().unwrap();
                 // The mesh's bound decides as each cluster's own would.
                 let fast = cc.with_bound(&cl.bound);
