@@ -53,7 +53,7 @@
 //! Cost (callgrind, the sphere at 160×96): 25 instructions for a cluster
 //! facing the eye, 90 for one facing away that the angles keep, and
 //! about 115 for one culled with the mesh's bounds (307 of the frame's
-//! 400), 410 with its own; a cluster of 16–64 triangles would cost the
+//! 400), ~430 with its own; a cluster of 16–64 triangles would cost the
 //! per-triangle path 25–30 instructions per triangle and 56 per vertex.
 
 use glam::{DMat3, DVec3, DVec4, Mat4};
