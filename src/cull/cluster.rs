@@ -461,7 +461,15 @@ mod tests {
         let eye = Vec3::new(0.3, -0.2, 3.0);
         let m = looking_at_origin(eye, (w, h));
         let cc = ClusterCull::new(&m, w, h).unwrap();
-        let (mut culled, mut tight) = (0, 0);
+        // And with a loose bound holding every triangle below (as a mesh's
+        // would): what it culls, each triangle's own bounds cull.
+        let loose = cc.with_bound(&Bound {
+            centre: DVec3::ZERO,
+            radius: 2.3,
+            reach: DVec3::new(1.7, 1.2, 1.2),
+        });
+        assert!(loose.fast.is_some());
+        let (mut culled, mut tight, mut by_bound) = (0, 0, 0);
         let n = if cfg!(debug_assertions) { 20_000 } else { 200_000 };
         for _ in 0..n {
             let centre = Vec3::new(
@@ -487,6 +495,10 @@ mod tests {
             }
             let mesh = Mesh::new(p.to_vec(), Vec::new(), vec![[0, 1, 2]]);
             let cl = mesh.clusters().unwrap().list[0];
+            if loose.culls(&cl) {
+                assert!(cc.culls(&cl), "{p:?}: culled by the loose bound alone");
+                by_bound += 1;
+            }
             if !cc.culls(&cl) {
                 continue;
             }
@@ -525,6 +537,7 @@ mod tests {
         // It culls, and some of what it culls is within a sixteenth of a
         // square sample of edge-on (its snapped cross product).
         assert!(culled > n / 20 && tight > 0, "{culled} culled, {tight} tight");
+        assert!(by_bound > culled / 4, "{by_bound} of {culled} by the bound");
     }
 
     #[test]
