@@ -710,12 +710,23 @@ mod tests {
             Mesh::new(sheet, Vec::new(), tris),
         ];
         let (mut culled, mut close, mut with_bound) = (0, 0, 0);
-        for _ in 0..60 {
+        // Half the models mirrored, so that det Q takes both signs: the
+        // planes' least offset counts for k = 1, minus their greatest for
+        // k = −1 (the sheet's varied offsets catch either one swapped; the
+        // review of this test).
+        let mut signs = [0; 2];
+        for _ in 0..120 {
             let dir = Vec3::new(r() as f32 - 0.5, r() as f32 - 0.5, r() as f32 - 0.5).normalize_or(Vec3::Z);
             let vp = looking_at_origin(dir * (2.2 + 2.0 * r() as f32), (w, h));
             let turn = glam::Quat::from_euler(glam::EulerRot::YXZ, r() as f32 * 6.3, r() as f32 * 6.3, 0.0);
-            let m = vp * Mat4::from_quat(turn);
+            let mirror = if r() < 0.5 {
+                Vec3::new(-1.0, 1.0, 1.0)
+            } else {
+                Vec3::ONE
+            };
+            let m = vp * Mat4::from_quat(turn) * Mat4::from_scale(mirror);
             let cc = ClusterCull::new(&m, w, h).unwrap();
+            signs[usize::from(cc.k > 0.0)] += 1;
             for mesh in &meshes {
                 let (s, codes) = snapped(&m, mesh, (w, h));
                 let cl = mesh.clusters().unwrap();
@@ -743,7 +754,10 @@ mod tests {
             }
         }
         assert!(culled > 2_000 && close > 20, "{culled} culled, {close} close");
-        assert!(with_bound > 100, "{with_bound}");
+        assert!(
+            with_bound > 200 && signs[0] > 30 && signs[1] > 30,
+            "{with_bound} {signs:?}"
+        );
     }
 
     /// A triangle of corners `uv` (in units, on two axes of its plane), 2
