@@ -19,7 +19,7 @@
 //!   the centre, once per mesh); every unit normal is within θ of the
 //!   axis, and the axis at α from `k·(c − e)` (k = −sign det Q), so the
 //!   second is at least `|c − e|·cos(α + θ)` for `k·N̂`. Their sum,
-//!   `behind`, bounds `k·(p₀ − e)·N ≥ reach·|N|` from below: exact for the
+//!   `behind`, bounds `k·(p₀ − e)·N ≥ behind·|N|` from below: exact for the
 //!   cone, where bounding the angle to `p₀ − e` by `α + θ + φ` (φ the
 //!   sphere's angular radius, as this test did) also paid for the
 //!   sphere's extent twice, in φ and in `|p₀ − e| ≥ |c − e| − r`.
@@ -36,8 +36,9 @@
 //!   quadrature for a camera's rows); `Cluster::thinness` holds the
 //!   perimeter.
 //! - The cluster is culled when the smallest possible `cross` exceeds the
-//!   largest possible change (`cos(α + θ)` less 1e-7, the rest with 1e-9 to spare for
-//!   the f64 evaluation of these bounds; the row terms under 1e30, where
+//!   largest possible change (`cos(α + θ)` less 1e-7, the rest with 1e-9
+//!   to spare for the f64 evaluation of these bounds; the row terms under
+//!   1e30, where
 //!   the vertex stage's `f32` neither overflows nor underflows), and its
 //!   bounding sphere lies inside the guard-band clip volume with a margin
 //!   for rounding (so every vertex has outcode 0 and none of the skipped
@@ -228,10 +229,10 @@ impl ClusterCull {
         s.culls(c, behind)
     }
 
-    /// The test for `c` with bounds `s` taken from a sphere, of centre
-    /// `centre` and radius `r`, that holds it: inside the clip volume, and
-    /// what snapping can do there (`reach` bounds `|p| + r` per axis).
-    /// `None` where the sphere is not certainly inside.
+    /// The snap's bounds over a sphere of centre `centre` and radius `r`
+    /// (`reach` bounds `|p|` per axis over what it holds), for any cluster
+    /// inside it; `None` where the sphere is not certainly inside the clip
+    /// volume.
     #[must_use]
     #[inline(always)]
     // `!(x > 0)` on purpose: a NaN anywhere must fail the test.
@@ -660,12 +661,12 @@ mod tests {
         let (c, r0) = (DVec3::new(0.0, 0.0, -2.0), 1e-3);
         let [xc, yc, _, wc] = cc.rows.map(|row| row.dot(c.extend(1.0)));
         let (edge, _, _) = cc.screen_edge(xc, yc, r0, 1.0 / (wc - r0 * cc.norms.2));
-        let md = cc.rows;
-        let (sx, sy) = (md[0].truncate() * 80.0, md[1].truncate() * 48.0);
+        let ((hw, hh), md) = (cc.half, cc.rows);
+        let (sx, sy) = (md[0].truncate() * hw, md[1].truncate() * hh);
         let d = (sx + sy).normalize() * r0;
         let at = |p: DVec3| {
             let [x, y, _, w] = md.map(|row| row.dot(p.extend(1.0)));
-            glam::DVec2::new(80.0 * x / w, 48.0 * y / w)
+            glam::DVec2::new(hw * x / w, hh * y / w)
         };
         let moved = at(c + d) - at(c - d);
         let worst = (moved.x.abs() + moved.y.abs()) / (edge * 2.0 * r0);
@@ -734,8 +735,9 @@ mod tests {
                 let fast = cc.with_bound(&cl.bound);
                 with_bound += usize::from(fast.fast.is_some());
                 for c in &cl.list {
-                    assert_eq!(fast.culls(c), cc.culls(c), "{c:?}");
-                    if !cc.culls(c) {
+                    let gone = cc.culls(c);
+                    assert_eq!(fast.culls(c), gone, "{c:?}");
+                    if !gone {
                         continue;
                     }
                     culled += 1;
@@ -794,7 +796,7 @@ mod tests {
         // was culled only from 21.8° past edge-on (a right-angled one from
         // there too); with both terms together and the perimeter (or the
         // two shortest edges), from 10.9°, whichever corner comes first;
-        // with the screen's x and y steps bounded together (`screen_step`,
+        // with the screen's x and y steps bounded together (`screen_edge`,
         // √2 less at the screen's centre than each bounded alone), from
         // 7.7°; with the planes' offsets for the sphere's angular radius,
         // from 7.3°.

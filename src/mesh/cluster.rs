@@ -201,10 +201,11 @@ impl Clusters {
             let p = t.map(pos);
             let l = [p[1] - p[0], p[2] - p[0], p[2] - p[1]].map(DVec3::length);
             let n = face(mesh, t);
-            sum += n.normalize_or_zero();
+            let unit = n.normalize_or_zero();
+            sum += unit;
             thinness = thinness.min(2.0 * n.length() / (l[0] + l[1] + l[2]));
             min_normal = min_normal.min(n.length());
-            let offset = n.normalize_or_zero().dot(p[0] - centre);
+            let offset = unit.dot(p[0] - centre);
             planes = (planes.0.min(offset), planes.1.max(offset));
         }
         let axis = sum.try_normalize().unwrap_or(DVec3::ZERO);
@@ -289,6 +290,7 @@ mod tests {
                     cl.thinness
                 );
                 assert!(cl.min_normal >= smallest * (1.0 - 1e-12));
+                let (mut lo, mut hi) = (f64::MAX, f64::MIN);
                 for t in &m.triangles[cl.start as usize..cl.end as usize] {
                     for &v in t {
                         assert!(quads.binary_search(&(v / 4)).is_ok(), "vertex {v} missing");
@@ -304,18 +306,10 @@ mod tests {
                         let offset = n.dot(q - cl.centre);
                         assert!((cl.planes.0 - 1e-12..=cl.planes.1 + 1e-12).contains(&offset));
                     }
+                    let offset = n.dot(p[0] - cl.centre);
+                    (lo, hi) = (lo.min(offset), hi.max(offset));
                 }
                 // Both ends reached.
-                let offsets: Vec<f64> = m.triangles[cl.start as usize..cl.end as usize]
-                    .iter()
-                    .map(|t| {
-                        let p = t.map(|i| m.positions[i as usize].as_dvec3());
-                        (p[1] - p[0]).cross(p[2] - p[0]).normalize().dot(p[0] - cl.centre)
-                    })
-                    .collect();
-                let (lo, hi) = offsets
-                    .iter()
-                    .fold((f64::MAX, f64::MIN), |(a, b), &o| (a.min(o), b.max(o)));
                 assert!((lo - cl.planes.0).abs() < 1e-12 && (hi - cl.planes.1).abs() < 1e-12);
                 assert!(quads.windows(2).all(|w| w[0] < w[1]));
             }

@@ -21,8 +21,9 @@
 //!
 //! Cost (the sphere at 160×96): ~200 instructions per queued triangle
 //! and ~130 per entry in the resolve, against ~420 for a one-sample
-//! triangle shaded at once; 32 bytes per queued sample. Counters count the evaluations as
-//! they happen, once per live entry (see [`Counters`]).
+//! triangle shaded at once; 32 bytes per queued sample. Counters count
+//! the evaluations as they happen, once per live entry (see
+//! [`Counters`]).
 //!
 //! Why. On a dense mesh at terminal sizes most drawn triangles cover one
 //! sample, and shading that sample on its own — a shader set up for the
