@@ -173,11 +173,16 @@ impl ClusterCull {
     }
 
     /// Whether every triangle of `c` is certainly culled, and every vertex
-    /// inside the clip volume.
+    /// inside the clip volume. `c` must bound its triangles as
+    /// [`Clusters::build`](crate::mesh::cluster::Clusters::build) makes
+    /// it ([`Cluster::consistent`] checks what can be checked).
     #[must_use]
     // `!(x > 0)` on purpose: a NaN anywhere must fail the test.
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub fn culls(&self, c: &Cluster) -> bool {
+        // The bounds below hold for what `Clusters::build` makes; a
+        // cluster built otherwise must keep the same invariants.
+        debug_assert!(c.consistent(), "an inconsistent cluster: {c:?}");
         if c.thinness <= 0.0 {
             return false;
         }
@@ -405,6 +410,19 @@ mod tests {
         };
         let m = crate::camera::view(&cam, 160, 96, 1.0).unwrap().view_proj;
         ClusterCull::new(&m, 160, 96).unwrap()
+    }
+
+    /// A cluster whose plane offsets lie outside its own sphere is refused
+    /// where debug assertions run (the test trusts the offsets: here they
+    /// would let it cull a patch whose planes pass in front of the eye).
+    #[test]
+    #[cfg(debug_assertions)]
+    #[should_panic(expected = "an inconsistent cluster")]
+    fn an_inconsistent_cluster_is_refused_in_debug_builds() {
+        let _ = looking_ahead().culls(&Cluster {
+            planes: (1.0, 1.0),
+            ..patch(2.0, 0.1)
+        });
     }
 
     #[test]

@@ -65,6 +65,38 @@ pub struct Cluster {
     pub min_normal: f64,
 }
 
+impl Cluster {
+    /// Whether the fields the cluster test trusts without checking hold
+    /// what [`Clusters::build`] makes them hold: a finite sphere, and for
+    /// a cluster that can be culled (`thinness > 0`) a unit axis, a cone
+    /// within `[−1, 1]` and plane offsets in order and within the radius
+    /// (`|N̂·(p − c)| ≤ |p − c| ≤ r`, to a rounding). (`thinness` and
+    /// `min_normal` it checks itself: a NaN, an infinity or a negative
+    /// there is never culled.) A debug assertion in `ClusterCull::culls`
+    /// checks this: a hand-built cluster that breaks it, say offsets of
+    /// (1, 1) on a radius of 0.1, could be culled with triangles that
+    /// face the eye.
+    #[must_use]
+    pub fn consistent(&self) -> bool {
+        let ordered = self.start <= self.end && self.q_start <= self.q_end;
+        let r = self.radius;
+        let sphere = self.centre.is_finite() && r.is_finite() && r >= 0.0;
+        if self.thinness.is_nan() || self.thinness <= 0.0 {
+            // Never culled whole, whatever the rest holds.
+            return ordered && sphere;
+        }
+        let slack = r * 1e-12;
+        let (lo, hi) = self.planes;
+        ordered
+            && sphere
+            && (self.axis.length() - 1.0).abs() < 1e-9
+            && (-1.0..=1.0).contains(&self.cos_cone)
+            && lo <= hi
+            && lo >= -r - slack
+            && hi <= r + slack
+    }
+}
+
 /// A mesh's clusters.
 #[derive(Clone, Debug, Default)]
 pub struct Clusters {
@@ -353,6 +385,57 @@ mod tests {
         };
         for cl in c.list.iter().filter(|cl| with_ab(cl)) {
             assert_eq!((cl.thinness, cl.min_normal), (0.0, 0.0));
+        }
+        assert!(c.list.iter().all(Cluster::consistent));
+    }
+
+    /// What `build` makes is consistent — builtin meshes, a mesh scaled
+    /// far down and far off the origin, one with a NaN corner — and
+    /// clusters that break an invariant the cluster test relies on are
+    /// not.
+    #[test]
+    fn built_clusters_are_consistent_and_broken_ones_are_not() {
+        let far = builtin::sphere(40, 20).unwrap();
+        let far = Mesh::new(
+            far.positions
+                .iter()
+                .map(|p| *p * 1e-3 + glam::Vec3::splat(1e4))
+                .collect(),
+            far.normals.clone(),
+            far.triangles.clone(),
+        );
+        let mut nan = builtin::torus(16, 8).unwrap();
+        nan.positions[5].y = f32::NAN;
+        let mut usable = 0;
+        for m in [
+            builtin::sphere(200, 100).unwrap(),
+            builtin::torus(256, 128).unwrap(),
+            builtin::cube(),
+            far,
+            nan,
+        ] {
+            for cl in &Clusters::build(&m).list {
+                assert!(cl.consistent(), "{cl:?}");
+                usable += u32::from(cl.thinness > 0.0);
+            }
+        }
+        assert!(usable > 1_000, "{usable}");
+        let good = Clusters::build(&builtin::sphere(20, 10).unwrap()).list[3];
+        assert!(good.thinness > 0.0 && good.consistent());
+        let broken: [fn(&mut Cluster); 8] = [
+            |c| c.planes = (c.radius * 2.0, c.radius * 2.0),
+            |c| c.planes = (c.planes.1 + 1e-6, c.planes.0),
+            |c| c.planes.0 = f64::NAN,
+            |c| c.radius = f64::INFINITY,
+            |c| c.centre.x = f64::NAN,
+            |c| c.axis *= 2.0,
+            |c| c.cos_cone = 1.5,
+            |c| c.end = c.start - 1,
+        ];
+        for (i, f) in broken.iter().enumerate() {
+            let mut c = good;
+            f(&mut c);
+            assert!(!c.consistent(), "{i}: {c:?}");
         }
     }
 }
