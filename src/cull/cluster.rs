@@ -177,8 +177,6 @@ impl ClusterCull {
     /// [`Clusters::build`](crate::mesh::cluster::Clusters::build) makes
     /// it ([`Cluster::consistent`] checks what can be checked).
     #[must_use]
-    // `!(x > 0)` on purpose: a NaN anywhere must fail the test.
-    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub fn culls(&self, c: &Cluster) -> bool {
         // The bounds below hold for what `Clusters::build` makes; a
         // cluster built otherwise must keep the same invariants.
@@ -186,6 +184,33 @@ impl ClusterCull {
         if c.thinness <= 0.0 {
             return false;
         }
+        let Some(behind) = self.behind(c) else {
+            return false;
+        };
+        let (centre, r) = (c.centre, c.radius);
+        // The whole mesh's bounds first (one product and a compare, where
+        // the sphere's own take ~240 instructions): they hold for every
+        // cluster, and suffice for most of those culled.
+        if let Some(f) = &self.fast
+            && f.culls(c, behind)
+        {
+            return true;
+        }
+        let Some(s) = self.snap_bounds(centre, r, centre.abs() + DVec3::splat(r)) else {
+            return false;
+        };
+        s.culls(c, behind)
+    }
+
+    /// A lower bound of `k·N̂ᵢ·(pᵢ − e)` over `c`'s triangles (N̂ᵢ the unit
+    /// face normal, pᵢ a corner, e the eye), where it is positive: every
+    /// triangle then faces away by at least that distance, before any
+    /// snap. `None` where it is not (or the eye is inside the sphere).
+    #[must_use]
+    #[inline(always)]
+    // `!(x > 0)` on purpose: a NaN anywhere must fail the test.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    fn behind(&self, c: &Cluster) -> Option<f64> {
         let (centre, r) = (c.centre, c.radius);
         // The angles first (most clusters face the eye and leave here):
         // α (the axis to the centre's direction), θ (the cone). The least
@@ -195,11 +220,11 @@ impl ClusterCull {
         let d = centre - self.eye;
         let along = self.k * c.axis.dot(d);
         if !(along > 0.0) {
-            return false;
+            return None;
         }
         let dist2 = d.length_squared();
         if !(dist2 > r * r) {
-            return false;
+            return None;
         }
         let dist = dist2.sqrt();
         // One division, not two (the divider is shared by every lane:
@@ -217,21 +242,7 @@ impl ClusterCull {
         let cos_at = cos_a * cos_t - sin_a * sin_t - 1e-7;
         let offset = if self.k > 0.0 { c.planes.0 } else { -c.planes.1 };
         let behind = offset + dist * cos_at - 1e-9 * (dist + r);
-        if !(behind > 0.0) {
-            return false;
-        }
-        // The whole mesh's bounds first (one product and a compare, where
-        // the sphere's own take ~240 instructions): they hold for every
-        // cluster, and suffice for most of those culled.
-        if let Some(f) = &self.fast
-            && f.culls(c, behind)
-        {
-            return true;
-        }
-        let Some(s) = self.snap_bounds(centre, r, centre.abs() + DVec3::splat(r)) else {
-            return false;
-        };
-        s.culls(c, behind)
+        (behind > 0.0).then_some(behind)
     }
 
     /// The snap's bounds over a sphere of centre `centre` and radius `r`
@@ -691,20 +702,12 @@ mod tests {
         assert!(worst > 0.8 && worst <= 1.0, "{worst}");
     }
 
-    #[test]
-    fn clusters_culled_whole_of_curved_meshes_hold_only_triangles_culled_one_by_one() {
-        // Whole meshes, whose clusters' planes lie off their centres: a
-        // sphere's outward (every offset positive), a torus's both ways
-        // (its inner half is saddle-shaped). From random eyes and turns,
-        // every triangle of a cluster culled whole is culled by the
-        // per-triangle test on the vertex stage's own snapped positions;
-        // and the test culls clusters that reach within a degree of the
-        // silhouette (the cone's edge past edge-on by less than that). With
-        // the mesh's bound (`with_bound`), every decision is the same.
-        let mut r = rng(17);
-        let (w, h) = (160u32, 96u32);
-        // And a bumpy sheet, slopes up to ~14°: clusters whose planes'
-        // offsets differ from triangle to triangle, ridges and valleys.
+    /// A sphere's, a torus's and a bumpy sheet's clusters: planes off
+    /// their centres outward (every offset of the sphere positive), both
+    /// ways (the torus's inner half is saddle-shaped), and varied from
+    /// triangle to triangle (the sheet's ridges and valleys, slopes up to
+    /// ~14°).
+    fn curved_meshes() -> [Mesh; 3] {
         let n = 24;
         let mut bump = rng(3);
         let sheet: Vec<Vec3> = (0..=n * n + 2 * n)
@@ -723,11 +726,82 @@ mod tests {
                 ]
             })
             .collect();
-        let meshes = [
+        [
             crate::mesh::builtin::sphere(64, 32).unwrap(),
             crate::mesh::builtin::torus(64, 32).unwrap(),
             Mesh::new(sheet, Vec::new(), tris),
-        ];
+        ]
+    }
+
+    /// `behind`, the angle test's bound, against its exact value: the least
+    /// `k·N̂ᵢ·(pᵢ − e)` over a cluster's triangles in f64, from the mesh's
+    /// own positions. From random eyes — near (a cluster's sphere almost
+    /// reached) and far, under skewed and mirrored models — it is never
+    /// above, and it comes within 1% of it (the search reaches the tight
+    /// cases). The end-to-end tests check the snapped triangles only; this
+    /// link on its own caught, in review, a swapped `k` branch and a
+    /// dropped term that those missed in their runs. `CELLRAST_CASES`
+    /// views (default 200).
+    #[test]
+    fn behind_never_exceeds_the_least_distance_of_a_clusters_planes_from_the_eye() {
+        let views: usize = std::env::var("CELLRAST_CASES")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(200);
+        let mut r = rng(29);
+        let meshes = curved_meshes();
+        let (w, h) = (160u32, 96u32);
+        let (mut checked, mut tight, mut signs) = (0u64, 0u64, [0u64; 2]);
+        for _ in 0..views {
+            let dir = Vec3::new(r() as f32 - 0.5, r() as f32 - 0.5, r() as f32 - 0.5).normalize_or(Vec3::Z);
+            // From just outside the meshes (radius 1) to far away.
+            let vp = looking_at_origin(dir * (1.05 + 6.0 * (r() * r()) as f32), (w, h));
+            let turn = glam::Quat::from_euler(glam::EulerRot::YXZ, r() as f32 * 6.3, r() as f32 * 6.3, 0.0);
+            // Per-axis scale from 1/3 to 3 (skewed normals), half mirrored.
+            let mut scale = Vec3::new(r() as f32, r() as f32, r() as f32).map(|s| 3f32.powf(2.0 * s - 1.0));
+            if r() < 0.5 {
+                scale.x = -scale.x;
+            }
+            let m = vp * Mat4::from_quat(turn) * Mat4::from_scale(scale);
+            let cc = ClusterCull::new(&m, w, h).unwrap();
+            for mesh in &meshes {
+                let cl = mesh.clusters().unwrap();
+                for c in cl.list.iter().filter(|c| c.thinness > 0.0) {
+                    let Some(behind) = cc.behind(c) else {
+                        continue;
+                    };
+                    let exact = mesh.triangles()[c.start as usize..c.end as usize]
+                        .iter()
+                        .map(|t| {
+                            let p = t.map(|v| mesh.positions()[v as usize].as_dvec3());
+                            let n = (p[1] - p[0]).cross(p[2] - p[0]).normalize();
+                            cc.k * n.dot(p[0] - cc.eye)
+                        })
+                        .fold(f64::INFINITY, f64::min);
+                    assert!(behind <= exact, "{behind} > {exact}: {c:?}, eye {}", cc.eye);
+                    checked += 1;
+                    tight += u64::from(behind > 0.99 * exact);
+                    signs[usize::from(cc.k > 0.0)] += 1;
+                }
+            }
+        }
+        assert!(checked > 2_000 && tight > 20, "{checked} {tight}");
+        assert!(signs[0] > 100 && signs[1] > 100, "{signs:?}");
+    }
+
+    #[test]
+    fn clusters_culled_whole_of_curved_meshes_hold_only_triangles_culled_one_by_one() {
+        // Whole meshes, whose clusters' planes lie off their centres: a
+        // sphere's outward (every offset positive), a torus's both ways
+        // (its inner half is saddle-shaped). From random eyes and turns,
+        // every triangle of a cluster culled whole is culled by the
+        // per-triangle test on the vertex stage's own snapped positions;
+        // and the test culls clusters that reach within a degree of the
+        // silhouette (the cone's edge past edge-on by less than that). With
+        // the mesh's bound (`with_bound`), every decision is the same.
+        let mut r = rng(17);
+        let (w, h) = (160u32, 96u32);
+        let meshes = curved_meshes();
         let (mut culled, mut close, mut with_bound) = (0, 0, 0);
         // Half the models mirrored, so that det Q takes both signs: the
         // planes' least offset counts for k = 1, minus their greatest for
