@@ -738,10 +738,10 @@ mod tests {
     /// own positions. From random eyes — near (a cluster's sphere almost
     /// reached) and far, under skewed and mirrored models — it is never
     /// above, and it comes within 1% of it (the search reaches the tight
-    /// cases). The end-to-end tests check the snapped triangles only; this
-    /// link on its own caught, in review, a swapped `k` branch and a
-    /// dropped term that those missed in their runs. `CELLRAST_CASES`
-    /// views (default 200).
+    /// cases). The end-to-end tests check the snapped triangles only; a
+    /// review's direct check of this link found the `k = −1` branch of
+    /// the offsets untested by them. Either branch swapped, or the cone
+    /// widened by 1e-3, fails this. `CELLRAST_CASES` views (default 200).
     #[test]
     fn behind_never_exceeds_the_least_distance_of_a_clusters_planes_from_the_eye() {
         let views: usize = std::env::var("CELLRAST_CASES")
