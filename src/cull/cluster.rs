@@ -525,11 +525,12 @@ mod tests {
             }
             let mesh = Mesh::new(p.to_vec(), Vec::new(), vec![[0, 1, 2]]);
             let cl = mesh.clusters().unwrap().list[0];
+            let gone = cc.culls(&cl);
             if loose.culls(&cl) {
-                assert!(cc.culls(&cl), "{p:?}: culled by the loose bound alone");
+                assert!(gone, "{p:?}: culled by the loose bound alone");
                 by_bound += 1;
             }
-            if !cc.culls(&cl) {
+            if !gone {
                 continue;
             }
             culled += 1;

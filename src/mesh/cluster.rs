@@ -141,9 +141,10 @@ impl Bound {
             .iter()
             .map(|c| c.centre.distance(centre) + c.radius)
             .fold(0.0, f64::max);
-        let reach = list
-            .iter()
-            .fold(DVec3::ZERO, |m, c| m.max(c.centre.abs() + DVec3::splat(c.radius)));
+        // The greatest `|c| + r` per axis is the box's farther side: `c + r`
+        // where `c ≥ 0`, `−(c − r)` where not (the same float, the rounding
+        // being symmetric), and for `c ≥ 0` never under `r − c`.
+        let reach = hi.max(-lo);
         match centre.is_finite() && radius.is_finite() && reach.is_finite() {
             true => Bound {
                 centre,
@@ -334,12 +335,11 @@ mod tests {
                     assert!(n.dot(cl.axis) >= cl.cos_cone - 1e-12);
                     // The plane's offset from the centre, from any corner,
                     // within the cluster's range.
-                    for q in p {
-                        let offset = n.dot(q - cl.centre);
+                    let offsets = p.map(|q| n.dot(q - cl.centre));
+                    for offset in offsets {
                         assert!((cl.planes.0 - 1e-12..=cl.planes.1 + 1e-12).contains(&offset));
                     }
-                    let offset = n.dot(p[0] - cl.centre);
-                    (lo, hi) = (lo.min(offset), hi.max(offset));
+                    (lo, hi) = (lo.min(offsets[0]), hi.max(offsets[0]));
                 }
                 // Both ends reached.
                 assert!((lo - cl.planes.0).abs() < 1e-12 && (hi - cl.planes.1).abs() < 1e-12);
