@@ -165,9 +165,11 @@ pub struct Renderer {
     rest: Vec<u8>,
     /// What triage found covering the one centre of a box, in order.
     hits: triage::Hits,
-    /// The kept clusters' triangles: runs of consecutive tiny clusters,
-    /// triaged (`true`), and single clusters that are not tiny.
-    runs: Vec<(std::ops::Range<usize>, bool, bool)>,
+    /// Triage's covered boxes ([`triage::Kind::Boxes`]), in order.
+    boxes: triage::Boxes,
+    /// The kept clusters' triangles: runs of consecutive clusters of one
+    /// kind of triage, and single clusters drawn one by one.
+    runs: Vec<(std::ops::Range<usize>, triage::Kind)>,
     /// Per cluster of the current mesh: culled whole this frame.
     cluster_culled: Vec<bool>,
     /// Per run of four vertices: used by a cluster that is not culled
@@ -175,6 +177,8 @@ pub struct Renderer {
     needed: Vec<bool>,
     /// Triangles culled with their whole cluster in the last frame.
     cluster_culled_tris: u64,
+    /// Triangles of the last frame drawn from a box covered in triage.
+    boxed_tris: u64,
     overlay: overlay::Overlay,
     /// Whether the last frame drew an overlay on the cells.
     overlay_drawn: bool,
@@ -183,6 +187,9 @@ pub struct Renderer {
     /// Whether one-sample triangles of smooth Phong objects are lit at the
     /// end of their object (`fragment::defer`).
     defers: bool,
+    /// Whether clusters of small triangles have their boxes covered in
+    /// triage ([`triage::Kind::Boxes`]).
+    boxes_on: bool,
 }
 
 /// Rotation by degrees about X, then Y, then Z.
@@ -274,14 +281,17 @@ impl Renderer {
             spans: Vec::new(),
             rest: Vec::new(),
             hits: triage::Hits::default(),
+            boxes: triage::Boxes::default(),
             runs: Vec::new(),
             cluster_culled: Vec::new(),
             needed: Vec::new(),
             cluster_culled_tris: 0,
+            boxed_tris: 0,
             overlay: overlay::Overlay::default(),
             overlay_drawn: false,
             cell_values: true,
             defers: true,
+            boxes_on: true,
         })
     }
 
@@ -311,6 +321,16 @@ impl Renderer {
         self
     }
 
+    /// Draw the clusters of small triangles that are not tiny one by one,
+    /// none covered four at a time in triage ([`triage::Kind::Boxes`]):
+    /// the same frames bit for bit, more instructions at 640×480 — for
+    /// tests and for measuring what covering boxes saves.
+    #[must_use]
+    pub fn without_boxes(mut self) -> Self {
+        self.boxes_on = false;
+        self
+    }
+
     /// The cells of the last frame.
     #[must_use]
     pub fn grid(&self) -> &Grid {
@@ -329,6 +349,13 @@ impl Renderer {
     #[must_use]
     pub fn cluster_culled(&self) -> u64 {
         self.cluster_culled_tris
+    }
+
+    /// How many triangles of the last frame were drawn from a box covered
+    /// in triage ([`triage::Kind::Boxes`]), without the exact fill.
+    #[must_use]
+    pub fn boxed(&self) -> u64 {
+        self.boxed_tris
     }
 
     /// The camera for this renderer's sample grid.
@@ -358,6 +385,7 @@ impl Renderer {
         // other cell is still blank.
         let stale = self.target.clear_dirty();
         self.cluster_culled_tris = 0;
+        self.boxed_tris = 0;
         self.overlay.clear();
         let mut stats = Stats::default();
         let mut counters = Counters::default();

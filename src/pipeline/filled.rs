@@ -8,12 +8,15 @@
 //! ([`Found`]) to the object's [`PhongDraw`](super::shading::PhongDraw),
 //! or their samples queued when they are one-sample or one sample a row
 //! and the object defers (`fragment::defer`; a one-sample triangle of a
-//! tiny cluster with its span found by triage, `triage::Hits`) — or,
-//! without a `PhongDraw`, or where a corner is outside the clip volume, to
-//! [`Renderer::triangle`]. The option checks of the general path are out
-//! of the loop, and its two most frequent counters stay in registers.
-//! Cost: per cluster ~100 flops (`cull::cluster`); per triangle
-//! ~34 instructions in a tiny cluster's triage, 50–150 one by one.
+//! tiny cluster with its span found by triage, `triage::Hits`; a
+//! triangle of a cluster of small ones with the spans its box gave in
+//! triage, `triage::Boxes`) — or, without a `PhongDraw`, or where a
+//! corner is outside the clip volume, to [`Renderer::triangle`]. The
+//! option checks of the general path are out of the loop, and its two
+//! most frequent counters stay in registers. Cost: per cluster ~100 flops
+//! (`cull::cluster`); per triangle ~34 instructions in a tiny cluster's
+//! triage, ~90 in a boxed cluster's (with its box's centres), 50–150 one
+//! by one (and ~350 more for the exact fill of a box of several).
 
 use glam::{Mat4, Vec4};
 
@@ -80,7 +83,7 @@ impl Renderer {
             None => self.filled_range(
                 ctx,
                 all,
-                (false, false),
+                triage::Kind::OneByOne,
                 (&mut culled, &mut empty),
                 stats,
                 counters,
@@ -100,18 +103,21 @@ impl Renderer {
                         self.cluster_culled_tris += (end - start) as u64;
                         continue;
                     }
-                    let (tiny, pairs) = tiny.holds(c);
-                    match runs.last_mut() {
-                        Some((r, true, p)) if tiny && r.end == start && end - r.start <= triage::MAX_RUN => {
-                            r.end = end;
-                            *p |= pairs;
-                        }
-                        _ => runs.push((start..end, tiny, pairs)),
+                    let kind = match tiny.holds(c) {
+                        triage::Kind::Boxes if !self.boxes_on => triage::Kind::OneByOne,
+                        k => k,
+                    };
+                    let last = runs
+                        .last_mut()
+                        .filter(|(r, _)| r.end == start && end - r.start <= triage::MAX_RUN);
+                    match last.and_then(|(r, k)| Some((k.then(kind)?, r, k))) {
+                        Some((both, r, k)) => (r.end, *k) = (end, both),
+                        None => runs.push((start..end, kind)),
                     }
                 }
-                for (r, tiny, pairs) in runs.drain(..) {
+                for (r, kind) in runs.drain(..) {
                     let counts = (&mut culled, &mut empty);
-                    self.filled_range(ctx, &all[r], (tiny, pairs), counts, stats, counters);
+                    self.filled_range(ctx, &all[r], kind, counts, stats, counters);
                 }
                 self.runs = runs;
                 self.cluster_culled = gone;
@@ -127,18 +133,22 @@ impl Renderer {
         &mut self,
         ctx: &TriContext,
         tris: &[[u32; 3]],
-        (tiny, pairs): (bool, bool),
+        kind: triage::Kind,
         (culled, empty): (&mut u64, &mut u64),
         stats: &mut Stats,
         counters: &mut Counters,
     ) {
-        let (w, h) = (self.target.width(), self.target.height());
-        if !tiny {
-            for &tri in tris {
-                self.one_by_one::<false>(ctx, tri, (culled, empty), stats, counters);
+        let pairs = match kind {
+            triage::Kind::OneByOne => {
+                for &tri in tris {
+                    self.one_by_one::<false>(ctx, tri, (culled, empty), stats, counters);
+                }
+                return;
             }
-            return;
-        }
+            triage::Kind::Boxes => return self.boxed_range(ctx, tris, (culled, empty), stats, counters),
+            triage::Kind::Tiny { pairs } => pairs,
+        };
+        let (w, h) = (self.target.width(), self.target.height());
         // Tiny triangles are mostly settled four at a time (`triage`), the
         // rest one by one. Where the object defers one-sample triangles,
         // triage also hands over those it finds covering one sample, the
@@ -205,6 +215,54 @@ impl Renderer {
             });
         }
         (self.rest, self.hits) = (rest, hits);
+    }
+
+    /// [`Self::filled_range`] over a run of clusters of small triangles
+    /// that are not tiny ([`triage::Kind::Boxes`]): triaged, each box of up
+    /// to eight by eight sample centres covered in lanes
+    /// ([`triage::triage_boxes`]). A triangle found covering some is drawn
+    /// from the spans its box gives, as [`Self::several`] draws the fill's
+    /// (the same spans, bit for bit), the rest one by one. Out of line:
+    /// called once a run.
+    #[inline(never)]
+    fn boxed_range(
+        &mut self,
+        ctx: &TriContext,
+        tris: &[[u32; 3]],
+        (culled, empty): (&mut u64, &mut u64),
+        stats: &mut Stats,
+        counters: &mut Counters,
+    ) {
+        let (w, h) = (self.target.width(), self.target.height());
+        let (mut rest, mut boxes) = (std::mem::take(&mut self.rest), std::mem::take(&mut self.boxes));
+        let t = triage::triage_boxes(&self.xy, tris, (w, h), &mut rest, &mut boxes);
+        (*culled, *empty) = (*culled + t.culled, *empty + t.empty);
+        for (g, &m) in rest[..t.groups].iter().enumerate() {
+            // Bit l: passed on; bit 4 + l: covered.
+            let mut m = u32::from(m | m >> 4) & 15;
+            while m != 0 {
+                let l = m.trailing_zeros() as usize;
+                m &= m - 1;
+                let tri = tris[4 * g + l];
+                match rest[g] >> (l + 4) & 1 == 1 {
+                    true => {
+                        self.boxed_tris += 1;
+                        let p = tri.map(|i| self.xy.xy[i as usize]);
+                        self.spans.clear();
+                        let spans = &mut self.spans;
+                        boxes.spans(g, l, p, |s| spans.push(s));
+                        match self.spans[..] {
+                            [one] if one.len == 1 => {
+                                self.unclipped_one::<true>(ctx, tri, one, stats, counters)
+                            }
+                            _ => self.unclipped_spans(ctx, tri, stats, counters),
+                        }
+                    }
+                    false => self.one_by_one::<false>(ctx, tri, (culled, empty), stats, counters),
+                }
+            }
+        }
+        (self.rest, self.boxes) = (rest, boxes);
     }
 
     /// One triangle of [`Self::filled_range`]: clipped, culled on its

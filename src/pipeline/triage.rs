@@ -81,6 +81,10 @@ use glam::{BVec4A, Vec3A, Vec4};
 use super::vertex::{Lanes, ROUND_MAGIC, from_magic_sum};
 use crate::raster::Span;
 
+mod boxes;
+
+pub use boxes::{Boxes, triage_boxes};
+
 /// What triage found in a run of triangles.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Triaged {
@@ -278,18 +282,53 @@ impl Tiny {
         }
     }
 
-    /// Whether cluster `c` is triaged, and whether its boxes of two
-    /// sample centres are worth testing there too (at least [`PAIRS`]
-    /// samples a triangle: on smaller ones such boxes are rare, and the
-    /// test's mask cost every four more than it saved).
+    /// How cluster `c` is drawn: triaged as tiny, with its boxes of two
+    /// sample centres tested too from [`PAIRS`] samples a triangle (on
+    /// smaller ones such boxes are rare, and the test's mask cost every
+    /// four more than it saved); triaged with its boxes covered in lanes
+    /// up to [`BOXES`]; else one by one.
     #[must_use]
-    pub fn holds(&self, c: &crate::mesh::cluster::Cluster) -> (bool, bool) {
+    pub fn holds(&self, c: &crate::mesh::cluster::Cluster) -> Kind {
         let r = c.radius as f32;
         // The nearest depth of the sphere.
         let depth = (self.m * c.centre.as_vec3().extend(1.0)).w - r * self.w_rate;
         let radius = r * self.scale / depth;
         let per_triangle = std::f32::consts::PI * radius * radius / (c.end - c.start) as f32;
-        (depth > 0.0 && per_triangle <= TINY, per_triangle >= PAIRS)
+        match depth > 0.0 {
+            true if per_triangle <= TINY => Kind::Tiny {
+                pairs: per_triangle >= PAIRS,
+            },
+            true if per_triangle <= BOXES => Kind::Boxes,
+            _ => Kind::OneByOne,
+        }
+    }
+}
+
+/// How the triangles of a cluster are drawn ([`Tiny::holds`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// Each by the exact tests.
+    OneByOne,
+    /// Triaged, boxes of one (and with `pairs` of two) sample centres
+    /// settled in lanes ([`triage`]).
+    Tiny {
+        /// Boxes of two centres tested too.
+        pairs: bool,
+    },
+    /// Triaged, boxes of up to eight by eight centres covered in lanes
+    /// ([`triage_boxes`]).
+    Boxes,
+}
+
+impl Kind {
+    /// The kind of a run of this kind and then `next`, if they make one.
+    #[must_use]
+    pub fn then(self, next: Kind) -> Option<Kind> {
+        match (self, next) {
+            (Kind::Tiny { pairs: a }, Kind::Tiny { pairs: b }) => Some(Kind::Tiny { pairs: a || b }),
+            (Kind::Boxes, Kind::Boxes) => Some(Kind::Boxes),
+            _ => None,
+        }
     }
 }
 
@@ -299,6 +338,10 @@ impl Tiny {
 /// −38% mispredicted branches, the torus at 640×480 −0.5% and −8%; 10
 /// cost that torus +3.9%).
 pub const TINY: f32 = 6.0;
+
+/// Samples per triangle up to which a cluster that is not tiny has its
+/// boxes covered in lanes ([`Tiny::holds`]).
+pub const BOXES: f32 = 200.0;
 
 /// Samples per triangle from which triage tests boxes of two centres
 /// ([`Tiny::holds`]).
@@ -316,10 +359,17 @@ fn passed_on(masks: &[u8], len: usize) -> impl Iterator<Item = usize> + '_ {
     })
 }
 
-/// Corner `c` of four triangles, as x and y lanes.
+/// Corner `c` of four triangles, as x and y lanes. The loads are written
+/// out: as an array `map` (`[0, 1, 2, 3].map(…)`) they took 1.5% fewer
+/// instructions on the sphere at 160×96 (LLVM then interleaved the four
+/// triangles' loads corner by corner, and spilled less), until the
+/// boxed runs' path (`boxes`) was added beside the tiny runs' in the
+/// triangle loop: the `map` was then left out of line, a call per
+/// corner, +35% on that frame.
 #[inline(always)]
 fn gather(four: &[[u32; 3]], c: usize, pts: &[[f32; 2]], mask: usize) -> (Vec4, Vec4) {
-    let p = [0, 1, 2, 3].map(|t| pts[four[t][c] as usize & mask]);
+    let at = |t: usize| pts[four[t][c] as usize & mask];
+    let p = [at(0), at(1), at(2), at(3)];
     // Two pairs a vector (two 8-byte loads), then the even and odd lanes.
     let (a, b): (Vec4, Vec4) = (bytemuck::cast([p[0], p[1]]), bytemuck::cast([p[2], p[3]]));
     (Vec4::new(a.x, a.z, b.x, b.z), Vec4::new(a.y, a.w, b.y, b.w))
@@ -502,13 +552,12 @@ fn centres(lo: Vec4, hi: Vec4, last: Vec4) -> Centres {
 fn covers(p: &[(Vec4, Vec4); 3], c: (Vec4, Vec4)) -> (BVec4A, EdgeValues) {
     let [(x0, y0), (x1, y1), (x2, y2)] = *p;
     let (e1x, e1y, e2x, e2y) = (x1 - x0, y1 - y0, x2 - x0, y2 - y0);
-    let area = e1x * e2y - e1y * e2x;
-    let (rx, ry) = (c.0 - x0, c.1 - y0);
-    // E(c) = d × (c − a) for the edge a → a + d.
-    let to_2 = e2x * ry - e2y * rx; // 0 → 2
-    let to_0 = e1y * rx - e1x * ry; // 1 → 0
-    // The three sum to twice the area (positive in the fill's order).
-    let to_1 = (-area - to_2) - to_0; // 2 → 1
+    let EdgeValues {
+        to_0,
+        to_1,
+        to_2,
+        area,
+    } = edge_values(p, c);
     // `exact::Edge`'s bias: a centre on an edge is inside when the edge
     // is a top or a left one, `d.y < 0 || (d.y == 0 && d.x > 0)`, that
     // is when `(d.y, −d.x)` is below zero in lexicographic order — when
@@ -529,6 +578,27 @@ fn covers(p: &[(Vec4, Vec4); 3], c: (Vec4, Vec4)) -> (BVec4A, EdgeValues) {
             area,
         },
     )
+}
+
+/// Four triangles' edge functions at `c` and their signed areas
+/// (integers, exact where they stay under 2²⁴).
+#[inline(always)]
+fn edge_values(p: &[(Vec4, Vec4); 3], c: (Vec4, Vec4)) -> EdgeValues {
+    let [(x0, y0), (x1, y1), (x2, y2)] = *p;
+    let (e1x, e1y, e2x, e2y) = (x1 - x0, y1 - y0, x2 - x0, y2 - y0);
+    let area = e1x * e2y - e1y * e2x;
+    let (rx, ry) = (c.0 - x0, c.1 - y0);
+    // E(c) = d × (c − a) for the edge a → a + d.
+    let to_2 = e2x * ry - e2y * rx; // 0 → 2
+    let to_0 = e1y * rx - e1x * ry; // 1 → 0
+    // The three sum to twice the area (positive in the fill's order).
+    let to_1 = (-area - to_2) - to_0; // 2 → 1
+    EdgeValues {
+        to_0,
+        to_1,
+        to_2,
+        area,
+    }
 }
 
 #[cfg(test)]

@@ -590,6 +590,92 @@ fn deferred_one_sample_triangles_change_no_sample() {
 }
 
 #[test]
+fn boxes_covered_in_triage_draw_as_the_exact_fill() {
+    // At 640×480 most visible triangles of a dense mesh cover a few
+    // samples in a box of up to eight by eight: triage covers those boxes
+    // four triangles at a time and draws each from the spans its box
+    // gives (`triage::Kind::Boxes`). Without it they take the exact fill
+    // one by one. Same samples, depth and counts bit for bit — Phong in
+    // the object's frame, deferred or not, flat, and a point light (per
+    // sample, never deferred); and the close torus crosses the near plane.
+    use cellrast::pipeline::{RenderOptions, Renderer};
+    use cellrast::scene::{Camera, Light, LightKind, Object, Scene};
+    use cellrast::shade::Shading;
+    let mut boxed = 0;
+    for (mesh, size, distance, shading, kind) in [
+        (
+            "sphere:200x100",
+            (320, 120),
+            3.0,
+            Shading::Phong,
+            LightKind::Directional,
+        ),
+        (
+            "torus:256x128",
+            (320, 120),
+            2.2,
+            Shading::Phong,
+            LightKind::Directional,
+        ),
+        ("sphere:100x50", (200, 60), 2.0, Shading::Phong, LightKind::Point),
+        (
+            "torus:64x32",
+            (320, 120),
+            0.9,
+            Shading::Flat,
+            LightKind::Directional,
+        ),
+    ] {
+        let scene = Scene {
+            camera: Camera {
+                position: [0.0, 0.3, distance],
+                ..Camera::default()
+            },
+            objects: vec![Object {
+                mesh: mesh.into(),
+                rotation: [30.0, 20.0, 0.0],
+                ..Object::default()
+            }],
+            light: Light {
+                kind,
+                ..Light::default()
+            },
+            ..Scene::default()
+        };
+        let meshes = scene.load_meshes().unwrap();
+        let opts = RenderOptions {
+            shading,
+            ..RenderOptions::default()
+        };
+        let frames = |r: Renderer| {
+            let mut r = r;
+            [0.0, 0.3, 0.7].map(|t| {
+                let info = r.render(&scene, &meshes, t, &opts).unwrap();
+                let t = r.target();
+                let bits: Vec<u32> = t
+                    .color
+                    .iter()
+                    .flat_map(|c| c.to_array().map(f32::to_bits))
+                    .collect();
+                let depth: Vec<u32> = t.depth.iter().map(|d| d.to_bits()).collect();
+                (info, bits, depth, t.covered.clone(), r.boxed())
+            })
+        };
+        let new = || Renderer::new(size.0, size.1, &opts).unwrap();
+        let (with, without) = (frames(new()), frames(new().without_boxes()));
+        for ((a, ca, da, va, n), (b, cb, db, vb, m)) in with.iter().zip(&without) {
+            assert_eq!((a.stats, a.counters), (b.stats, b.counters), "{mesh}");
+            assert!(ca == cb && da == db && va == vb, "{mesh}: samples differ");
+            assert_eq!(*m, 0, "{mesh}");
+            boxed += n;
+        }
+        let s = with[0].0.stats;
+        assert!(s.drawn > 0 && (distance > 1.0 || s.clipped > 0), "{mesh}: {s:?}");
+    }
+    assert!(boxed > 10_000, "{boxed} triangles drawn from covered boxes");
+}
+
+#[test]
 fn a_triangle_of_one_sample_a_row_is_deferred_and_its_hidden_sample_never_lit() {
     // Triangle A covers samples (5, 5) and (5, 6) — two spans of one
     // sample, each the first of its span, so it is queued like a

@@ -1,0 +1,348 @@
+//! Boxes of up to eight by eight sample centres, covered in lanes: the
+//! fill of small triangles, four at a time.
+//!
+//! Input: the frame's triage positions ([`Lanes`]) and a run of mesh
+//! triangles. Output ([`Triaged`], as [`triage`](super::triage) gives
+//! it): the triangles culled, those whose box covers no sample centre
+//! (settled, as the fill would settle them), and, for those that cover
+//! some, a record of the coverage ([`BoxFour`]: the box's first column
+//! and row, the edge values at that centre, twice the area and the
+//! covered centres as masks), from which [`Boxes::spans`] builds the
+//! fill's spans, weights bit for bit. Triangles with a larger box, or a
+//! corner outside the clip volume, are passed on to the exact path.
+//!
+//! At 640×480 most of the sphere's and the torus's visible triangles
+//! cover a few samples in a box of a few by a few: too large for the
+//! one- and two-centre tests of tiny clusters, and each was set up on its
+//! own by the exact fill (three `i64` edges, the box, the rows' scans:
+//! ~500 instructions with its pretest). Here the edges are set up once
+//! for four triangles and every centre of the boxes is tested in lanes.
+//! Exactness: a box at most [`WIDE`] units (eight samples) wide and tall
+//! has edge values under 2²⁴ at every centre the lanes visit (even the
+//! seven columns past a smaller box of the four), integers exact in
+//! `f32` and stepped by exact additions; the top-left rule is the fill's
+//! bias, `E + b ≥ 0` with `b = −1` on an edge that is neither top nor
+//! left, from the same key as the one-centre test's.
+//! What is left per triangle is the spans: a row's covered centres are
+//! contiguous (the triangle is convex), so a row of the mask is its
+//! span's first column and length, and the span's weights are the exact
+//! path's, `(E as f64 · (1 / A as f64)) as f32`, of the same integers.
+
+use glam::{BVec4A, Vec3A, Vec4};
+
+use super::{Lanes, ROUND_MAGIC, Triaged, classify, from_magic_sum, gather};
+use crate::raster::Span;
+
+/// The most columns and rows of a box tested here.
+const MOST: usize = 8;
+
+/// The widest and tallest box tested here, in fixed-point units.
+const WIDE: f32 = 2048.0;
+
+/// The records of four lanes, a vector at a time: per lane, the box's
+/// first column and row, the edge values there opposite corners 0, 1 and
+/// 2, twice the area (positive), and the covered centres, two rows of the
+/// box a lane (bit `8·(row mod 2) + column`).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct BoxFour {
+    lanes: [[f32; 4]; 10],
+}
+
+/// The [`BoxFour`]s of a run: one per four with a covered lane, and for
+/// each four of the run the index of its own (read only for the fours
+/// with one).
+#[derive(Clone, Debug, Default)]
+pub struct Boxes {
+    fours: Vec<BoxFour>,
+    at: Vec<u32>,
+}
+
+/// Triage `tris` (whose corners index `xy`) for a `width × height` sample
+/// grid, as [`triage`](super::triage) does, with the boxes of up to
+/// [`MOST`] × [`MOST`] centres covered: per four triangles, a mask is
+/// written to `rest` (grown if shorter), bit t for triangle `4k + t`
+/// passed on, bit `4 + t` for one that covers some centres, kept in
+/// `boxes` ([`Boxes::spans`]). A run's last one to three triangles are
+/// passed on as they are.
+#[must_use]
+pub fn triage_boxes(
+    xy: &Lanes,
+    tris: &[[u32; 3]],
+    (width, height): (u32, u32),
+    rest: &mut Vec<u8>,
+    boxes: &mut Boxes,
+) -> Triaged {
+    let groups = tris.len().div_ceil(4);
+    if rest.len() < groups {
+        rest.resize(groups, 0);
+    }
+    boxes.ensure(groups);
+    let grid = (Vec4::splat(width as f32 - 1.0), Vec4::splat(height as f32 - 1.0));
+    let mask = xy.mask();
+    let pts = &xy.xy[..=mask];
+    let (mut culled, mut empty) = (0u64, 0u64);
+    let mut found = 0;
+    let quads = tris.chunks_exact(4);
+    let tail = quads.remainder().len();
+    for (g, (four, out)) in quads.zip(rest.iter_mut()).enumerate() {
+        let corner = |c| gather(four, c, pts, mask);
+        let p = [corner(0), corner(1), corner(2)];
+        let v = classify(&p, grid);
+        let c = v.culled.bitmask();
+        culled += u64::from(c.count_ones());
+        if c == 15 {
+            *out = 0;
+            continue;
+        }
+        let (mut passed, mut covered) = ((!(v.culled | v.empty)).bitmask(), 0);
+        empty += u64::from(v.empty.bitmask().count_ones());
+        if v.open.any() {
+            let b = cover(&p, &v);
+            empty += u64::from(b.missed.count_ones());
+            covered = b.covered;
+            passed &= !(b.missed | covered);
+            boxes.fours[found] = b.four;
+            boxes.at[g] = found as u32;
+            found += usize::from(covered != 0);
+        }
+        *out = (passed | covered << 4) as u8;
+    }
+    if tail > 0 {
+        rest[groups - 1] = (1u8 << tail) - 1;
+    }
+    Triaged {
+        culled,
+        empty,
+        groups,
+        hits: found,
+    }
+}
+
+/// What [`cover`] finds in four lanes.
+struct Found {
+    /// Visible lanes whose box is tested here and covers no centre.
+    missed: u32,
+    /// Those that cover some, recorded in `four`.
+    covered: u32,
+    four: BoxFour,
+}
+
+/// Cover the boxes of up to [`MOST`] × [`MOST`] centres of four triangles
+/// (corners `p`, verdict `v`).
+#[inline(always)]
+fn cover(p: &[(Vec4, Vec4); 3], v: &super::Verdict) -> Found {
+    let m = Vec4::splat(ROUND_MAGIC);
+    // The least centre of the box: `Centres::from` rounded up (it is a
+    // multiple of 1/256; adding 127.5/256 and rounding to nearest is the
+    // ceiling, with no tie, every step exact under 2²²).
+    let first = |from: Vec4| ((from + Vec4::splat(127.5 / 256.0)) + m) - m;
+    let (x0, y0) = (first(v.cols.from), first(v.rows.from));
+    let (nx, ny) = (v.cols.last - x0 + Vec4::ONE, v.rows.last - y0 + Vec4::ONE);
+    let most = Vec4::splat(MOST as f32);
+    let tested = v.open
+        & v.size.0.cmple(Vec4::splat(WIDE))
+        & v.size.1.cmple(Vec4::splat(WIDE))
+        & nx.cmple(most)
+        & ny.cmple(most);
+    let centre = (x0 * 256.0 + Vec4::splat(128.0), y0 * 256.0 + Vec4::splat(128.0));
+    let t = super::edge_values(p, centre);
+    let [(ax, ay), (bx, by), (cx, cy)] = *p;
+    let (e1x, e1y, e2x, e2y) = (bx - ax, by - ay, cx - ax, cy - ay);
+    // The edges opposite corners 2, 0 and 1: 1 → 0 (`to_0 = (c − p₀) ×
+    // e₁`), 2 → 1 (`to_1`, what makes the three sum to twice the area)
+    // and 0 → 2 (`to_2 = e₂ × (c − p₀)`), as vectors, and each value's
+    // change per column and per row (a sample is 256 units).
+    let d = [(-e1x, -e1y), (e1x - e2x, e1y - e2y), (e2x, e2y)];
+    let s = Vec4::splat(256.0);
+    let dx = d.map(|(_, y)| -(y * s));
+    let dy = d.map(|(x, _)| x * s);
+    // The fill's bias: −1 on an edge neither top (`d.y < 0`) nor left
+    // (`d.y = 0`, `d.x > 0`), the sign of `4096·d.y − d.x` (exact, and
+    // lexicographic, as `|d.x| ≤` [`WIDE`]).
+    let bias = d.map(|(x, y)| Vec4::select((y * 4096.0 - x).cmplt(Vec4::ZERO), Vec4::ZERO, Vec4::NEG_ONE));
+    // Only as many columns and rows as the four's tested boxes have.
+    let span = |n: Vec4| Vec4::select(tested, n, Vec4::ZERO).max_element() as usize;
+    let (cols, rows) = (span(nx).min(MOST), span(ny).min(MOST));
+    let mut masks = [Vec4::ZERO; MOST / 2];
+    let mut row = [t.to_0 + bias[0], t.to_1 + bias[1], t.to_2 + bias[2]];
+    for r in 0..rows {
+        let in_row = tested & Vec4::splat(r as f32).cmplt(ny);
+        let mut e = row;
+        for c in 0..cols {
+            let inside: BVec4A =
+                e[0].min(e[1]).min(e[2]).cmpge(Vec4::ZERO) & in_row & Vec4::splat(c as f32).cmplt(nx);
+            let bit = Vec4::splat((1u32 << (8 * (r % 2) + c)) as f32);
+            masks[r / 2] += Vec4::select(inside, bit, Vec4::ZERO);
+            e = [e[0] + dx[0], e[1] + dx[1], e[2] + dx[2]];
+        }
+        row = [row[0] + dy[0], row[1] + dy[1], row[2] + dy[2]];
+    }
+    let none = ((masks[0] + masks[1]) + (masks[2] + masks[3])).cmpeq(Vec4::ZERO);
+    Found {
+        missed: (tested & none).bitmask(),
+        covered: (tested & !none).bitmask(),
+        four: BoxFour {
+            lanes: [
+                x0, y0, t.to_1, t.to_2, t.to_0, -t.area, masks[0], masks[1], masks[2], masks[3],
+            ]
+            .map(|v| v.to_array()),
+        },
+    }
+}
+
+impl Boxes {
+    /// Room for a run of `groups` fours.
+    fn ensure(&mut self, groups: usize) {
+        if self.at.len() < groups {
+            self.at.resize(groups, 0);
+            self.fours.resize(groups + 1, BoxFour::default());
+        }
+    }
+
+    /// The spans of the covered box in lane `l` of four `g`, whose corners
+    /// (in the triage's fixed point) are `p`, pushed in order: the exact
+    /// fill's, bit for bit (its weights of the edge values at each span's
+    /// first sample, its steps per column).
+    #[inline(always)]
+    pub fn spans(&self, g: usize, l: usize, p: [[f32; 2]; 3], mut push: impl FnMut(Span)) {
+        let (f, l) = (&self.fours[self.at[g] as usize].lanes, l & 3);
+        let [x0, y0, e0, e1, e2, area, m0, m1, m2, m3] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9].map(|k| f[k][l]);
+        // Integers under 2²² (the masks under 2¹⁶): their `i32` by the bits
+        // of their sum with 1.5·2²³.
+        let int = |v: f32| from_magic_sum(v + ROUND_MAGIC);
+        // Row r's covered columns at bits 8r.
+        let mut mask = [m0, m1, m2, m3]
+            .iter()
+            .enumerate()
+            .fold(0u64, |m, (k, &v)| m | u64::from(int(v) as u32) << (16 * k));
+        let (x0, y0) = (int(x0), int(y0));
+        // The steps of the edges opposite corners 0, 1 and 2 (see
+        // [`cover`]), integers under 2²², exact.
+        let (e1x, e1y) = (p[1][0] - p[0][0], p[1][1] - p[0][1]);
+        let (e2x, e2y) = (p[2][0] - p[0][0], p[2][1] - p[0][1]);
+        let dx = [(e2y - e1y) * 256.0, -e2y * 256.0, e1y * 256.0];
+        let dy = [(e1x - e2x) * 256.0, e2x * 256.0, -e1x * 256.0];
+        let inv_area = 1.0 / f64::from(area);
+        // `+ 0.0` makes a zero positive, as the exact path's integer zero
+        // converts: `f32` products and differences of these integers may
+        // give −0.
+        let w = |e: f64| ((e + 0.0) * inv_area) as f32;
+        let dbary = Vec3A::new(w(dx[0].into()), w(dx[1].into()), w(dx[2].into()));
+        let e = [e0, e1, e2];
+        while mask != 0 {
+            let b = mask.trailing_zeros();
+            let (r, c) = (b / 8, b % 8);
+            let bits = (mask >> (8 * r)) as u32 & 255;
+            mask &= !(255 << (8 * r));
+            let at = |k: usize| {
+                f64::from(e[k]) + f64::from(c) * f64::from(dx[k]) + f64::from(r) * f64::from(dy[k])
+            };
+            push(Span {
+                y: (y0 + r as i32) as u32,
+                x0: (x0 + c as i32) as u32,
+                len: (bits >> c).trailing_ones(),
+                bary: Vec3A::new(w(at(0)), w(at(1)), w(at(2))),
+                dbary,
+            });
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::raster::exact::{self, lcg};
+    use glam::I64Vec2;
+
+    /// A span: row, first column, length, weights and steps as bits.
+    type Bits = (u32, u32, u32, [u32; 6]);
+
+    /// The exact fill's spans of `p` on a `w × h` grid.
+    fn fill(p: [I64Vec2; 3], w: u32, h: u32) -> Vec<Bits> {
+        let mut out = Vec::new();
+        exact::fill_fixed(p, w, h, |s| out.push(bits(s)));
+        out
+    }
+
+    fn bits(s: &Span) -> Bits {
+        let (b, d) = (s.bary.to_array(), s.dbary.to_array());
+        (
+            s.y,
+            s.x0,
+            s.len,
+            [b[0], b[1], b[2], d[0], d[1], d[2]].map(f32::to_bits),
+        )
+    }
+
+    /// Triage `pts` as four triangles with boxes covered: per triangle,
+    /// `None` if passed on to the exact path, else the spans found (empty
+    /// for a settled one), with the counts.
+    fn boxed(pts: &[I64Vec2], w: u32, h: u32) -> (Vec<Option<Vec<Bits>>>, Triaged) {
+        let mut xy = Lanes {
+            xy: pts.iter().map(|p| [p.x as f32, p.y as f32]).collect(),
+        };
+        xy.xy.resize(pts.len().next_power_of_two(), [f32::NAN; 2]);
+        let tris: Vec<[u32; 3]> = (0..4).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+        // Stale masks and records, as reused buffers hold them.
+        let (mut rest, mut boxes) = (vec![0xff; 1], Boxes::default());
+        let got = triage_boxes(&xy, &tris, (w, h), &mut rest, &mut boxes);
+        let out = (0..4)
+            .map(|l| match (rest[0] >> l & 1, rest[0] >> (l + 4) & 1) {
+                (1, _) => None,
+                (_, 1) => {
+                    let mut spans = Vec::new();
+                    let p = tris[l].map(|i| xy.xy[i as usize]);
+                    boxes.spans(0, l, p, |s| spans.push(bits(&s)));
+                    Some(spans)
+                }
+                _ => Some(Vec::new()),
+            })
+            .collect();
+        (out, got)
+    }
+
+    #[test]
+    fn covered_boxes_give_the_fills_spans_bit_for_bit() {
+        let mut next = lcg(0x2545_f491_4f6c_dd1d);
+        let (w, h) = (14u32, 11u32);
+        let (mut settled, mut drawn, mut spans, mut ties) = (0, 0, 0, 0);
+        for round in 0..6000 {
+            // Corners anywhere, or on a lattice of quarter samples around
+            // the centres (edges through centres: the top-left rule).
+            let base = I64Vec2::new(next(16 * 256) - 256, next(13 * 256) - 256);
+            let reach = [300, 700, 1100, 2200, 3000][next(5) as usize];
+            let pts: Vec<I64Vec2> = (0..12)
+                .map(|_| match round % 2 {
+                    0 => base + I64Vec2::new(next(reach) - reach / 2, next(reach) - reach / 2),
+                    _ => (base / 256) * 256 + 128 + I64Vec2::new(next(29) - 14, next(29) - 14) * 64,
+                })
+                .collect();
+            let (got, counts) = boxed(&pts, w, h);
+            let mut culled = 0;
+            for (t, found) in got.into_iter().enumerate() {
+                let p = [0, 1, 2].map(|k| pts[3 * t + k]);
+                let Some(found) = found else {
+                    continue;
+                };
+                // Decided here: culled as the exact test culls, or drawn
+                // (or settled) as the fill draws it.
+                if !crate::cull::visible_fixed(p[0], p[1], p[2]) {
+                    assert!(found.is_empty());
+                    culled += 1;
+                    continue;
+                }
+                let want = fill(p, w, h);
+                assert_eq!(found, want, "{p:?} lane {t} of {pts:?}");
+                settled += usize::from(want.is_empty());
+                drawn += usize::from(!want.is_empty());
+                spans += want.len();
+                ties += usize::from(round % 2 == 1 && !want.is_empty());
+            }
+            assert_eq!(counts.culled, culled, "{pts:?}");
+        }
+        assert!(
+            settled > 2000 && drawn > 4000 && spans > drawn + 1000 && ties > 1500,
+            "{settled} settled, {drawn} drawn in {spans} spans, {ties} on the lattice"
+        );
+    }
+}
