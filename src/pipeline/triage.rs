@@ -137,8 +137,7 @@ pub fn triage<const HITS: bool>(
     let quads = tris.chunks_exact(4);
     let tail = quads.remainder().len();
     for (g, (four, out)) in quads.zip(rest.iter_mut()).enumerate() {
-        let corner = |c| gather(four, c, pts, mask);
-        let p = [corner(0), corner(1), corner(2)];
+        let p = corners(four, pts, mask);
         let v = classify(&p, grid);
         // All four back-facing (common beside the silhouette): nothing
         // else to find, and the box and centre tests are skipped.
@@ -357,6 +356,13 @@ fn passed_on(masks: &[u8], len: usize) -> impl Iterator<Item = usize> + '_ {
             .map(move |t| 4 * k + t)
             .filter(move |&i| i < len)
     })
+}
+
+/// The three corners of four triangles, as x and y lanes ([`gather`]).
+#[inline(always)]
+fn corners(four: &[[u32; 3]], pts: &[[f32; 2]], mask: usize) -> [(Vec4, Vec4); 3] {
+    let corner = |c| gather(four, c, pts, mask);
+    [corner(0), corner(1), corner(2)]
 }
 
 /// Corner `c` of four triangles, as x and y lanes. The loads are written

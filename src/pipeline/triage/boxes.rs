@@ -30,7 +30,7 @@
 
 use glam::{BVec4A, Vec3A, Vec4};
 
-use super::{Lanes, ROUND_MAGIC, Triaged, classify, from_magic_sum, gather};
+use super::{Lanes, ROUND_MAGIC, Triaged, classify, corners, from_magic_sum};
 use crate::raster::Span;
 
 /// The most columns and rows of a box tested here.
@@ -85,8 +85,7 @@ pub fn triage_boxes(
     let quads = tris.chunks_exact(4);
     let tail = quads.remainder().len();
     for (g, (four, out)) in quads.zip(rest.iter_mut()).enumerate() {
-        let corner = |c| gather(four, c, pts, mask);
-        let p = [corner(0), corner(1), corner(2)];
+        let p = corners(four, pts, mask);
         let v = classify(&p, grid);
         let c = v.culled.bitmask();
         culled += u64::from(c.count_ones());
