@@ -282,7 +282,7 @@ mod tests {
         };
         xy.xy.resize(pts.len().next_power_of_two(), [f32::NAN; 2]);
         let tris: Vec<[u32; 3]> = (0..4).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
-        // Stale masks and records, as reused buffers hold them.
+        // A stale mask, as a reused buffer holds one: every four's is written.
         let (mut rest, mut boxes) = (vec![0xff; 1], Boxes::default());
         let got = triage_boxes(&xy, &tris, (w, h), &mut rest, &mut boxes);
         let out = (0..4)
@@ -317,7 +317,7 @@ mod tests {
                 })
                 .collect();
             let (got, counts) = boxed(&pts, w, h);
-            let mut culled = 0;
+            let (mut culled, mut empty) = (0, 0);
             for (t, found) in got.into_iter().enumerate() {
                 let p = [0, 1, 2].map(|k| pts[3 * t + k]);
                 let Some(found) = found else {
@@ -333,11 +333,12 @@ mod tests {
                 let want = fill(p, w, h);
                 assert_eq!(found, want, "{p:?} lane {t} of {pts:?}");
                 settled += usize::from(want.is_empty());
+                empty += u64::from(want.is_empty());
                 drawn += usize::from(!want.is_empty());
                 spans += want.len();
                 ties += usize::from(round % 2 == 1 && !want.is_empty());
             }
-            assert_eq!(counts.culled, culled, "{pts:?}");
+            assert_eq!((counts.culled, counts.empty), (culled, empty), "{pts:?}");
         }
         assert!(
             settled > 2000 && drawn > 4000 && spans > drawn + 1000 && ties > 1500,
