@@ -160,8 +160,8 @@ fn cover(p: &[(Vec4, Vec4); 3], v: &super::Verdict) -> Found {
     // lexicographic, as `|d.x| ≤` [`WIDE`]).
     let bias = d.map(|(x, y)| Vec4::select((y * 4096.0 - x).cmplt(Vec4::ZERO), Vec4::ZERO, Vec4::NEG_ONE));
     // Only as many columns and rows as the four's tested boxes have.
-    let span = |n: Vec4| Vec4::select(tested, n, Vec4::ZERO).max_element() as usize;
-    let (cols, rows) = (span(nx).min(MOST), span(ny).min(MOST));
+    let widest = |n: Vec4| Vec4::select(tested, n, Vec4::ZERO).max_element() as usize;
+    let (cols, rows) = (widest(nx).min(MOST), widest(ny).min(MOST));
     let mut masks = [Vec4::ZERO; MOST / 2];
     let mut row = [t.to_0 + bias[0], t.to_1 + bias[1], t.to_2 + bias[2]];
     for r in 0..rows {
