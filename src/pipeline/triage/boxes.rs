@@ -273,28 +273,34 @@ mod tests {
         )
     }
 
-    /// Triage `pts` as four triangles with boxes covered: per triangle,
-    /// `None` if passed on to the exact path, else the spans found (empty
-    /// for a settled one), with the counts.
+    /// Triage `pts` as one run of triangles (three corners each) with
+    /// boxes covered: per triangle, `None` if passed on to the exact
+    /// path, else the spans found (empty for a settled one), with the
+    /// counts.
     fn boxed(pts: &[I64Vec2], w: u32, h: u32) -> (Vec<Option<Vec<Bits>>>, Triaged) {
         let mut xy = Lanes {
             xy: pts.iter().map(|p| [p.x as f32, p.y as f32]).collect(),
         };
         xy.xy.resize(pts.len().next_power_of_two(), [f32::NAN; 2]);
-        let tris: Vec<[u32; 3]> = (0..4).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
-        // A stale mask, as a reused buffer holds one: every four's is written.
-        let (mut rest, mut boxes) = (vec![0xff; 1], Boxes::default());
+        let n = pts.len() as u32 / 3;
+        let tris: Vec<[u32; 3]> = (0..n).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+        // Stale masks, as a reused buffer holds: every four's is written.
+        let (mut rest, mut boxes) = (vec![0xff; tris.len() / 4], Boxes::default());
         let got = triage_boxes(&xy, &tris, (w, h), &mut rest, &mut boxes);
-        let out = (0..4)
-            .map(|l| match (rest[0] >> l & 1, rest[0] >> (l + 4) & 1) {
-                (1, _) => None,
-                (_, 1) => {
-                    let mut spans = Vec::new();
-                    let p = tris[l].map(|i| xy.xy[i as usize]);
-                    boxes.spans(0, l, p, |s| spans.push(bits(&s)));
-                    Some(spans)
+        assert_eq!(got.groups, tris.len().div_ceil(4));
+        let out = (0..tris.len())
+            .map(|t| {
+                let (g, l) = (t / 4, t % 4);
+                match (rest[g] >> l & 1, rest[g] >> (l + 4) & 1) {
+                    (1, _) => None,
+                    (_, 1) => {
+                        let mut spans = Vec::new();
+                        let p = tris[t].map(|i| xy.xy[i as usize]);
+                        boxes.spans(g, l, p, |s| spans.push(bits(&s)));
+                        Some(spans)
+                    }
+                    _ => Some(Vec::new()),
                 }
-                _ => Some(Vec::new()),
             })
             .collect();
         (out, got)
@@ -304,23 +310,30 @@ mod tests {
     fn covered_boxes_give_the_fills_spans_bit_for_bit() {
         let mut next = lcg(0x2545_f491_4f6c_dd1d);
         let (w, h) = (14u32, 11u32);
-        let (mut settled, mut drawn, mut spans, mut ties) = (0, 0, 0, 0);
-        for round in 0..6000 {
+        let (mut settled, mut drawn, mut spans, mut ties, mut passed) = (0, 0, 0, 0, 0);
+        // Runs of three fours and two more triangles: each four's record
+        // found by its index, the last two passed on.
+        for round in 0..2000 {
             // Corners anywhere, or on a lattice of quarter samples around
             // the centres (edges through centres: the top-left rule).
             let base = I64Vec2::new(next(16 * 256) - 256, next(13 * 256) - 256);
             let reach = [300, 700, 1100, 2200, 3000][next(5) as usize];
-            let pts: Vec<I64Vec2> = (0..12)
+            let pts: Vec<I64Vec2> = (0..42)
                 .map(|_| match round % 2 {
                     0 => base + I64Vec2::new(next(reach) - reach / 2, next(reach) - reach / 2),
                     _ => (base / 256) * 256 + 128 + I64Vec2::new(next(29) - 14, next(29) - 14) * 64,
                 })
                 .collect();
             let (got, counts) = boxed(&pts, w, h);
+            assert!(
+                got[12..].iter().all(Option::is_none),
+                "the run's last two are passed on"
+            );
             let (mut culled, mut empty) = (0, 0);
             for (t, found) in got.into_iter().enumerate() {
                 let p = [0, 1, 2].map(|k| pts[3 * t + k]);
                 let Some(found) = found else {
+                    passed += 1;
                     continue;
                 };
                 // Decided here: culled as the exact test culls, or drawn
@@ -341,8 +354,50 @@ mod tests {
             assert_eq!((counts.culled, counts.empty), (culled, empty), "{pts:?}");
         }
         assert!(
-            settled > 2000 && drawn > 4000 && spans > drawn + 1000 && ties > 1500,
-            "{settled} settled, {drawn} drawn in {spans} spans, {ties} on the lattice"
+            settled > 2000 && drawn > 4000 && spans > drawn + 1000 && ties > 1500 && passed > 4000,
+            "{settled} settled, {drawn} drawn in {spans} spans, {ties} on the lattice, {passed} passed on"
+        );
+    }
+    /// The top-left key `4096·d.y − d.x` where it is closest to a tie: an
+    /// edge `d = ±(2048, 1)`, the widest a box here allows, from a
+    /// corner on a sample centre (a centre lies on such an edge only at
+    /// its ends). With 2048 in the key that edge's bias flips, and the
+    /// centre's coverage with it.
+    #[test]
+    fn the_top_left_key_holds_on_the_widest_shallow_edges() {
+        let mut next = lcg(0x9e37_79b9_7f4a_7c15);
+        let (w, h) = (12u32, 12u32);
+        let (mut on_centre, mut compared) = (0, 0);
+        for round in 0..4000 {
+            let c = I64Vec2::new(256 * (2 + next(6)) + 128, 256 * (2 + next(6)) + 128);
+            let d = match round % 4 {
+                0 => I64Vec2::new(2048, 1),
+                1 => I64Vec2::new(-2048, -1),
+                2 => I64Vec2::new(2048, -1),
+                _ => I64Vec2::new(-2048, 1),
+            };
+            let third = c + I64Vec2::new(next(2049) - 1024, next(2049) - 1024);
+            let pts = [c, c + d, third, c + d, c, third];
+            let pts: Vec<I64Vec2> = pts.iter().chain(&pts).copied().collect();
+            let (got, _) = boxed(&pts, w, h);
+            for (t, found) in got.into_iter().enumerate() {
+                let p = [0, 1, 2].map(|k| pts[3 * t + k]);
+                let Some(found) = found else {
+                    continue;
+                };
+                if !crate::cull::visible_fixed(p[0], p[1], p[2]) {
+                    continue;
+                }
+                let want = fill(p, w, h);
+                assert_eq!(found, want, "{p:?}");
+                compared += 1;
+                let (cx, cy) = (((c.x - 128) / 256) as u32, ((c.y - 128) / 256) as u32);
+                on_centre += usize::from(want.iter().any(|s| s.0 == cy && s.1 <= cx && cx < s.1 + s.2));
+            }
+        }
+        assert!(
+            compared > 3000 && on_centre > 300,
+            "{compared} compared, {on_centre} with the corner's centre covered"
         );
     }
 }
