@@ -67,18 +67,24 @@ impl Snapped {
 }
 
 /// `exact::to_fixed` of four coordinates at once, as `f32`: bit for bit
-/// the same integers. `c·256` is exact (a power of two); its truncation
-/// and the fraction `t − trunc(t)` are exact in floating point; rounding
-/// half away from zero then adds ±1 where `|fraction| ≥ ½`. At and above
-/// 2²³, `t` is already an integer and is its own rounding, as in `f64`.
+/// the same integers. `c·256` is exact (a power of two), and rounding it
+/// half away from zero is the truncation of `t ± pred(½)` (the float just
+/// below ½, with the sign of `t`) in `f32` arithmetic: for every float
+/// `0 ≤ t < 2³⁰` the sum rounds to an integer only where `t + ½` reaches
+/// it (checked on all 1.3·10⁹ of them, `snap_rounding_is_exact_on_every_float`),
+/// and rounding is symmetric in sign. At and above 2²³ `t` is an integer
+/// and the sum rounds back to it. The `+ 0` makes a zero positive, as
+/// the integer is. (Five operations fewer a vector than truncating `t`
+/// and adding ±1 where the fraction is at least ½.)
 #[must_use]
 #[inline]
 pub fn snap_lanes(c: Vec4) -> Vec4 {
     let t = c * Vec4::splat(256.0);
-    let r = t.trunc();
-    let up = (t - r).abs().cmpge(Vec4::splat(0.5));
-    r + Vec4::select(up, Vec4::ONE.copysign(t), Vec4::ZERO)
+    (t + Vec4::splat(BELOW_HALF).copysign(t)).trunc() + Vec4::ZERO
 }
+
+/// The largest `f32` below ½ ([`snap_lanes`]).
+const BELOW_HALF: f32 = 0.499_999_97;
 
 /// The integers held by four integer-valued lanes within ±2²⁹ (what
 /// [`snap_lanes`] gives inside the guard band). Under 2²² in magnitude —
@@ -396,6 +402,50 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// [`snap_lanes`]' rounding, `trunc(t + pred(½))`, is `⌊t + ½⌋` for
+    /// every float `0 ≤ t < 2³⁰` (the guard band's `c·256` lie within
+    /// ±2²⁹); by sign symmetry for the negatives too. About ten seconds in
+    /// a release build: `cargo test --release -- --ignored snap_rounding`.
+    #[test]
+    #[ignore = "every float below 2^30: run by hand in a release build"]
+    fn snap_rounding_is_exact_on_every_float() {
+        assert_eq!(BELOW_HALF, f32::from_bits(0.5f32.to_bits() - 1));
+        let limit = (1u32 << 30) as f32;
+        let wrong = (0..u32::MAX)
+            .map(f32::from_bits)
+            .take_while(|&t| t < limit)
+            .filter(|&t| f64::from((t + BELOW_HALF).trunc()) != (f64::from(t) + 0.5).floor())
+            .count();
+        assert_eq!(wrong, 0);
+    }
+
+    /// [`snap_lanes`] against `to_fixed` on a million coordinates spread
+    /// over every binade up to the guard band, both signs: random ones,
+    /// and ties with the floats either side of them (the exhaustive check
+    /// above is run by hand).
+    #[test]
+    fn snap_lanes_is_to_fixed_across_the_binades() {
+        let mut next = crate::raster::exact::lcg(0x6a09_e667_f3bc_c909);
+        let mut checked = 0;
+        for _ in 0..250_000 {
+            // A random float below 2²¹ samples: a random exponent and mantissa.
+            let bits = (next(148) as u32 + 1) << 23 | next(1 << 23) as u32;
+            let c = f32::from_bits(bits.min(exact::MAX_COORD.to_bits()));
+            let c = if next(2) == 1 { -c } else { c };
+            // A tie of c's binade, and the floats either side of it.
+            let tie = ((c * 256.0).trunc() + 0.5) / 256.0;
+            let lanes = [c, tie.next_down(), tie, tie.next_up()];
+            let r = snap_lanes(Vec4::from_array(lanes));
+            for (k, &c) in lanes.iter().enumerate() {
+                if c.abs() <= exact::MAX_COORD {
+                    assert_eq!(r[k].to_bits(), (exact::to_fixed(c) as f32).to_bits(), "{c:e}");
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 990_000, "{checked}");
     }
 
     /// The lanes' inside test is `outcode == 0` on every combination of
