@@ -358,6 +358,7 @@ mod tests {
             "{settled} settled, {drawn} drawn in {spans} spans, {ties} on the lattice, {passed} passed on"
         );
     }
+
     /// The top-left key `4096·d.y − d.x` where it is closest to a tie: an
     /// edge `d = ±(2048, 1)`, the widest a box here allows, from a
     /// corner on a sample centre (a centre lies on such an edge only at
