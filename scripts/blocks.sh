@@ -72,8 +72,10 @@ def demangle(s):
         parts.append(s[j:j + n])
         i = j + n
     parts = [p for p in parts if not re.fullmatch(r'h[0-9a-f]{16}', p)]
-    for a, b in (('$LT$', '<'), ('$GT$', '>'), ('$u20$', ' '), ('..', '::'), ('$RF$', '&')):
+    for a, b in (('$LT$', '<'), ('$GT$', '>'), ('$u20$', ' '), ('$u7b$', '{'), ('$u7d$', '}'),
+                 ('$u27$', "'"), ('$C$', ','), ('$BP$', '*'), ('$RF$', '&'), ('..', '::')):
         parts = [p.replace(a, b) for p in parts]
+    parts = [p[1:] if p.startswith('_<') else p for p in parts]
     return '::'.join(parts[-2:])
 def name(a):
     return demangle(syms[bisect.bisect_right(starts, a) - 1][1])

@@ -69,13 +69,16 @@ impl Snapped {
 /// `exact::to_fixed` of four coordinates at once, as `f32`: bit for bit
 /// the same integers. `c·256` is exact (a power of two), and rounding it
 /// half away from zero is the truncation of `t ± pred(½)` (the float just
-/// below ½, with the sign of `t`) in `f32` arithmetic: for every float
-/// `0 ≤ t < 2³⁰` the sum rounds to an integer only where `t + ½` reaches
-/// it (checked on all 1.3·10⁹ of them, `snap_rounding_is_exact_on_every_float`),
-/// and rounding is symmetric in sign. At and above 2²³ `t` is an integer
-/// and the sum rounds back to it. The `+ 0` makes a zero positive, as
-/// the integer is. (Five operations fewer a vector than truncating `t`
-/// and adding ±1 where the fraction is at least ½.)
+/// below ½, with the sign of `t`) in `f32` arithmetic: under 2²², the sum
+/// rounds across an integer exactly where `t + ½` reaches it; in [2²²,
+/// 2²³), where a step is ½, `k` stays `k` and `k + ½` goes to `k + 1`; at
+/// and above 2²³ `t` is an integer and the sum rounds back to it; and
+/// rounding is symmetric in sign (checked on every coordinate of the guard
+/// band, `snap_lanes_is_to_fixed_on_every_float`). The `+ 0` makes a
+/// zero positive, as the integer is: SSE2's truncation never gives −0,
+/// but NEON's (`vrndq_f32`) keeps the sign of −0.3. (Five operations fewer
+/// a vector than truncating `t` and adding ±1 where the fraction is at
+/// least ½.)
 #[must_use]
 #[inline]
 pub fn snap_lanes(c: Vec4) -> Vec4 {
@@ -404,20 +407,25 @@ mod tests {
         }
     }
 
-    /// [`snap_lanes`]' rounding, `trunc(t + pred(½))`, is `⌊t + ½⌋` for
-    /// every float `0 ≤ t < 2³⁰` (the guard band's `c·256` lie within
-    /// ±2²⁹); by sign symmetry for the negatives too. About ten seconds in
-    /// a release build: `cargo test --release -- --ignored snap_rounding`.
+    /// [`snap_lanes`] is `to_fixed`, bit for bit (signed zeros included),
+    /// on every float coordinate within ±[`exact::MAX_COORD`], both signs:
+    /// about 2.2·10⁹ of them. Some seconds in a release build: `cargo test
+    /// --release -- --ignored snap_lanes_is_to_fixed_on_every_float`.
     #[test]
-    #[ignore = "every float below 2^30: run by hand in a release build"]
-    fn snap_rounding_is_exact_on_every_float() {
+    #[ignore = "every coordinate of the guard band: run by hand in a release build"]
+    fn snap_lanes_is_to_fixed_on_every_float() {
         assert_eq!(BELOW_HALF, f32::from_bits(0.5f32.to_bits() - 1));
-        let limit = (1u32 << 30) as f32;
-        let wrong = (0..u32::MAX)
-            .map(f32::from_bits)
-            .take_while(|&t| t < limit)
-            .filter(|&t| f64::from((t + BELOW_HALF).trunc()) != (f64::from(t) + 0.5).floor())
-            .count();
+        let top = exact::MAX_COORD.to_bits();
+        let mut wrong = 0u64;
+        for sign in [0, 1 << 31] {
+            for b in (0..=top).step_by(4) {
+                let c = [0, 1, 2, 3].map(|k| f32::from_bits((b + k).min(top) | sign));
+                let r = snap_lanes(Vec4::from_array(c));
+                for (k, &c) in c.iter().enumerate() {
+                    wrong += u64::from(r[k].to_bits() != (exact::to_fixed(c) as f32).to_bits());
+                }
+            }
+        }
         assert_eq!(wrong, 0);
     }
 
@@ -434,8 +442,9 @@ mod tests {
             let bits = (next(148) as u32 + 1) << 23 | next(1 << 23) as u32;
             let c = f32::from_bits(bits.min(exact::MAX_COORD.to_bits()));
             let c = if next(2) == 1 { -c } else { c };
-            // A tie of c's binade, and the floats either side of it.
-            let tie = ((c * 256.0).trunc() + 0.5) / 256.0;
+            // A tie of c's binade (on c's side of zero), and the floats
+            // either side of it.
+            let tie = ((c * 256.0).trunc() + 0.5f32.copysign(c)) / 256.0;
             let lanes = [c, tie.next_down(), tie, tie.next_up()];
             let r = snap_lanes(Vec4::from_array(lanes));
             for (k, &c) in lanes.iter().enumerate() {

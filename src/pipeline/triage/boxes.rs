@@ -284,7 +284,8 @@ mod tests {
         xy.xy.resize(pts.len().next_power_of_two(), [f32::NAN; 2]);
         let n = pts.len() as u32 / 3;
         let tris: Vec<[u32; 3]> = (0..n).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
-        // Stale masks, as a reused buffer holds: every four's is written.
+        // Stale masks, as a reused buffer holds (the tail's grown as 0):
+        // every four's is written.
         let (mut rest, mut boxes) = (vec![0xff; tris.len() / 4], Boxes::default());
         let got = triage_boxes(&xy, &tris, (w, h), &mut rest, &mut boxes);
         assert_eq!(got.groups, tris.len().div_ceil(4));
@@ -359,11 +360,12 @@ mod tests {
         );
     }
 
-    /// The top-left key `4096·d.y − d.x` where it is closest to a tie: an
-    /// edge `d = ±(2048, 1)`, the widest a box here allows, from a
-    /// corner on a sample centre (a centre lies on such an edge only at
-    /// its ends). With 2048 in the key that edge's bias flips, and the
-    /// centre's coverage with it.
+    /// The top-left key `4096·d.y − d.x` where it is closest to a tie:
+    /// edges `d = (±2048, ±1)`, the widest a box here allows, from a
+    /// corner `c` on a sample centre (the only centre such an edge passes
+    /// through: its other end is a unit off one). For `d = (−2048, −1)`, a
+    /// top edge, a key of `2048·d.y − d.x` would be 0 and give the bias of
+    /// an edge neither top nor left, and `c`'s coverage would flip.
     #[test]
     fn the_top_left_key_holds_on_the_widest_shallow_edges() {
         let mut next = lcg(0x9e37_79b9_7f4a_7c15);
