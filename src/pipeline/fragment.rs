@@ -18,7 +18,7 @@
 //! the dirty rectangle once per triangle.
 //!
 //! The shaders: [`Flat`] and [`Gouraud`] in `basic.rs`, [`Phong`] in `phong.rs`;
-//! a triangle at least six samples wide (`LANES_FROM`) under a Phong shader
+//! a span of at least two samples (`LANES_FROM`) under a Phong shader
 //! without a per-sample light goes four samples at a time (`quad.rs`, the
 //! same writes bit for bit); a one-sample triangle of a smooth object under
 //! such a shader, or one with one sample a row, is queued and lit at the
@@ -174,10 +174,15 @@ pub fn write_span<S: SampleShader, const DEPTH: bool>(
     n.record(shader, DEPTH, counters);
 }
 
-/// The width in samples from which a triangle is shaded in lanes
-/// ([`quad`]; narrower ones have spans of one to three samples, where a
-/// group of four costs more than its samples one at a time).
-const LANES_FROM: f32 = 6.0;
+/// The length from which a span is shaded in lanes ([`quad`]), whatever
+/// its triangle's width. A span of one sample is cheaper one sample at a
+/// time (the lanes compute four and keep one); from two, the lanes win in
+/// time though not in instructions: a sample's chain of square roots and
+/// divisions is long, and the lanes run up to four such chains in one
+/// where the one-sample loop runs them one after another (PERFORMANCE.md:
+/// the sphere at 640×480 −8% CPU time against a choice per triangle, by
+/// its width, for +3% instructions on the torus).
+const LANES_FROM: u32 = 2;
 
 /// All spans of one triangle → samples, with or without a depth test;
 /// marks the target's dirty rectangle and returns the counts (the caller
@@ -200,21 +205,11 @@ pub fn write_spans<S: SampleShader, const DEPTH: bool>(
     // the last's, and only the columns are gathered span by span.
     let last = spans[spans.len() - 1];
     let (mut x0, mut x1) = (u32::MAX, 0);
-    // A triangle at least `LANES_FROM` samples wide goes in lanes, span
-    // by span; a narrow one sample by sample. Chosen once per triangle, so
-    // that each loop is compiled on its own (NaN corners are ignored by the
-    // folds, and all NaN is narrow).
-    let xs = corners.map(|c| c.screen.x);
-    let wide = xs.into_iter().fold(f32::MIN, f32::max) - xs.into_iter().fold(f32::MAX, f32::min);
-    if S::LANES && wide >= LANES_FROM {
-        for s in spans {
-            (x0, x1) = (x0.min(s.x0), x1.max(s.x0 + s.len));
-            quad::write_span::<S, DEPTH>(t, s, &tri, shader, &mut n);
-        }
-    } else {
-        for s in spans {
-            (x0, x1) = (x0.min(s.x0), x1.max(s.x0 + s.len));
-            write_span_in::<S, DEPTH>(t, s, &tri, shader, &mut n);
+    for s in spans {
+        (x0, x1) = (x0.min(s.x0), x1.max(s.x0 + s.len));
+        match S::LANES && s.len >= LANES_FROM {
+            true => quad::write_span::<S, DEPTH>(t, s, &tri, shader, &mut n),
+            false => write_span_in::<S, DEPTH>(t, s, &tri, shader, &mut n),
         }
     }
     debug_assert!(spans.windows(2).all(|w| w[0].y < w[1].y));

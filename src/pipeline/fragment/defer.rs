@@ -298,11 +298,11 @@ mod tests {
 
     /// A triangle of one sample a row (`shading::DrawRows`): each sample
     /// queued and lit by [`resolve`] gets what `write_spans` gives it —
-    /// colour, depth, coverage, counts — on narrow triangles (the span
-    /// loop one sample at a time) and on slivers six or more samples
-    /// wide (its four-sample lanes), over random weights (non-negative,
-    /// as the rasterizer's are) and steps of either sign, which the first
-    /// sample of a span multiplies by zero.
+    /// colour, depth, coverage, counts — on narrow triangles and on
+    /// slivers nine samples wide (the writer takes a span of one sample one
+    /// sample at a time, whatever the width), over random weights
+    /// (non-negative, as the rasterizer's are) and steps of either sign,
+    /// which the first sample of a span multiplies by zero.
     #[test]
     fn one_sample_a_row_queued_gets_the_span_writers_colour_bit_for_bit() {
         let k = lighting();
@@ -314,7 +314,7 @@ mod tests {
         let (mut wide, mut narrow) = (0, 0);
         for case in 0..3_000 {
             let normals = [(); 3].map(|_| Vec3A::new(f(), f(), f()).normalize_or(Vec3A::Z));
-            // Corner x spans 2 or 9 samples: below and above `LANES_FROM`.
+            // Corner x spans 2 or 9 samples.
             let span_x = if case % 2 == 0 { 2.0 } else { 9.0 };
             let proj = [0.0, 0.5, 1.0].map(|t: f32| Projected {
                 screen: glam::Vec2::new(t * span_x, t * 3.0),

@@ -16,9 +16,11 @@
 //! Cost: the lanes past a span's end, and those that fail the depth test
 //! in a group where another passes, are computed and thrown away, so a
 //! span of one sample costs about what three one-sample passes do; the
-//! writer takes only triangles at least [`LANES_FROM`](super::LANES_FROM)
-//! samples wide. On the cube at 640×480 the sample stage's own
-//! instructions fell from ~94 to ~53 per sample.
+//! writer takes only spans of at least [`LANES_FROM`](super::LANES_FROM)
+//! samples. On the cube at 640×480 the sample stage's own instructions
+//! fell from ~94 to ~53 per sample; a span of two or three costs more
+//! instructions here than one sample at a time, but less time (the
+//! samples' square roots and divisions run side by side).
 
 use glam::{BVec4A, Vec3, Vec3A, Vec4};
 
