@@ -237,14 +237,14 @@ impl Renderer {
         let (mut rest, mut boxes) = (std::mem::take(&mut self.rest), std::mem::take(&mut self.boxes));
         let t = triage::triage_boxes(&self.xy, tris, (w, h), &mut rest, &mut boxes);
         (*culled, *empty) = (*culled + t.culled, *empty + t.empty);
-        for (g, &m) in rest[..t.groups].iter().enumerate() {
+        for (g, &mask) in rest[..t.groups].iter().enumerate() {
             // Bit l: passed on; bit 4 + l: covered.
-            let mut m = u32::from(m | m >> 4) & 15;
+            let mut m = u32::from(mask | mask >> 4) & 15;
             while m != 0 {
                 let l = m.trailing_zeros() as usize;
                 m &= m - 1;
                 let tri = tris[4 * g + l];
-                match rest[g] >> (l + 4) & 1 == 1 {
+                match mask >> (l + 4) & 1 == 1 {
                     true => {
                         self.boxed_tris += 1;
                         let p = tri.map(|i| self.xy.xy[i as usize]);

@@ -401,7 +401,7 @@ struct Verdict {
 #[inline(always)]
 fn classify(p: &[(Vec4, Vec4); 3], (last_x, last_y): (Vec4, Vec4)) -> Verdict {
     let [(x0, y0), (x1, y1), (x2, y2)] = *p;
-    let (e1x, e1y, e2x, e2y) = (x1 - x0, y1 - y0, x2 - x0, y2 - y0);
+    let (e1x, e1y, e2x, e2y) = edges(p);
     let (a, b) = (e1x * e2y, e1y * e2x);
     // Its sign is exact (see the module docs); `cull::visible_fixed`:
     // visible where it is negative.
@@ -556,8 +556,7 @@ fn centres(lo: Vec4, hi: Vec4, last: Vec4) -> Centres {
 /// its top-left rule — in `f32`, exact for boxes within [`SMALL`].
 #[inline(always)]
 fn covers(p: &[(Vec4, Vec4); 3], c: (Vec4, Vec4)) -> (BVec4A, EdgeValues) {
-    let [(x0, y0), (x1, y1), (x2, y2)] = *p;
-    let (e1x, e1y, e2x, e2y) = (x1 - x0, y1 - y0, x2 - x0, y2 - y0);
+    let (e1x, e1y, e2x, e2y) = edges(p);
     let EdgeValues {
         to_0,
         to_1,
@@ -586,12 +585,20 @@ fn covers(p: &[(Vec4, Vec4); 3], c: (Vec4, Vec4)) -> (BVec4A, EdgeValues) {
     )
 }
 
+/// Four triangles' edges from corner 0, `(e1x, e1y, e2x, e2y)`: to
+/// corner 1 and to corner 2 (differences of integers under 2²², exact).
+#[inline(always)]
+fn edges(p: &[(Vec4, Vec4); 3]) -> (Vec4, Vec4, Vec4, Vec4) {
+    let [(x0, y0), (x1, y1), (x2, y2)] = *p;
+    (x1 - x0, y1 - y0, x2 - x0, y2 - y0)
+}
+
 /// Four triangles' edge functions at `c` and their signed areas
 /// (integers, exact where they stay under 2²⁴).
 #[inline(always)]
 fn edge_values(p: &[(Vec4, Vec4); 3], c: (Vec4, Vec4)) -> EdgeValues {
-    let [(x0, y0), (x1, y1), (x2, y2)] = *p;
-    let (e1x, e1y, e2x, e2y) = (x1 - x0, y1 - y0, x2 - x0, y2 - y0);
+    let (x0, y0) = p[0];
+    let (e1x, e1y, e2x, e2y) = edges(p);
     let area = e1x * e2y - e1y * e2x;
     let (rx, ry) = (c.0 - x0, c.1 - y0);
     // E(c) = d × (c − a) for the edge a → a + d.

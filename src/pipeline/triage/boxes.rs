@@ -145,8 +145,7 @@ fn cover(p: &[(Vec4, Vec4); 3], v: &super::Verdict) -> Found {
         & ny.cmple(most);
     let centre = (x0 * 256.0 + Vec4::splat(128.0), y0 * 256.0 + Vec4::splat(128.0));
     let t = super::edge_values(p, centre);
-    let [(ax, ay), (bx, by), (cx, cy)] = *p;
-    let (e1x, e1y, e2x, e2y) = (bx - ax, by - ay, cx - ax, cy - ay);
+    let (e1x, e1y, e2x, e2y) = super::edges(p);
     // The edges opposite corners 2, 0 and 1: 1 → 0 (`to_0 = (c − p₀) ×
     // e₁`), 2 → 1 (`to_1`, what makes the three sum to twice the area)
     // and 0 → 2 (`to_2 = e₂ × (c − p₀)`), as vectors, and each value's
