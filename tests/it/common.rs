@@ -201,3 +201,22 @@ pub fn coverage_by(mode: RasterMode, tris: &[[Vec2; 3]], w: u32, h: u32) -> Vec<
     }
     counts
 }
+
+/// A scene of one object, mesh `mesh` turned by `rotation` (degrees), seen
+/// from `eye` by the default camera (which looks at the origin); the rest
+/// of the scene its defaults.
+pub fn one_object(mesh: &str, rotation: [f32; 3], eye: [f32; 3]) -> cellrast::scene::Scene {
+    use cellrast::scene::{Camera, Object, Scene};
+    Scene {
+        camera: Camera {
+            position: eye,
+            ..Camera::default()
+        },
+        objects: vec![Object {
+            mesh: mesh.into(),
+            rotation,
+            ..Object::default()
+        }],
+        ..Scene::default()
+    }
+}

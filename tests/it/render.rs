@@ -453,24 +453,12 @@ fn the_filled_pass_counts_and_draws_as_the_general_path() {
     // happens too. (Colours agree to rounding only: with an overlay,
     // Phong runs in world space rather than the object's frame.)
     use cellrast::pipeline::{CulledView, RenderOptions, Renderer};
-    use cellrast::scene::{Camera, Object, Scene};
     for (mesh, distance) in [
         ("sphere:60x30", 3.0),
         ("torus:64x32", 2.0),
         ("sphere:40x20", 1.05),
     ] {
-        let scene = Scene {
-            camera: Camera {
-                position: [0.0, 0.0, distance],
-                ..Camera::default()
-            },
-            objects: vec![Object {
-                mesh: mesh.into(),
-                rotation: [30.0, 20.0, 0.0],
-                ..Object::default()
-            }],
-            ..Scene::default()
-        };
+        let scene = crate::common::one_object(mesh, [30.0, 20.0, 0.0], [0.0, 0.0, distance]);
         let meshes = scene.load_meshes().unwrap();
         let render = |culled| {
             let opts = RenderOptions {
@@ -512,7 +500,7 @@ fn deferred_one_sample_triangles_change_no_sample() {
     // hidden later (the torus overlaps itself).
     use cellrast::pipeline::{RenderOptions, Renderer};
     use cellrast::plan::Force;
-    use cellrast::scene::{Camera, Light, LightKind, Object, Scene};
+    use cellrast::scene::{Light, LightKind, Scene};
     let mut hidden = 0;
     for (mesh, size, distance, rotation, force) in [
         ("sphere:200x100", (160, 48), 3.0, [30.0, 20.0, 0.0], true),
@@ -525,24 +513,15 @@ fn deferred_one_sample_triangles_change_no_sample() {
         // Larger: many triangles of one sample a row, deferred too.
         ("torus:256x128", (640, 240), 3.0, [255.0, 0.0, 0.0], true),
     ] {
-        let scene = Scene {
-            camera: Camera {
-                position: [0.0, 0.5, distance],
-                ..Camera::default()
-            },
-            objects: vec![Object {
-                mesh: mesh.into(),
-                rotation,
-                scale: 0.7,
-                ..Object::default()
-            }],
+        let mut scene = Scene {
             // A point light's L is per sample: nothing would be deferred.
             light: Light {
                 kind: LightKind::Directional,
                 ..Light::default()
             },
-            ..Scene::default()
+            ..crate::common::one_object(mesh, rotation, [0.0, 0.5, distance])
         };
+        scene.objects[0].scale = 0.7;
         let meshes = scene.load_meshes().unwrap();
         let opts = RenderOptions {
             force: Force {
@@ -599,7 +578,7 @@ fn boxes_covered_in_triage_draw_as_the_exact_fill() {
     // the object's frame, deferred or not, flat, and a point light (per
     // sample, never deferred); and the close torus crosses the near plane.
     use cellrast::pipeline::{RenderOptions, Renderer};
-    use cellrast::scene::{Camera, Light, LightKind, Object, Scene};
+    use cellrast::scene::{Light, LightKind, Scene};
     use cellrast::shade::Shading;
     let mut boxed = 0;
     for (mesh, size, distance, shading, kind) in [
@@ -627,20 +606,11 @@ fn boxes_covered_in_triage_draw_as_the_exact_fill() {
         ),
     ] {
         let scene = Scene {
-            camera: Camera {
-                position: [0.0, 0.3, distance],
-                ..Camera::default()
-            },
-            objects: vec![Object {
-                mesh: mesh.into(),
-                rotation: [30.0, 20.0, 0.0],
-                ..Object::default()
-            }],
             light: Light {
                 kind,
                 ..Light::default()
             },
-            ..Scene::default()
+            ..crate::common::one_object(mesh, [30.0, 20.0, 0.0], [0.0, 0.3, distance])
         };
         let meshes = scene.load_meshes().unwrap();
         let opts = RenderOptions {
