@@ -165,7 +165,7 @@ pub struct Renderer {
     rest: Vec<u8>,
     /// What triage found covering the one centre of a box, in order.
     hits: triage::Hits,
-    /// Triage's covered boxes ([`triage::Kind::Boxes`]), in order.
+    /// Triage's covered boxes (`triage::Kind::Boxes`), in order.
     boxes: triage::Boxes,
     /// The kept clusters' triangles: runs of consecutive clusters of one
     /// kind of triage, and single clusters drawn one by one.
@@ -188,7 +188,7 @@ pub struct Renderer {
     /// end of their object (`fragment::defer`).
     defers: bool,
     /// Whether clusters of small triangles have their boxes covered in
-    /// triage ([`triage::Kind::Boxes`]).
+    /// triage (`triage::Kind::Boxes`).
     boxes_on: bool,
 }
 
@@ -322,7 +322,7 @@ impl Renderer {
     }
 
     /// Draw the clusters of small triangles that are not tiny one by one,
-    /// none covered four at a time in triage ([`triage::Kind::Boxes`]):
+    /// none covered four at a time in triage (`triage::Kind::Boxes`):
     /// the same frames bit for bit, more instructions at 640×480 — for
     /// tests and for measuring what covering boxes saves.
     #[must_use]
@@ -352,7 +352,7 @@ impl Renderer {
     }
 
     /// How many triangles of the last frame were drawn from a box covered
-    /// in triage ([`triage::Kind::Boxes`]), without the exact fill.
+    /// in triage (`triage::Kind::Boxes`), without the exact fill.
     #[must_use]
     pub fn boxed(&self) -> u64 {
         self.boxed_tris

@@ -163,8 +163,8 @@ pub fn triage<const HITS: bool>(
                 hit = few.covered & open;
                 passed &= !hit;
                 let (t, (x, y)) = (&few.t, few.at);
-                hits.fours[found].lanes = [x, y, t.to_1, t.to_2, t.to_0, -t.area].map(|v| v.to_array());
-                hits.at[g] = found as u32;
+                let lanes = [x, y, t.to_1, t.to_2, t.to_0, -t.area].map(|v| v.to_array());
+                hits.put(g, found, HitFour { lanes });
                 found += usize::from(hit != 0);
             }
         }
@@ -194,24 +194,45 @@ pub struct HitFour {
     lanes: [[f32; 4]; 6],
 }
 
-/// What triage found covering one sample: a [`HitFour`] per four with a
-/// hit, and for each four of the run the index of its own
-/// (read only for the fours with a hit).
+/// What triage found in a run, a record per four with a find: the records
+/// in order, and for each four of the run the index of its own (read only
+/// for the fours with a find). [`Hits`] and [`Boxes`].
 #[derive(Clone, Debug, Default)]
-pub struct Hits {
-    fours: Vec<HitFour>,
+pub struct Records<F> {
+    fours: Vec<F>,
     at: Vec<u32>,
 }
 
-impl Hits {
-    /// Room for a run of `groups` fours.
+impl<F: Copy + Default> Records<F> {
+    /// Room for a run of `groups` fours (and for the record written past
+    /// the last find: every four with a visible lane writes one).
     fn ensure(&mut self, groups: usize) {
         if self.at.len() < groups {
             self.at.resize(groups, 0);
-            self.fours.resize(groups + 1, HitFour::default());
+            self.fours.resize(groups + 1, F::default());
         }
     }
 
+    /// Four `g`'s record, `four`, written as the `found`-th (kept where
+    /// the caller moves `found` on).
+    #[inline(always)]
+    fn put(&mut self, g: usize, found: usize, four: F) {
+        self.fours[found] = four;
+        self.at[g] = found as u32;
+    }
+
+    /// Four `g`'s record.
+    #[inline(always)]
+    fn of(&self, g: usize) -> &F {
+        &self.fours[self.at[g] as usize]
+    }
+}
+
+/// What triage found covering one sample: a [`HitFour`] per four with a
+/// hit.
+pub type Hits = Records<HitFour>;
+
+impl Hits {
     /// The one-sample span of the hit in lane `l` of four `g`:
     /// `exact::candidates`' `Candidates::One`, bit for bit. `Setup` swaps a
     /// visible triangle's corners 1 and 2 into positive area `A`, and
@@ -229,7 +250,7 @@ impl Hits {
         // copied out first; the column and row, integers under 2²², by
         // the bits of their sum with 1.5·2²³ (`vertex::lane_ints`), where
         // `as u32` spends six instructions on saturation.
-        let (f, l) = (&self.fours[self.at[g] as usize].lanes, l & 3);
+        let (f, l) = (&self.of(g).lanes, l & 3);
         let [x, y, e0, e1, e2, area] = [0, 1, 2, 3, 4, 5].map(|k| f[k][l]);
         // Non-negative integers: the `i32` is the `u32`.
         let int = |v: f32| from_magic_sum(v + ROUND_MAGIC) as u32;

@@ -48,14 +48,8 @@ pub struct BoxFour {
     lanes: [[f32; 4]; 10],
 }
 
-/// The [`BoxFour`]s of a run: one per four with a covered lane, and for
-/// each four of the run the index of its own (read only for the fours
-/// with one).
-#[derive(Clone, Debug, Default)]
-pub struct Boxes {
-    fours: Vec<BoxFour>,
-    at: Vec<u32>,
-}
+/// The [`BoxFour`]s of a run: one per four with a covered lane.
+pub type Boxes = super::Records<BoxFour>;
 
 /// Triage `tris` (whose corners index `xy`) for a `width × height` sample
 /// grid, as [`triage`](super::triage) does, with the boxes of up to
@@ -100,8 +94,7 @@ pub fn triage_boxes(
             empty += u64::from(b.missed.count_ones());
             covered = b.covered;
             passed &= !(b.missed | covered);
-            boxes.fours[found] = b.four;
-            boxes.at[g] = found as u32;
+            boxes.put(g, found, b.four);
             found += usize::from(covered != 0);
         }
         *out = (passed | covered << 4) as u8;
@@ -189,21 +182,13 @@ fn cover(p: &[(Vec4, Vec4); 3], v: &super::Verdict) -> Found {
 }
 
 impl Boxes {
-    /// Room for a run of `groups` fours.
-    fn ensure(&mut self, groups: usize) {
-        if self.at.len() < groups {
-            self.at.resize(groups, 0);
-            self.fours.resize(groups + 1, BoxFour::default());
-        }
-    }
-
     /// The spans of the covered box in lane `l` of four `g`, whose corners
     /// (in the triage's fixed point) are `p`, pushed in order: the exact
     /// fill's, bit for bit (its weights of the edge values at each span's
     /// first sample, its steps per column).
     #[inline(always)]
     pub fn spans(&self, g: usize, l: usize, p: [[f32; 2]; 3], mut push: impl FnMut(Span)) {
-        let (f, l) = (&self.fours[self.at[g] as usize].lanes, l & 3);
+        let (f, l) = (&self.of(g).lanes, l & 3);
         let [x0, y0, e0, e1, e2, area, m0, m1, m2, m3] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9].map(|k| f[k][l]);
         // Integers under 2²² (the masks under 2¹⁶): their `i32` by the bits
         // of their sum with 1.5·2²³.
