@@ -115,15 +115,12 @@ pub fn triage<const HITS: bool>(
     hits: &mut Hits,
     pairs: bool,
 ) -> Triaged {
-    let groups = tris.len().div_ceil(4);
-    if rest.len() < groups {
-        rest.resize(groups, 0);
-    }
+    let groups = masks_for(tris, rest);
     if HITS {
         hits.ensure(groups);
     }
     let mut found = 0usize;
-    let grid = (Vec4::splat(width as f32 - 1.0), Vec4::splat(height as f32 - 1.0));
+    let grid = last_centres(width, height);
     // Indices are below the vertex count, which the lanes' power-of-two
     // length covers: masked, they need no bounds check.
     let mask = xy.mask();
@@ -170,9 +167,7 @@ pub fn triage<const HITS: bool>(
         }
         *out = (passed | hit << 4) as u8;
     }
-    if tail > 0 {
-        rest[groups - 1] = (1u8 << tail) - 1;
-    }
+    pass_tail(tail, groups, rest);
     let sum = |v: Vec4| v.to_array().iter().map(|&c| c as u64).sum::<u64>();
     Triaged {
         culled: sum(culled),
@@ -180,6 +175,32 @@ pub fn triage<const HITS: bool>(
         groups,
         hits: found,
     }
+}
+
+/// `rest` grown to hold a mask for each four of `tris` (the last one to
+/// three as a four of their own); their number.
+#[inline(always)]
+fn masks_for(tris: &[[u32; 3]], rest: &mut Vec<u8>) -> usize {
+    let groups = tris.len().div_ceil(4);
+    if rest.len() < groups {
+        rest.resize(groups, 0);
+    }
+    groups
+}
+
+/// A run's last `tail` triangles (one to three, or none), in the last of
+/// its `groups` masks: passed on as they are.
+#[inline(always)]
+fn pass_tail(tail: usize, groups: usize, rest: &mut [u8]) {
+    if tail > 0 {
+        rest[groups - 1] = (1u8 << tail) - 1;
+    }
+}
+
+/// The last sample column and row of a `width × height` grid, in lanes.
+#[inline(always)]
+fn last_centres(width: u32, height: u32) -> (Vec4, Vec4) {
+    (Vec4::splat(width as f32 - 1.0), Vec4::splat(height as f32 - 1.0))
 }
 
 /// The visible triangles of a four that cover one sample centre of their

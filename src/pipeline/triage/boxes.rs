@@ -30,7 +30,9 @@
 
 use glam::{BVec4A, Vec3A, Vec4};
 
-use super::{Lanes, ROUND_MAGIC, Triaged, classify, corners, from_magic_sum};
+use super::{
+    Lanes, ROUND_MAGIC, Triaged, classify, corners, from_magic_sum, last_centres, masks_for, pass_tail,
+};
 use crate::raster::Span;
 
 /// The most columns and rows of a box tested here.
@@ -66,12 +68,9 @@ pub fn triage_boxes(
     rest: &mut Vec<u8>,
     boxes: &mut Boxes,
 ) -> Triaged {
-    let groups = tris.len().div_ceil(4);
-    if rest.len() < groups {
-        rest.resize(groups, 0);
-    }
+    let groups = masks_for(tris, rest);
     boxes.ensure(groups);
-    let grid = (Vec4::splat(width as f32 - 1.0), Vec4::splat(height as f32 - 1.0));
+    let grid = last_centres(width, height);
     let mask = xy.mask();
     let pts = &xy.xy[..=mask];
     let (mut culled, mut empty) = (0u64, 0u64);
@@ -99,9 +98,7 @@ pub fn triage_boxes(
         }
         *out = (passed | covered << 4) as u8;
     }
-    if tail > 0 {
-        rest[groups - 1] = (1u8 << tail) - 1;
-    }
+    pass_tail(tail, groups, rest);
     Triaged {
         culled,
         empty,
