@@ -21,8 +21,9 @@
 //! a span of at least two samples (`LANES_FROM`) under a Phong shader
 //! without a per-sample light goes four samples at a time (`quad.rs`, the
 //! same writes bit for bit); a one-sample triangle of a smooth object under
-//! such a shader, or one with one sample a row, is queued and lit at the
-//! end of its object (`defer.rs`, the same colours bit for bit).
+//! such a shader, one with one sample a row, and the one-sample spans of
+//! its other triangles ([`write_spans_queueing`]) are queued and lit at
+//! the end of its object (`defer.rs`, the same colours bit for bit).
 
 mod basic;
 pub mod defer;
@@ -196,9 +197,43 @@ pub fn write_spans<S: SampleShader, const DEPTH: bool>(
     corners: &[Projected; 3],
     shader: &S,
 ) -> SpanCounts {
-    let mut n = SpanCounts::default();
+    write_spans_in::<S, DEPTH, false>(t, spans, corners, shader, [0; 3]).0
+}
+
+/// [`write_spans`] for a triangle (vertex indices `tri`) of an object
+/// that defers: its spans of one sample are queued for
+/// [`defer::resolve`] as [`defer::defer_one`] queues a one-sample
+/// triangle's (each is the first of its span, where the span writer's
+/// values are the sample's own, so its colour is the same bit for bit),
+/// the others shaded at once. The counts of the samples shaded and of
+/// those queued, apart: the resolve counts the lighting of the queued.
+///
+/// Why: a span of one sample is shaded on its own, a square root and a
+/// division after another; queued, it is lit in full lanes with three
+/// other queued samples (PERFORMANCE.md).
+#[inline(always)]
+pub fn write_spans_queueing<S: SampleShader, const DEPTH: bool>(
+    t: &mut Target,
+    spans: &[Span],
+    corners: &[Projected; 3],
+    shader: &S,
+    tri: [u32; 3],
+) -> (SpanCounts, SpanCounts) {
+    write_spans_in::<S, DEPTH, true>(t, spans, corners, shader, tri)
+}
+
+/// [`write_spans`], and with `QUEUE` [`write_spans_queueing`].
+#[inline(always)]
+fn write_spans_in<S: SampleShader, const DEPTH: bool, const QUEUE: bool>(
+    t: &mut Target,
+    spans: &[Span],
+    corners: &[Projected; 3],
+    shader: &S,
+    tri_at: [u32; 3],
+) -> (SpanCounts, SpanCounts) {
+    let (mut n, mut queued) = (SpanCounts::default(), SpanCounts::default());
     let Some(first) = spans.first() else {
-        return n;
+        return (n, queued);
     };
     let tri = TriSetup::new(corners, first.dbary, shader);
     // Both rasterizers emit rows in order: the rows are the first's to
@@ -209,6 +244,11 @@ pub fn write_spans<S: SampleShader, const DEPTH: bool>(
         (x0, x1) = (x0.min(s.x0), x1.max(s.x0 + s.len));
         match S::LANES && s.len >= LANES_FROM {
             true => quad::write_span::<S, DEPTH>(t, s, &tri, shader, &mut n),
+            false if QUEUE => {
+                let q = defer::defer_one_in::<DEPTH, false>(t, s, corners, tri_at);
+                queued.fragments += q.fragments;
+                queued.shaded += q.shaded;
+            }
             false => write_span_in::<S, DEPTH>(t, s, &tri, shader, &mut n),
         }
     }
@@ -219,7 +259,7 @@ pub fn write_spans<S: SampleShader, const DEPTH: bool>(
         x1,
         y1: last.y + 1,
     });
-    n
+    (n, queued)
 }
 
 /// [`write_spans`] for the one covered sample the pretest found (most

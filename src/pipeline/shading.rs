@@ -11,8 +11,9 @@
 //! Once per object, [`phong_draw`] picks the Phong variant ([`PhongDraw`],
 //! by terms, geometry and depth test) and whether the object defers
 //! ([`Deferral`]): `defer_one_as` and `defer_rows_as` queue the samples of
-//! one-sample triangles and of those with one sample a row, and
-//! `resolve_as` lights the queue at the end of the object
+//! one-sample triangles and of those with one sample a row,
+//! `phong_object_as` the one-sample spans of the object's other
+//! triangles, and `resolve_as` lights the queue at the end of the object
 //! (`fragment::defer`).
 
 mod context;
@@ -27,6 +28,7 @@ use super::Renderer;
 use super::counters::Counters;
 use super::fragment::{
     Flat, Gouraud, Phong, PhongConst, SampleShader, defer, face_normal, geometry, write_one, write_spans,
+    write_spans_queueing,
 };
 use super::vertex::Projected;
 use crate::mesh::Mesh;
@@ -112,17 +114,23 @@ impl Renderer {
             // The rasterizer fills the reused span buffer (unless the
             // triangle loop already did); the spans are then shaded in
             // one call.
-            self.spans.clear();
-            let screen = proj.map(|p| p.screen);
-            let spans = &mut self.spans;
-            let push = |sp: &Span| spans.push(*sp);
-            match fixed {
-                Some(f) => self.raster.fill_snapped(f, screen, push),
-                None => self.raster.fill(screen, push),
-            };
+            self.rasterize(proj, fixed);
         }
         let n = write_spans::<S, DEPTH>(&mut self.target, &self.spans, &proj, s);
         n.record(s, DEPTH, counters);
+    }
+
+    /// The triangle's spans into the reused span buffer.
+    #[inline(always)]
+    fn rasterize(&mut self, proj: [Projected; 3], fixed: Option<[I64Vec2; 3]>) {
+        self.spans.clear();
+        let screen = proj.map(|p| p.screen);
+        let spans = &mut self.spans;
+        let push = |sp: &Span| spans.push(*sp);
+        match fixed {
+            Some(f) => self.raster.fill_snapped(f, screen, push),
+            None => self.raster.fill(screen, push),
+        };
     }
 
     fn phong(&mut self, ctx: &TriContext, tri: &Drawn, depth: bool, counters: &mut Counters) {
@@ -185,6 +193,17 @@ impl Renderer {
             Found::Nothing => Some(tri.map(|i| self.snapped[i as usize].fixed())),
             _ => None,
         };
+        // Where the object defers (smooth, no per-sample light, no zero
+        // normal: `phong_draw`), a span of one sample is queued.
+        if SMOOTH && G != geometry::ANY && ctx.defer.is_some() && !matches!(found, Found::One(_)) {
+            if let Found::Nothing = found {
+                self.rasterize(proj, fixed);
+            }
+            let (n, queued) =
+                write_spans_queueing::<_, DEPTH>(&mut self.target, &self.spans, &proj, &shader, tri);
+            n.record(&shader, DEPTH, counters);
+            return queued.record_work(DEPTH, counters);
+        }
         self.fill_as::<_, DEPTH>(proj, fixed, found, &shader, counters);
     }
 

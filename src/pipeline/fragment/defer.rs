@@ -1,14 +1,15 @@
 //! Deferred Phong for one-sample triangles (and those of one sample a
-//! row): queue the samples, light the queue four at a time at the end of
-//! the object.
+//! row, and the one-sample spans of any other): queue the samples, light
+//! the queue four at a time at the end of the object.
 //!
 //! Input: a triangle, its corners' [`Projected`] and its covered samples.
 //! It qualifies when its object is smooth, lit in its rigid frame under
 //! the geometry `NONE` or `VIEW` (no per-sample light), and every normal
-//! of its mesh is non-zero. Each of its covered samples must be the first
-//! of its span: the one sample the pretest found, or the only one of its
-//! row. There the span writer's values are the sample's own (see
-//! [`defer_one`]).
+//! of its mesh is non-zero. Each of its queued samples must be the first
+//! of its span: the one sample the pretest found, the only one of its
+//! row, or a span of one sample beside longer ones
+//! ([`write_spans_queueing`](super::write_spans_queueing)). There the
+//! span writer's values are the sample's own (see [`defer_one`]).
 //!
 //! Output: [`defer_one`] writes each sample's depth and pushes a
 //! [`Deferred`] entry to the target's queue: the sample's perspective
@@ -36,11 +37,14 @@
 //! read nowhere else in the frame) overlap, where the writer waited for
 //! each.
 //!
-//! Triangles with a span of two or more samples are shaded at once
-//! (`write_spans`): their spans already amortise the setup, a sample
-//! past a span's first is stepped from it (queued as it is, its colour
-//! would round differently), and queueing each of their samples costs
-//! more than shading it (tried: PERFORMANCE.md, "deferring every sample").
+//! A span of two or more samples is shaded at once (`write_spans`, in
+//! lanes): a sample past a span's first is stepped from it (queued as it
+//! is, its colour would round differently), and queueing each of their
+//! samples costs more than shading it (tried: PERFORMANCE.md, "deferring
+//! every sample"). A span of one sample of such a triangle is queued:
+//! shaded at once it would be lit alone, its square roots and divisions
+//! one after another, where the resolve lights four side by side (the
+//! sphere at 640×480 −0.9% instructions and ~3–6% CPU time).
 
 use glam::Vec3A;
 
@@ -208,7 +212,7 @@ pub fn resolve<const D: bool, const S: bool, const G: u8>(
 #[cfg(test)]
 mod tests {
     use super::super::phong::tests::{lighting, view_const};
-    use super::super::{write_one, write_spans};
+    use super::super::{write_one, write_spans, write_spans_queueing};
     use super::*;
     use crate::shade::Lighting;
 
@@ -351,6 +355,72 @@ mod tests {
             *if span_x > 6.0 { &mut wide } else { &mut narrow } += 1;
         }
         assert!(wide > 1000 && narrow > 1000);
+    }
+
+    /// A triangle of spans of one to four samples, drawn by
+    /// [`write_spans_queueing`]: its spans of one sample queued (and only
+    /// those: the queue's length), the others shaded at once, and after
+    /// [`resolve`] every sample what `write_spans` gives it — colour,
+    /// depth, coverage, counts, dirty rectangle — with a nearer sample
+    /// already at some, so that a queued one fails its depth test.
+    #[test]
+    fn a_triangles_one_sample_spans_queued_get_the_span_writers_colour_bit_for_bit() {
+        let k = lighting();
+        let mut c = view_const(&k, Vec3A::new(0.2, 0.3, 1.0).normalize());
+        c.per_sample_v = true;
+        let world = [Vec3A::ZERO, Vec3A::new(1.0, 0.0, 0.5), Vec3A::Y];
+        let mut f = uniform(0x6c3d_0e2b_a9f1_4471);
+        let (mut queued, mut lanes, mut hidden) = (0, 0, 0);
+        for case in 0..2_000 {
+            let normals = [(); 3].map(|_| Vec3A::new(f(), f(), f()).normalize_or(Vec3A::Z));
+            let proj = [0.0, 0.5, 1.0].map(|t: f32| Projected {
+                screen: glam::Vec2::new(t * 6.0, t * 4.0),
+                z: f() * 0.5 + 0.5,
+                inv_w: f() * 0.5 + 0.6,
+            });
+            let dbary = Vec3A::new(f(), f(), f()) * 0.1;
+            let spans: Vec<Span> = (0..2 + case % 3)
+                .map(|y| Span {
+                    y: y as u32,
+                    x0: (f() * 2.0 + 2.0) as u32,
+                    len: (f() * 2.0 + 2.0) as u32 + 1,
+                    bary: Vec3A::new(f(), f(), f()).abs() * 0.5,
+                    dbary,
+                })
+                .collect();
+            let shader = Phong::<true, true, true, { geometry::VIEW }>::new(&c, normals, Vec3A::ZERO, world);
+            let (mut a, mut b) = (Target::new(10, 4).unwrap(), Target::new(10, 4).unwrap());
+            // A quarter of the samples hold a nearer one.
+            for i in 0..40 {
+                if f() < -0.5 {
+                    (a.depth[i], b.depth[i]) = (0.0, 0.0);
+                }
+            }
+            let (mut ca, mut cb) = (Counters::default(), Counters::default());
+            write_spans::<_, true>(&mut a, &spans, &proj, &shader).record(&shader, true, &mut ca);
+            let (n, q) = write_spans_queueing::<_, true>(&mut b, &spans, &proj, &shader, [0, 1, 2]);
+            n.record(&shader, true, &mut cb);
+            q.record_work(true, &mut cb);
+            let ones = spans.iter().filter(|s| s.len == 1).count();
+            assert_eq!(b.gbuf.queue.len() as u64, q.shaded, "case {case}");
+            assert_eq!(q.fragments, ones as u64, "case {case}");
+            (queued, lanes) = (queued + q.shaded, lanes + n.shaded);
+            hidden += ones as u64 - q.shaded;
+            let corners = Corners { normals, world };
+            resolve::<true, true, { geometry::VIEW }>(&mut b, &c, 1.0, |_| corners, &mut cb);
+            let bits = |t: &Target| {
+                let c = t.color.iter().flat_map(|c| c.to_array().map(f32::to_bits));
+                let d = t.depth.iter().map(|d| d.to_bits());
+                (c.collect::<Vec<_>>(), d.collect::<Vec<_>>())
+            };
+            assert_eq!(bits(&a), bits(&b), "case {case}: {spans:?}");
+            assert_eq!((&a.covered, &ca), (&b.covered, &cb), "case {case}");
+            assert_eq!(a.dirty(), b.dirty(), "case {case}");
+        }
+        assert!(
+            queued > 1000 && lanes > 1000 && hidden > 200,
+            "{queued} {lanes} {hidden}"
+        );
     }
 
     /// A sample written again after it was queued: by a nearer deferred
