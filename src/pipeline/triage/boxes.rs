@@ -26,7 +26,9 @@
 //! What is left per triangle is the spans: a row's covered centres are
 //! contiguous (the triangle is convex), so a row of the mask is its
 //! span's first column and length, and the span's weights are the exact
-//! path's, `(E as f64 · (1 / A as f64)) as f32`, of the same integers.
+//! path's, `(E as f64 · (1 / A as f64)) as f32`, of the same integers
+//! (each span's `E` stepped from the box's first centre in `f32`, exact:
+//! 11 instructions a span fewer than in `f64`).
 
 use glam::{BVec4A, Vec3A, Vec4};
 
@@ -206,22 +208,29 @@ impl Boxes {
         // `+ 0.0` makes a zero positive, as the exact path's integer zero
         // converts: `f32` products and differences of these integers may
         // give −0.
-        let w = |e: f64| ((e + 0.0) * inv_area) as f32;
-        let dbary = Vec3A::new(w(dx[0].into()), w(dx[1].into()), w(dx[2].into()));
-        let e = [e0, e1, e2];
+        let w = |e: Vec3A| {
+            let e = e + Vec3A::ZERO;
+            let w = |e: f32| (f64::from(e) * inv_area) as f32;
+            Vec3A::new(w(e.x), w(e.y), w(e.z))
+        };
+        let (dx, dy) = (Vec3A::from(dx), Vec3A::from(dy));
+        let dbary = w(dx);
+        let e = Vec3A::new(e0, e1, e2);
         while mask != 0 {
             let b = mask.trailing_zeros();
             let (r, c) = (b / 8, b % 8);
             let bits = (mask >> (8 * r)) as u32 & 255;
             mask &= !(255 << (8 * r));
-            let at = |k: usize| {
-                f64::from(e[k]) + f64::from(c) * f64::from(dx[k]) + f64::from(r) * f64::from(dy[k])
-            };
+            // The edge values at the span's first centre, in `f32` and
+            // exact: `e + c·dx` and `r·dy` are edge values of centres of
+            // the box and their differences, integers under 2²⁴, or under
+            // 2²⁵ and multiples of 256.
+            let at = (e + dx * c as f32) + dy * r as f32;
             push(Span {
                 y: (y0 + r as i32) as u32,
                 x0: (x0 + c as i32) as u32,
                 len: (bits >> c).trailing_ones(),
-                bary: Vec3A::new(w(at(0)), w(at(1)), w(at(2))),
+                bary: w(at),
                 dbary,
             });
         }
@@ -338,6 +347,48 @@ mod tests {
         assert!(
             settled > 2000 && drawn > 4000 && spans > drawn + 1000 && ties > 1500 && passed > 4000,
             "{settled} settled, {drawn} drawn in {spans} spans, {ties} on the lattice, {passed} passed on"
+        );
+    }
+
+    /// The largest triangles a box takes (legs of up to 2047 units, eight
+    /// samples less one unit, in every orientation and winding, from
+    /// corners anywhere in a sample): their edge values reach 2²² and
+    /// their spans start up to seven columns and rows into the box, where
+    /// the span's `f32` edge values must still be exact. The fill's spans,
+    /// weights bit for bit.
+    #[test]
+    fn the_largest_boxes_give_the_fills_weights_bit_for_bit() {
+        let mut next = lcg(0x7e11_90ab_3c5d_2f08);
+        let (w, h) = (24u32, 24u32);
+        let (mut drawn, mut far) = (0, 0);
+        for _ in 0..400 {
+            let mut pts = Vec::new();
+            for k in 0..14 {
+                let base = I64Vec2::new(256 * 8 + next(256), 256 * 8 + next(256));
+                let (a, b) = (2047 - next(8), 2047 - next(8));
+                let (sx, sy) = (1 - 2 * (k & 1), 1 - (k & 2));
+                let legs = [I64Vec2::new(sx * a, 0), I64Vec2::new(0, sy * b)];
+                let (u, v) = match k % 8 < 4 {
+                    true => (legs[0], legs[1]),
+                    false => (legs[1], legs[0]),
+                };
+                pts.extend([base, base + u, base + v]);
+            }
+            let (got, _) = boxed(&pts, w, h);
+            for (t, found) in got.into_iter().enumerate() {
+                let p = [0, 1, 2].map(|k| pts[3 * t + k]);
+                let Some(found) = found.filter(|f| !f.is_empty()) else {
+                    continue;
+                };
+                assert_eq!(found, fill(p, w, h), "{p:?}");
+                drawn += 1;
+                let least = p.iter().map(|c| (c.x.min(c.y) + 127) / 256).min().unwrap_or(0);
+                far += found.iter().filter(|s| s.0.max(s.1) >= least as u32 + 6).count();
+            }
+        }
+        assert!(
+            drawn > 1000 && far > 1000,
+            "{drawn} drawn, {far} spans far into their box"
         );
     }
 
