@@ -28,7 +28,7 @@
 //! span's first column and length, and the span's weights are the exact
 //! path's, `(E as f64 · (1 / A as f64)) as f32`, of the same integers
 //! (each span's `E` stepped from the box's first centre in `f32`, exact:
-//! 11 instructions a span fewer than in `f64`).
+//! in `f64` a span took 4 instructions more and a box 11).
 
 use glam::{BVec4A, Vec3A, Vec4};
 
