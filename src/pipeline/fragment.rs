@@ -94,11 +94,14 @@ fn lin(m: &[Vec3A; 3], q: Vec3A) -> Vec3A {
 }
 
 /// What is constant over a triangle's spans: its corners' depth and `1/w`,
+/// the step of the barycentrics along a row (read from here, not from
+/// each span: a span then loads and splats two vectors, not three),
 /// the steps of `q` and `Σq` along a row, and the shader's own
 /// per-triangle state. Built from the first span (every span of a
 /// triangle has the same `dbary`).
 struct TriSetup<T> {
     z: Vec3A,
+    db: Vec3A,
     inv_w: Vec3A,
     dsum: f32,
     shader: T,
@@ -126,6 +129,7 @@ impl<T> TriSetup<T> {
         let dq = db * inv_w;
         TriSetup {
             z,
+            db,
             inv_w,
             dsum: dq.element_sum(),
             shader: shader.triangle(dq),
@@ -316,7 +320,7 @@ fn write_span_in<S: SampleShader, const DEPTH: bool>(
     shader: &S,
     n: &mut SpanCounts,
 ) {
-    let (b0, db) = (s.bary, s.dbary);
+    let (b0, db) = (s.bary, tri.db);
     // q = b/w is linear along the span: first value and step, then one
     // multiply-add per sample. Depth is b·z from the sample's own weights,
     // as the rasterizer defines them, not stepped: the scanline

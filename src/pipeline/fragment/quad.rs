@@ -210,7 +210,7 @@ pub(super) fn write_span<S: SampleShader, const DEPTH: bool>(
     shader: &S,
     n: &mut SpanCounts,
 ) {
-    let (b0, db) = (s.bary, s.dbary);
+    let (b0, db) = (s.bary, tri.db);
     let (span, sum0, start) = tri.start(t, s, shader);
     let (sum0, dsum) = (Vec4::splat(sum0), Vec4::splat(tri.dsum));
     let len = s.len as usize;
