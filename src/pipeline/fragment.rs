@@ -33,7 +33,7 @@ mod quad;
 pub use basic::{Flat, Gouraud};
 use glam::{Vec3A, Vec4};
 pub use phong::{Phong, PhongConst, PhongLinear, face_normal, geometry};
-pub use quad::Lanes3;
+pub use quad::{Lanes3, LanesConst};
 
 pub use crate::pipeline::counters::Counters;
 pub use crate::pipeline::vertex::Projected;

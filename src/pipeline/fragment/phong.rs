@@ -14,7 +14,7 @@
 
 use glam::{Vec3A, Vec4};
 
-use super::{Counters, Lanes3, SampleShader, lin, quad, recip_sum, unit};
+use super::{Counters, Lanes3, LanesConst, SampleShader, lin, quad, recip_sum, unit};
 use crate::shade::{Facing, Lighting, LightingSimd, illuminate_facing};
 
 /// Which per-sample geometry a [`Phong`] loop computes, fixed at compile
@@ -75,6 +75,9 @@ pub struct PhongConst<'a> {
     pub per_sample_v: bool,
     /// f_att per sample.
     pub per_sample_att: bool,
+    /// `k`, `l`, `v`, `eye_pos` and `f_att` splatted for the lanes
+    /// ([`LanesConst::of`]; made again where one of them changes).
+    pub lanes: LanesConst,
 }
 
 impl PhongConst<'_> {
@@ -343,6 +346,13 @@ pub(super) mod tests {
             per_sample_l: false,
             per_sample_v: true,
             per_sample_att: false,
+            lanes: LanesConst::new(
+                &LightingSimd::from(lighting),
+                l,
+                Vec3A::Z,
+                Vec3A::new(0.0, 0.0, 5.0),
+                1.0,
+            ),
         }
     }
 

@@ -32,6 +32,49 @@ use crate::target::Target;
 /// The step of each lane within a group of four samples.
 const LANE: Vec4 = Vec4::new(0.0, 1.0, 2.0, 3.0);
 
+/// An object's lighting constants splatted for the lanes, once per object
+/// ([`PhongConst::lanes`]): a triangle's lanes read them from memory,
+/// where splatting each for every triangle cost ~40 instructions a
+/// triangle (a shuffle and a spill each).
+#[derive(Clone, Copy, Debug)]
+pub struct LanesConst {
+    ambient: Lanes3,
+    diffuse: Lanes3,
+    specular: Lanes3,
+    color: Lanes3,
+    /// Constant L and V, and the eye's position.
+    l: Lanes3,
+    v: Lanes3,
+    eye: Lanes3,
+    specular_cut: Vec4,
+    f_att: Vec4,
+}
+
+impl LanesConst {
+    /// The lanes of `k` and of the constant `l`, `v`, eye position and
+    /// `f_att`.
+    #[must_use]
+    pub fn new(k: &LightingSimd, l: Vec3A, v: Vec3A, eye: Vec3A, f_att: f32) -> Self {
+        LanesConst {
+            ambient: Lanes3::splat(k.ambient),
+            diffuse: Lanes3::splat(k.diffuse),
+            specular: Lanes3::splat(k.specular),
+            color: Lanes3::splat(k.color),
+            l: Lanes3::splat(l),
+            v: Lanes3::splat(v),
+            eye: Lanes3::splat(eye),
+            specular_cut: Vec4::splat(k.specular_cut),
+            f_att: Vec4::splat(f_att),
+        }
+    }
+
+    /// Those of `c`.
+    #[must_use]
+    pub fn of(c: &PhongConst) -> Self {
+        Self::new(&c.k, c.l, c.v, c.eye_pos, c.f_att)
+    }
+}
+
 /// Three coordinates of four samples, a lane each (structure of arrays).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Lanes3 {
@@ -268,36 +311,36 @@ pub(super) fn write_span<S: SampleShader, const DEPTH: bool>(
 #[inline(always)]
 fn illuminate<const D: bool, const S: bool>(
     k: &LightingSimd,
+    kl: &LanesConst,
     ndl: Vec4,
     r: Lanes3,
     v: Lanes3,
-    f_att: f32,
 ) -> Lanes3 {
-    let ambient = Lanes3::splat(k.ambient);
+    let ambient = kl.ambient;
     let mut sum = ambient;
     if D || S {
         let mut direct = Lanes3::splat(Vec3A::ZERO);
         if D {
-            direct = direct + Lanes3::splat(k.diffuse).scale(ndl);
+            direct = direct + kl.diffuse.scale(ndl);
         }
         if S {
             // `f32::clamp`: NaN stays NaN, and fails the cut.
             let rv = r.dot(v);
             let rv = Vec4::select(rv.cmplt(Vec4::ZERO), Vec4::ZERO, rv);
             let rv = Vec4::select(rv.cmpgt(Vec4::ONE), Vec4::ONE, rv);
-            let on = rv.cmpge(Vec4::splat(k.specular_cut));
+            let on = rv.cmpge(kl.specular_cut);
             if on.any() {
                 let p = match k.shininess_int {
                     0 => rv.to_array().map(|x| x.powf(k.shininess)).into(),
                     e => squaring(rv, Vec4::ONE, e),
                 };
-                direct = (direct + Lanes3::splat(k.specular).scale(p)).pick(on, direct);
+                direct = (direct + kl.specular.scale(p)).pick(on, direct);
             }
         }
         let lit = ndl.cmpgt(Vec4::ZERO);
-        sum = (ambient + direct.scale(Vec4::splat(f_att))).pick(lit, ambient);
+        sum = (ambient + direct.scale(kl.f_att)).pick(lit, ambient);
     }
-    let color = Lanes3::splat(k.color);
+    let color = kl.color;
     Lanes3 {
         x: color.x * sum.x,
         y: color.y * sum.y,
@@ -334,17 +377,17 @@ impl<const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'_, D,
                 let (v, ok) = self.to_eye(d, s, k, sum).unit();
                 v.pick(ok, n)
             }
-            _ => Lanes3::splat(self.c.v),
+            _ => self.c.lanes.v,
         };
         let (ndl, r) = (Vec4::splat(self.flat.ndl), Lanes3::splat(self.flat.r));
-        illuminate::<D, S>(&self.c.k, ndl, r, v, self.c.f_att)
+        illuminate::<D, S>(&self.c.k, &self.c.lanes, ndl, r, v)
     }
 
     /// `e·Σq − Σqᵢpᵢ` in lanes, or `e` where `Σq ≤ 0` (as the scalar path).
     #[inline(always)]
     fn to_eye(&self, d: &PhongLinear, s: &PhongLinear, k: Vec4, sum: Vec4) -> Lanes3 {
         let num_p = Lanes3::step(s.p, d.p, k);
-        let eye = Lanes3::splat(self.c.eye_pos);
+        let eye = self.c.lanes.eye;
         (eye.scale(sum) - num_p).pick(sum.cmpgt(Vec4::ZERO), eye)
     }
 }
@@ -365,12 +408,12 @@ pub(super) fn smooth_lanes<const D: bool, const S: bool, const G: u8>(
             let (v, ok) = to_eye.unit();
             v.pick(ok, n)
         }
-        _ => Lanes3::splat(c.v),
+        _ => c.lanes.v,
     };
-    let l = Lanes3::splat(c.l);
+    let l = c.lanes.l;
     let ndl = n.dot(l);
     let r = n.scale(Vec4::splat(2.0) * ndl) - l;
-    illuminate::<D, S>(&c.k, ndl, r, v, c.f_att)
+    illuminate::<D, S>(&c.k, &c.lanes, ndl, r, v)
 }
 
 #[cfg(test)]
@@ -406,6 +449,7 @@ mod tests {
             let mut c = view_const(k, l);
             c.per_sample_v = G == geometry::VIEW;
             c.v = Vec3A::new(0.1, -0.2, 1.0).normalize();
+            c.lanes = LanesConst::of(&c);
             let world = [Vec3A::ZERO, Vec3A::new(1.0, 0.0, 0.5), Vec3A::Y];
             let mut f = uniform(0x9e37_79b9_7f4a_7c15 ^ u64::from(G) ^ (u64::from(M) << 8));
             for case in 0..3_000 {
@@ -489,7 +533,8 @@ mod tests {
                         z: Vec4::ZERO,
                     };
                     let r = Vec3A::X;
-                    let got = illuminate::<true, true>(&ks, Vec4::splat(ndl), Lanes3::splat(r), v, 0.75);
+                    let kl = LanesConst::new(&ks, Vec3A::ZERO, Vec3A::ZERO, Vec3A::ZERO, 0.75);
+                    let got = illuminate::<true, true>(&ks, &kl, Vec4::splat(ndl), Lanes3::splat(r), v);
                     for (j, rv) in four.iter().enumerate() {
                         let f = crate::shade::Facing { ndl, r };
                         let want =

@@ -10,7 +10,7 @@ use glam::{Mat3, Mat4, Vec3, Vec3A};
 
 use crate::camera::{Eye, View};
 use crate::mesh::Attribs;
-use crate::pipeline::fragment::PhongConst;
+use crate::pipeline::fragment::{LanesConst, PhongConst};
 use crate::plan::Plan;
 use crate::scene::{LightKind, Scene};
 use crate::shade::{Lighting, LightingSimd};
@@ -84,19 +84,22 @@ impl PhongSpace {
 
     /// What the Phong shaders of an object lit in this frame read.
     pub(in crate::pipeline) fn constants<'a>(&self, lighting: &'a Lighting, plan: &Plan) -> PhongConst<'a> {
+        let k = LightingSimd::from(lighting);
+        let (eye_pos, l, v) = (self.eye_pos.into(), self.l.into(), self.v.into());
         PhongConst {
             lighting,
-            k: LightingSimd::from(lighting),
+            k,
             light_pos: self.light_pos.into(),
-            eye_pos: self.eye_pos.into(),
-            l: self.l.into(),
-            v: self.v.into(),
+            eye_pos,
+            l,
+            v,
             light_dir: self.light_dir.map(Vec3A::from),
             view_dir: self.view_dir.map(Vec3A::from),
             f_att: self.f_att,
             per_sample_l: plan.per_sample_light_dir,
             per_sample_v: plan.per_sample_view_dir,
             per_sample_att: plan.attenuation,
+            lanes: LanesConst::new(&k, l, v, eye_pos, self.f_att),
         }
     }
 
