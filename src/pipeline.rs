@@ -161,6 +161,10 @@ pub struct Renderer {
     xy: vertex::Lanes,
     /// One triangle's spans, between the rasterizer and the shader.
     spans: Vec<Span>,
+    /// A run's covered boxes' spans and triangles, drawn in one call
+    /// (`shading::PhongBatch`).
+    batch_spans: Vec<Span>,
+    batch: Vec<shading::Batched>,
     /// Per four triangles of a run: those triage passed on (bits).
     rest: Vec<u8>,
     /// What triage found covering the one centre of a box, in order.
@@ -279,6 +283,8 @@ impl Renderer {
             scratch: crate::clip::Scratch::default(),
             xy: vertex::Lanes::default(),
             spans: Vec::new(),
+            batch_spans: Vec::new(),
+            batch: Vec::new(),
             rest: Vec::new(),
             hits: triage::Hits::default(),
             boxes: triage::Boxes::default(),
@@ -427,7 +433,8 @@ impl Renderer {
                 nmat,
                 world_const: world.constants(&lighting, &plan),
                 draw: draw.map(|d| d.0),
-                defer: draw.and_then(|d| d.1).filter(|_| self.defers),
+                batch: draw.map(|d| d.1),
+                defer: draw.and_then(|d| d.2).filter(|_| self.defers),
                 object_const,
                 object,
                 world,

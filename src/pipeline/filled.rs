@@ -21,7 +21,7 @@
 use glam::{Mat4, Vec4};
 
 use super::fragment::{SpanCounts, defer};
-use super::shading::{Found, TriContext, corners};
+use super::shading::{self, Found, TriContext, corners};
 use super::vertex::Snapped;
 use super::{Renderer, Stats, triage};
 use crate::cull::{self, cluster::ClusterCull};
@@ -222,8 +222,13 @@ impl Renderer {
     /// to eight by eight sample centres covered in lanes
     /// ([`triage::triage_boxes`]). A triangle found covering some is drawn
     /// from the spans its box gives, as [`Self::several`] draws the fill's
-    /// (the same spans, bit for bit), the rest one by one. Out of line:
-    /// called once a run.
+    /// (the same spans, bit for bit), the rest one by one. Where the object
+    /// has a [`PhongDraw`](super::shading::PhongDraw), the covered
+    /// triangles go to its [`PhongBatch`](super::shading::PhongBatch) a
+    /// run of them at a time, in order (the batch drawn before any
+    /// triangle passed on, so that writes keep their order and ties
+    /// their winner): the object's constants are then loaded once a run,
+    /// not once a triangle. Out of line: called once a run.
     #[inline(never)]
     fn boxed_range(
         &mut self,
@@ -237,6 +242,43 @@ impl Renderer {
         let (mut rest, mut boxes) = (std::mem::take(&mut self.rest), std::mem::take(&mut self.boxes));
         let t = triage::triage_boxes(&self.xy, tris, (w, h), &mut rest, &mut boxes);
         (*culled, *empty) = (*culled + t.culled, *empty + t.empty);
+        if let (Some(batch), Some((_, object, c))) = (ctx.batch, ctx.object_draw()) {
+            // The covered triangles drawn a run of them at a time, in
+            // order: the batch is drawn before a triangle passed on.
+            let (mut spans, mut list) = (
+                std::mem::take(&mut self.batch_spans),
+                std::mem::take(&mut self.batch),
+            );
+            spans.clear();
+            list.clear();
+            for (g, &mask) in rest[..t.groups].iter().enumerate() {
+                let mut m = u32::from(mask | mask >> 4) & 15;
+                while m != 0 {
+                    let l = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    let tri = tris[4 * g + l];
+                    if mask >> (l + 4) & 1 == 1 {
+                        let start = spans.len() as u32;
+                        let p = tri.map(|i| self.xy.xy[i as usize]);
+                        boxes.spans(g, l, p, |s| spans.push(s));
+                        list.push(shading::Batched {
+                            tri,
+                            start,
+                            end: spans.len() as u32,
+                        });
+                        continue;
+                    }
+                    if !list.is_empty() {
+                        self.draw_batch(batch, ctx, (object, c), (&mut spans, &mut list), stats, counters);
+                    }
+                    self.one_by_one::<false>(ctx, tri, (culled, empty), stats, counters);
+                }
+            }
+            self.draw_batch(batch, ctx, (object, c), (&mut spans, &mut list), stats, counters);
+            (self.batch_spans, self.batch) = (spans, list);
+            (self.rest, self.boxes) = (rest, boxes);
+            return;
+        }
         for (g, &mask) in rest[..t.groups].iter().enumerate() {
             // Bit l: passed on; bit 4 + l: covered.
             let mut m = u32::from(mask | mask >> 4) & 15;
@@ -263,6 +305,25 @@ impl Renderer {
             }
         }
         (self.rest, self.boxes) = (rest, boxes);
+    }
+
+    /// Draw a batch of [`Self::boxed_range`]'s covered triangles (`list`,
+    /// their spans in `spans`) and empty it, counting them drawn.
+    #[inline(always)]
+    fn draw_batch(
+        &mut self,
+        batch: shading::PhongBatch,
+        ctx: &TriContext,
+        (object, c): (&shading::PhongSpace, &crate::pipeline::fragment::PhongConst),
+        (spans, list): (&mut Vec<Span>, &mut Vec<shading::Batched>),
+        stats: &mut Stats,
+        counters: &mut Counters,
+    ) {
+        batch(self, ctx, object, c, list, spans, counters);
+        stats.drawn += list.len() as u64;
+        self.boxed_tris += list.len() as u64;
+        spans.clear();
+        list.clear();
     }
 
     /// One triangle of [`Self::filled_range`]: clipped, culled on its

@@ -165,6 +165,33 @@ impl Renderer {
         found: Found,
         counters: &mut Counters,
     ) {
+        if let Found::Nothing = found {
+            let fixed = tri.map(|i| self.snapped[i as usize].fixed());
+            self.rasterize(corners(&self.proj, tri), Some(fixed));
+        }
+        let one = match found {
+            Found::One(sp) => Some(sp),
+            _ => None,
+        };
+        let spans = std::mem::take(&mut self.spans);
+        self.phong_object_in::<D, S, SMOOTH, G, DEPTH>(ctx, object, c, tri, one, &spans, counters);
+        self.spans = spans;
+    }
+
+    /// [`Self::phong_object_as`] for a triangle whose one covered sample
+    /// is `one`, else whose spans are `spans`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn phong_object_in<const D: bool, const S: bool, const SMOOTH: bool, const G: u8, const DEPTH: bool>(
+        &mut self,
+        ctx: &TriContext,
+        object: &PhongSpace,
+        c: &PhongConst,
+        tri: [u32; 3],
+        one: Option<Span>,
+        spans: &[Span],
+        counters: &mut Counters,
+    ) {
         let proj = corners(&self.proj, tri);
         let at = corners(ctx.mesh.attribs(), tri);
         let world = object.scaled(at);
@@ -189,22 +216,57 @@ impl Renderer {
                 }
             };
         let shader = Phong::<D, S, SMOOTH, G>::new(c, normals, face, world);
-        let fixed = match found {
-            Found::Nothing => Some(tri.map(|i| self.snapped[i as usize].fixed())),
-            _ => None,
-        };
+        let t = &mut self.target;
+        if let Some(sp) = one {
+            return write_one::<_, DEPTH>(t, &sp, &proj, &shader).record(&shader, DEPTH, counters);
+        }
         // Where the object defers (smooth, no per-sample light, no zero
         // normal: `phong_draw`), a span of one sample is queued.
-        if SMOOTH && G != geometry::ANY && ctx.defer.is_some() && !matches!(found, Found::One(_)) {
-            if let Found::Nothing = found {
-                self.rasterize(proj, fixed);
-            }
-            let (n, queued) =
-                write_spans_queueing::<_, DEPTH>(&mut self.target, &self.spans, &proj, &shader, tri);
+        if SMOOTH && G != geometry::ANY && ctx.defer.is_some() {
+            let (n, queued) = write_spans_queueing::<_, DEPTH>(t, spans, &proj, &shader, tri);
             n.record(&shader, DEPTH, counters);
             return queued.record_work(DEPTH, counters);
         }
-        self.fill_as::<_, DEPTH>(proj, fixed, found, &shader, counters);
+        write_spans::<_, DEPTH>(t, spans, &proj, &shader).record(&shader, DEPTH, counters);
+    }
+
+    /// A run's triangles covered in triage's boxes (`batch`, each with its
+    /// range of `spans`), drawn in order as `filled`'s one-sample,
+    /// one-sample-a-row and other paths draw them one by one, in one call:
+    /// the object's constants are loaded and spilled once a run, not once
+    /// a triangle (~60 instructions a triangle).
+    #[allow(clippy::too_many_arguments)]
+    fn phong_batch_as<const D: bool, const S: bool, const SMOOTH: bool, const G: u8, const DEPTH: bool>(
+        &mut self,
+        ctx: &TriContext,
+        object: &PhongSpace,
+        c: &PhongConst,
+        batch: &[Batched],
+        spans: &[Span],
+        counters: &mut Counters,
+    ) {
+        let defers = ctx.defer.is_some();
+        for b in batch {
+            let sp = &spans[b.start as usize..b.end as usize];
+            match sp {
+                [one] if one.len == 1 && defers => self.defer_one_as::<DEPTH>(b.tri, *one, counters),
+                _ if defers && sp.iter().all(|s| s.len == 1) => {
+                    self.defer_rows_as::<DEPTH>(b.tri, sp, counters)
+                }
+                [one] if one.len == 1 => self.phong_object_in::<D, S, SMOOTH, G, DEPTH>(
+                    ctx,
+                    object,
+                    c,
+                    b.tri,
+                    Some(*one),
+                    &[],
+                    counters,
+                ),
+                _ => {
+                    self.phong_object_in::<D, S, SMOOTH, G, DEPTH>(ctx, object, c, b.tri, None, sp, counters)
+                }
+            }
+        }
     }
 
     /// [`Self::phong_object_as`] for a one-sample triangle (`sp`, its
@@ -303,10 +365,29 @@ impl Renderer {
 pub(super) type PhongDraw =
     fn(&mut Renderer, &TriContext, &PhongSpace, &PhongConst, [u32; 3], Found, &mut Counters);
 
+/// Draws a run of triangles of an object inside the clip volume, each
+/// with its covered samples' spans, as [`PhongDraw`] and the deferral
+/// draw them one by one (`filled`'s boxed runs).
+pub(super) type PhongBatch =
+    fn(&mut Renderer, &TriContext, &PhongSpace, &PhongConst, &[Batched], &[Span], &mut Counters);
+
+/// A triangle of a [`PhongBatch`]: its vertex indices and the range of
+/// its spans in the batch's.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Batched {
+    pub(super) tri: [u32; 3],
+    pub(super) start: u32,
+    pub(super) end: u32,
+}
+
 /// The [`PhongDraw`] for an object under this plan: its terms, whether
 /// normals are interpolated on this mesh, its per-sample geometry and
 /// depth test.
-pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh, c: &PhongConst) -> (PhongDraw, Option<Deferral>) {
+pub(super) fn phong_draw(
+    plan: &Plan,
+    mesh: &Mesh,
+    c: &PhongConst,
+) -> (PhongDraw, PhongBatch, Option<Deferral>) {
     let geom = c.geometry();
     let depth = plan.depth_test;
     let no_zero_normal = mesh.every_normal_nonzero();
@@ -324,6 +405,7 @@ pub(super) fn phong_draw(plan: &Plan, mesh: &Mesh, c: &PhongConst) -> (PhongDraw
         ($d:literal, $s:literal, $m:literal, $g:block, $depth:literal) => {
             (
                 Renderer::phong_object_as::<$d, $s, $m, $g, $depth> as PhongDraw,
+                Renderer::phong_batch_as::<$d, $s, $m, $g, $depth> as PhongBatch,
                 // Smooth, with no per-sample light, and every vertex with
                 // a non-zero normal (the resolve reads them without the
                 // immediate shader's stand-in for a zero one): one-sample

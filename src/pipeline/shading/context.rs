@@ -16,7 +16,7 @@
 
 use glam::{I64Vec2, Mat3, Mat4, Vec3, Vec4};
 
-use super::{Deferral, PhongDraw, PhongSpace};
+use super::{Deferral, PhongBatch, PhongDraw, PhongSpace};
 use crate::camera::{Eye, View};
 use crate::clip::ClipVertex;
 use crate::mesh::Mesh;
@@ -76,6 +76,9 @@ pub(in crate::pipeline) struct TriContext<'a> {
     /// How an unclipped triangle is drawn in the object's frame, when it
     /// is (Phong shading, an object frame, no overlay).
     pub(in crate::pipeline) draw: Option<PhongDraw>,
+    /// How a run of such triangles with their spans is drawn (with
+    /// `draw`).
+    pub(in crate::pipeline) batch: Option<PhongBatch>,
     /// How the object's one-sample triangles are deferred, when they are.
     pub(in crate::pipeline) defer: Option<Deferral>,
 }
