@@ -259,8 +259,7 @@ impl Renderer {
                     let tri = tris[4 * g + l];
                     if mask >> (l + 4) & 1 == 1 {
                         let start = spans.len() as u32;
-                        let p = tri.map(|i| self.xy.xy[i as usize]);
-                        boxes.spans(g, l, p, |s| spans.push(s));
+                        boxes.spans(g, l, |s| spans.push(s));
                         list.push(shading::Batched {
                             tri,
                             start,
@@ -289,10 +288,9 @@ impl Renderer {
                 match mask >> (l + 4) & 1 == 1 {
                     true => {
                         self.boxed_tris += 1;
-                        let p = tri.map(|i| self.xy.xy[i as usize]);
                         self.spans.clear();
                         let spans = &mut self.spans;
-                        boxes.spans(g, l, p, |s| spans.push(s));
+                        boxes.spans(g, l, |s| spans.push(s));
                         match self.spans[..] {
                             [one] if one.len == 1 => {
                                 self.unclipped_one::<true>(ctx, tri, one, stats, counters)

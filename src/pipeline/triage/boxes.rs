@@ -28,7 +28,11 @@
 //! span's first column and length, and the span's weights are the exact
 //! path's, `(E as f64 · (1 / A as f64)) as f32`, of the same integers
 //! (each span's `E` stepped from the box's first centre in `f32`, exact:
-//! in `f64` a span took 4 instructions more and a box 11).
+//! in `f64` a span took 4 instructions more and a box 11). The edges'
+//! steps, `1/A` and the weights' steps per column are computed in
+//! [`cover`], four triangles at a time, and kept in the record: from each
+//! triangle's corners in `spans` they cost a covered triangle ~25
+//! instructions more and an `f64` division on the way to its weights.
 
 use glam::{BVec4A, Vec3A, Vec4};
 
@@ -50,6 +54,13 @@ const WIDE: f32 = 2048.0;
 #[derive(Clone, Copy, Debug, Default)]
 pub struct BoxFour {
     lanes: [[f32; 4]; 10],
+    /// Per lane, the steps per column and per row of those edge values
+    /// and the weights' steps per column, `(d as f64 · (1 / A as f64)) as
+    /// f32` (computed here four lanes at a time, not in [`Boxes::spans`]
+    /// for each triangle from its corners).
+    steps: [[f32; 4]; 9],
+    /// Per lane, `1 / A` in `f64`.
+    inv_area: [f64; 4],
 }
 
 /// The [`BoxFour`]s of a run: one per four with a covered lane.
@@ -168,14 +179,37 @@ fn cover(p: &[(Vec4, Vec4); 3], v: &super::Verdict) -> Found {
         row = [row[0] + dy[0], row[1] + dy[1], row[2] + dy[2]];
     }
     let none = ((masks[0] + masks[1]) + (masks[2] + masks[3])).cmpeq(Vec4::ZERO);
+    // The record's edges in its order (opposite corners 0, 1, 2: `to_1`,
+    // `to_2`, `to_0`), and their weights' steps; `+ 0` makes a zero
+    // positive, as the exact path's integer zero converts (a difference
+    // here may give −0).
+    let (dx, dy) = ([dx[1], dx[2], dx[0]], [dy[1], dy[2], dy[0]]);
+    let area = -t.area;
+    let inv_area = area.to_array().map(|a| 1.0 / f64::from(a));
+    let weight = |d: Vec4| {
+        let d = (d + Vec4::ZERO).to_array();
+        std::array::from_fn(|l| (f64::from(d[l]) * inv_area[l]) as f32)
+    };
     Found {
         missed: (tested & none).bitmask(),
         covered: (tested & !none).bitmask(),
         four: BoxFour {
             lanes: [
-                x0, y0, t.to_1, t.to_2, t.to_0, -t.area, masks[0], masks[1], masks[2], masks[3],
+                x0, y0, t.to_1, t.to_2, t.to_0, area, masks[0], masks[1], masks[2], masks[3],
             ]
             .map(|v| v.to_array()),
+            steps: [
+                dx[0].to_array(),
+                dx[1].to_array(),
+                dx[2].to_array(),
+                dy[0].to_array(),
+                dy[1].to_array(),
+                dy[2].to_array(),
+                weight(dx[0]),
+                weight(dx[1]),
+                weight(dx[2]),
+            ],
+            inv_area,
         },
     }
 }
@@ -186,9 +220,10 @@ impl Boxes {
     /// fill's, bit for bit (its weights of the edge values at each span's
     /// first sample, its steps per column).
     #[inline(always)]
-    pub fn spans(&self, g: usize, l: usize, p: [[f32; 2]; 3], mut push: impl FnMut(Span)) {
-        let (f, l) = (&self.of(g).lanes, l & 3);
-        let [x0, y0, e0, e1, e2, area, m0, m1, m2, m3] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9].map(|k| f[k][l]);
+    pub fn spans(&self, g: usize, l: usize, mut push: impl FnMut(Span)) {
+        let (four, l) = (self.of(g), l & 3);
+        let [x0, y0, e0, e1, e2, _, m0, m1, m2, m3] =
+            [0, 1, 2, 3, 4, 5, 6, 7, 8, 9].map(|k| four.lanes[k][l]);
         // Integers under 2²² (the masks under 2¹⁶): their `i32` by the bits
         // of their sum with 1.5·2²³.
         let int = |v: f32| from_magic_sum(v + ROUND_MAGIC);
@@ -199,12 +234,11 @@ impl Boxes {
             .fold(0u64, |m, (k, &v)| m | u64::from(int(v) as u32) << (16 * k));
         let (x0, y0) = (int(x0), int(y0));
         // The steps of the edges opposite corners 0, 1 and 2 (see
-        // [`cover`]), integers under 2²², exact.
-        let (e1x, e1y) = (p[1][0] - p[0][0], p[1][1] - p[0][1]);
-        let (e2x, e2y) = (p[2][0] - p[0][0], p[2][1] - p[0][1]);
-        let dx = [(e2y - e1y) * 256.0, -e2y * 256.0, e1y * 256.0];
-        let dy = [(e1x - e2x) * 256.0, e2x * 256.0, -e1x * 256.0];
-        let inv_area = 1.0 / f64::from(area);
+        // [`cover`]), integers under 2²², exact, and of the weights.
+        let st = |k: usize| four.steps[k][l];
+        let (dx, dy) = (Vec3A::new(st(0), st(1), st(2)), Vec3A::new(st(3), st(4), st(5)));
+        let dbary = Vec3A::new(st(6), st(7), st(8));
+        let inv_area = four.inv_area[l];
         // `+ 0.0` makes a zero positive, as the exact path's integer zero
         // converts: `f32` products and differences of these integers may
         // give −0.
@@ -213,8 +247,6 @@ impl Boxes {
             let w = |e: f32| (f64::from(e) * inv_area) as f32;
             Vec3A::new(w(e.x), w(e.y), w(e.z))
         };
-        let (dx, dy) = (Vec3A::from(dx), Vec3A::from(dy));
-        let dbary = w(dx);
         let e = Vec3A::new(e0, e1, e2);
         while mask != 0 {
             let b = mask.trailing_zeros();
@@ -286,8 +318,7 @@ mod tests {
                     (1, _) => None,
                     (_, 1) => {
                         let mut spans = Vec::new();
-                        let p = tris[t].map(|i| xy.xy[i as usize]);
-                        boxes.spans(g, l, p, |s| spans.push(bits(&s)));
+                        boxes.spans(g, l, |s| spans.push(bits(&s)));
                         Some(spans)
                     }
                     _ => Some(Vec::new()),
