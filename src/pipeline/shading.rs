@@ -27,14 +27,15 @@ use glam::{I64Vec2, Vec3, Vec3A};
 use super::Renderer;
 use super::counters::Counters;
 use super::fragment::{
-    Flat, Gouraud, Phong, PhongConst, SampleShader, defer, face_normal, geometry, write_one, write_spans,
-    write_spans_queueing,
+    Flat, Gouraud, Phong, PhongConst, SampleShader, SpanCounts, defer, face_normal, geometry, write_one,
+    write_spans, write_spans_queueing,
 };
 use super::vertex::Projected;
 use crate::mesh::Mesh;
 use crate::plan::Plan;
 use crate::raster::Span;
 use crate::shade::Shading;
+use crate::target::Rect;
 
 /// `$go!(DIFFUSE, SPECULAR, SMOOTH)` for the plan's terms and whether
 /// normals are interpolated: the seven Phong variants (with neither term
@@ -291,12 +292,26 @@ impl Renderer {
     /// only one of its row (`spans`): each is the first of its span, where
     /// the span writer's values are the sample's own, so it is queued as
     /// it is.
+    /// The dirty rectangle is marked and the counts recorded once for the
+    /// triangle, not once a sample.
     fn defer_rows_as<const DEPTH: bool>(&mut self, tri: [u32; 3], spans: &[Span], counters: &mut Counters) {
         let proj = corners(&self.proj, tri);
+        let (Some(first), Some(last)) = (spans.first(), spans.last()) else {
+            return;
+        };
+        let (mut x0, mut x1, mut n) = (u32::MAX, 0, SpanCounts::default());
         for sp in spans {
-            let n = defer::defer_one::<DEPTH>(&mut self.target, sp, &proj, tri);
-            n.record_work(DEPTH, counters);
+            let k = defer::defer_one_in::<DEPTH, false>(&mut self.target, sp, &proj, tri);
+            (x0, x1) = (x0.min(sp.x0), x1.max(sp.x0 + 1));
+            (n.fragments, n.shaded) = (n.fragments + k.fragments, n.shaded + k.shaded);
         }
+        self.target.mark_rect(Rect {
+            x0,
+            y0: first.y,
+            x1,
+            y1: last.y + 1,
+        });
+        n.record_work(DEPTH, counters);
     }
 
     /// Light what the object's [`Self::defer_one_as`] and
