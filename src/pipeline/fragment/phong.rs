@@ -44,6 +44,17 @@ pub mod geometry {
     }
 }
 
+/// [`Phong::face_fallback`]: `face`, or where it is zero the face normal
+/// of the corners `world`.
+#[cold]
+#[inline(never)]
+fn face_fallback(face: Vec3A, world: [Vec3A; 3]) -> Vec3A {
+    match face == Vec3A::ZERO {
+        true => face_normal(&world),
+        false => face,
+    }
+}
+
 /// What a [`Phong`] shader reads that is constant over an object, in the
 /// frame its triangles are lit in (world space, or the object's rigid
 /// frame): built once per object, so a triangle's shader is its corners
@@ -160,14 +171,12 @@ impl<'a, const D: bool, const S: bool, const SMOOTH: bool, const G: u8> Phong<'a
 
     /// The face normal, where an interpolated normal is zero (out of line
     /// and cold, so that it is not hoisted out of the sample loop and
-    /// computed for every triangle after all).
-    #[cold]
-    #[inline(never)]
+    /// computed for every triangle after all; its inputs by value, so
+    /// that the shader need not be stored to memory for a call that
+    /// rarely happens: a dozen stores a triangle).
+    #[inline(always)]
     pub(super) fn face_fallback(&self) -> Vec3A {
-        match self.face == Vec3A::ZERO {
-            true => face_normal(&self.world),
-            false => self.face,
-        }
+        face_fallback(self.face, self.world)
     }
 
     #[inline(always)]
