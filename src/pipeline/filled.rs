@@ -20,7 +20,7 @@
 
 use glam::{Mat4, Vec4};
 
-use super::fragment::{SpanCounts, defer};
+use super::fragment::{PhongConst, SpanCounts, defer};
 use super::shading::{self, Found, TriContext, corners};
 use super::vertex::Snapped;
 use super::{Renderer, Stats, triage};
@@ -242,22 +242,69 @@ impl Renderer {
         let (mut rest, mut boxes) = (std::mem::take(&mut self.rest), std::mem::take(&mut self.boxes));
         let t = triage::triage_boxes(&self.xy, tris, (w, h), &mut rest, &mut boxes);
         (*culled, *empty) = (*culled + t.culled, *empty + t.empty);
-        if let (Some(batch), Some((_, object, c))) = (ctx.batch, ctx.object_draw()) {
-            // The covered triangles drawn a run of them at a time, in
-            // order: the batch is drawn before a triangle passed on.
-            let (mut spans, mut list) = (
-                std::mem::take(&mut self.batch_spans),
-                std::mem::take(&mut self.batch),
-            );
-            spans.clear();
-            list.clear();
-            for (g, &mask) in rest[..t.groups].iter().enumerate() {
-                let mut m = u32::from(mask | mask >> 4) & 15;
-                while m != 0 {
-                    let l = m.trailing_zeros() as usize;
-                    m &= m - 1;
-                    let tri = tris[4 * g + l];
-                    if mask >> (l + 4) & 1 == 1 {
+        // With the object's `PhongBatch`, the covered triangles drawn a
+        // run of them at a time, in order: the batch is drawn before a
+        // triangle passed on. Without, each drawn as it is found.
+        match (ctx.batch, ctx.object_draw()) {
+            (Some(b), Some((_, object, c))) => {
+                let batch = Some((b, (object, c)));
+                self.boxed_walk::<true>(
+                    ctx,
+                    tris,
+                    &rest[..t.groups],
+                    &boxes,
+                    batch,
+                    (culled, empty),
+                    stats,
+                    counters,
+                )
+            }
+            _ => self.boxed_walk::<false>(
+                ctx,
+                tris,
+                &rest[..t.groups],
+                &boxes,
+                None,
+                (culled, empty),
+                stats,
+                counters,
+            ),
+        }
+        (self.rest, self.boxes) = (rest, boxes);
+    }
+
+    /// [`Self::boxed_range`]'s walk over the triage's masks (`rest`) and
+    /// records (`boxes`): with `BATCH` (and `batch`, the object's
+    /// [`PhongBatch`](shading::PhongBatch) and constants) the covered
+    /// triangles gathered and drawn a run at a time, else each as found.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn boxed_walk<const BATCH: bool>(
+        &mut self,
+        ctx: &TriContext,
+        tris: &[[u32; 3]],
+        rest: &[u8],
+        boxes: &triage::Boxes,
+        batch: Option<(shading::PhongBatch, (&shading::PhongSpace, &PhongConst))>,
+        (culled, empty): (&mut u64, &mut u64),
+        stats: &mut Stats,
+        counters: &mut Counters,
+    ) {
+        let (mut spans, mut list) = (
+            std::mem::take(&mut self.batch_spans),
+            std::mem::take(&mut self.batch),
+        );
+        spans.clear();
+        list.clear();
+        for (g, &mask) in rest.iter().enumerate() {
+            // Bit l: passed on; bit 4 + l: covered.
+            let mut m = u32::from(mask | mask >> 4) & 15;
+            while m != 0 {
+                let l = m.trailing_zeros() as usize;
+                m &= m - 1;
+                let tri = tris[4 * g + l];
+                match (mask >> (l + 4) & 1 == 1, BATCH) {
+                    (true, true) => {
                         let start = spans.len() as u32;
                         boxes.spans(g, l, |s| spans.push(s));
                         list.push(shading::Batched {
@@ -265,28 +312,8 @@ impl Renderer {
                             start,
                             end: spans.len() as u32,
                         });
-                        continue;
                     }
-                    if !list.is_empty() {
-                        self.draw_batch(batch, ctx, (object, c), (&mut spans, &mut list), stats, counters);
-                    }
-                    self.one_by_one::<false>(ctx, tri, (culled, empty), stats, counters);
-                }
-            }
-            self.draw_batch(batch, ctx, (object, c), (&mut spans, &mut list), stats, counters);
-            (self.batch_spans, self.batch) = (spans, list);
-            (self.rest, self.boxes) = (rest, boxes);
-            return;
-        }
-        for (g, &mask) in rest[..t.groups].iter().enumerate() {
-            // Bit l: passed on; bit 4 + l: covered.
-            let mut m = u32::from(mask | mask >> 4) & 15;
-            while m != 0 {
-                let l = m.trailing_zeros() as usize;
-                m &= m - 1;
-                let tri = tris[4 * g + l];
-                match mask >> (l + 4) & 1 == 1 {
-                    true => {
+                    (true, false) => {
                         self.boxed_tris += 1;
                         self.spans.clear();
                         let spans = &mut self.spans;
@@ -298,11 +325,19 @@ impl Renderer {
                             _ => self.unclipped_spans(ctx, tri, stats, counters),
                         }
                     }
-                    false => self.one_by_one::<false>(ctx, tri, (culled, empty), stats, counters),
+                    (false, _) => {
+                        if let Some((b, o)) = batch.filter(|_| BATCH && !list.is_empty()) {
+                            self.draw_batch(b, ctx, o, (&mut spans, &mut list), stats, counters);
+                        }
+                        self.one_by_one::<false>(ctx, tri, (culled, empty), stats, counters);
+                    }
                 }
             }
         }
-        (self.rest, self.boxes) = (rest, boxes);
+        if let Some((b, o)) = batch {
+            self.draw_batch(b, ctx, o, (&mut spans, &mut list), stats, counters);
+        }
+        (self.batch_spans, self.batch) = (spans, list);
     }
 
     /// Draw a batch of [`Self::boxed_range`]'s covered triangles (`list`,
@@ -312,7 +347,7 @@ impl Renderer {
         &mut self,
         batch: shading::PhongBatch,
         ctx: &TriContext,
-        (object, c): (&shading::PhongSpace, &crate::pipeline::fragment::PhongConst),
+        (object, c): (&shading::PhongSpace, &PhongConst),
         (spans, list): (&mut Vec<Span>, &mut Vec<shading::Batched>),
         stats: &mut Stats,
         counters: &mut Counters,

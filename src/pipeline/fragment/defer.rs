@@ -222,6 +222,20 @@ mod tests {
         move || next(1 << 20) as f32 / (1 << 19) as f32 - 1.0
     }
 
+    /// `a` (written at once) and `b` (queued, then resolved) hold the same
+    /// colours and depths bit for bit, the same coverage, counts and
+    /// dirty rectangle.
+    fn same_samples((a, ca): (&Target, &Counters), (b, cb): (&Target, &Counters), what: &str) {
+        let bits = |t: &Target| {
+            let c = t.color.iter().flat_map(|c| c.to_array().map(f32::to_bits));
+            let d = t.depth.iter().map(|d| d.to_bits());
+            (c.collect::<Vec<_>>(), d.collect::<Vec<_>>())
+        };
+        assert_eq!(bits(a), bits(b), "{what}");
+        assert_eq!((&a.covered, ca), (&b.covered, cb), "{what}");
+        assert_eq!(a.dirty(), b.dirty(), "{what}");
+    }
+
     /// Every variant that defers, over random one-sample triangles — a
     /// third with opposed corner normals, so that some interpolate to
     /// zero (the face fallback), some with `Σq ≤ 0` (V from the eye) — at
@@ -345,14 +359,7 @@ mod tests {
             }
             let corners = Corners { normals, world };
             resolve::<true, true, { geometry::VIEW }>(&mut b, &c, 1.0, |_| corners, &mut cb);
-            let bits = |t: &Target| {
-                let c = t.color.iter().flat_map(|c| c.to_array().map(f32::to_bits));
-                let d = t.depth.iter().map(|d| d.to_bits());
-                (c.collect::<Vec<_>>(), d.collect::<Vec<_>>())
-            };
-            assert_eq!(bits(&a), bits(&b), "case {case}: {spans:?}");
-            assert_eq!((&a.covered, &ca), (&b.covered, &cb), "case {case}");
-            assert_eq!(a.dirty(), b.dirty(), "case {case}");
+            same_samples((&a, &ca), (&b, &cb), &format!("case {case}: {spans:?}"));
             *if span_x > 6.0 { &mut wide } else { &mut narrow } += 1;
         }
         assert!(wide > 1000 && narrow > 1000);
@@ -409,14 +416,7 @@ mod tests {
             hidden += ones as u64 - q.shaded;
             let corners = Corners { normals, world };
             resolve::<true, true, { geometry::VIEW }>(&mut b, &c, 1.0, |_| corners, &mut cb);
-            let bits = |t: &Target| {
-                let c = t.color.iter().flat_map(|c| c.to_array().map(f32::to_bits));
-                let d = t.depth.iter().map(|d| d.to_bits());
-                (c.collect::<Vec<_>>(), d.collect::<Vec<_>>())
-            };
-            assert_eq!(bits(&a), bits(&b), "case {case}: {spans:?}");
-            assert_eq!((&a.covered, &ca), (&b.covered, &cb), "case {case}");
-            assert_eq!(a.dirty(), b.dirty(), "case {case}");
+            same_samples((&a, &ca), (&b, &cb), &format!("case {case}: {spans:?}"));
         }
         assert!(
             queued > 1000 && lanes > 1000 && hidden > 200,
