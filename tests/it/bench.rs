@@ -31,19 +31,19 @@ fn quick_bench_json_has_every_setting_with_its_figures() {
         assert!((0.0..=1.0).contains(&g));
         assert!(r["ms_per_frame"].as_f64().unwrap() > 0.0);
     }
-    // Every scene has a Pareto front, and its cheapest setting is on it.
+    // Every scene has a Pareto front, and its cheapest setting is on it:
+    // of the settings that tie for the least time (medians of a clock's
+    // ticks can be equal at this size), the one with the least error is.
     for scene in ["cube", "sphere", "torus"] {
         let of: Vec<&serde_json::Value> = rows.iter().filter(|r| r["scene"] == scene).collect();
-        let cheapest = of
-            .iter()
-            .min_by(|a, b| {
-                a["ms_per_frame"]
-                    .as_f64()
-                    .partial_cmp(&b["ms_per_frame"].as_f64())
-                    .unwrap()
-            })
-            .unwrap();
-        assert_eq!(cheapest["pareto"], true, "{scene}");
+        let ms = |r: &serde_json::Value| r["ms_per_frame"].as_f64().unwrap();
+        let least = of.iter().map(|r| ms(r)).fold(f64::INFINITY, f64::min);
+        let cheapest: Vec<_> = of.iter().filter(|r| ms(r) == least).collect();
+        assert!(!cheapest.is_empty(), "{scene}");
+        assert!(
+            cheapest.iter().any(|r| r["pareto"] == true),
+            "{scene}: {cheapest:?}"
+        );
     }
 }
 
