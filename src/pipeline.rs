@@ -434,7 +434,11 @@ impl Renderer {
                 world_const: world.constants(&lighting, &plan),
                 draw: draw.map(|d| d.0),
                 batch: draw.map(|d| d.1),
-                defer: draw.and_then(|d| d.2).filter(|_| self.defers),
+                // Deferral rests on the exact rasterizer's weights (never
+                // −0, `Σq > 0` at a covered sample: `fragment::defer`).
+                defer: draw
+                    .and_then(|d| d.2)
+                    .filter(|_| self.defers && opts.raster == RasterMode::Exact),
                 object_const,
                 object,
                 world,

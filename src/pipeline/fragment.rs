@@ -246,14 +246,14 @@ fn write_spans_in<S: SampleShader, const DEPTH: bool, const QUEUE: bool>(
     let (mut x0, mut x1) = (u32::MAX, 0);
     for s in spans {
         (x0, x1) = (x0.min(s.x0), x1.max(s.x0 + s.len));
-        match S::LANES && s.len >= LANES_FROM {
-            true => quad::write_span::<S, DEPTH>(t, s, &tri, shader, &mut n),
-            false if QUEUE => {
+        match (S::LANES && s.len >= LANES_FROM, QUEUE && s.len == 1) {
+            (true, _) => quad::write_span::<S, DEPTH>(t, s, &tri, shader, &mut n),
+            (false, true) => {
                 let q = defer::defer_one_in::<DEPTH, false>(t, s, corners, tri_at);
                 queued.fragments += q.fragments;
                 queued.shaded += q.shaded;
             }
-            false => write_span_in::<S, DEPTH>(t, s, &tri, shader, &mut n),
+            (false, false) => write_span_in::<S, DEPTH>(t, s, &tri, shader, &mut n),
         }
     }
     debug_assert!(spans.windows(2).all(|w| w[0].y < w[1].y));

@@ -492,6 +492,41 @@ fn the_filled_pass_counts_and_draws_as_the_general_path() {
 }
 
 #[test]
+fn the_scanline_rasterizer_defers_nothing() {
+    // Deferral rests on the exact rasterizer's weights (never −0, `Σq > 0`
+    // at a covered sample); the scanline fill's spans overhang and draw
+    // shared edges twice, so there every sample is lit when written: the
+    // same colours and counters with and without deferral, a torus that
+    // hides part of itself (whose hidden samples' lighting a deferral
+    // would leave uncounted) included.
+    use cellrast::pipeline::{RenderOptions, Renderer};
+    use cellrast::raster::RasterMode;
+    use cellrast::scene::{Light, LightKind, Scene};
+    // A parallel light: no light per sample, so the object would defer.
+    let scene = Scene {
+        light: Light {
+            kind: LightKind::Directional,
+            ..Light::default()
+        },
+        ..crate::common::one_object("torus:64x32", [255.0, 0.0, 0.0], [0.0, 0.3, 2.5])
+    };
+    let meshes = scene.load_meshes().unwrap();
+    let opts = RenderOptions {
+        raster: RasterMode::Scanline,
+        ..RenderOptions::default()
+    };
+    let frame = |r: Renderer| {
+        let mut r = r;
+        let info = r.render(&scene, &meshes, 0.3, &opts).unwrap();
+        (info.counters, r.target().color.clone())
+    };
+    let new = || Renderer::new(160, 48, &opts).unwrap();
+    let (deferring, at_once) = (frame(new()), frame(new().without_deferral()));
+    assert!(deferring.0.illuminations > 1000, "{:?}", deferring.0);
+    assert_eq!(deferring, at_once);
+}
+
+#[test]
 fn deferred_one_sample_triangles_change_no_sample() {
     // A smooth Phong object's one-sample triangles (and those of one
     // sample a row) light their samples at the end of the object (`fragment::defer`), four at a time; without

@@ -27,7 +27,8 @@
 //! contiguous (the triangle is convex), so a row of the mask is its
 //! span's first column and length, and the span's weights are the exact
 //! path's, `(E as f64 · (1 / A as f64)) as f32`, of the same integers
-//! (each span's `E` stepped from the box's first centre in `f32`, exact:
+//! (each span's `E` stepped from the box's first centre in `f32`, exact —
+//! edge values under 2²⁴, steps times columns or rows under 2²²:
 //! in `f64` a span took 4 instructions more and a box 11). The edges'
 //! steps, `1/A` and the weights' steps per column are computed in
 //! [`cover`], four triangles at a time, and kept in the record: from each
@@ -241,7 +242,9 @@ impl Boxes {
         let inv_area = four.inv_area[l];
         // `+ 0.0` makes a zero positive, as the exact path's integer zero
         // converts: `f32` products and differences of these integers may
-        // give −0.
+        // give −0 (here only where the record's edge value is −0 and both
+        // steps' products are −0, a case no test constructs: kept as the
+        // rule, where `cover`'s, on the steps, is tested).
         let w = |e: Vec3A| {
             let e = e + Vec3A::ZERO;
             let w = |e: f32| (f64::from(e) * inv_area) as f32;
@@ -254,9 +257,9 @@ impl Boxes {
             let bits = (mask >> (8 * r)) as u32 & 255;
             mask &= !(255 << (8 * r));
             // The edge values at the span's first centre, in `f32` and
-            // exact: `e + c·dx` and `r·dy` are edge values of centres of
-            // the box and their differences, integers under 2²⁴, or under
-            // 2²⁵ and multiples of 256.
+            // exact: `e + c·dx` is an edge value of a centre of the box,
+            // an integer under 2²⁴ (|E| ≤ 2·2048²), and `c·dx`, `r·dy`
+            // are multiples of 256 under 2²² (7·256·2048).
             let at = (e + dx * c as f32) + dy * r as f32;
             push(Span {
                 y: (y0 + r as i32) as u32,
