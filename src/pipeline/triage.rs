@@ -276,7 +276,7 @@ impl Hits {
         // Non-negative integers: the `i32` is the `u32`.
         let int = |v: f32| from_magic_sum(v + ROUND_MAGIC) as u32;
         let inv_area = 1.0 / f64::from(area);
-        let w = |e: f32| (f64::from(e) * inv_area) as f32;
+        let w = |e: f32| weight(e, inv_area);
         let span = Span {
             y: int(y),
             x0: int(x),
@@ -286,6 +286,14 @@ impl Hits {
         };
         (span, Vec4::new(x, y, -x, -y))
     }
+}
+
+/// The exact fill's weight of an edge value `e` (an integer) under
+/// `1 / A` in `f64`: `(E as f64 · (1 / A as f64)) as f32`.
+#[must_use]
+#[inline(always)]
+fn weight(e: f32, inv_area: f64) -> f32 {
+    (f64::from(e) * inv_area) as f32
 }
 
 /// The most triangles the pipeline triages in one call. Its counts in

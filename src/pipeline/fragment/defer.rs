@@ -249,7 +249,7 @@ mod tests {
             let mut c = view_const(k, l);
             c.per_sample_v = G == geometry::VIEW;
             c.v = Vec3A::new(0.1, -0.2, 1.0).normalize();
-            c.lanes = quad::LanesConst::of(&c);
+            let c = c.with_lanes();
             let world = [Vec3A::ZERO, Vec3A::new(1.0, 0.0, 0.5), Vec3A::Y];
             let mut f = uniform(0x51_7cc1_b727_220a ^ u64::from(G) << 3 ^ u64::from(D) << 5);
             for case in 0..2_000 {

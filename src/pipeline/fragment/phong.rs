@@ -87,11 +87,20 @@ pub struct PhongConst<'a> {
     /// f_att per sample.
     pub per_sample_att: bool,
     /// `k`, `l`, `v`, `eye_pos` and `f_att` splatted for the lanes
-    /// ([`LanesConst::of`]; made again where one of them changes).
+    /// ([`PhongConst::with_lanes`]; made again where one of them changes).
     pub lanes: LanesConst,
 }
 
 impl PhongConst<'_> {
+    /// These constants with their [`lanes`](Self::lanes) made from them.
+    #[must_use]
+    pub fn with_lanes(self) -> Self {
+        PhongConst {
+            lanes: LanesConst::of(&self),
+            ..self
+        }
+    }
+
     /// The [`geometry`] constant its per-sample flags and eye call for.
     #[must_use]
     pub fn geometry(&self) -> u8 {
@@ -355,14 +364,9 @@ pub(super) mod tests {
             per_sample_l: false,
             per_sample_v: true,
             per_sample_att: false,
-            lanes: LanesConst::new(
-                &LightingSimd::from(lighting),
-                l,
-                Vec3A::Z,
-                Vec3A::new(0.0, 0.0, 5.0),
-                1.0,
-            ),
+            lanes: LanesConst::default(),
         }
+        .with_lanes()
     }
 
     /// `VIEW` takes V from `e·Σq − Σ qᵢ·pᵢ`, without dividing by `Σq`: the

@@ -36,7 +36,7 @@ const LANE: Vec4 = Vec4::new(0.0, 1.0, 2.0, 3.0);
 /// ([`PhongConst::lanes`]): a triangle's lanes read them from memory,
 /// where splatting each for every triangle cost ~40 instructions a
 /// triangle (a shuffle and a spill each).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct LanesConst {
     ambient: Lanes3,
     diffuse: Lanes3,
@@ -76,7 +76,7 @@ impl LanesConst {
 }
 
 /// Three coordinates of four samples, a lane each (structure of arrays).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Lanes3 {
     /// The four x.
     pub x: Vec4,
@@ -449,7 +449,7 @@ mod tests {
             let mut c = view_const(k, l);
             c.per_sample_v = G == geometry::VIEW;
             c.v = Vec3A::new(0.1, -0.2, 1.0).normalize();
-            c.lanes = LanesConst::of(&c);
+            let c = c.with_lanes();
             let world = [Vec3A::ZERO, Vec3A::new(1.0, 0.0, 0.5), Vec3A::Y];
             let mut f = uniform(0x9e37_79b9_7f4a_7c15 ^ u64::from(G) ^ (u64::from(M) << 8));
             for case in 0..3_000 {

@@ -84,23 +84,22 @@ impl PhongSpace {
 
     /// What the Phong shaders of an object lit in this frame read.
     pub(in crate::pipeline) fn constants<'a>(&self, lighting: &'a Lighting, plan: &Plan) -> PhongConst<'a> {
-        let k = LightingSimd::from(lighting);
-        let (eye_pos, l, v) = (self.eye_pos.into(), self.l.into(), self.v.into());
         PhongConst {
             lighting,
-            k,
+            k: LightingSimd::from(lighting),
             light_pos: self.light_pos.into(),
-            eye_pos,
-            l,
-            v,
+            eye_pos: self.eye_pos.into(),
+            l: self.l.into(),
+            v: self.v.into(),
             light_dir: self.light_dir.map(Vec3A::from),
             view_dir: self.view_dir.map(Vec3A::from),
             f_att: self.f_att,
             per_sample_l: plan.per_sample_light_dir,
             per_sample_v: plan.per_sample_view_dir,
             per_sample_att: plan.attenuation,
-            lanes: LanesConst::new(&k, l, v, eye_pos, self.f_att),
+            lanes: LanesConst::default(),
         }
+        .with_lanes()
     }
 
     /// The constants in the rigid frame of an object with this model

@@ -39,6 +39,7 @@ use glam::{BVec4A, Vec3A, Vec4};
 
 use super::{
     Lanes, ROUND_MAGIC, Triaged, classify, corners, from_magic_sum, last_centres, masks_for, pass_tail,
+    weight,
 };
 use crate::raster::Span;
 
@@ -50,17 +51,17 @@ const WIDE: f32 = 2048.0;
 
 /// The records of four lanes, a vector at a time: per lane, the box's
 /// first column and row, the edge values there opposite corners 0, 1 and
-/// 2, twice the area (positive), and the covered centres, two rows of the
-/// box a lane (bit `8·(row mod 2) + column`).
+/// 2, and the covered centres, two rows of the box a lane (bit
+/// `8·(row mod 2) + column`).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct BoxFour {
-    lanes: [[f32; 4]; 10],
+    lanes: [[f32; 4]; 9],
     /// Per lane, the steps per column and per row of those edge values
     /// and the weights' steps per column, `(d as f64 · (1 / A as f64)) as
     /// f32` (computed here four lanes at a time, not in [`Boxes::spans`]
     /// for each triangle from its corners).
     steps: [[f32; 4]; 9],
-    /// Per lane, `1 / A` in `f64`.
+    /// Per lane, `1 / A` in `f64` (`A` twice the area, positive).
     inv_area: [f64; 4],
 }
 
@@ -185,18 +186,17 @@ fn cover(p: &[(Vec4, Vec4); 3], v: &super::Verdict) -> Found {
     // positive, as the exact path's integer zero converts (a difference
     // here may give −0).
     let (dx, dy) = ([dx[1], dx[2], dx[0]], [dy[1], dy[2], dy[0]]);
-    let area = -t.area;
-    let inv_area = area.to_array().map(|a| 1.0 / f64::from(a));
+    let inv_area = (-t.area).to_array().map(|a| 1.0 / f64::from(a));
     let weight = |d: Vec4| {
         let d = (d + Vec4::ZERO).to_array();
-        std::array::from_fn(|l| (f64::from(d[l]) * inv_area[l]) as f32)
+        std::array::from_fn(|l| super::weight(d[l], inv_area[l]))
     };
     Found {
         missed: (tested & none).bitmask(),
         covered: (tested & !none).bitmask(),
         four: BoxFour {
             lanes: [
-                x0, y0, t.to_1, t.to_2, t.to_0, area, masks[0], masks[1], masks[2], masks[3],
+                x0, y0, t.to_1, t.to_2, t.to_0, masks[0], masks[1], masks[2], masks[3],
             ]
             .map(|v| v.to_array()),
             steps: [
@@ -216,15 +216,13 @@ fn cover(p: &[(Vec4, Vec4); 3], v: &super::Verdict) -> Found {
 }
 
 impl Boxes {
-    /// The spans of the covered box in lane `l` of four `g`, whose corners
-    /// (in the triage's fixed point) are `p`, pushed in order: the exact
-    /// fill's, bit for bit (its weights of the edge values at each span's
+    /// The spans of the covered box in lane `l` of four `g`, pushed in
+    /// order: the exact fill's, bit for bit (its weights of the edge values at each span's
     /// first sample, its steps per column).
     #[inline(always)]
     pub fn spans(&self, g: usize, l: usize, mut push: impl FnMut(Span)) {
         let (four, l) = (self.of(g), l & 3);
-        let [x0, y0, e0, e1, e2, _, m0, m1, m2, m3] =
-            [0, 1, 2, 3, 4, 5, 6, 7, 8, 9].map(|k| four.lanes[k][l]);
+        let [x0, y0, e0, e1, e2, m0, m1, m2, m3] = [0, 1, 2, 3, 4, 5, 6, 7, 8].map(|k| four.lanes[k][l]);
         // Integers under 2²² (the masks under 2¹⁶): their `i32` by the bits
         // of their sum with 1.5·2²³.
         let int = |v: f32| from_magic_sum(v + ROUND_MAGIC);
@@ -247,8 +245,11 @@ impl Boxes {
         // rule, where `cover`'s, on the steps, is tested).
         let w = |e: Vec3A| {
             let e = e + Vec3A::ZERO;
-            let w = |e: f32| (f64::from(e) * inv_area) as f32;
-            Vec3A::new(w(e.x), w(e.y), w(e.z))
+            Vec3A::new(
+                weight(e.x, inv_area),
+                weight(e.y, inv_area),
+                weight(e.z, inv_area),
+            )
         };
         let e = Vec3A::new(e0, e1, e2);
         while mask != 0 {
