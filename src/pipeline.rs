@@ -183,6 +183,8 @@ pub struct Renderer {
     cluster_culled_tris: u64,
     /// Triangles of the last frame drawn from a box covered in triage.
     boxed_tris: u64,
+    /// Triangles drawn from planes in the last frame.
+    plane_tris: u64,
     overlay: overlay::Overlay,
     /// Whether the last frame drew an overlay on the cells.
     overlay_drawn: bool,
@@ -194,6 +196,9 @@ pub struct Renderer {
     /// Whether clusters of small triangles have their boxes covered in
     /// triage (`triage::Kind::Boxes`).
     boxes_on: bool,
+    /// Whether small triangles of smooth objects are drawn from planes
+    /// (`fragment::write_box`).
+    planes_on: bool,
 }
 
 /// Rotation by degrees about X, then Y, then Z.
@@ -293,11 +298,13 @@ impl Renderer {
             needed: Vec::new(),
             cluster_culled_tris: 0,
             boxed_tris: 0,
+            plane_tris: 0,
             overlay: overlay::Overlay::default(),
             overlay_drawn: false,
             cell_values: true,
             defers: true,
             boxes_on: true,
+            planes_on: true,
         })
     }
 
@@ -337,6 +344,16 @@ impl Renderer {
         self
     }
 
+    /// Draw every triangle from its spans, none of a smooth object's
+    /// small triangles from planes (`fragment::write_box`): frames that
+    /// differ in rounding only — for tests and for measuring what the
+    /// planes save.
+    #[must_use]
+    pub fn without_planes(mut self) -> Self {
+        self.planes_on = false;
+        self
+    }
+
     /// The cells of the last frame.
     #[must_use]
     pub fn grid(&self) -> &Grid {
@@ -362,6 +379,13 @@ impl Renderer {
     #[must_use]
     pub fn boxed(&self) -> u64 {
         self.boxed_tris
+    }
+
+    /// How many triangles of the last frame were drawn from planes
+    /// (`fragment::write_box`).
+    #[must_use]
+    pub fn planed(&self) -> u64 {
+        self.plane_tris
     }
 
     /// The camera for this renderer's sample grid.
@@ -392,6 +416,7 @@ impl Renderer {
         let stale = self.target.clear_dirty();
         self.cluster_culled_tris = 0;
         self.boxed_tris = 0;
+        self.plane_tris = 0;
         self.overlay.clear();
         let mut stats = Stats::default();
         let mut counters = Counters::default();
@@ -434,10 +459,11 @@ impl Renderer {
                 world_const: world.constants(&lighting, &plan),
                 draw: draw.map(|d| d.0),
                 batch: draw.map(|d| d.1),
+                planes: draw.and_then(|d| d.2).filter(|_| self.planes_on),
                 // Deferral rests on the exact rasterizer's weights (never
                 // −0, `Σq > 0` at a covered sample: `fragment::defer`).
                 defer: draw
-                    .and_then(|d| d.2)
+                    .and_then(|d| d.3)
                     .filter(|_| self.defers && opts.raster == RasterMode::Exact),
                 object_const,
                 object,

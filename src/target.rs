@@ -150,6 +150,13 @@ impl Target {
         })
     }
 
+    /// Whether fragments are counted into `frags`.
+    #[must_use]
+    #[inline]
+    pub fn counts_fragments(&self) -> bool {
+        self.counts_fragments
+    }
+
     /// Count one fragment at each of samples `at` (indices), if fragments
     /// are counted.
     #[inline(always)]

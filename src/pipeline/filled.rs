@@ -20,7 +20,7 @@
 
 use glam::{Mat4, Vec4};
 
-use super::fragment::{PhongConst, SpanCounts, defer};
+use super::fragment::{PLANES_FROM, PhongConst, SpanCounts, defer};
 use super::shading::{self, Found, TriContext, corners};
 use super::vertex::Snapped;
 use super::{Renderer, Stats, triage};
@@ -296,6 +296,7 @@ impl Renderer {
         );
         spans.clear();
         list.clear();
+        let planes = ctx.planes.is_some();
         for (g, &mask) in rest.iter().enumerate() {
             // Bit l: passed on; bit 4 + l: covered.
             let mut m = u32::from(mask | mask >> 4) & 15;
@@ -305,13 +306,17 @@ impl Renderer {
                 let tri = tris[4 * g + l];
                 match (mask >> (l + 4) & 1 == 1, BATCH) {
                     (true, true) => {
+                        // Several samples, and the object draws such
+                        // triangles from planes: its box is what it needs.
+                        if planes && boxes.count(g, l) >= PLANES_FROM as f32 {
+                            let four = (4 * g + l) as u32;
+                            list.push(shading::Batched::Plane { tri, four });
+                            continue;
+                        }
                         let start = spans.len() as u32;
                         boxes.spans(g, l, |s| spans.push(s));
-                        list.push(shading::Batched {
-                            tri,
-                            start,
-                            end: spans.len() as u32,
-                        });
+                        let end = spans.len() as u32;
+                        list.push(shading::Batched::Spans { tri, start, end });
                     }
                     (true, false) => {
                         self.boxed_tris += 1;
@@ -327,7 +332,7 @@ impl Renderer {
                     }
                     (false, _) => {
                         if let Some((b, o)) = batch.filter(|_| BATCH && !list.is_empty()) {
-                            self.draw_batch(b, ctx, o, (&mut spans, &mut list), stats, counters);
+                            self.draw_batch(b, ctx, o, (&mut spans, &mut list, boxes), stats, counters);
                         }
                         self.one_by_one::<false>(ctx, tri, (culled, empty), stats, counters);
                     }
@@ -335,24 +340,25 @@ impl Renderer {
             }
         }
         if let Some((b, o)) = batch {
-            self.draw_batch(b, ctx, o, (&mut spans, &mut list), stats, counters);
+            self.draw_batch(b, ctx, o, (&mut spans, &mut list, boxes), stats, counters);
         }
         (self.batch_spans, self.batch) = (spans, list);
     }
 
-    /// Draw a batch of [`Self::boxed_range`]'s covered triangles (`list`,
-    /// their spans in `spans`) and empty it, counting them drawn.
+    /// Draw a batch of [`Self::boxed_range`]'s covered triangles (`list`:
+    /// their spans in `spans`, or their boxes in `boxes`) and empty it,
+    /// counting them drawn.
     #[inline(always)]
     fn draw_batch(
         &mut self,
         batch: shading::PhongBatch,
         ctx: &TriContext,
         (object, c): (&shading::PhongSpace, &PhongConst),
-        (spans, list): (&mut Vec<Span>, &mut Vec<shading::Batched>),
+        (spans, list, boxes): (&mut Vec<Span>, &mut Vec<shading::Batched>, &triage::Boxes),
         stats: &mut Stats,
         counters: &mut Counters,
     ) {
-        batch(self, ctx, object, c, list, spans, counters);
+        batch(self, ctx, object, c, list, (spans, boxes), counters);
         stats.drawn += list.len() as u64;
         self.boxed_tris += list.len() as u64;
         spans.clear();
@@ -456,6 +462,19 @@ impl Renderer {
         stats: &mut Stats,
         counters: &mut Counters,
     ) {
+        let samples = || self.spans.iter().map(|s| s.len).sum::<u32>();
+        if let (Some(draw), Some((_, object, c))) = (ctx.planes, ctx.object_draw())
+            && samples() >= PLANES_FROM
+        {
+            let size = (self.target.width(), self.target.height());
+            // Drawn from planes unless a sliver (as the batch decides).
+            if let Some((bx, w)) =
+                triage::plane_box(&self.xy, tri, size).and_then(|b| Some((b, b.weights()?)))
+            {
+                stats.drawn += 1;
+                return draw(self, ctx, object, c, tri, (&bx, &w), counters);
+            }
+        }
         match (ctx.defer, ctx.object_draw()) {
             (Some(d), Some(_)) if self.spans.iter().all(|s| s.len == 1) => {
                 stats.drawn += 1;

@@ -28,11 +28,13 @@
 mod basic;
 pub mod defer;
 mod phong;
+mod plane;
 mod quad;
 
 pub use basic::{Flat, Gouraud};
 use glam::{Vec3A, Vec4};
 pub use phong::{Phong, PhongConst, PhongLinear, face_normal, geometry};
+pub use plane::{PLANES_FROM, PlaneBox, Weights, write_box};
 pub use quad::{Lanes3, LanesConst};
 
 pub use crate::pipeline::counters::Counters;

@@ -27,9 +27,10 @@ use glam::{I64Vec2, Vec3, Vec3A};
 use super::Renderer;
 use super::counters::Counters;
 use super::fragment::{
-    Flat, Gouraud, Phong, PhongConst, SampleShader, SpanCounts, defer, face_normal, geometry, write_one,
-    write_spans, write_spans_queueing,
+    Flat, Gouraud, Phong, PhongConst, PlaneBox, SampleShader, SpanCounts, Weights, defer, face_normal,
+    geometry, write_box, write_one, write_spans, write_spans_queueing,
 };
+use super::triage::Boxes;
 use super::vertex::Projected;
 use crate::mesh::Mesh;
 use crate::plan::Plan;
@@ -194,28 +195,7 @@ impl Renderer {
         counters: &mut Counters,
     ) {
         let proj = corners(&self.proj, tri);
-        let at = corners(ctx.mesh.attribs(), tri);
-        let world = object.scaled(at);
-        let sign = object.normal_sign;
-        // `SMOOTH` is chosen for smooth meshes only (`phong_draw`).
-        let normals = match SMOOTH || ctx.mesh.smooth {
-            true => at.map(|a| a.normal),
-            false => [Vec3A::ZERO; 3],
-        };
-        // A smooth triangle whose corners all have normals (known per mesh
-        // where none of its normals is zero, else tested here) reads its
-        // face normal only where they interpolate to zero: computed then.
-        let (normals, face) =
-            match SMOOTH && (ctx.mesh.every_normal_nonzero() || !normals.contains(&Vec3A::ZERO)) {
-                true => (normals.map(|n| n * sign), Vec3A::ZERO),
-                false => {
-                    let face = face_normal(&world);
-                    (
-                        normals.map(|n| if n == Vec3A::ZERO { face } else { n * sign }),
-                        face,
-                    )
-                }
-            };
+        let (normals, face, world) = shader_corners::<SMOOTH>(ctx, object, tri);
         let shader = Phong::<D, S, SMOOTH, G>::new(c, normals, face, world);
         let t = &mut self.target;
         if let Some(sp) = one {
@@ -231,11 +211,33 @@ impl Renderer {
         write_spans::<_, DEPTH>(t, spans, &proj, &shader).record(&shader, DEPTH, counters);
     }
 
-    /// A run's triangles covered in triage's boxes (`batch`, each with its
-    /// range of `spans`), drawn in order as `filled`'s one-sample,
-    /// one-sample-a-row and other paths draw them one by one, in one call:
-    /// the object's constants are loaded and spilled once a run, not once
-    /// a triangle (~60 instructions a triangle).
+    /// Draw an unclipped triangle of a smooth object (no per-sample
+    /// light) whose covered box is `bx`, from planes
+    /// (`fragment::write_box`): the [`PlaneDraw`] of such objects (and,
+    /// inlined, the batch's).
+    #[inline(always)]
+    pub(super) fn plane_as<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
+        &mut self,
+        ctx: &TriContext,
+        object: &PhongSpace,
+        c: &PhongConst,
+        tri: [u32; 3],
+        bx: (&PlaneBox, &Weights),
+        counters: &mut Counters,
+    ) {
+        self.plane_tris += 1;
+        let proj = corners(&self.proj, tri);
+        let (normals, face, world) = shader_corners::<true>(ctx, object, tri);
+        let shader = Phong::<D, S, true, G>::new(c, normals, face, world);
+        write_box::<D, S, G, DEPTH>(&mut self.target, bx, &proj, &shader).record(&shader, DEPTH, counters);
+    }
+
+    /// A run's triangles covered in triage's boxes (`batch`: each with its
+    /// range of `spans`, or its box in `boxes` to draw from planes), drawn
+    /// in order as `filled`'s one-sample, one-sample-a-row, plane and
+    /// other paths draw them one by one, in one call: the object's
+    /// constants are loaded and spilled once a run, not once a triangle
+    /// (~60 instructions a triangle).
     #[allow(clippy::too_many_arguments)]
     fn phong_batch_as<const D: bool, const S: bool, const SMOOTH: bool, const G: u8, const DEPTH: bool>(
         &mut self,
@@ -243,30 +245,86 @@ impl Renderer {
         object: &PhongSpace,
         c: &PhongConst,
         batch: &[Batched],
-        spans: &[Span],
+        (spans, boxes): (&[Span], &Boxes),
+        counters: &mut Counters,
+    ) {
+        for &b in batch {
+            let (tri, start, end) = match b {
+                Batched::Spans { tri, start, end } => (tri, start, end),
+                Batched::Plane { tri, four } => {
+                    // Only objects with a `PlaneDraw` batch boxes so: smooth,
+                    // no per-sample light (`phong_draw`).
+                    debug_assert!(SMOOTH && G != geometry::ANY);
+                    let (g, l) = (four as usize / 4, four as usize % 4);
+                    let bx = boxes.plane(g, l);
+                    match bx.weights() {
+                        Some(w) if SMOOTH && G != geometry::ANY => {
+                            self.plane_as::<D, S, G, DEPTH>(ctx, object, c, tri, (&bx, &w), counters);
+                            continue;
+                        }
+                        // A sliver: drawn from its spans, as the fill
+                        // one by one draws it.
+                        _ => {
+                            self.sliver_as::<D, S, SMOOTH, G, DEPTH>(
+                                ctx,
+                                object,
+                                c,
+                                tri,
+                                (boxes, g, l),
+                                counters,
+                            );
+                            continue;
+                        }
+                    }
+                }
+            };
+            let sp = &spans[start as usize..end as usize];
+            self.batched_spans::<D, S, SMOOTH, G, DEPTH>(ctx, object, c, tri, sp, counters);
+        }
+    }
+
+    /// A triangle of [`Self::phong_batch_as`] batched for planes that is a
+    /// sliver ([`PlaneBox::weights`]): drawn from the spans of its box (lane
+    /// `l` of four `g`). Cold and out of line: rare, and inlined it cost
+    /// the batch's loop registers.
+    #[cold]
+    #[inline(never)]
+    fn sliver_as<const D: bool, const S: bool, const SMOOTH: bool, const G: u8, const DEPTH: bool>(
+        &mut self,
+        ctx: &TriContext,
+        object: &PhongSpace,
+        c: &PhongConst,
+        tri: [u32; 3],
+        (boxes, g, l): (&Boxes, usize, usize),
+        counters: &mut Counters,
+    ) {
+        let mut own = std::mem::take(&mut self.spans);
+        own.clear();
+        boxes.spans(g, l, |s| own.push(s));
+        self.batched_spans::<D, S, SMOOTH, G, DEPTH>(ctx, object, c, tri, &own, counters);
+        self.spans = own;
+    }
+
+    /// A triangle of [`Self::phong_batch_as`] drawn from its spans `sp`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn batched_spans<const D: bool, const S: bool, const SMOOTH: bool, const G: u8, const DEPTH: bool>(
+        &mut self,
+        ctx: &TriContext,
+        object: &PhongSpace,
+        c: &PhongConst,
+        tri: [u32; 3],
+        sp: &[Span],
         counters: &mut Counters,
     ) {
         let defers = ctx.defer.is_some();
-        for b in batch {
-            let sp = &spans[b.start as usize..b.end as usize];
-            match sp {
-                [one] if one.len == 1 && defers => self.defer_one_as::<DEPTH>(b.tri, *one, counters),
-                _ if defers && sp.iter().all(|s| s.len == 1) => {
-                    self.defer_rows_as::<DEPTH>(b.tri, sp, counters)
-                }
-                [one] if one.len == 1 => self.phong_object_in::<D, S, SMOOTH, G, DEPTH>(
-                    ctx,
-                    object,
-                    c,
-                    b.tri,
-                    Some(*one),
-                    &[],
-                    counters,
-                ),
-                _ => {
-                    self.phong_object_in::<D, S, SMOOTH, G, DEPTH>(ctx, object, c, b.tri, None, sp, counters)
-                }
+        match sp {
+            [one] if one.len == 1 && defers => self.defer_one_as::<DEPTH>(tri, *one, counters),
+            _ if defers && sp.iter().all(|s| s.len == 1) => self.defer_rows_as::<DEPTH>(tri, sp, counters),
+            [one] if one.len == 1 => {
+                self.phong_object_in::<D, S, SMOOTH, G, DEPTH>(ctx, object, c, tri, Some(*one), &[], counters)
             }
+            _ => self.phong_object_in::<D, S, SMOOTH, G, DEPTH>(ctx, object, c, tri, None, sp, counters),
         }
     }
 
@@ -373,6 +431,35 @@ impl Renderer {
     }
 }
 
+/// A Phong triangle's corner normals (signed by the object's frame), face
+/// normal and positions in its object's rigid frame. A smooth triangle
+/// whose corners all have normals (known per mesh where none of its
+/// normals is zero, else tested here) reads its face normal only where
+/// they interpolate to zero: computed then, and zero here. `SMOOTH` is
+/// chosen for smooth meshes only (`phong_draw`).
+#[inline(always)]
+fn shader_corners<const SMOOTH: bool>(
+    ctx: &TriContext,
+    object: &PhongSpace,
+    tri: [u32; 3],
+) -> ([Vec3A; 3], Vec3A, [Vec3A; 3]) {
+    let at = corners(ctx.mesh.attribs(), tri);
+    let world = object.scaled(at);
+    let sign = object.normal_sign;
+    let normals = match SMOOTH || ctx.mesh.smooth {
+        true => at.map(|a| a.normal),
+        false => [Vec3A::ZERO; 3],
+    };
+    match SMOOTH && (ctx.mesh.every_normal_nonzero() || !normals.contains(&Vec3A::ZERO)) {
+        true => (normals.map(|n| n * sign), Vec3A::ZERO, world),
+        false => {
+            let face = face_normal(&world);
+            let normals = normals.map(|n| if n == Vec3A::ZERO { face } else { n * sign });
+            (normals, face, world)
+        }
+    }
+}
+
 /// Draws one triangle of an object that is inside the clip volume, Phong
 /// shaded in the object's rigid frame ([`PhongSpace`] and its constants),
 /// counting nothing in `Stats` (the caller does): the shader variant,
@@ -381,18 +468,25 @@ pub(super) type PhongDraw =
     fn(&mut Renderer, &TriContext, &PhongSpace, &PhongConst, [u32; 3], Found, &mut Counters);
 
 /// Draws a run of triangles of an object inside the clip volume, each
-/// with its covered samples' spans, as [`PhongDraw`] and the deferral
-/// draw them one by one (`filled`'s boxed runs).
+/// with its covered samples' spans or its covered box, as [`PhongDraw`],
+/// [`PlaneDraw`] and the deferral draw them one by one (`filled`'s boxed
+/// runs).
 pub(super) type PhongBatch =
-    fn(&mut Renderer, &TriContext, &PhongSpace, &PhongConst, &[Batched], &[Span], &mut Counters);
+    fn(&mut Renderer, &TriContext, &PhongSpace, &PhongConst, &[Batched], (&[Span], &Boxes), &mut Counters);
 
-/// A triangle of a [`PhongBatch`]: its vertex indices and the range of
-/// its spans in the batch's.
+/// Draws an unclipped triangle of a smooth object without a per-sample
+/// light from its covered box (`fragment::write_box`), counting nothing
+/// in `Stats`.
+pub(super) type PlaneDraw =
+    fn(&mut Renderer, &TriContext, &PhongSpace, &PhongConst, [u32; 3], (&PlaneBox, &Weights), &mut Counters);
+
+/// A triangle of a [`PhongBatch`] (its vertex indices): the range of its
+/// spans in the batch's, or the index `4·g + l` of its box in triage's
+/// records (lane `l` of four `g`).
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Batched {
-    pub(super) tri: [u32; 3],
-    pub(super) start: u32,
-    pub(super) end: u32,
+pub(super) enum Batched {
+    Spans { tri: [u32; 3], start: u32, end: u32 },
+    Plane { tri: [u32; 3], four: u32 },
 }
 
 /// The [`PhongDraw`] for an object under this plan: its terms, whether
@@ -402,7 +496,7 @@ pub(super) fn phong_draw(
     plan: &Plan,
     mesh: &Mesh,
     c: &PhongConst,
-) -> (PhongDraw, PhongBatch, Option<Deferral>) {
+) -> (PhongDraw, PhongBatch, Option<PlaneDraw>, Option<Deferral>) {
     let geom = c.geometry();
     let depth = plan.depth_test;
     let no_zero_normal = mesh.every_normal_nonzero();
@@ -421,6 +515,9 @@ pub(super) fn phong_draw(
             (
                 Renderer::phong_object_as::<$d, $s, $m, $g, $depth> as PhongDraw,
                 Renderer::phong_batch_as::<$d, $s, $m, $g, $depth> as PhongBatch,
+                // Smooth, with no per-sample light: small triangles of
+                // several samples drawn from planes.
+                ($m && $g != geometry::ANY).then_some(Renderer::plane_as::<$d, $s, $g, $depth> as PlaneDraw),
                 // Smooth, with no per-sample light, and every vertex with
                 // a non-zero normal (the resolve reads them without the
                 // immediate shader's stand-in for a zero one): one-sample

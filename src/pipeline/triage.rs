@@ -83,7 +83,7 @@ use crate::raster::Span;
 
 mod boxes;
 
-pub use boxes::{Boxes, triage_boxes};
+pub use boxes::{Boxes, plane_box, triage_boxes};
 
 /// What triage found in a run of triangles.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -805,3 +805,123 @@ fn json_rows_are_the_text_frames_glyphs() {
         }
     }
 }
+
+#[test]
+fn small_triangles_drawn_from_planes_differ_from_their_spans_in_rounding_only() {
+    // A smooth Phong object's small triangles of three samples or more
+    // are drawn from planes over their boxes (`fragment::write_box`),
+    // four samples at a time across rows; without, from their spans.
+    // The same samples covered, the same statistics and counters, and
+    // depths and colours within rounding of each other — far below a
+    // colour channel's step of 1/255 (colours within 5·10⁻⁵, depths within
+    // 10⁻⁵) — with and without a depth test, and a second object in
+    // front. A point light (L per sample) and Gouraud draw nothing from
+    // planes.
+    use cellrast::pipeline::{RenderOptions, Renderer};
+    use cellrast::plan::Force;
+    use cellrast::scene::{Light, LightKind, Object, Scene};
+    use cellrast::shade::Shading;
+    let mut planed = 0;
+    let (mut most_color, mut most_depth) = (0f32, 0f32);
+    for (mesh, size, distance, kind, shading, depth, expect) in [
+        (
+            "sphere:200x100",
+            (320, 120),
+            3.0,
+            LightKind::Directional,
+            Shading::Phong,
+            false,
+            true,
+        ),
+        (
+            "torus:256x128",
+            (320, 120),
+            2.2,
+            LightKind::Directional,
+            Shading::Phong,
+            true,
+            true,
+        ),
+        (
+            "sphere:100x50",
+            (480, 180),
+            2.5,
+            LightKind::Directional,
+            Shading::Phong,
+            true,
+            true,
+        ),
+        (
+            "sphere:100x50",
+            (320, 120),
+            2.5,
+            LightKind::Point,
+            Shading::Phong,
+            true,
+            false,
+        ),
+        (
+            "sphere:100x50",
+            (320, 120),
+            2.5,
+            LightKind::Directional,
+            Shading::Gouraud,
+            true,
+            false,
+        ),
+    ] {
+        let mut scene = Scene {
+            light: Light {
+                kind,
+                ..Light::default()
+            },
+            ..crate::common::one_object(mesh, [30.0, 20.0, 0.0], [0.0, 0.3, distance])
+        };
+        // A second, nearer object over part of the first.
+        scene.objects.push(Object {
+            mesh: "torus:64x32".into(),
+            position: [0.4, 0.2, 0.8],
+            scale: 0.4,
+            ..Object::default()
+        });
+        let meshes = scene.load_meshes().unwrap();
+        let opts = RenderOptions {
+            shading,
+            force: Force {
+                depth_test: depth,
+                ..Force::default()
+            },
+            ..RenderOptions::default()
+        };
+        let frames = |r: Renderer| {
+            let mut r = r;
+            [0.0, 0.3, 0.7].map(|t| {
+                let info = r.render(&scene, &meshes, t, &opts).unwrap();
+                (info, r.target().clone(), r.planed())
+            })
+        };
+        let new = || Renderer::new(size.0, size.1, &opts).unwrap();
+        let (with, without) = (frames(new()), frames(new().without_planes()));
+        for ((a, ta, n), (b, tb, m)) in with.iter().zip(&without) {
+            assert_eq!((a.stats, a.counters), (b.stats, b.counters), "{mesh}");
+            assert!(ta.covered == tb.covered, "{mesh}: coverage differs");
+            assert_eq!(*m, 0, "{mesh}");
+            assert_eq!(*n > 0, expect, "{mesh} {kind:?} {shading:?}: {n} from planes");
+            for (i, covered) in ta.covered.iter().enumerate() {
+                if *covered {
+                    let dc = (ta.color[i] - tb.color[i]).abs().max_element();
+                    let dd = (ta.depth[i] - tb.depth[i]).abs();
+                    most_color = most_color.max(dc);
+                    most_depth = most_depth.max(if depth { dd } else { 0.0 });
+                }
+            }
+            planed += n;
+        }
+    }
+    assert!(planed > 10_000, "{planed} triangles drawn from planes");
+    assert!(
+        most_color < 5e-5 && most_depth < 1e-5,
+        "{most_color} {most_depth}"
+    );
+    eprintln!("largest differences: colour {most_color:e}, depth {most_depth:e}");
+}

@@ -45,7 +45,7 @@ pub struct LanesConst {
     /// Constant L and V, and the eye's position.
     l: Lanes3,
     v: Lanes3,
-    eye: Lanes3,
+    pub(super) eye: Lanes3,
     specular_cut: Vec4,
     f_att: Vec4,
 }

@@ -16,7 +16,7 @@
 
 use glam::{I64Vec2, Mat3, Mat4, Vec3, Vec4};
 
-use super::{Deferral, PhongBatch, PhongDraw, PhongSpace};
+use super::{Deferral, PhongBatch, PhongDraw, PhongSpace, PlaneDraw};
 use crate::camera::{Eye, View};
 use crate::clip::ClipVertex;
 use crate::mesh::Mesh;
@@ -79,6 +79,9 @@ pub(in crate::pipeline) struct TriContext<'a> {
     /// How a run of such triangles with their spans is drawn (with
     /// `draw`).
     pub(in crate::pipeline) batch: Option<PhongBatch>,
+    /// How its small triangles of several samples are drawn from planes
+    /// (smooth, no per-sample light), when they are.
+    pub(in crate::pipeline) planes: Option<PlaneDraw>,
     /// How the object's one-sample triangles are deferred, when they are.
     pub(in crate::pipeline) defer: Option<Deferral>,
 }

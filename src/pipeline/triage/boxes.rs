@@ -41,6 +41,7 @@ use super::{
     Lanes, ROUND_MAGIC, Triaged, classify, corners, from_magic_sum, last_centres, masks_for, pass_tail,
     weight,
 };
+use crate::pipeline::fragment::PlaneBox;
 use crate::raster::Span;
 
 /// The most columns and rows of a box tested here.
@@ -55,7 +56,7 @@ const WIDE: f32 = 2048.0;
 /// `8·(row mod 2) + column`).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct BoxFour {
-    lanes: [[f32; 4]; 9],
+    lanes: [[f32; 4]; 10],
     /// Per lane, the steps per column and per row of those edge values
     /// and the weights' steps per column, `(d as f64 · (1 / A as f64)) as
     /// f32` (computed here four lanes at a time, not in [`Boxes::spans`]
@@ -167,6 +168,7 @@ fn cover(p: &[(Vec4, Vec4); 3], v: &super::Verdict) -> Found {
     let widest = |n: Vec4| Vec4::select(tested, n, Vec4::ZERO).max_element() as usize;
     let (cols, rows) = (widest(nx).min(MOST), widest(ny).min(MOST));
     let mut masks = [Vec4::ZERO; MOST / 2];
+    let mut count = Vec4::ZERO;
     let mut row = [t.to_0 + bias[0], t.to_1 + bias[1], t.to_2 + bias[2]];
     for r in 0..rows {
         let in_row = tested & Vec4::splat(r as f32).cmplt(ny);
@@ -176,6 +178,7 @@ fn cover(p: &[(Vec4, Vec4); 3], v: &super::Verdict) -> Found {
                 e[0].min(e[1]).min(e[2]).cmpge(Vec4::ZERO) & in_row & Vec4::splat(c as f32).cmplt(nx);
             let bit = Vec4::splat((1u32 << (8 * (r % 2) + c)) as f32);
             masks[r / 2] += Vec4::select(inside, bit, Vec4::ZERO);
+            count += Vec4::select(inside, Vec4::ONE, Vec4::ZERO);
             e = [e[0] + dx[0], e[1] + dx[1], e[2] + dx[2]];
         }
         row = [row[0] + dy[0], row[1] + dy[1], row[2] + dy[2]];
@@ -196,7 +199,7 @@ fn cover(p: &[(Vec4, Vec4); 3], v: &super::Verdict) -> Found {
         covered: (tested & !none).bitmask(),
         four: BoxFour {
             lanes: [
-                x0, y0, t.to_1, t.to_2, t.to_0, masks[0], masks[1], masks[2], masks[3],
+                x0, y0, t.to_1, t.to_2, t.to_0, masks[0], masks[1], masks[2], masks[3], count,
             ]
             .map(|v| v.to_array()),
             steps: [
@@ -215,22 +218,80 @@ fn cover(p: &[(Vec4, Vec4); 3], v: &super::Verdict) -> Found {
     }
 }
 
+/// Integers under 2²² (the masks under 2¹⁶): their `i32` by the bits of
+/// their sum with 1.5·2²³.
+#[inline(always)]
+fn int(v: f32) -> i32 {
+    from_magic_sum(v + ROUND_MAGIC)
+}
+
+impl BoxFour {
+    /// Lane `l`'s covered centres: row r's columns at bits 8r.
+    #[inline(always)]
+    fn mask(&self, l: usize) -> u64 {
+        [5, 6, 7, 8].iter().enumerate().fold(0u64, |m, (k, &at)| {
+            m | u64::from(int(self.lanes[at][l]) as u32) << (16 * k)
+        })
+    }
+
+    /// Lane `l`'s box for the plane writer.
+    #[inline(always)]
+    fn plane(&self, l: usize) -> PlaneBox {
+        let v = |k: usize| self.lanes[k][l];
+        let st = |k: usize| self.steps[k][l];
+        PlaneBox {
+            x0: int(v(0)) as u32,
+            y0: int(v(1)) as u32,
+            e: Vec3A::new(v(2), v(3), v(4)),
+            dy: Vec3A::new(st(3), st(4), st(5)),
+            bx: Vec3A::new(st(6), st(7), st(8)),
+            inv_area: self.inv_area[l],
+            mask: self.mask(l),
+        }
+    }
+}
+
+/// The covered box of triangle `tri` (corners in `xy`) on a `width ×
+/// height` grid, as [`triage_boxes`] covers it in a four, when it covers
+/// some centre of a box it tests: what the fill one triangle at a time
+/// reads, so that a triangle is drawn from the same planes whichever
+/// path reaches it.
+#[must_use]
+pub fn plane_box(xy: &Lanes, tri: [u32; 3], (width, height): (u32, u32)) -> Option<PlaneBox> {
+    let mask = xy.mask();
+    let p = corners(&[tri; 4], &xy.xy[..=mask], mask);
+    let v = classify(&p, last_centres(width, height));
+    if v.open.bitmask() & 1 == 0 {
+        return None;
+    }
+    let b = cover(&p, &v);
+    (b.covered & 1 == 1).then(|| b.four.plane(0))
+}
+
 impl Boxes {
+    /// How many centres the box in lane `l` of four `g` covers.
+    #[must_use]
+    #[inline(always)]
+    pub fn count(&self, g: usize, l: usize) -> f32 {
+        self.of(g).lanes[9][l & 3]
+    }
+
+    /// The covered box in lane `l` of four `g`, for the plane writer
+    /// (`fragment::write_box`).
+    #[must_use]
+    #[inline(always)]
+    pub fn plane(&self, g: usize, l: usize) -> PlaneBox {
+        self.of(g).plane(l & 3)
+    }
+
     /// The spans of the covered box in lane `l` of four `g`, pushed in
     /// order: the exact fill's, bit for bit (its weights of the edge values at each span's
     /// first sample, its steps per column).
     #[inline(always)]
     pub fn spans(&self, g: usize, l: usize, mut push: impl FnMut(Span)) {
         let (four, l) = (self.of(g), l & 3);
-        let [x0, y0, e0, e1, e2, m0, m1, m2, m3] = [0, 1, 2, 3, 4, 5, 6, 7, 8].map(|k| four.lanes[k][l]);
-        // Integers under 2²² (the masks under 2¹⁶): their `i32` by the bits
-        // of their sum with 1.5·2²³.
-        let int = |v: f32| from_magic_sum(v + ROUND_MAGIC);
-        // Row r's covered columns at bits 8r.
-        let mut mask = [m0, m1, m2, m3]
-            .iter()
-            .enumerate()
-            .fold(0u64, |m, (k, &v)| m | u64::from(int(v) as u32) << (16 * k));
+        let [x0, y0, e0, e1, e2] = [0, 1, 2, 3, 4].map(|k| four.lanes[k][l]);
+        let mut mask = four.mask(l);
         let (x0, y0) = (int(x0), int(y0));
         // The steps of the edges opposite corners 0, 1 and 2 (see
         // [`cover`]), integers under 2²², exact, and of the weights.

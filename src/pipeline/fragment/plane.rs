@@ -1,0 +1,304 @@
+//! A small triangle's covered samples shaded from planes, four at a time
+//! whatever their rows: the Phong writer of covered boxes.
+//!
+//! Input: a [`PlaneBox`] (a triangle's box of up to eight by eight sample
+//! centres as triage covers it: its first centre, the exact edge values
+//! there and their steps, `1/A`, and the covered centres as a mask), the
+//! triangle's [`Projected`] corners and a smooth [`Phong`] shader without
+//! a per-sample light. Output: colour, depth and coverage for every
+//! covered sample, and the counts (as [`write_spans`](super::write_spans)
+//! gives them).
+//!
+//! Every value a sample needs is affine on the screen: the barycentrics
+//! `b`, `q = b/w`, the numerators `Σ qᵢ·nᵢ` and `Σ qᵢ·pᵢ`, `Σq` and the
+//! depth `b·z`. Each is set up once per triangle as a plane over the box,
+//! `v₀ + c·v_c + r·v_r` at column `c` and row `r` of the box (`v₀` from
+//! the exact path's weights of the edge values at the box's first
+//! centre, the steps from their steps per column and row); a sample's
+//! lanes then need only its column and row, so any four covered samples
+//! of the triangle share a group of lanes, however its rows are cut. The
+//! span writers set up each span (~150 instructions with the span itself
+//! on a dense mesh at 640×480, where spans are one to three samples
+//! long) and light a span's samples in groups of their own, a span of
+//! one queued for the resolve.
+//!
+//! Cost: a sample's values are two products more a coordinate than a
+//! span's step; its depth, colour and coverage are read and written lane
+//! by lane (the four may lie in different rows). Accuracy: the values
+//! differ from the span writers' in rounding only (a plane stepped up to
+//! seven columns and rows from the box's first centre, against a span's
+//! weights at its own first sample); the frames of the sphere and the
+//! torus at 640×480 differ in a few channel steps of 255 (PERFORMANCE.md).
+//! Every path draws a triangle that qualifies so — triage's boxes, and
+//! the fill one triangle at a time (`triage::plane_box`) — so the frames
+//! do not depend on the path.
+
+use glam::{Vec3, Vec3A, Vec4};
+
+use super::quad::{Lanes3, smooth_lanes};
+use super::{Phong, Projected, SpanCounts, geometry, lin};
+use crate::target::{Rect, Target};
+
+/// A triangle's covered box, as triage's lanes cover it: the exact
+/// path's integers and weights (`triage::Boxes::plane`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PlaneBox {
+    /// The box's first sample column and row.
+    pub x0: u32,
+    /// See `x0`.
+    pub y0: u32,
+    /// The edge values opposite corners 0, 1 and 2 at the first centre
+    /// (integers, exact in `f32`).
+    pub e: Vec3A,
+    /// Their steps per row (integers).
+    pub dy: Vec3A,
+    /// The weights' steps per column, `(dx as f64 · (1 / A)) as f32`.
+    pub bx: Vec3A,
+    /// `1 / A` (`A` twice the area, positive).
+    pub inv_area: f64,
+    /// The covered centres: bit `8·row + column` of the box.
+    pub mask: u64,
+}
+
+/// A box's barycentric weights as a plane: `b₀ + c·b_c + r·b_r` at
+/// column `c` and row `r` ([`PlaneBox::weights`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Weights {
+    b0: Vec3A,
+    bx: Vec3A,
+    by: Vec3A,
+}
+
+/// The largest weight a plane may reach anywhere in its box, in
+/// magnitude ([`PlaneBox::weights`]): a value there rounds to within
+/// about 4·2⁻²⁴ of this, ~3·10⁻⁵ in a weight, where a colour channel's
+/// step is 1/255.
+const STEADY: f32 = 128.0;
+
+impl PlaneBox {
+    /// The box's weights as a plane — `b₀` the exact path's weights of the
+    /// edge values at the first centre, `b_c` theirs of the steps per
+    /// column, `b_r` per row — or `None` where the plane would lose
+    /// precision: a sliver whose weights grow past [`STEADY`] in its box
+    /// (its covered samples then cancel large terms). Such a triangle is drawn from its spans, whose weights
+    /// are exact at each span's first sample.
+    #[must_use]
+    #[inline(always)]
+    pub fn weights(&self) -> Option<Weights> {
+        let (b0, bx, by) = (
+            weights(self.e, self.inv_area),
+            self.bx,
+            weights(self.dy, self.inv_area),
+        );
+        // Seven columns and rows at most past the first centre.
+        let most = b0.abs() + (bx.abs() + by.abs()) * 7.0;
+        // NaN fails too.
+        (most.max_element() <= STEADY && most.is_finite()).then_some(Weights { b0, bx, by })
+    }
+}
+
+/// A three-vector plane over the box, in lanes: `o + c·x + r·y`.
+#[derive(Clone, Copy)]
+struct Plane3 {
+    o: Lanes3,
+    x: Lanes3,
+    y: Lanes3,
+}
+
+impl Plane3 {
+    /// `Σ mᵢ·qᵢ` as a plane, from `q`'s value and steps.
+    #[inline(always)]
+    fn new(m: &[Vec3A; 3], (q0, qx, qy): (Vec3A, Vec3A, Vec3A)) -> Self {
+        Plane3 {
+            o: Lanes3::splat(lin(m, q0)),
+            x: Lanes3::splat(lin(m, qx)),
+            y: Lanes3::splat(lin(m, qy)),
+        }
+    }
+
+    /// The values at columns `c` and rows `r`.
+    #[inline(always)]
+    fn at(&self, c: Vec4, r: Vec4) -> Lanes3 {
+        Lanes3 {
+            x: (self.o.x + self.x.x * c) + self.y.x * r,
+            y: (self.o.y + self.x.y * c) + self.y.y * r,
+            z: (self.o.z + self.x.z * c) + self.y.z * r,
+        }
+    }
+}
+
+/// A scalar plane, in lanes.
+#[derive(Clone, Copy)]
+struct Plane1 {
+    o: Vec4,
+    x: Vec4,
+    y: Vec4,
+}
+
+impl Plane1 {
+    #[inline(always)]
+    fn new(o: f32, x: f32, y: f32) -> Self {
+        Plane1 {
+            o: Vec4::splat(o),
+            x: Vec4::splat(x),
+            y: Vec4::splat(y),
+        }
+    }
+
+    #[inline(always)]
+    fn at(&self, c: Vec4, r: Vec4) -> Vec4 {
+        (self.o + self.x * c) + self.y * r
+    }
+}
+
+/// The exact path's weights of edge values `e` under `1/A`:
+/// `(E as f64 · (1/A)) as f32`, a zero made positive as its integer zero
+/// converts.
+#[inline(always)]
+fn weights(e: Vec3A, inv_area: f64) -> Vec3A {
+    let e = e + Vec3A::ZERO;
+    let w = |v: f32| (f64::from(v) * inv_area) as f32;
+    Vec3A::new(w(e.x), w(e.y), w(e.z))
+}
+
+/// Draw the covered samples of box `b` of a triangle with corners `proj`
+/// under `shader`, with or without a depth test; marks the dirty
+/// rectangle and returns the counts (the caller records them).
+#[inline(always)]
+pub fn write_box<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
+    t: &mut Target,
+    (b, w): (&PlaneBox, &Weights),
+    proj: &[Projected; 3],
+    shader: &Phong<'_, D, S, true, G>,
+) -> SpanCounts {
+    debug_assert_ne!(G, geometry::ANY);
+    debug_assert_ne!(b.mask, 0);
+    let z = Vec3A::new(proj[0].z, proj[1].z, proj[2].z);
+    let inv_w = Vec3A::new(proj[0].inv_w, proj[1].inv_w, proj[2].inv_w);
+    let (b0, bx, by) = (w.b0, w.bx, w.by);
+    let q = (b0 * inv_w, bx * inv_w, by * inv_w);
+    let n = Plane3::new(&shader.normals, q);
+    let p = Plane3::new(&shader.world, q);
+    let sum = Plane1::new(q.0.element_sum(), q.1.element_sum(), q.2.element_sum());
+    let depth = Plane1::new(b0.dot(z), bx.dot(z), by.dot(z));
+    let width = t.width() as usize;
+    let base = b.y0 as usize * width + b.x0 as usize;
+    let eye = shader.c.lanes.eye;
+    let (all, first) = (b.mask, b.mask.trailing_zeros());
+    let mut mask = all;
+    let mut shaded = 0u32;
+    while mask != 0 {
+        // The next four covered centres (bit indices); past the last, a
+        // copy of the first, never written.
+        let mut bits = [first; 4];
+        let mut live = 0u32;
+        for (j, bit) in bits.iter_mut().enumerate() {
+            if mask != 0 {
+                *bit = mask.trailing_zeros();
+                live |= 1 << j;
+                mask &= mask - 1;
+            }
+        }
+        let at = bits.map(|k| base + (k >> 3) as usize * width + (k & 7) as usize);
+        let (c, r) = (
+            Vec4::from_array(bits.map(|k| (k & 7) as f32)),
+            Vec4::from_array(bits.map(|k| (k >> 3) as f32)),
+        );
+        let d = depth.at(c, r);
+        let mut pass = live;
+        if DEPTH {
+            let old = Vec4::from_array(at.map(|i| t.depth[i]));
+            pass &= (!d.cmpge(old)).bitmask();
+        }
+        if pass == 0 {
+            continue;
+        }
+        let s = sum.at(c, r);
+        let (nu, ok) = n.at(c, r).unit();
+        let nu = match ok.all() {
+            true => nu,
+            false => nu.select(ok, Lanes3::splat(shader.face_fallback())),
+        };
+        let to_eye = match G {
+            geometry::VIEW => (eye.scale(s) - p.at(c, r)).pick(s.cmpgt(Vec4::ZERO), eye),
+            _ => Lanes3::splat(Vec3A::ZERO),
+        };
+        let col = smooth_lanes::<D, S, G>(shader.c, nu, to_eye);
+        let mut four = [Vec3::ZERO; 4];
+        col.store(&mut four);
+        for j in (0..4).filter(|j| pass >> j & 1 == 1) {
+            let i = at[j];
+            t.color[i] = four[j];
+            t.covered[i] = true;
+            if DEPTH {
+                t.depth[i] = d[j];
+            }
+        }
+        shaded += pass.count_ones();
+    }
+    if t.counts_fragments() {
+        let mut m = all;
+        while m != 0 {
+            let k = m.trailing_zeros();
+            let i = base + (k >> 3) as usize * width + (k & 7) as usize;
+            t.count_fragments(i..i + 1);
+            m &= m - 1;
+        }
+    }
+    // The rows and columns the covered centres span.
+    let cols = (0..8).fold(0u64, |m, row| m | (all >> (8 * row)) & 255) as u32;
+    t.mark_rect(Rect {
+        x0: b.x0 + cols.trailing_zeros(),
+        y0: b.y0 + first / 8,
+        x1: b.x0 + 32 - cols.leading_zeros(),
+        y1: b.y0 + (63 - all.leading_zeros()) / 8 + 1,
+    });
+    SpanCounts {
+        fragments: u64::from(all.count_ones()),
+        shaded: u64::from(shaded),
+    }
+}
+
+/// The fewest covered samples for which a triangle is drawn from planes.
+pub const PLANES_FROM: u32 = 3;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A box of three samples in a row whose weights' steps are those of a
+    /// triangle `h` units tall (twice the area `512·h`, a row's step
+    /// `256/h` in one weight).
+    fn row_box(h: f32) -> PlaneBox {
+        let a = 512.0 * h;
+        PlaneBox {
+            x0: 3,
+            y0: 2,
+            e: Vec3A::new(0.0, 256.0 * h, 256.0 * h),
+            dy: Vec3A::new(-256.0 * 512.0, 256.0 * 512.0, 0.0),
+            bx: Vec3A::new(0.0, -(256.0 * h) / a, (256.0 * h) / a),
+            inv_area: 1.0 / f64::from(a),
+            mask: 0b111,
+        }
+    }
+
+    #[test]
+    fn slivers_are_left_to_their_spans() {
+        // A triangle a sample or so tall is a plane: its weights stay
+        // within a few units over the box.
+        let w = row_box(300.0).weights().expect("a plane");
+        assert_eq!(w.b0, Vec3A::new(0.0, 0.5, 0.5));
+        assert_eq!(w.by, Vec3A::new(-256.0 / 300.0, 256.0 / 300.0, 0.0));
+        // A sliver a unit tall: its weight changes by 256 a row, and seven
+        // rows of that pass the bound.
+        assert!(row_box(1.0).weights().is_none());
+        // At the bound's edge: ½ + 7·(1/512 + 256/h) ≤ 128 from h = 15.
+        assert!(row_box(15.0).weights().is_some() && row_box(14.0).weights().is_none());
+        // NaN (no area) is refused.
+        let nan = PlaneBox {
+            inv_area: f64::NAN,
+            ..row_box(300.0)
+        };
+        assert!(nan.weights().is_none());
+    }
+}
