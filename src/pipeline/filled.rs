@@ -222,7 +222,10 @@ impl Renderer {
     /// to eight by eight sample centres covered in lanes
     /// ([`triage::triage_boxes`]). A triangle found covering some is drawn
     /// from the spans its box gives, as [`Self::several`] draws the fill's
-    /// (the same spans, bit for bit), the rest one by one. Where the object
+    /// (the same spans, bit for bit) — or, covering [`PLANES_FROM`]
+    /// samples or more under the object's [`PlaneDraw`](super::shading::PlaneDraw),
+    /// from planes over its box, as [`Self::unclipped_spans`] draws it —
+    /// the rest one by one. Where the object
     /// has a [`PhongDraw`](super::shading::PhongDraw), the covered
     /// triangles go to its [`PhongBatch`](super::shading::PhongBatch) a
     /// run of them at a time, in order (the batch drawn before any
@@ -451,9 +454,11 @@ impl Renderer {
     }
 
     /// [`Self::unclipped`] for a triangle of several covered samples in
-    /// `self.spans`: deferred when each is one a row (every sample the
-    /// first of its span, deferred as it is, bit for bit:
-    /// `fragment::defer`) and the object defers, else drawn at once.
+    /// `self.spans`: drawn from planes where the boxed runs would draw it
+    /// so ([`triage::plane_box`]: the same box, count and sliver test),
+    /// else deferred when each is one a row (every sample the first of
+    /// its span, deferred as it is, bit for bit: `fragment::defer`) and
+    /// the object defers, else drawn at once.
     #[inline(always)]
     fn unclipped_spans(
         &mut self,

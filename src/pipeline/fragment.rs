@@ -23,7 +23,11 @@
 //! same writes bit for bit); a one-sample triangle of a smooth object under
 //! such a shader, one with one sample a row, and the one-sample spans of
 //! its other triangles ([`write_spans_queueing`]) are queued and lit at
-//! the end of its object (`defer.rs`, the same colours bit for bit).
+//! the end of its object (`defer.rs`, the same colours bit for bit); and
+//! a small triangle of such an object whose box triage covers, with three
+//! samples or more, is drawn from planes over its box, any four of its
+//! samples at a time ([`write_box`] in `plane.rs`: the same samples,
+//! colours within rounding of the span writers').
 
 mod basic;
 pub mod defer;

@@ -14,7 +14,9 @@
 //! one-sample triangles and of those with one sample a row,
 //! `phong_object_as` the one-sample spans of the object's other
 //! triangles, and `resolve_as` lights the queue at the end of the object
-//! (`fragment::defer`).
+//! (`fragment::defer`); `plane_as` ([`PlaneDraw`], for smooth objects
+//! without a per-sample light) draws a small triangle from planes over
+//! its covered box (`fragment::write_box`).
 
 mod context;
 mod space;

@@ -60,6 +60,17 @@ pub struct PlaneBox {
     pub mask: u64,
 }
 
+/// The fewest covered samples for which a triangle is drawn from planes:
+/// a plane's setup (~460 instructions) pays where a triangle has several
+/// spans. Callgrind at 640×480, sphere and torus: from 2, 17.99 and 27.55
+/// M a frame; from 3, 18.06 and 26.41 M; from 4, 18.21 and 27.16 M; from
+/// 8, 19.09 and 28.00 M (most of the torus's triangles cover two or three
+/// samples, where the spans and the resolve's queue cost less than a
+/// plane's setup). Measured as the
+/// count was read from the masks; counted in the lanes now (`triage`'s
+/// `BoxFour`), from 3: 18.34 and 26.33 M.
+pub const PLANES_FROM: u32 = 3;
+
 /// A box's barycentric weights as a plane: `b₀ + c·b_c + r·b_r` at
 /// column `c` and row `r` ([`PlaneBox::weights`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -79,7 +90,7 @@ impl PlaneBox {
     /// The box's weights as a plane — `b₀` the exact path's weights of the
     /// edge values at the first centre, `b_c` theirs of the steps per
     /// column, `b_r` per row — or `None` where the plane would lose
-    /// precision: a sliver whose weights grow past [`STEADY`] in its box
+    /// precision: a sliver whose weights grow past `STEADY` (128) in its box
     /// (its covered samples then cancel large terms). Such a triangle is drawn from its spans, whose weights
     /// are exact at each span's first sample.
     #[must_use]
@@ -258,9 +269,6 @@ pub fn write_box<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
         shaded: u64::from(shaded),
     }
 }
-
-/// The fewest covered samples for which a triangle is drawn from planes.
-pub const PLANES_FROM: u32 = 3;
 
 #[cfg(test)]
 mod tests {

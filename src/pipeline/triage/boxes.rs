@@ -34,6 +34,9 @@
 //! [`cover`], four triangles at a time, and kept in the record: from each
 //! triangle's corners in `spans` they cost a covered triangle ~25
 //! instructions more and an `f64` division on the way to its weights.
+//! The same record gives the plane writer its box ([`Boxes::plane`],
+//! `fragment::write_box`), and [`plane_box`] covers one triangle so for
+//! the fill one triangle at a time, so that both draw it alike.
 
 use glam::{BVec4A, Vec3A, Vec4};
 
@@ -52,8 +55,11 @@ const WIDE: f32 = 2048.0;
 
 /// The records of four lanes, a vector at a time: per lane, the box's
 /// first column and row, the edge values there opposite corners 0, 1 and
-/// 2, and the covered centres, two rows of the box a lane (bit
-/// `8·(row mod 2) + column`).
+/// 2, the covered centres, two rows of the box a lane (bit
+/// `8·(row mod 2) + column`), and how many (which decides the plane
+/// writer, [`Boxes::count`]: counted in the lanes, two instructions a
+/// centre for four triangles, where reading the masks back cost a
+/// triangle ~60).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct BoxFour {
     lanes: [[f32; 4]; 10],
