@@ -196,11 +196,16 @@ pub fn write_box<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
     let base = b.y0 as usize * width + b.x0 as usize;
     let eye = shader.c.lanes.eye;
     let (all, first) = (b.mask, b.mask.trailing_zeros());
+    // The per-sample arrays cut to one length: an index is checked once,
+    // not once an array.
+    let len = t.covered.len();
+    let (colors, covered, depths) = (&mut t.color[..len], &mut t.covered[..len], &mut t.depth[..len]);
     let mut mask = all;
     let mut shaded = 0u32;
     while mask != 0 {
-        // The next four covered centres (bit indices); past the last, a
-        // copy of the first, never written.
+        // The next four covered centres (bit indices); past the last,
+        // index 0 (64 masked: the box's first centre, inside the grid),
+        // never written. No branch: which lanes are live is data.
         let mut bits = [first; 4];
         let mut live = 0u32;
         for (j, bit) in bits.iter_mut().enumerate() {
@@ -218,7 +223,7 @@ pub fn write_box<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
         let d = depth.at(c, r);
         let mut pass = live;
         if DEPTH {
-            let old = Vec4::from_array(at.map(|i| t.depth[i]));
+            let old = Vec4::from_array(at.map(|i| depths[i]));
             pass &= (!d.cmpge(old)).bitmask();
         }
         if pass == 0 {
@@ -239,10 +244,10 @@ pub fn write_box<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
         col.store(&mut four);
         for j in (0..4).filter(|j| pass >> j & 1 == 1) {
             let i = at[j];
-            t.color[i] = four[j];
-            t.covered[i] = true;
+            colors[i] = four[j];
+            covered[i] = true;
             if DEPTH {
-                t.depth[i] = d[j];
+                depths[i] = d[j];
             }
         }
         shaded += pass.count_ones();
