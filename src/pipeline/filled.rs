@@ -10,7 +10,10 @@
 //! and the object defers (`fragment::defer`; a one-sample triangle of a
 //! tiny cluster with its span found by triage, `triage::Hits`; a
 //! triangle of a cluster of small ones with the spans its box gave in
-//! triage, `triage::Boxes`) — or, without a `PhongDraw`, or where a
+//! triage, `triage::Boxes`), or, covering three samples or more in a
+//! box triage covers, drawn from planes over it by the object's
+//! [`PlaneDraw`](super::shading::PlaneDraw) (`fragment::write_box`;
+//! before any deferral, on every path alike) — or, without a `PhongDraw`, or where a
 //! corner is outside the clip volume, to [`Renderer::triangle`]. The
 //! option checks of the general path are out of the loop, and its two
 //! most frequent counters stay in registers. Cost: per cluster ~100 flops

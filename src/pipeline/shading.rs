@@ -11,7 +11,8 @@
 //! Once per object, [`phong_draw`] picks the Phong variant ([`PhongDraw`],
 //! by terms, geometry and depth test) and whether the object defers
 //! ([`Deferral`]): `defer_one_as` and `defer_rows_as` queue the samples of
-//! one-sample triangles and of those with one sample a row,
+//! one-sample triangles and of those with one sample a row (not drawn
+//! from planes),
 //! `phong_object_as` the one-sample spans of the object's other
 //! triangles, and `resolve_as` lights the queue at the end of the object
 //! (`fragment::defer`); `plane_as` ([`PlaneDraw`], for smooth objects

@@ -1,6 +1,8 @@
 //! Deferred Phong for one-sample triangles (and those of one sample a
-//! row, and the one-sample spans of any other): queue the samples, light
-//! the queue four at a time at the end of the object.
+//! row, and the one-sample spans of any other, where they are not drawn
+//! from planes, `plane.rs`: three samples or more in a box triage
+//! covers): queue the samples, light the queue four at a time at the end
+//! of the object.
 //!
 //! Input: a triangle, its corners' [`Projected`] and its covered samples.
 //! It qualifies when its object is smooth, lit in its rigid frame under

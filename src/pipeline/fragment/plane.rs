@@ -31,7 +31,20 @@
 //! torus at 640×480 differ in a few channel steps of 255 (PERFORMANCE.md).
 //! Every path draws a triangle that qualifies so — triage's boxes, and
 //! the fill one triangle at a time (`triage::plane_box`) — so the frames
-//! do not depend on the path.
+//! do not depend on the path. The bound on the weights (`STEADY`) does
+//! not cover how unequal the corners' `1/w` are; on triangles of a few
+//! samples they hardly differ.
+//!
+//! Counters: the planes come before the deferral, so a triangle of one
+//! sample a row, or the one-sample spans of another, that covers three
+//! samples or more is lit when written; where a later triangle of the
+//! object hides one of its samples, that lighting is counted, where the
+//! resolve would have skipped it (`illuminations` on
+//! `examples/two-objects.toml` at 160×60 braille: 20,813 → 20,839; the
+//! 18 checked configurations: the same). Keeping the triangles of one
+//! sample a row deferred (a flag from triage's lanes, the same test one
+//! by one) cost the sphere at 640×480 +1.1% and the torus +0.8%
+//! instructions.
 
 use glam::{Vec3, Vec3A, Vec4};
 
@@ -90,8 +103,10 @@ impl PlaneBox {
     /// The box's weights as a plane — `b₀` the exact path's weights of the
     /// edge values at the first centre, `b_c` theirs of the steps per
     /// column, `b_r` per row — or `None` where the plane would lose
-    /// precision: a sliver whose weights grow past `STEADY` (128) in its box
-    /// (its covered samples then cancel large terms). Such a triangle is drawn from its spans, whose weights
+    /// precision: a sliver whose weights could grow past `STEADY` (128)
+    /// within seven columns and rows of the box's first centre (a bound
+    /// of the box's largest extent, not its own; its covered samples would
+    /// cancel large terms). Such a triangle is drawn from its spans, whose weights
     /// are exact at each span's first sample.
     #[must_use]
     #[inline(always)]
@@ -305,7 +320,7 @@ mod tests {
         // A sliver a unit tall: its weight changes by 256 a row, and seven
         // rows of that pass the bound.
         assert!(row_box(1.0).weights().is_none());
-        // At the bound's edge: ½ + 7·(1/512 + 256/h) ≤ 128 from h = 15.
+        // At the bound's edge: ½ + 7·(½ + 256/h) ≤ 128 from h = 15.
         assert!(row_box(15.0).weights().is_some() && row_box(14.0).weights().is_none());
         // NaN (no area) is refused.
         let nan = PlaneBox {

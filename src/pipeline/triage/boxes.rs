@@ -6,9 +6,10 @@
 //! it): the triangles culled, those whose box covers no sample centre
 //! (settled, as the fill would settle them), and, for those that cover
 //! some, a record of the coverage ([`BoxFour`]: the box's first column
-//! and row, the edge values at that centre, twice the area and the
-//! covered centres as masks), from which [`Boxes::spans`] builds the
-//! fill's spans, weights bit for bit. Triangles with a larger box, or a
+//! and row, the edge values at that centre, their steps, `1/A`, the
+//! covered centres as masks and their count), from which
+//! [`Boxes::spans`] builds the fill's spans, weights bit for bit, or
+//! [`Boxes::plane`] the plane writer's box (`fragment::write_box`). Triangles with a larger box, or a
 //! corner outside the clip volume, are passed on to the exact path.
 //!
 //! At 640×480 most of the sphere's and the torus's visible triangles
@@ -23,7 +24,7 @@
 //! `f32` and stepped by exact additions; the top-left rule is the fill's
 //! bias, `E + b ≥ 0` with `b = −1` on an edge that is neither top nor
 //! left, from the same key as the one-centre test's.
-//! What is left per triangle is the spans: a row's covered centres are
+//! What is left per triangle is the spans (or the planes): a row's covered centres are
 //! contiguous (the triangle is convex), so a row of the mask is its
 //! span's first column and length, and the span's weights are the exact
 //! path's, `(E as f64 · (1 / A as f64)) as f32`, of the same integers
