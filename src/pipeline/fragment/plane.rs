@@ -71,7 +71,12 @@ pub struct PlaneBox {
     pub inv_area: f64,
     /// The covered centres: bit `8·row + column` of the box.
     pub mask: u64,
+    /// How many: `mask`'s bits, counted in triage's lanes.
+    pub count: u32,
 }
+
+/// The set bits of each four-bit number.
+const ONES: [u8; 16] = [0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4];
 
 /// The fewest covered samples for which a triangle is drawn from planes:
 /// a plane's setup (~460 instructions) pays where a triangle has several
@@ -265,7 +270,8 @@ pub fn write_box<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
                 depths[i] = d[j];
             }
         }
-        shaded += pass.count_ones();
+        // A four's count from a table (SSE2 has no population count).
+        shaded += u32::from(ONES[pass as usize]);
     }
     if t.counts_fragments() {
         let mut m = all;
@@ -277,7 +283,9 @@ pub fn write_box<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
         }
     }
     // The rows and columns the covered centres span.
-    let cols = (0..8).fold(0u64, |m, row| m | (all >> (8 * row)) & 255) as u32;
+    let cols = all | all >> 32;
+    let cols = cols | cols >> 16;
+    let cols = (cols | cols >> 8) as u32 & 255;
     t.mark_rect(Rect {
         x0: b.x0 + cols.trailing_zeros(),
         y0: b.y0 + first / 8,
@@ -285,7 +293,7 @@ pub fn write_box<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
         y1: b.y0 + (63 - all.leading_zeros()) / 8 + 1,
     });
     SpanCounts {
-        fragments: u64::from(all.count_ones()),
+        fragments: u64::from(b.count),
         shaded: u64::from(shaded),
     }
 }
@@ -307,6 +315,7 @@ mod tests {
             bx: Vec3A::new(0.0, -(256.0 * h) / a, (256.0 * h) / a),
             inv_area: 1.0 / f64::from(a),
             mask: 0b111,
+            count: 3,
         }
     }
 

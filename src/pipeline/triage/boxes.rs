@@ -254,6 +254,8 @@ impl BoxFour {
             bx: Vec3A::new(st(6), st(7), st(8)),
             inv_area: self.inv_area[l],
             mask: self.mask(l),
+            // An integer under 2⁷: exact.
+            count: self.lanes[9][l] as u32,
         }
     }
 }
