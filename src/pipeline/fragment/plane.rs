@@ -209,7 +209,10 @@ pub fn write_box<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
     let (b0, bx, by) = (w.b0, w.bx, w.by);
     let q = (b0 * inv_w, bx * inv_w, by * inv_w);
     let n = Plane3::new(&shader.normals, q);
-    let p = Plane3::new(&shader.world, q);
+    // The vector to the eye, `Σ qᵢ·(e − pᵢ)` (= `e·Σq − Σ qᵢ·pᵢ`), one
+    // plane: no product by `Σq` a sample.
+    let e_pos = shader.c.eye_pos;
+    let to_eye = Plane3::new(&shader.world.map(|p| e_pos - p), q);
     let sum = Plane1::new(q.0.element_sum(), q.1.element_sum(), q.2.element_sum());
     let depth = Plane1::new(b0.dot(z), bx.dot(z), by.dot(z));
     let width = t.width() as usize;
@@ -256,7 +259,7 @@ pub fn write_box<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
             false => nu.select(ok, Lanes3::splat(shader.face_fallback())),
         };
         let to_eye = match G {
-            geometry::VIEW => (eye.scale(s) - p.at(c, r)).pick(s.cmpgt(Vec4::ZERO), eye),
+            geometry::VIEW => to_eye.at(c, r).pick(s.cmpgt(Vec4::ZERO), eye),
             _ => Lanes3::splat(Vec3A::ZERO),
         };
         let col = smooth_lanes::<D, S, G>(shader.c, nu, to_eye);
