@@ -475,10 +475,10 @@ impl Renderer {
             && samples() >= PLANES_FROM
         {
             let size = (self.target.width(), self.target.height());
-            // Drawn from planes unless a sliver (as the batch decides).
-            if let Some((bx, w)) =
-                triage::plane_box(&self.xy, tri, size).and_then(|b| Some((b, b.weights()?)))
-            {
+            // Drawn from planes unless a sliver, as the batch decides (the
+            // box test's count, none for a sliver).
+            if let Some(bx) = triage::plane_box(&self.xy, tri, size) {
+                let w = bx.weights();
                 stats.drawn += 1;
                 return draw(self, ctx, object, c, tri, (&bx, &w), counters);
             }

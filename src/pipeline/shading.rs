@@ -258,54 +258,17 @@ impl Renderer {
                     // Only objects with a `PlaneDraw` batch boxes so: smooth,
                     // no per-sample light (`phong_draw`).
                     debug_assert!(SMOOTH && G != geometry::ANY);
-                    let (g, l) = (four as usize / 4, four as usize % 4);
-                    let bx = boxes.plane(g, l);
-                    match bx.weights() {
-                        Some(w) if SMOOTH && G != geometry::ANY => {
-                            self.plane_as::<D, S, G, DEPTH>(ctx, object, c, tri, (&bx, &w), counters);
-                            continue;
-                        }
-                        // A sliver: drawn from its spans, as the fill
-                        // one by one draws it.
-                        _ => {
-                            self.sliver_as::<D, S, SMOOTH, G, DEPTH>(
-                                ctx,
-                                object,
-                                c,
-                                tri,
-                                (boxes, g, l),
-                                counters,
-                            );
-                            continue;
-                        }
+                    let bx = boxes.plane(four as usize / 4, four as usize);
+                    if SMOOTH && G != geometry::ANY {
+                        let w = bx.weights();
+                        self.plane_as::<D, S, G, DEPTH>(ctx, object, c, tri, (&bx, &w), counters);
                     }
+                    continue;
                 }
             };
             let sp = &spans[start as usize..end as usize];
             self.batched_spans::<D, S, SMOOTH, G, DEPTH>(ctx, object, c, tri, sp, counters);
         }
-    }
-
-    /// A triangle of [`Self::phong_batch_as`] batched for planes that is a
-    /// sliver ([`PlaneBox::weights`]): drawn from the spans of its box (lane
-    /// `l` of four `g`). Cold and out of line: rare, and inlined it cost
-    /// the batch's loop registers.
-    #[cold]
-    #[inline(never)]
-    fn sliver_as<const D: bool, const S: bool, const SMOOTH: bool, const G: u8, const DEPTH: bool>(
-        &mut self,
-        ctx: &TriContext,
-        object: &PhongSpace,
-        c: &PhongConst,
-        tri: [u32; 3],
-        (boxes, g, l): (&Boxes, usize, usize),
-        counters: &mut Counters,
-    ) {
-        let mut own = std::mem::take(&mut self.spans);
-        own.clear();
-        boxes.spans(g, l, |s| own.push(s));
-        self.batched_spans::<D, S, SMOOTH, G, DEPTH>(ctx, object, c, tri, &own, counters);
-        self.spans = own;
     }
 
     /// A triangle of [`Self::phong_batch_as`] drawn from its spans `sp`.

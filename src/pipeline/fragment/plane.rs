@@ -31,7 +31,9 @@
 //! torus at 640×480 differ in a few channel steps of 255 (PERFORMANCE.md).
 //! Every path draws a triangle that qualifies so — triage's boxes, and
 //! the fill one triangle at a time (`triage::plane_box`) — so the frames
-//! do not depend on the path. The bound on the weights (`STEADY`) does
+//! do not depend on the path. Slivers keep their spans (triage's box test
+//! counts none for the planes where a weight could pass [`STEADY`]). The
+//! bound on the weights does
 //! not cover how unequal the corners' `1/w` are; on triangles of a few
 //! samples they hardly differ.
 //!
@@ -98,33 +100,29 @@ pub struct Weights {
     by: Vec3A,
 }
 
-/// The largest weight a plane may reach anywhere in its box, in
-/// magnitude ([`PlaneBox::weights`]): a value there rounds to within
-/// about 4·2⁻²⁴ of this, ~3·10⁻⁵ in a weight, where a colour channel's
-/// step is 1/255.
-const STEADY: f32 = 128.0;
+/// The largest weight a plane may reach within seven columns and rows
+/// of its box's first centre, in magnitude: a value there rounds to
+/// within about 4·2⁻²⁴ of this, ~3·10⁻⁵ in a weight, where a colour
+/// channel's step is 1/255. A sliver whose weights could pass it (its
+/// covered samples would cancel large terms) is left to its spans,
+/// whose weights are exact at each span's first sample: triage's box
+/// test counts its samples as none for the planes (`triage::Boxes::count`,
+/// estimated in `f32` lanes, a bound of the box's largest extent, not
+/// its own), on every path alike.
+pub const STEADY: f32 = 128.0;
 
 impl PlaneBox {
-    /// The box's weights as a plane — `b₀` the exact path's weights of the
+    /// The box's weights as a plane: `b₀` the exact path's weights of the
     /// edge values at the first centre, `b_c` theirs of the steps per
-    /// column, `b_r` per row — or `None` where the plane would lose
-    /// precision: a sliver whose weights could grow past `STEADY` (128)
-    /// within seven columns and rows of the box's first centre (a bound
-    /// of the box's largest extent, not its own; its covered samples would
-    /// cancel large terms). Such a triangle is drawn from its spans, whose weights
-    /// are exact at each span's first sample.
+    /// column, `b_r` per row.
     #[must_use]
     #[inline(always)]
-    pub fn weights(&self) -> Option<Weights> {
-        let (b0, bx, by) = (
-            weights(self.e, self.inv_area),
-            self.bx,
-            weights(self.dy, self.inv_area),
-        );
-        // Seven columns and rows at most past the first centre.
-        let most = b0.abs() + (bx.abs() + by.abs()) * 7.0;
-        // NaN fails too.
-        (most.max_element() <= STEADY && most.is_finite()).then_some(Weights { b0, bx, by })
+    pub fn weights(&self) -> Weights {
+        Weights {
+            b0: weights(self.e, self.inv_area),
+            bx: self.bx,
+            by: weights(self.dy, self.inv_area),
+        }
     }
 }
 
@@ -298,47 +296,5 @@ pub fn write_box<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
     SpanCounts {
         fragments: u64::from(b.count),
         shaded: u64::from(shaded),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A box of three samples in a row whose weights' steps are those of a
-    /// triangle `h` units tall (twice the area `512·h`, a row's step
-    /// `256/h` in one weight).
-    fn row_box(h: f32) -> PlaneBox {
-        let a = 512.0 * h;
-        PlaneBox {
-            x0: 3,
-            y0: 2,
-            e: Vec3A::new(0.0, 256.0 * h, 256.0 * h),
-            dy: Vec3A::new(-256.0 * 512.0, 256.0 * 512.0, 0.0),
-            bx: Vec3A::new(0.0, -(256.0 * h) / a, (256.0 * h) / a),
-            inv_area: 1.0 / f64::from(a),
-            mask: 0b111,
-            count: 3,
-        }
-    }
-
-    #[test]
-    fn slivers_are_left_to_their_spans() {
-        // A triangle a sample or so tall is a plane: its weights stay
-        // within a few units over the box.
-        let w = row_box(300.0).weights().expect("a plane");
-        assert_eq!(w.b0, Vec3A::new(0.0, 0.5, 0.5));
-        assert_eq!(w.by, Vec3A::new(-256.0 / 300.0, 256.0 / 300.0, 0.0));
-        // A sliver a unit tall: its weight changes by 256 a row, and seven
-        // rows of that pass the bound.
-        assert!(row_box(1.0).weights().is_none());
-        // At the bound's edge: ½ + 7·(½ + 256/h) ≤ 128 from h = 15.
-        assert!(row_box(15.0).weights().is_some() && row_box(14.0).weights().is_none());
-        // NaN (no area) is refused.
-        let nan = PlaneBox {
-            inv_area: f64::NAN,
-            ..row_box(300.0)
-        };
-        assert!(nan.weights().is_none());
     }
 }

@@ -7,7 +7,7 @@
 //! (settled, as the fill would settle them), and, for those that cover
 //! some, a record of the coverage ([`BoxFour`]: the box's first column
 //! and row, the edge values at that centre, their steps, `1/A`, the
-//! covered centres as masks and their count), from which
+//! covered centres as masks and their count, none for a sliver), from which
 //! [`Boxes::spans`] builds the fill's spans, weights bit for bit, or
 //! [`Boxes::plane`] the plane writer's box (`fragment::write_box`). Triangles with a larger box, or a
 //! corner outside the clip volume, are passed on to the exact path.
@@ -45,7 +45,7 @@ use super::{
     Lanes, ROUND_MAGIC, Triaged, classify, corners, from_magic_sum, last_centres, masks_for, pass_tail,
     weight,
 };
-use crate::pipeline::fragment::PlaneBox;
+use crate::pipeline::fragment::{PLANES_FROM, PlaneBox, STEADY};
 use crate::raster::Span;
 
 /// The most columns and rows of a box tested here.
@@ -191,6 +191,16 @@ fn cover(p: &[(Vec4, Vec4); 3], v: &super::Verdict) -> Found {
         row = [row[0] + dy[0], row[1] + dy[1], row[2] + dy[2]];
     }
     let none = ((masks[0] + masks[1]) + (masks[2] + masks[3])).cmpeq(Vec4::ZERO);
+    // Slivers are left to their spans (`fragment::write_box`): a weight
+    // `E/A` that could pass `STEADY` within seven columns and rows of the
+    // first centre, estimated in `f32` (NaN fails).
+    let inv_a = Vec4::ONE / (-t.area);
+    let most = |e: Vec4, dx: Vec4, dy: Vec4| (e.abs() + (dx.abs() + dy.abs()) * 7.0) * inv_a;
+    let steady = most(t.to_0, dx[0], dy[0])
+        .max(most(t.to_1, dx[1], dy[1]))
+        .max(most(t.to_2, dx[2], dy[2]))
+        .cmple(Vec4::splat(STEADY));
+    let count = Vec4::select(steady, count, Vec4::ZERO);
     // The record's edges in its order (opposite corners 0, 1, 2: `to_1`,
     // `to_2`, `to_0`), and their weights' steps; `+ 0` makes a zero
     // positive, as the exact path's integer zero converts (a difference
@@ -274,11 +284,14 @@ pub fn plane_box(xy: &Lanes, tri: [u32; 3], (width, height): (u32, u32)) -> Opti
         return None;
     }
     let b = cover(&p, &v);
-    (b.covered & 1 == 1).then(|| b.four.plane(0))
+    (b.covered & 1 == 1 && b.four.lanes[9][0] >= PLANES_FROM as f32).then(|| b.four.plane(0))
 }
 
 impl Boxes {
-    /// How many centres the box in lane `l` of four `g` covers.
+    /// How many centres the box in lane `l` of four `g` covers, for the
+    /// plane writer: none where the triangle is a sliver (its weights
+    /// could pass `fragment::STEADY` within seven columns and rows of the
+    /// box's first centre: drawn from its spans).
     #[must_use]
     #[inline(always)]
     pub fn count(&self, g: usize, l: usize) -> f32 {
@@ -373,6 +386,50 @@ mod tests {
     /// boxes covered: per triangle, `None` if passed on to the exact
     /// path, else the spans found (empty for a settled one), with the
     /// counts.
+    #[test]
+    fn slivers_are_left_to_their_spans() {
+        // A triangle along row 0 (its centres at y = 128), eight samples
+        // long, from y = 127 up to an apex `h` units above: its weight of
+        // the apex changes by 256·2048/(2048·h) a row, and seven rows of
+        // that pass `STEADY` below h = 15. The box test covers it either
+        // way; the planes take only the fat one.
+        let tri = |h: i64| {
+            [
+                I64Vec2::new(0, 127),
+                I64Vec2::new(1024, 127 + h),
+                I64Vec2::new(2048, 127),
+            ]
+        };
+        let planes = |h: i64| {
+            // Four of it: a run's last one to three are passed on as they are.
+            let pts: Vec<I64Vec2> = (0..4).flat_map(|_| tri(h)).collect();
+            let mut xy = Lanes {
+                xy: pts.iter().map(|p| [p.x as f32, p.y as f32]).collect(),
+            };
+            xy.xy.resize(16, [f32::NAN; 2]);
+            let (spans, _) = boxed(&pts, 16, 4);
+            let covered: u32 = spans[0]
+                .as_ref()
+                .expect("covered in the box")
+                .iter()
+                .map(|s| s.2)
+                .sum();
+            (covered, plane_box(&xy, [0, 1, 2], (16, 4)))
+        };
+        let (n, fat) = planes(200);
+        let fat = fat.expect("a plane");
+        assert!(
+            n >= 3 && fat.count == n && fat.mask.count_ones() == n,
+            "{n} {fat:?}"
+        );
+        for h in [10, 14] {
+            let (n, sliver) = planes(h);
+            assert!(n >= 3 && sliver.is_none(), "{h}: {n} {sliver:?}");
+        }
+        let (n, edge) = planes(16);
+        assert!(n >= 3 && edge.is_some(), "{n}");
+    }
+
     fn boxed(pts: &[I64Vec2], w: u32, h: u32) -> (Vec<Option<Vec<Bits>>>, Triaged) {
         let mut xy = Lanes {
             xy: pts.iter().map(|p| [p.x as f32, p.y as f32]).collect(),
