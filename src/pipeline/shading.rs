@@ -17,7 +17,8 @@
 //! triangles, and `resolve_as` lights the queue at the end of the object
 //! (`fragment::defer`); `plane_as` ([`PlaneDraw`], for smooth objects
 //! without a per-sample light) draws a small triangle from planes over
-//! its covered box (`fragment::write_box`).
+//! its covered box (`fragment::write_box`). The choice and the pointers'
+//! types are `draw.rs`.
 
 mod context;
 mod space;
@@ -35,8 +36,6 @@ use super::fragment::{
 };
 use super::triage::Boxes;
 use super::vertex::Projected;
-use crate::mesh::Mesh;
-use crate::plan::Plan;
 use crate::raster::Span;
 use crate::shade::Shading;
 use crate::target::Rect;
@@ -57,6 +56,10 @@ macro_rules! by_terms {
         }
     };
 }
+
+mod draw;
+
+pub(super) use draw::{Batched, Deferral, PhongBatch, PhongDraw, PlaneDraw, phong_draw};
 
 impl Renderer {
     /// Hand a projected triangle to the shading path.
@@ -425,103 +428,6 @@ fn shader_corners<const SMOOTH: bool>(
         }
     }
 }
-
-/// Draws one triangle of an object that is inside the clip volume, Phong
-/// shaded in the object's rigid frame ([`PhongSpace`] and its constants),
-/// counting nothing in `Stats` (the caller does): the shader variant,
-/// depth test included, chosen once per object ([`phong_draw`]).
-pub(super) type PhongDraw =
-    fn(&mut Renderer, &TriContext, &PhongSpace, &PhongConst, [u32; 3], Found, &mut Counters);
-
-/// Draws a run of triangles of an object inside the clip volume, each
-/// with its covered samples' spans or its covered box, as [`PhongDraw`],
-/// [`PlaneDraw`] and the deferral draw them one by one (`filled`'s boxed
-/// runs).
-pub(super) type PhongBatch =
-    fn(&mut Renderer, &TriContext, &PhongSpace, &PhongConst, &[Batched], (&[Span], &Boxes), &mut Counters);
-
-/// Draws an unclipped triangle of a smooth object without a per-sample
-/// light from its covered box (`fragment::write_box`), counting nothing
-/// in `Stats`.
-pub(super) type PlaneDraw =
-    fn(&mut Renderer, &TriContext, &PhongSpace, &PhongConst, [u32; 3], (&PlaneBox, &Weights), &mut Counters);
-
-/// A triangle of a [`PhongBatch`] (its vertex indices): the range of its
-/// spans in the batch's, or the index `4·g + l` of its box in triage's
-/// records (lane `l` of four `g`).
-#[derive(Clone, Copy, Debug)]
-pub(super) enum Batched {
-    Spans { tri: [u32; 3], start: u32, end: u32 },
-    Plane { tri: [u32; 3], four: u32 },
-}
-
-/// The [`PhongDraw`] for an object under this plan: its terms, whether
-/// normals are interpolated on this mesh, its per-sample geometry and
-/// depth test.
-pub(super) fn phong_draw(
-    plan: &Plan,
-    mesh: &Mesh,
-    c: &PhongConst,
-) -> (PhongDraw, PhongBatch, Option<PlaneDraw>, Option<Deferral>) {
-    let geom = c.geometry();
-    let depth = plan.depth_test;
-    let no_zero_normal = mesh.every_normal_nonzero();
-    macro_rules! pick {
-        ($d:literal, $s:literal, $m:literal) => {
-            match (geom, depth) {
-                (geometry::NONE, true) => pick!($d, $s, $m, { geometry::NONE }, true),
-                (geometry::NONE, false) => pick!($d, $s, $m, { geometry::NONE }, false),
-                (geometry::VIEW, true) => pick!($d, $s, $m, { geometry::VIEW }, true),
-                (geometry::VIEW, false) => pick!($d, $s, $m, { geometry::VIEW }, false),
-                (_, true) => pick!($d, $s, $m, { geometry::ANY }, true),
-                (_, false) => pick!($d, $s, $m, { geometry::ANY }, false),
-            }
-        };
-        ($d:literal, $s:literal, $m:literal, $g:block, $depth:literal) => {
-            (
-                Renderer::phong_object_as::<$d, $s, $m, $g, $depth> as PhongDraw,
-                Renderer::phong_batch_as::<$d, $s, $m, $g, $depth> as PhongBatch,
-                // Smooth, with no per-sample light: small triangles of
-                // several samples drawn from planes.
-                ($m && $g != geometry::ANY).then_some(Renderer::plane_as::<$d, $s, $g, $depth> as PlaneDraw),
-                // Smooth, with no per-sample light, and every vertex with
-                // a non-zero normal (the resolve reads them without the
-                // immediate shader's stand-in for a zero one): one-sample
-                // triangles, and those of one sample a row, are deferred.
-                ($m && $g != geometry::ANY && no_zero_normal).then_some(Deferral {
-                    one: Renderer::defer_one_as::<$depth>,
-                    rows: Renderer::defer_rows_as::<$depth>,
-                    resolve: Renderer::resolve_as::<$d, $s, $g>,
-                }),
-            )
-        };
-    }
-    by_terms!(plan.terms, plan.interpolate_normals && mesh.smooth, pick)
-}
-
-/// How an object defers the samples of its one-sample triangles and of
-/// those with one sample a row (`fragment::defer`).
-#[derive(Clone, Copy)]
-pub(super) struct Deferral {
-    /// Draws a one-sample triangle: its sample queued.
-    pub(super) one: DrawOne,
-    /// Draws a triangle whose spans are one sample each: its samples
-    /// queued.
-    pub(super) rows: DrawRows,
-    /// Lights the queue, at the end of the object.
-    pub(super) resolve: Resolve,
-}
-
-/// Queues the one covered sample of a triangle (vertex indices).
-pub(super) type DrawOne = fn(&mut Renderer, [u32; 3], Span, &mut Counters);
-
-/// Queues the covered samples of a triangle whose spans are each one
-/// sample long.
-pub(super) type DrawRows = fn(&mut Renderer, [u32; 3], &[Span], &mut Counters);
-
-/// Lights what an object's [`DrawOne`] and [`DrawRows`] queued, at the
-/// end of the object.
-pub(super) type Resolve = fn(&mut Renderer, &TriContext, &mut Counters);
 
 /// What Phong interpolates over one triangle, in the coordinates of its
 /// [`PhongSpace`].
