@@ -329,9 +329,8 @@ impl Renderer {
             // Drawn from planes unless a sliver, as the batch decides (the
             // box test's count, none for a sliver).
             if let Some(bx) = triage::plane_box(&self.xy, tri, size) {
-                let w = bx.weights();
                 stats.drawn += 1;
-                return draw(self, ctx, object, c, tri, (&bx, &w), counters);
+                return draw(self, ctx, object, c, tri, &bx, counters);
             }
         }
         match (ctx.defer, ctx.object_draw()) {

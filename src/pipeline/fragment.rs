@@ -38,7 +38,7 @@ mod quad;
 pub use basic::{Flat, Gouraud};
 use glam::{Vec3A, Vec4};
 pub use phong::{Phong, PhongConst, PhongLinear, face_normal, geometry};
-pub use plane::{PLANES_FROM, PlaneBox, STEADY, Weights, write_box};
+pub use plane::{PLANES_FROM, PlaneBox, STEADY, write_box};
 pub use quad::{Lanes3, LanesConst};
 
 pub use crate::pipeline::counters::Counters;

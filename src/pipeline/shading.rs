@@ -31,8 +31,8 @@ use glam::{I64Vec2, Vec3, Vec3A};
 use super::Renderer;
 use super::counters::Counters;
 use super::fragment::{
-    Flat, Gouraud, Phong, PhongConst, PlaneBox, SampleShader, SpanCounts, Weights, defer, face_normal,
-    geometry, write_box, write_one, write_spans, write_spans_queueing,
+    Flat, Gouraud, Phong, PhongConst, PlaneBox, SampleShader, SpanCounts, defer, face_normal, geometry,
+    write_box, write_one, write_spans, write_spans_queueing,
 };
 use super::triage::Boxes;
 use super::vertex::Projected;
@@ -228,7 +228,7 @@ impl Renderer {
         object: &PhongSpace,
         c: &PhongConst,
         tri: [u32; 3],
-        bx: (&PlaneBox, &Weights),
+        bx: &PlaneBox,
         counters: &mut Counters,
     ) {
         self.plane_tris += 1;
@@ -254,6 +254,7 @@ impl Renderer {
         (spans, boxes): (&[Span], &Boxes),
         counters: &mut Counters,
     ) {
+        let defers = ctx.defer.is_some();
         for &b in batch {
             let (tri, start, end) = match b {
                 Batched::Spans { tri, start, end } => (tri, start, end),
@@ -263,37 +264,28 @@ impl Renderer {
                     debug_assert!(SMOOTH && G != geometry::ANY);
                     let bx = boxes.plane(four as usize / 4, four as usize);
                     if SMOOTH && G != geometry::ANY {
-                        let w = bx.weights();
-                        self.plane_as::<D, S, G, DEPTH>(ctx, object, c, tri, (&bx, &w), counters);
+                        self.plane_as::<D, S, G, DEPTH>(ctx, object, c, tri, &bx, counters);
                     }
                     continue;
                 }
             };
             let sp = &spans[start as usize..end as usize];
-            self.batched_spans::<D, S, SMOOTH, G, DEPTH>(ctx, object, c, tri, sp, counters);
-        }
-    }
-
-    /// A triangle of [`Self::phong_batch_as`] drawn from its spans `sp`.
-    #[allow(clippy::too_many_arguments)]
-    #[inline(always)]
-    fn batched_spans<const D: bool, const S: bool, const SMOOTH: bool, const G: u8, const DEPTH: bool>(
-        &mut self,
-        ctx: &TriContext,
-        object: &PhongSpace,
-        c: &PhongConst,
-        tri: [u32; 3],
-        sp: &[Span],
-        counters: &mut Counters,
-    ) {
-        let defers = ctx.defer.is_some();
-        match sp {
-            [one] if one.len == 1 && defers => self.defer_one_as::<DEPTH>(tri, *one, counters),
-            _ if defers && sp.iter().all(|s| s.len == 1) => self.defer_rows_as::<DEPTH>(tri, sp, counters),
-            [one] if one.len == 1 => {
-                self.phong_object_in::<D, S, SMOOTH, G, DEPTH>(ctx, object, c, tri, Some(*one), &[], counters)
+            match sp {
+                [one] if one.len == 1 && defers => self.defer_one_as::<DEPTH>(tri, *one, counters),
+                _ if defers && sp.iter().all(|s| s.len == 1) => {
+                    self.defer_rows_as::<DEPTH>(tri, sp, counters)
+                }
+                [one] if one.len == 1 => self.phong_object_in::<D, S, SMOOTH, G, DEPTH>(
+                    ctx,
+                    object,
+                    c,
+                    tri,
+                    Some(*one),
+                    &[],
+                    counters,
+                ),
+                _ => self.phong_object_in::<D, S, SMOOTH, G, DEPTH>(ctx, object, c, tri, None, sp, counters),
             }
-            _ => self.phong_object_in::<D, S, SMOOTH, G, DEPTH>(ctx, object, c, tri, None, sp, counters),
         }
     }
 

@@ -54,23 +54,23 @@ use super::quad::{Lanes3, smooth_lanes};
 use super::{Phong, Projected, SpanCounts, geometry, lin};
 use crate::target::{Rect, Target};
 
-/// A triangle's covered box, as triage's lanes cover it: the exact
-/// path's integers and weights (`triage::Boxes::plane`).
+/// A triangle's covered box, as triage's lanes cover it, with its
+/// barycentric weights as a plane, `b₀ + c·b_c + r·b_r` at column `c`
+/// and row `r` (`triage::Boxes::plane`: the exact path's weights of the
+/// same integers).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PlaneBox {
     /// The box's first sample column and row.
     pub x0: u32,
     /// See `x0`.
     pub y0: u32,
-    /// The edge values opposite corners 0, 1 and 2 at the first centre
-    /// (integers, exact in `f32`).
-    pub e: Vec3A,
-    /// Their steps per row (integers).
-    pub dy: Vec3A,
-    /// The weights' steps per column, `(dx as f64 · (1 / A)) as f32`.
+    /// The weights at the first centre, `(E as f64 · (1 / A)) as f32` of
+    /// the edge values opposite corners 0, 1 and 2.
+    pub b0: Vec3A,
+    /// Their steps per column, the same of the edges' steps.
     pub bx: Vec3A,
-    /// `1 / A` (`A` twice the area, positive).
-    pub inv_area: f64,
+    /// Their steps per row.
+    pub by: Vec3A,
     /// The covered centres: bit `8·row + column` of the box.
     pub mask: u64,
     /// How many: `mask`'s bits, counted in triage's lanes.
@@ -91,15 +91,6 @@ const ONES: [u8; 16] = [0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4];
 /// `BoxFour`), from 3: 18.34 and 26.33 M.
 pub const PLANES_FROM: u32 = 3;
 
-/// A box's barycentric weights as a plane: `b₀ + c·b_c + r·b_r` at
-/// column `c` and row `r` ([`PlaneBox::weights`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Weights {
-    b0: Vec3A,
-    bx: Vec3A,
-    by: Vec3A,
-}
-
 /// The largest weight a plane may reach within seven columns and rows
 /// of its box's first centre, in magnitude: a value there rounds to
 /// within about 4·2⁻²⁴ of this, ~3·10⁻⁵ in a weight, where a colour
@@ -110,21 +101,6 @@ pub struct Weights {
 /// estimated in `f32` lanes, a bound of the box's largest extent, not
 /// its own), on every path alike.
 pub const STEADY: f32 = 128.0;
-
-impl PlaneBox {
-    /// The box's weights as a plane: `b₀` the exact path's weights of the
-    /// edge values at the first centre, `b_c` theirs of the steps per
-    /// column, `b_r` per row.
-    #[must_use]
-    #[inline(always)]
-    pub fn weights(&self) -> Weights {
-        Weights {
-            b0: weights(self.e, self.inv_area),
-            bx: self.bx,
-            by: weights(self.dy, self.inv_area),
-        }
-    }
-}
 
 /// A three-vector plane over the box, in lanes: `o + c·x + r·y`.
 #[derive(Clone, Copy)]
@@ -180,23 +156,13 @@ impl Plane1 {
     }
 }
 
-/// The exact path's weights of edge values `e` under `1/A`:
-/// `(E as f64 · (1/A)) as f32`, a zero made positive as its integer zero
-/// converts.
-#[inline(always)]
-fn weights(e: Vec3A, inv_area: f64) -> Vec3A {
-    let e = e + Vec3A::ZERO;
-    let w = |v: f32| (f64::from(v) * inv_area) as f32;
-    Vec3A::new(w(e.x), w(e.y), w(e.z))
-}
-
 /// Draw the covered samples of box `b` of a triangle with corners `proj`
 /// under `shader`, with or without a depth test; marks the dirty
 /// rectangle and returns the counts (the caller records them).
 #[inline(always)]
 pub fn write_box<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
     t: &mut Target,
-    (b, w): (&PlaneBox, &Weights),
+    b: &PlaneBox,
     proj: &[Projected; 3],
     shader: &Phong<'_, D, S, true, G>,
 ) -> SpanCounts {
@@ -204,7 +170,7 @@ pub fn write_box<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
     debug_assert_ne!(b.mask, 0);
     let z = Vec3A::new(proj[0].z, proj[1].z, proj[2].z);
     let inv_w = Vec3A::new(proj[0].inv_w, proj[1].inv_w, proj[2].inv_w);
-    let (b0, bx, by) = (w.b0, w.bx, w.by);
+    let (b0, bx, by) = (b.b0, b.bx, b.by);
     let q = (b0 * inv_w, bx * inv_w, by * inv_w);
     let n = Plane3::new(&shader.normals, q);
     // The vector to the eye, `Σ qᵢ·(e − pᵢ)` (= `e·Σq − Σ qᵢ·pᵢ`), one
@@ -224,9 +190,8 @@ pub fn write_box<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
     let mut mask = all;
     let mut shaded = 0u32;
     while mask != 0 {
-        // The next four covered centres (bit indices); past the last,
-        // index 0 (64 masked: the box's first centre, inside the grid),
-        // never written. No branch: which lanes are live is data.
+        // The next four covered centres (bit indices); past the last, a
+        // copy of the first (inside the grid), never written.
         let mut bits = [first; 4];
         let mut live = 0u32;
         for (j, bit) in bits.iter_mut().enumerate() {

@@ -12,7 +12,7 @@
 
 use super::{Counters, Found, PhongSpace, Renderer, TriContext};
 use crate::mesh::Mesh;
-use crate::pipeline::fragment::{PhongConst, PlaneBox, Weights, geometry};
+use crate::pipeline::fragment::{PhongConst, PlaneBox, geometry};
 use crate::pipeline::triage::Boxes;
 use crate::plan::Plan;
 use crate::raster::Span;
@@ -35,7 +35,7 @@ pub(in crate::pipeline) type PhongBatch =
 /// light from its covered box (`fragment::write_box`), counting nothing
 /// in `Stats`.
 pub(in crate::pipeline) type PlaneDraw =
-    fn(&mut Renderer, &TriContext, &PhongSpace, &PhongConst, [u32; 3], (&PlaneBox, &Weights), &mut Counters);
+    fn(&mut Renderer, &TriContext, &PhongSpace, &PhongConst, [u32; 3], &PlaneBox, &mut Counters);
 
 /// A triangle of a [`PhongBatch`] (its vertex indices): the range of its
 /// spans in the batch's, or the index `4·g + l` of its box in triage's

@@ -242,6 +242,22 @@ fn int(v: f32) -> i32 {
     from_magic_sum(v + ROUND_MAGIC)
 }
 
+/// [`weight`] of three edge values, `+ 0` making a zero positive, as the
+/// exact path's integer zero converts: `f32` products and differences of
+/// these integers may give −0 (for the spans only where the record's
+/// edge value is −0 and both steps' products are −0, a case no test
+/// constructs: kept as the rule, where `cover`'s, on the steps, is
+/// tested).
+#[inline(always)]
+fn weights(e: Vec3A, inv_area: f64) -> Vec3A {
+    let e = e + Vec3A::ZERO;
+    Vec3A::new(
+        weight(e.x, inv_area),
+        weight(e.y, inv_area),
+        weight(e.z, inv_area),
+    )
+}
+
 impl BoxFour {
     /// Lane `l`'s covered centres: row r's columns at bits 8r.
     #[inline(always)]
@@ -256,13 +272,13 @@ impl BoxFour {
     fn plane(&self, l: usize) -> PlaneBox {
         let v = |k: usize| self.lanes[k][l];
         let st = |k: usize| self.steps[k][l];
+        let inv_area = self.inv_area[l];
         PlaneBox {
             x0: int(v(0)) as u32,
             y0: int(v(1)) as u32,
-            e: Vec3A::new(v(2), v(3), v(4)),
-            dy: Vec3A::new(st(3), st(4), st(5)),
+            b0: weights(Vec3A::new(v(2), v(3), v(4)), inv_area),
             bx: Vec3A::new(st(6), st(7), st(8)),
-            inv_area: self.inv_area[l],
+            by: weights(Vec3A::new(st(3), st(4), st(5)), inv_area),
             mask: self.mask(l),
             // An integer under 2⁷: exact.
             count: self.lanes[9][l] as u32,
@@ -321,19 +337,7 @@ impl Boxes {
         let (dx, dy) = (Vec3A::new(st(0), st(1), st(2)), Vec3A::new(st(3), st(4), st(5)));
         let dbary = Vec3A::new(st(6), st(7), st(8));
         let inv_area = four.inv_area[l];
-        // `+ 0.0` makes a zero positive, as the exact path's integer zero
-        // converts: `f32` products and differences of these integers may
-        // give −0 (here only where the record's edge value is −0 and both
-        // steps' products are −0, a case no test constructs: kept as the
-        // rule, where `cover`'s, on the steps, is tested).
-        let w = |e: Vec3A| {
-            let e = e + Vec3A::ZERO;
-            Vec3A::new(
-                weight(e.x, inv_area),
-                weight(e.y, inv_area),
-                weight(e.z, inv_area),
-            )
-        };
+        let w = |e: Vec3A| weights(e, inv_area);
         let e = Vec3A::new(e0, e1, e2);
         while mask != 0 {
             let b = mask.trailing_zeros();
@@ -403,10 +407,7 @@ mod tests {
         let planes = |h: i64| {
             // Four of it: a run's last one to three are passed on as they are.
             let pts: Vec<I64Vec2> = (0..4).flat_map(|_| tri(h)).collect();
-            let mut xy = Lanes {
-                xy: pts.iter().map(|p| [p.x as f32, p.y as f32]).collect(),
-            };
-            xy.xy.resize(16, [f32::NAN; 2]);
+            let xy = lanes(&pts);
             let (spans, _) = boxed(&pts, 16, 4);
             let covered: u32 = spans[0]
                 .as_ref()
@@ -430,11 +431,18 @@ mod tests {
         assert!(n >= 3 && edge.is_some(), "{n}");
     }
 
-    fn boxed(pts: &[I64Vec2], w: u32, h: u32) -> (Vec<Option<Vec<Bits>>>, Triaged) {
+    /// Triage lanes for fixed-point points, padded with NaN to a power
+    /// of two.
+    fn lanes(pts: &[I64Vec2]) -> Lanes {
         let mut xy = Lanes {
             xy: pts.iter().map(|p| [p.x as f32, p.y as f32]).collect(),
         };
         xy.xy.resize(pts.len().next_power_of_two(), [f32::NAN; 2]);
+        xy
+    }
+
+    fn boxed(pts: &[I64Vec2], w: u32, h: u32) -> (Vec<Option<Vec<Bits>>>, Triaged) {
+        let xy = lanes(pts);
         let n = pts.len() as u32 / 3;
         let tris: Vec<[u32; 3]> = (0..n).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
         // Stale masks, as a reused buffer holds (the tail's grown as 0):
