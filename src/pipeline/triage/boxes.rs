@@ -112,7 +112,7 @@ pub fn triage_boxes(
         let (mut passed, mut covered) = ((!(v.culled | v.empty)).bitmask(), 0);
         empty += u64::from(v.empty.bitmask().count_ones());
         if v.open.any() {
-            let b = cover(&p, &v);
+            let b = cover(&p, &v, grid);
             empty += u64::from(b.missed.count_ones());
             covered = b.covered;
             passed &= !(b.missed | covered);
@@ -142,7 +142,7 @@ struct Found {
 /// Cover the boxes of up to [`MOST`] × [`MOST`] centres of four triangles
 /// (corners `p`, verdict `v`).
 #[inline(always)]
-fn cover(p: &[(Vec4, Vec4); 3], v: &super::Verdict) -> Found {
+fn cover(p: &[(Vec4, Vec4); 3], v: &super::Verdict, grid: (Vec4, Vec4)) -> Found {
     let m = Vec4::splat(ROUND_MAGIC);
     // The least centre of the box: `Centres::from` rounded up (it is a
     // multiple of 1/256; adding 127.5/256 and rounding to nearest is the
@@ -172,24 +172,30 @@ fn cover(p: &[(Vec4, Vec4); 3], v: &super::Verdict) -> Found {
     // lexicographic, as `|d.x| ≤` [`WIDE`]).
     let bias = d.map(|(x, y)| Vec4::select((y * 4096.0 - x).cmplt(Vec4::ZERO), Vec4::ZERO, Vec4::NEG_ONE));
     // Only as many columns and rows as the four's tested boxes have.
-    let widest = |n: Vec4| Vec4::select(tested, n, Vec4::ZERO).max_element() as usize;
+    // (Integers 0 to 8 where tested, or 0: their `i32` by the magic sum,
+    // without `as usize`'s saturation.)
+    let widest = |n: Vec4| int(Vec4::select(tested, n, Vec4::ZERO).max_element()) as usize;
     let (cols, rows) = (widest(nx).min(MOST), widest(ny).min(MOST));
-    let mut masks = [Vec4::ZERO; MOST / 2];
-    let mut count = Vec4::ZERO;
-    let mut row = [t.to_0 + bias[0], t.to_1 + bias[1], t.to_2 + bias[2]];
-    for r in 0..rows {
-        let in_row = tested & Vec4::splat(r as f32).cmplt(ny);
-        let mut e = row;
-        for c in 0..cols {
-            let inside: BVec4A =
-                e[0].min(e[1]).min(e[2]).cmpge(Vec4::ZERO) & in_row & Vec4::splat(c as f32).cmplt(nx);
-            let bit = Vec4::splat((1u32 << (8 * (r % 2) + c)) as f32);
-            masks[r / 2] += Vec4::select(inside, bit, Vec4::ZERO);
-            count += Vec4::select(inside, Vec4::ONE, Vec4::ZERO);
-            e = [e[0] + dx[0], e[1] + dx[1], e[2] + dx[2]];
-        }
-        row = [row[0] + dy[0], row[1] + dy[1], row[2] + dy[2]];
-    }
+    let row = [t.to_0 + bias[0], t.to_1 + bias[1], t.to_2 + bias[2]];
+    // A centre past a lane's own box (the four's widest box is scanned)
+    // is past the triangle's corners, outside it, so its edge test fails
+    // — unless the box was cut at the grid's last column or row: only
+    // then are the box's bounds tested too.
+    let cut = tested & (v.cols.last.cmpge(grid.0) | v.rows.last.cmpge(grid.1));
+    let scan = Scan {
+        row,
+        dx,
+        dy,
+        size: (nx, ny),
+        tested,
+    };
+    let (masks, count) = match cut.any() {
+        true => scan.run::<true>(cols, rows),
+        false => scan.run::<false>(cols, rows),
+    };
+    // Lanes not tested here hold nothing.
+    let masks = masks.map(|m| Vec4::select(tested, m, Vec4::ZERO));
+    let count = Vec4::select(tested, count, Vec4::ZERO);
     let none = ((masks[0] + masks[1]) + (masks[2] + masks[3])).cmpeq(Vec4::ZERO);
     // Slivers are left to their spans (`fragment::write_box`): a weight
     // `E/A` that could pass `STEADY` within seven columns and rows of the
@@ -232,6 +238,55 @@ fn cover(p: &[(Vec4, Vec4); 3], v: &super::Verdict) -> Found {
             ],
             inv_area,
         },
+    }
+}
+
+/// The centres of four boxes, scanned from their first: each lane's
+/// edge values there (biased by the top-left rule) and their steps per
+/// column and row, the boxes' columns and rows, which lanes are tested.
+struct Scan {
+    row: [Vec4; 3],
+    dx: [Vec4; 3],
+    dy: [Vec4; 3],
+    size: (Vec4, Vec4),
+    tested: BVec4A,
+}
+
+impl Scan {
+    /// The covered centres of `cols × rows` (the widest box's), as masks of
+    /// two rows a lane (bit `8·(row mod 2) + column`), and how many:
+    /// with `BOUNDS`, only those inside each lane's box, of tested lanes.
+    #[inline(always)]
+    fn run<const BOUNDS: bool>(&self, cols: usize, rows: usize) -> ([Vec4; MOST / 2], Vec4) {
+        let (dx, dy) = (self.dx, self.dy);
+        let (nx, ny) = self.size;
+        let mut masks = [Vec4::ZERO; MOST / 2];
+        let mut count = Vec4::ZERO;
+        let mut row = self.row;
+        // The row and column as floats, counted up (exact).
+        let mut rf = Vec4::ZERO;
+        for r in 0..rows {
+            let in_row = self.tested & rf.cmplt(ny);
+            rf += Vec4::ONE;
+            let mut e = row;
+            // The centre's bit, `2^(8·(r mod 2) + c)`, doubled a column
+            // (exact).
+            let mut bit = Vec4::splat(if r % 2 == 0 { 1.0 } else { 256.0 });
+            let mut cf = Vec4::ZERO;
+            for _ in 0..cols {
+                let mut inside: BVec4A = e[0].min(e[1]).min(e[2]).cmpge(Vec4::ZERO);
+                if BOUNDS {
+                    inside &= in_row & cf.cmplt(nx);
+                    cf += Vec4::ONE;
+                }
+                masks[r / 2] += Vec4::select(inside, bit, Vec4::ZERO);
+                bit += bit;
+                count += Vec4::select(inside, Vec4::ONE, Vec4::ZERO);
+                e = [e[0] + dx[0], e[1] + dx[1], e[2] + dx[2]];
+            }
+            row = [row[0] + dy[0], row[1] + dy[1], row[2] + dy[2]];
+        }
+        (masks, count)
     }
 }
 
@@ -295,11 +350,12 @@ impl BoxFour {
 pub fn plane_box(xy: &Lanes, tri: [u32; 3], (width, height): (u32, u32)) -> Option<PlaneBox> {
     let mask = xy.mask();
     let p = corners(&[tri; 4], &xy.xy[..=mask], mask);
-    let v = classify(&p, last_centres(width, height));
+    let grid = last_centres(width, height);
+    let v = classify(&p, grid);
     if v.open.bitmask() & 1 == 0 {
         return None;
     }
-    let b = cover(&p, &v);
+    let b = cover(&p, &v, grid);
     (b.covered & 1 == 1 && b.four.lanes[9][0] >= PLANES_FROM as f32).then(|| b.four.plane(0))
 }
 
