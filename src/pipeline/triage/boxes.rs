@@ -24,6 +24,15 @@
 //! `f32` and stepped by exact additions; the top-left rule is the fill's
 //! bias, `E + b ≥ 0` with `b = −1` on an edge that is neither top nor
 //! left, from the same key as the one-centre test's.
+//! The lanes scan the four's widest box ([`Scan`]). A centre past a
+//! lane's own box lies past the triangle's corners, outside it, so one
+//! of its edge values is negative (an integer, so at most −1 even with
+//! the bias) and the edge test alone rejects it; only where a box was
+//! cut at the grid's last column or row are the boxes' bounds tested
+//! too. Per centre that leaves the three edges' minimum, its sign, the
+//! bit (doubled a column) and the count: 11 operations for four lanes,
+//! against 15 with the bounds tests (sphere at 640×480 −3.0% of the
+//! frame's instructions, torus −2.0%).
 //! What is left per triangle is the spans (or the planes): a row's covered centres are
 //! contiguous (the triangle is convex), so a row of the mask is its
 //! span's first column and length, and the span's weights are the exact
