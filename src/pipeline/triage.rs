@@ -381,17 +381,17 @@ impl Kind {
     }
 }
 
-/// Samples per triangle up to which a cluster is triaged ([`Tiny`]): 6
-/// from when triage settles one-sample triangles and boxes of two itself (3
-/// before; 6 took the sphere at 160×96 another −4.1% instructions and
-/// −38% mispredicted branches, the torus at 640×480 −0.5% and −8%; 10
-/// cost that torus +3.9%). 5 since the boxes' scan skips its bounds
-/// tests (`boxes.rs`): callgrind, sphere and torus at 640×480, 17.275 and
-/// 25.673 M a frame at 6; 17.260 and 25.253 M at 5; 17.257 and 25.316 M
-/// at 4; at 3 the sphere at 160×96 2.439 → 2.625 M; at 8 the torus at
-/// 640×480 29.910 M (the estimate from the bounding sphere is coarse: a
-/// cluster's kind changes in steps, and 5.25 and 5.5 measured 25.276 and
-/// 25.357 M). Other sizes and meshes checked: within ±0.2%.
+/// Samples per triangle up to which a cluster is triaged ([`Tiny`]): 5,
+/// since the boxes' scan skips its bounds tests (`boxes.rs`). Callgrind,
+/// sphere and torus at 640×480: 17.275 and 25.673 M a frame at 6; 17.260
+/// and 25.253 M at 5; 17.257 and 25.316 M at 4; at 3 the sphere at 160×96
+/// 2.439 → 2.625 M; at 8 the torus at 640×480 29.910 M (the estimate from
+/// the bounding sphere is coarse: a cluster's kind changes in steps, and
+/// 5.25 and 5.5 measured 25.276 and 25.357 M). Other sizes and meshes
+/// checked: within ±0.2%. (6 from when triage settled one-sample
+/// triangles and boxes of two itself, 3 before: 6 took the sphere at
+/// 160×96 another −4.1% instructions and −38% mispredicted branches, the
+/// torus at 640×480 −0.5% and −8%; 10 cost that torus +3.9%.)
 pub const TINY: f32 = 5.0;
 
 /// Samples per triangle up to which a cluster that is not tiny has its

@@ -149,7 +149,8 @@ struct Found {
 }
 
 /// Cover the boxes of up to [`MOST`] × [`MOST`] centres of four triangles
-/// (corners `p`, verdict `v`).
+/// (corners `p`, verdict `v`) on a grid whose last column and row are
+/// `grid` (where a box cut there has its bounds tested).
 #[inline(always)]
 fn cover(p: &[(Vec4, Vec4); 3], v: &super::Verdict, grid: (Vec4, Vec4)) -> Found {
     let m = Vec4::splat(ROUND_MAGIC);
@@ -181,8 +182,8 @@ fn cover(p: &[(Vec4, Vec4); 3], v: &super::Verdict, grid: (Vec4, Vec4)) -> Found
     // lexicographic, as `|d.x| ≤` [`WIDE`]).
     let bias = d.map(|(x, y)| Vec4::select((y * 4096.0 - x).cmplt(Vec4::ZERO), Vec4::ZERO, Vec4::NEG_ONE));
     // Only as many columns and rows as the four's tested boxes have.
-    // (Integers 0 to 8 where tested, or 0: their `i32` by the magic sum,
-    // without `as usize`'s saturation.)
+    // (Integers 1 to 8 where tested, 0 elsewhere: their `i32` by the
+    // magic sum, without `as usize`'s saturation.)
     let widest = |n: Vec4| int(Vec4::select(tested, n, Vec4::ZERO).max_element()) as usize;
     let (cols, rows) = (widest(nx).min(MOST), widest(ny).min(MOST));
     let row = [t.to_0 + bias[0], t.to_1 + bias[1], t.to_2 + bias[2]];
@@ -532,17 +533,19 @@ mod tests {
         (out, got)
     }
 
-    #[test]
-    fn covered_boxes_give_the_fills_spans_bit_for_bit() {
-        let mut next = lcg(0x2545_f491_4f6c_dd1d);
-        let (w, h) = (14u32, 11u32);
+    /// Runs of three fours and two more triangles on a `w × h` grid (corners
+    /// around and across it), each covered box's spans compared with the
+    /// exact fill's: how many settled, drawn, their spans, drawn on the
+    /// lattice of quarter samples, passed on.
+    fn against_the_fill(seed: u64, (w, h): (u32, u32), rounds: usize) -> [usize; 5] {
+        let mut next = lcg(seed);
         let (mut settled, mut drawn, mut spans, mut ties, mut passed) = (0, 0, 0, 0, 0);
         // Runs of three fours and two more triangles: each four's record
         // found by its index, the last two passed on.
-        for round in 0..2000 {
+        for round in 0..rounds {
             // Corners anywhere, or on a lattice of quarter samples around
             // the centres (edges through centres: the top-left rule).
-            let base = I64Vec2::new(next(16 * 256) - 256, next(13 * 256) - 256);
+            let base = I64Vec2::new(next((w as i64 + 2) * 256) - 256, next((h as i64 + 2) * 256) - 256);
             let reach = [300, 700, 1100, 2200, 3000][next(5) as usize];
             let pts: Vec<I64Vec2> = (0..42)
                 .map(|_| match round % 2 {
@@ -579,10 +582,28 @@ mod tests {
             }
             assert_eq!((counts.culled, counts.empty), (culled, empty), "{pts:?}");
         }
+        [settled, drawn, spans, ties, passed]
+    }
+
+    #[test]
+    fn covered_boxes_give_the_fills_spans_bit_for_bit() {
+        let [settled, drawn, spans, ties, passed] = against_the_fill(0x2545_f491_4f6c_dd1d, (14, 11), 2000);
         assert!(
             settled > 2000 && drawn > 4000 && spans > drawn + 1000 && ties > 1500 && passed > 4000,
             "{settled} settled, {drawn} drawn in {spans} spans, {ties} on the lattice, {passed} passed on"
         );
+    }
+
+    /// The same on grids of one sample up to odd and long ones, where most
+    /// boxes are cut at the grid's last column or row (the scan then tests
+    /// the boxes' bounds) or lie past it.
+    #[test]
+    fn covered_boxes_on_small_and_odd_grids_give_the_fills_spans() {
+        let grids = [(1, 1), (2, 1), (1, 3), (3, 2), (9, 7), (40, 1), (1, 40), (8, 8)];
+        for (k, grid) in grids.into_iter().enumerate() {
+            let [_, drawn, ..] = against_the_fill(0x9e37_79b9 ^ k as u64, grid, 400);
+            assert!(drawn > 50, "{grid:?}: {drawn} drawn");
+        }
     }
 
     /// The largest triangles a box takes (legs of up to 2047 units, eight
