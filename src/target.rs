@@ -52,6 +52,10 @@ pub struct Target {
     dirty: Rect,
     /// The deferred shader's inputs (empty until a frame defers).
     pub gbuf: GBuffer,
+    /// The index offset of bit `k` of a box of 8×8 samples
+    /// (`8·row + column`) from its first sample: `row·width + column` (a
+    /// load where the index took a shift, a mask, a product and two sums).
+    pub(crate) box_offsets: [u32; 64],
 }
 
 /// A rectangle of samples or cells: columns `x0..x1`, rows `y0..y1`.
@@ -147,6 +151,7 @@ impl Target {
             counts_fragments: true,
             dirty: Rect::EMPTY,
             gbuf: GBuffer::default(),
+            box_offsets: std::array::from_fn(|k| (k as u32 >> 3) * width + (k as u32 & 7)),
         })
     }
 

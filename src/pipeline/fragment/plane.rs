@@ -77,6 +77,27 @@ pub struct PlaneBox {
     pub count: u32,
 }
 
+/// The column and row of bit `8·row + column` of a box, as floats.
+const COLUMN: [f32; 64] = {
+    let mut c = [0.0; 64];
+    let mut k = 0;
+    while k < 64 {
+        c[k] = (k % 8) as f32;
+        k += 1;
+    }
+    c
+};
+/// See [`COLUMN`].
+const ROW: [f32; 64] = {
+    let mut r = [0.0; 64];
+    let mut k = 0;
+    while k < 64 {
+        r[k] = (k / 8) as f32;
+        k += 1;
+    }
+    r
+};
+
 /// The set bits of each four-bit number.
 const ONES: [u8; 16] = [0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4];
 
@@ -186,6 +207,7 @@ pub fn write_box<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
     // The per-sample arrays cut to one length: an index is checked once,
     // not once an array.
     let len = t.covered.len();
+    let offsets = &t.box_offsets;
     let (colors, covered, depths) = (&mut t.color[..len], &mut t.covered[..len], &mut t.depth[..len]);
     let mut mask = all;
     let mut shaded = 0u32;
@@ -201,10 +223,10 @@ pub fn write_box<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
                 mask &= mask - 1;
             }
         }
-        let at = bits.map(|k| base + (k >> 3) as usize * width + (k & 7) as usize);
+        let at = bits.map(|k| base + offsets[k as usize & 63] as usize);
         let (c, r) = (
-            Vec4::from_array(bits.map(|k| (k & 7) as f32)),
-            Vec4::from_array(bits.map(|k| (k >> 3) as f32)),
+            Vec4::from_array(bits.map(|k| COLUMN[k as usize & 63])),
+            Vec4::from_array(bits.map(|k| ROW[k as usize & 63])),
         );
         let d = depth.at(c, r);
         let mut pass = live;
