@@ -24,7 +24,9 @@
 //!
 //! Cost: a sample's values are two products more a coordinate than a
 //! span's step; its depth, colour and coverage are read and written lane
-//! by lane (the four may lie in different rows). Accuracy: the values
+//! by lane (the four may lie in different rows), at indices read from the
+//! target's table of a box's 64 offsets (~266 instructions a group of
+//! four, ~460 a triangle's set-up, at 640×480). Accuracy: the values
 //! differ from the span writers' in rounding only (a plane stepped up to
 //! seven columns and rows from the box's first centre, against a span's
 //! weights at its own first sample); the frames of the sphere and the
