@@ -262,7 +262,7 @@ impl Renderer {
                     // Only objects with a `PlaneDraw` batch boxes so: smooth,
                     // no per-sample light (`phong_draw`).
                     debug_assert!(SMOOTH && G != geometry::ANY);
-                    let bx = boxes.plane(four as usize / 4, four as usize);
+                    let bx = boxes.plane(four as usize / 4, four as usize % 4);
                     if SMOOTH && G != geometry::ANY {
                         self.plane_as::<D, S, G, DEPTH>(ctx, object, c, tri, &bx, counters);
                     }

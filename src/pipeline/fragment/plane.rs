@@ -2,8 +2,9 @@
 //! whatever their rows: the Phong writer of covered boxes.
 //!
 //! Input: a [`PlaneBox`] (a triangle's box of up to eight by eight sample
-//! centres as triage covers it: its first centre, the exact edge values
-//! there and their steps, `1/A`, and the covered centres as a mask), the
+//! centres as triage covers it: its first centre, the exact path's
+//! weights there and their steps per column and row, and the covered
+//! centres as a mask and their count), the
 //! triangle's [`Projected`] corners and a smooth [`Phong`] shader without
 //! a per-sample light. Output: colour, depth and coverage for every
 //! covered sample, and the counts (as [`write_spans`](super::write_spans)
@@ -79,26 +80,22 @@ pub struct PlaneBox {
     pub count: u32,
 }
 
-/// The column and row of bit `8·row + column` of a box, as floats.
-const COLUMN: [f32; 64] = {
+/// Bit `k = 8·row + column` of a box's column (`rows` false) or row, as
+/// a float, for every `k`.
+const fn coordinates(rows: bool) -> [f32; 64] {
     let mut c = [0.0; 64];
     let mut k = 0;
     while k < 64 {
-        c[k] = (k % 8) as f32;
+        c[k] = if rows { k / 8 } else { k % 8 } as f32;
         k += 1;
     }
     c
-};
-/// See [`COLUMN`].
-const ROW: [f32; 64] = {
-    let mut r = [0.0; 64];
-    let mut k = 0;
-    while k < 64 {
-        r[k] = (k / 8) as f32;
-        k += 1;
-    }
-    r
-};
+}
+
+/// The column of each bit of a box ([`coordinates`]).
+const COLUMN: [f32; 64] = coordinates(false);
+/// The row of each bit of a box.
+const ROW: [f32; 64] = coordinates(true);
 
 /// The set bits of each four-bit number.
 const ONES: [u8; 16] = [0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4];
@@ -202,8 +199,7 @@ pub fn write_box<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
     let to_eye = Plane3::new(&shader.world.map(|p| e_pos - p), q);
     let sum = Plane1::new(q.0.element_sum(), q.1.element_sum(), q.2.element_sum());
     let depth = Plane1::new(b0.dot(z), bx.dot(z), by.dot(z));
-    let width = t.width() as usize;
-    let base = b.y0 as usize * width + b.x0 as usize;
+    let base = b.y0 as usize * t.width() as usize + b.x0 as usize;
     let eye = shader.c.lanes.eye;
     let (all, first) = (b.mask, b.mask.trailing_zeros());
     // The per-sample arrays cut to one length: an index is checked once,
@@ -266,8 +262,7 @@ pub fn write_box<const D: bool, const S: bool, const G: u8, const DEPTH: bool>(
     if t.counts_fragments() {
         let mut m = all;
         while m != 0 {
-            let k = m.trailing_zeros();
-            let i = base + (k >> 3) as usize * width + (k & 7) as usize;
+            let i = base + t.box_offsets[m.trailing_zeros() as usize & 63] as usize;
             t.count_fragments(i..i + 1);
             m &= m - 1;
         }

@@ -332,6 +332,13 @@ impl BoxFour {
         })
     }
 
+    /// How many centres lane `l` covers for the plane writer (none for a
+    /// sliver): an integer under 2⁷, exact.
+    #[inline(always)]
+    fn count(&self, l: usize) -> f32 {
+        self.lanes[9][l]
+    }
+
     /// Lane `l`'s box for the plane writer.
     #[inline(always)]
     fn plane(&self, l: usize) -> PlaneBox {
@@ -345,8 +352,7 @@ impl BoxFour {
             bx: Vec3A::new(st(6), st(7), st(8)),
             by: weights(Vec3A::new(st(3), st(4), st(5)), inv_area),
             mask: self.mask(l),
-            // An integer under 2⁷: exact.
-            count: self.lanes[9][l] as u32,
+            count: self.count(l) as u32,
         }
     }
 }
@@ -366,7 +372,7 @@ pub fn plane_box(xy: &Lanes, tri: [u32; 3], (width, height): (u32, u32)) -> Opti
         return None;
     }
     let b = cover(&p, &v, grid);
-    (b.covered & 1 == 1 && b.four.lanes[9][0] >= PLANES_FROM as f32).then(|| b.four.plane(0))
+    (b.covered & 1 == 1 && b.four.count(0) >= PLANES_FROM as f32).then(|| b.four.plane(0))
 }
 
 impl Boxes {
@@ -377,7 +383,7 @@ impl Boxes {
     #[must_use]
     #[inline(always)]
     pub fn count(&self, g: usize, l: usize) -> f32 {
-        self.of(g).lanes[9][l & 3]
+        self.of(g).count(l & 3)
     }
 
     /// The covered box in lane `l` of four `g`, for the plane writer
@@ -452,10 +458,46 @@ mod tests {
         )
     }
 
+    /// Triage lanes for fixed-point points, padded with NaN to a power
+    /// of two.
+    fn lanes(pts: &[I64Vec2]) -> Lanes {
+        let mut xy = Lanes {
+            xy: pts.iter().map(|p| [p.x as f32, p.y as f32]).collect(),
+        };
+        xy.xy.resize(pts.len().next_power_of_two(), [f32::NAN; 2]);
+        xy
+    }
+
     /// Triage `pts` as one run of triangles (three corners each) with
     /// boxes covered: per triangle, `None` if passed on to the exact
     /// path, else the spans found (empty for a settled one), with the
     /// counts.
+    fn boxed(pts: &[I64Vec2], w: u32, h: u32) -> (Vec<Option<Vec<Bits>>>, Triaged) {
+        let xy = lanes(pts);
+        let n = pts.len() as u32 / 3;
+        let tris: Vec<[u32; 3]> = (0..n).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+        // Stale masks, as a reused buffer holds (the tail's grown as 0):
+        // every four's is written.
+        let (mut rest, mut boxes) = (vec![0xff; tris.len() / 4], Boxes::default());
+        let got = triage_boxes(&xy, &tris, (w, h), &mut rest, &mut boxes);
+        assert_eq!(got.groups, tris.len().div_ceil(4));
+        let out = (0..tris.len())
+            .map(|t| {
+                let (g, l) = (t / 4, t % 4);
+                match (rest[g] >> l & 1, rest[g] >> (l + 4) & 1) {
+                    (1, _) => None,
+                    (_, 1) => {
+                        let mut spans = Vec::new();
+                        boxes.spans(g, l, |s| spans.push(bits(&s)));
+                        Some(spans)
+                    }
+                    _ => Some(Vec::new()),
+                }
+            })
+            .collect();
+        (out, got)
+    }
+
     #[test]
     fn slivers_are_left_to_their_spans() {
         // A triangle along row 0 (its centres at y = 128), eight samples
@@ -497,42 +539,6 @@ mod tests {
         assert!(n >= 3 && edge.is_some(), "{n}");
     }
 
-    /// Triage lanes for fixed-point points, padded with NaN to a power
-    /// of two.
-    fn lanes(pts: &[I64Vec2]) -> Lanes {
-        let mut xy = Lanes {
-            xy: pts.iter().map(|p| [p.x as f32, p.y as f32]).collect(),
-        };
-        xy.xy.resize(pts.len().next_power_of_two(), [f32::NAN; 2]);
-        xy
-    }
-
-    fn boxed(pts: &[I64Vec2], w: u32, h: u32) -> (Vec<Option<Vec<Bits>>>, Triaged) {
-        let xy = lanes(pts);
-        let n = pts.len() as u32 / 3;
-        let tris: Vec<[u32; 3]> = (0..n).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
-        // Stale masks, as a reused buffer holds (the tail's grown as 0):
-        // every four's is written.
-        let (mut rest, mut boxes) = (vec![0xff; tris.len() / 4], Boxes::default());
-        let got = triage_boxes(&xy, &tris, (w, h), &mut rest, &mut boxes);
-        assert_eq!(got.groups, tris.len().div_ceil(4));
-        let out = (0..tris.len())
-            .map(|t| {
-                let (g, l) = (t / 4, t % 4);
-                match (rest[g] >> l & 1, rest[g] >> (l + 4) & 1) {
-                    (1, _) => None,
-                    (_, 1) => {
-                        let mut spans = Vec::new();
-                        boxes.spans(g, l, |s| spans.push(bits(&s)));
-                        Some(spans)
-                    }
-                    _ => Some(Vec::new()),
-                }
-            })
-            .collect();
-        (out, got)
-    }
-
     /// Runs of three fours and two more triangles on a `w × h` grid (corners
     /// around and across it), each covered box's spans compared with the
     /// exact fill's: how many settled, drawn, their spans, drawn on the
@@ -540,8 +546,7 @@ mod tests {
     fn against_the_fill(seed: u64, (w, h): (u32, u32), rounds: usize) -> [usize; 5] {
         let mut next = lcg(seed);
         let (mut settled, mut drawn, mut spans, mut ties, mut passed) = (0, 0, 0, 0, 0);
-        // Runs of three fours and two more triangles: each four's record
-        // found by its index, the last two passed on.
+        // Each four's record found by its index, the last two passed on.
         for round in 0..rounds {
             // Corners anywhere, or on a lattice of quarter samples around
             // the centres (edges through centres: the top-left rule).
